@@ -1,0 +1,84 @@
+"""Lift a sequential joint plan to a partial order and schedule both actors at once.
+
+Two steps are ordered when they interfere: one changes a fact the other needs or changes, they touch
+the same object (the env locks objects while an action runs), or the same actor does both.  Steps
+that do not interfere commute, so any schedule that respects this order reaches the same state as
+the sequential plan; the earliest-start schedule gives the makespan.  The env's plan-following
+actors wait for exactly these predecessors, so the env reproduces this schedule.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable, Sequence
+from dataclasses import dataclass
+
+from dataplan_env.symbolic.ground import GroundAction
+
+
+def lockable_objects(action: GroundAction, is_place: Callable[[str], bool]) -> frozenset[str]:
+    """Objects an action holds exclusively while it runs: its arguments except actor, places, rooms."""
+    return frozenset(a for a in action.args[1:] if not is_place(a))
+
+
+@dataclass(frozen=True)
+class ScheduledStep:
+    index: int  # position in the sequential plan
+    action: GroundAction
+    start: float  # [s]
+    duration: float  # [s]
+    predecessors: tuple[int, ...]
+
+    @property
+    def end(self) -> float:
+        return self.start + self.duration
+
+    @property
+    def actor(self) -> str:
+        return self.action.actor
+
+
+@dataclass(frozen=True)
+class Schedule:
+    steps: tuple[ScheduledStep, ...]
+
+    @property
+    def makespan(self) -> float:
+        """[s] time at which the last step ends."""
+        return max((s.end for s in self.steps), default=0.0)
+
+    @property
+    def sum_of_durations(self) -> float:
+        return sum(s.duration for s in self.steps)
+
+    def for_actor(self, actor: str) -> tuple[ScheduledStep, ...]:
+        return tuple(s for s in self.steps if s.actor == actor)
+
+
+def partial_order(steps: Sequence[GroundAction], is_place: Callable[[str], bool]) -> list[tuple[int, ...]]:
+    """Direct predecessors of each step (a transitively redundant superset is fine)."""
+    reads = [frozenset(a.pre_pos) | frozenset(a.pre_neg) for a in steps]
+    writes = [frozenset(a.add) | frozenset(a.delete) for a in steps]
+    locks = [lockable_objects(a, is_place) for a in steps]
+    preds: list[tuple[int, ...]] = []
+    for j, b in enumerate(steps):
+        mine = []
+        for i in range(j):
+            a = steps[i]
+            if (a.actor == b.actor or writes[i] & reads[j] or reads[i] & writes[j] or writes[i] & writes[j]
+                    or locks[i] & locks[j]):
+                mine.append(i)
+        preds.append(tuple(mine))
+    return preds
+
+
+def schedule(steps: Sequence[GroundAction], durations: Sequence[float],
+             is_place: Callable[[str], bool]) -> Schedule:
+    """Earliest start times: each step starts when all its predecessors have ended."""
+    preds = partial_order(steps, is_place)
+    ends: list[float] = []
+    out = []
+    for j, (action, dur) in enumerate(zip(steps, durations, strict=True)):
+        start = max((ends[i] for i in preds[j]), default=0.0)
+        ends.append(start + dur)
+        out.append(ScheduledStep(j, action, start, dur, preds[j]))
+    return Schedule(tuple(out))

@@ -1,0 +1,77 @@
+"""A household described in the domain's vocabulary: typed objects, static facts, initial fluents.
+
+Facts are PDDL atoms written as strings, ``"(on egg fridge)"``; they are the join key between the
+household file, the planner's problem text, the env's state and the infos researchers read.
+"""
+
+from __future__ import annotations
+
+from dataplan_env.household import Household
+
+CAPABILITIES = {"can-slice": ("human",), "can-iron": ("human",)}  # who can do the human-only actions
+_PROP_PREDICATES = ("boilable", "fryable", "toastable", "bakeable", "sliceable", "rinsable", "pourable",
+                    "brewable", "vacuum-cleaner", "mop-tool", "duster", "extinguisher")
+
+
+def fact(predicate: str, *args: str) -> str:
+    return f"({predicate} {' '.join(args)})" if args else f"({predicate})"
+
+
+def split_fact(f: str) -> tuple[str, ...]:
+    return tuple(f[1:-1].split(" "))
+
+
+def objects(household: Household, actors: tuple[str, ...] = ("robot", "human")) -> dict[str, str]:
+    """Object name -> most specific domain type, in a stable order."""
+    out: dict[str, str] = {a: "actor" for a in actors}
+    out.update({r.name: "room" for r in household.rooms})
+    out.update({p.name: ("appliance" if p.appliance else "place") for p in household.places})
+    out.update({i.name: i.type for i in household.items})
+    return out
+
+
+def static_facts(household: Household, actors: tuple[str, ...] = ("robot", "human")) -> frozenset[str]:
+    """Facts no action changes: the house layout, object properties and actor capabilities."""
+    out: set[str] = set()
+    for p in household.places:
+        out.add(fact("place-in", p.name, p.room))
+        if p.openable:
+            out.add(fact("openable", p.name))
+        out.update(fact(flag, p.name) for flag in p.flags)
+    for i in household.items:
+        if i.pickable:
+            out.add(fact("pickable", i.name))
+        out.update(fact(prop, i.name) for prop in i.props if prop in _PROP_PREDICATES)
+        out.update(fact(flag, i.name) for flag in i.flags)
+        out.update(fact("can-place", i.name, p.name) for p in household.places if i.type in p.accepts)
+        out.update(fact("fits", i.name, c.name) for c in household.containers()
+                   if i.type in c.holds and c.name != i.name)
+    out.update(fact("leftover", i) for i in household.initial.leftover)
+    for capability, able in CAPABILITIES.items():
+        out.update(fact(capability, a) for a in able if a in actors)
+    return frozenset(out)
+
+
+def initial_fluents(household: Household, actors: tuple[str, ...] = ("robot", "human"),
+                    starts: dict[str, str] | None = None) -> frozenset[str]:
+    """The household's initial situation, with actors at their start places (or ``starts``)."""
+    starts = starts or {}
+    ini = household.initial
+    out: set[str] = set()
+    for a in actors:
+        out.add(fact("at", a, starts.get(a, household.actors[a].start)))
+        out.add(fact("hand-free", a))
+    for p in household.places:
+        if not p.openable:
+            out.add(fact("accessible", p.name))
+    for i in household.items:
+        out.add(fact("on", i.name, i.on) if i.on else fact("in", i.name, i.inside or ""))
+        if i.type == "clothes":
+            out.add(fact("dry", i.name))
+        if i.type == "clothes" or "tableware" in i.flags:
+            out.add(fact("dirty" if i.name in ini.dirty else "clean", i.name))
+        if i.type == "electronics" and i.name not in ini.uncharged:
+            out.add(fact("charged", i.name))
+        if i.type == "container" and "drink" in i.holds:
+            out.add(fact("empty", i.name))
+    return frozenset(out)

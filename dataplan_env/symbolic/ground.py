@@ -1,0 +1,143 @@
+"""Ground the joint domain for one household, once.
+
+Objects are fixed per household, so grounding happens once per (household, actors) and is cached;
+static preconditions are checked while parameters are bound (so the join stays small) and then
+compiled away.  The result lists every operator with its fact indices; costs are attached separately
+(they depend on the speed setting), see :func:`with_costs`.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable, Iterable
+from dataclasses import dataclass
+from functools import lru_cache
+
+from dataplan_env.household import Household, load_household
+from dataplan_env.symbolic import facts as F
+from dataplan_env.symbolic.domain import Domain, Schema, load_domain
+from dataplan_env.symbolic.task import GroundOperator, GroundTask
+
+
+@dataclass(frozen=True)
+class GroundAction:
+    """An operator without its cost: the schema, its arguments and its cost-function term."""
+
+    name: str
+    schema: str
+    args: tuple[str, ...]
+    pre_pos: tuple[int, ...]
+    pre_neg: tuple[int, ...]
+    add: tuple[int, ...]
+    delete: tuple[int, ...]
+    cost_term: tuple[str, tuple[str, ...]]
+
+    @property
+    def actor(self) -> str:
+        return self.args[0]
+
+
+@dataclass(frozen=True)
+class Grounding:
+    household: str
+    actors: tuple[str, ...]
+    facts: tuple[str, ...]
+    index: dict[str, int]
+    actions: tuple[GroundAction, ...]
+    statics: frozenset[str]
+    objects: dict[str, str]
+
+    def fact_id(self, f: str) -> int:
+        try:
+            return self.index[f]
+        except KeyError:
+            raise KeyError(f"{f} is not a fluent of {self.household}") from None
+
+    def state_of(self, fluents: Iterable[str]) -> frozenset[int]:
+        return frozenset(self.index[f] for f in fluents if f in self.index)
+
+    def task(self, init: Iterable[str], goal: Iterable[str], cost: Callable[[GroundAction], int],
+             goal_neg: Iterable[str] = ()) -> GroundTask:
+        """A planning task over this grounding; ``cost`` maps an action to tenths of a second."""
+        ops = tuple(GroundOperator(a.name, a.pre_pos, a.pre_neg, a.add, a.delete, cost(a))
+                    for a in self.actions)
+        return GroundTask(self.facts, self.state_of(init), tuple(self.fact_id(g) for g in goal),
+                          tuple(self.fact_id(g) for g in goal_neg), ops)
+
+
+def _bind(atom: tuple[str, tuple[str, ...]], env: dict[str, str]) -> str:
+    return F.fact(atom[0], *(env.get(v, v) for v in atom[1]))
+
+
+def _ground_schema(schema: Schema, domain: Domain, by_type: dict[str, list[str]],
+                   statics: frozenset[str], static_preds: frozenset[str]) -> Iterable[dict[str, str]]:
+    """Yield parameter bindings whose static preconditions hold, checking each as early as possible."""
+    variables = [v for v, _ in schema.params]
+    static_pos = [a for a in schema.pre_pos if a[0] in static_preds]
+    static_neg = [a for a in schema.pre_neg if a[0] in static_preds]
+    # checks[k]: static atoms whose variables are all bound once variables[:k+1] are bound
+    def ready(atom, k):  # noqa: ANN001, ANN202
+        return all(v in variables[: k + 1] or v not in variables for v in atom[1]) and any(
+            v == variables[k] for v in atom[1])
+    checks = [([a for a in static_pos if ready(a, k)], [a for a in static_neg if ready(a, k)])
+              for k in range(len(variables))]
+    neq = [(variables.index(a), variables.index(b), a, b) for a, b in schema.not_equal]
+
+    env: dict[str, str] = {}
+
+    def rec(k: int) -> Iterable[dict[str, str]]:
+        if k == len(variables):
+            yield dict(env)
+            return
+        var, typ = schema.params[k]
+        pos, neg = checks[k]
+        for obj in by_type.get(typ, ()):
+            env[var] = obj
+            if any(max(i, j) == k and env[a] == env[b] for i, j, a, b in neq):
+                continue
+            if all(_bind(a, env) in statics for a in pos) and not any(_bind(a, env) in statics for a in neg):
+                yield from rec(k + 1)
+        env.pop(var, None)
+
+    yield from rec(0)
+
+
+def ground(household: Household, actors: tuple[str, ...] = ("robot", "human"),
+           domain: Domain | None = None) -> Grounding:
+    domain = domain or load_domain()
+    objects = F.objects(household, actors)
+    by_type: dict[str, list[str]] = {}
+    for name, typ in objects.items():
+        for t in domain.supertypes(typ):
+            by_type.setdefault(t, []).append(name)
+    statics = F.static_facts(household, actors)
+    static_preds = frozenset(domain.predicates) - domain.fluents
+
+    index: dict[str, int] = {}
+    facts: list[str] = []
+
+    def fid(f: str) -> int:
+        if f not in index:
+            index[f] = len(facts)
+            facts.append(f)
+        return index[f]
+
+    # Every initial fluent gets an index even if no action mentions it (the env reports them).
+    for f in sorted(F.initial_fluents(household, actors)):
+        fid(f)
+    actions = []
+    for schema in domain.schemas:
+        for env in _ground_schema(schema, domain, by_type, statics, static_preds):
+            args = tuple(env[v] for v, _ in schema.params)
+            dyn = lambda atoms: tuple(fid(_bind(a, env)) for a in atoms if a[0] not in static_preds)  # noqa: E731
+            actions.append(GroundAction(
+                name=" ".join((schema.name, *args)), schema=schema.name, args=args,
+                pre_pos=dyn(schema.pre_pos), pre_neg=dyn(schema.pre_neg), add=dyn(schema.add),
+                delete=dyn(schema.delete),
+                cost_term=(schema.cost[0], tuple(env.get(v, v) for v in schema.cost[1]))))
+    return Grounding(household.name, actors, tuple(facts), index, tuple(actions), statics, objects)
+
+
+@lru_cache(maxsize=16)
+def grounding_for(household_name: str, actors: tuple[str, ...] = ("robot", "human")) -> Grounding:
+    """Cached grounding of a named household."""
+    return ground(load_household(household_name), actors)
