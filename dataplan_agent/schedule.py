@@ -13,11 +13,7 @@ from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 
 from dataplan_env.symbolic.ground import GroundAction
-
-
-def lockable_objects(action: GroundAction, is_place: Callable[[str], bool]) -> frozenset[str]:
-    """Objects an action holds exclusively while it runs: its arguments except actor, places, rooms."""
-    return frozenset(a for a in action.args[1:] if not is_place(a))
+from dataplan_env.symbolic.locks import lockable_objects
 
 
 @dataclass(frozen=True)

@@ -91,3 +91,14 @@ class CostModel:
     def tenths(self, schema: str, args: tuple[str, ...]) -> int:
         """Integer cost for Fast Downward: the duration in tenths of a second, at least 1."""
         return max(1, round(self.duration(schema, args) * 10))
+
+    def seconds(self, schema: str, args: tuple[str, ...]) -> float:
+        """The duration the env's clock and the schedules use [s]: exactly ``tenths / 10``."""
+        return self.tenths(schema, args) / 10
+
+
+def cost_model_for(household: Household, setting: str = "HFAS", seed: int = 0) -> CostModel:
+    """The cost model with travel distances from the household geometry (OMPL, cached on disk)."""
+    from dataplan_env.layout import travel_distances
+
+    return CostModel(household, check_setting(setting), travel_distances(household, seed))

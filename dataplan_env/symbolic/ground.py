@@ -46,6 +46,27 @@ class Grounding:
     statics: frozenset[str]
     objects: dict[str, str]
 
+    def is_place(self, name: str) -> bool:
+        """Places and rooms are shared: two actors can be at the fridge at once; items are locked."""
+        return self.objects.get(name) in ("place", "appliance", "room")
+
+    def action(self, name: str) -> GroundAction:
+        """The ground action called ``name`` (``"pick robot egg fridge"``, parentheses optional)."""
+        key = name.strip().strip("()").lower()
+        found = self._by_name.get(key)
+        if found is None:
+            raise KeyError(f"'{name}' is not a ground action of {self.household} for actors "
+                           f"{', '.join(self.actors)}")
+        return found
+
+    @property
+    def _by_name(self) -> dict[str, GroundAction]:
+        cached = self.__dict__.get("_names")
+        if cached is None:
+            cached = {a.name: a for a in self.actions}
+            object.__setattr__(self, "_names", cached)
+        return cached
+
     def fact_id(self, f: str) -> int:
         try:
             return self.index[f]

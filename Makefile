@@ -1,0 +1,27 @@
+# Two entry points (see README): `make demo` and `make test`.  Each creates the virtual environment
+# on first use from pyproject.toml, so they work on a fresh machine.
+PYTHON ?= python3
+VENV := .venv
+BIN := $(VENV)/bin
+export MUJOCO_GL ?= egl
+
+.PHONY: demo test lint bench clean
+
+$(BIN)/dataplan: pyproject.toml
+	$(PYTHON) -m venv $(VENV)
+	$(BIN)/pip install --quiet --upgrade pip
+	$(BIN)/pip install --quiet -e ".[dev]"
+	touch $(BIN)/dataplan
+
+demo: $(BIN)/dataplan
+	$(BIN)/dataplan demo
+
+test: $(BIN)/dataplan
+	$(BIN)/ruff check dataplan_env dataplan_agent benchmarks tests
+	$(BIN)/python -m pytest -q
+
+bench: $(BIN)/dataplan
+	$(BIN)/python benchmarks/planning_speed.py
+
+clean:
+	rm -rf $(VENV) .pytest_cache .ruff_cache

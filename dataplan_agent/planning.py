@@ -1,0 +1,245 @@
+"""Joint planning: tasks -> goal -> grounded task -> Fast Downward -> validated plan -> schedule.
+
+``plan_joint`` is the one entry point the CLI, the policy, the scripted humans and the benchmarks
+share.  The household is grounded once per process (see :mod:`dataplan_env.symbolic.ground`); each
+call only builds the initial state and goal, writes the SAS task and runs Fast Downward's search
+binary, so a call takes milliseconds plus the search.  Every returned plan has been replayed on the
+project's own state semantics.
+"""
+
+from __future__ import annotations
+
+import time
+from collections.abc import Iterable, Sequence
+from dataclasses import dataclass, field
+from functools import lru_cache
+from pathlib import Path
+from typing import Any
+
+from dataplan_agent.planner.fast_downward import FastDownward
+from dataplan_agent.planner.result import PlanResult, PlanStatus
+from dataplan_agent.planner.sas import write_sas
+from dataplan_agent.problem import write_problem
+from dataplan_agent.schedule import Schedule, ScheduledStep, schedule
+from dataplan_env import paths
+from dataplan_env.costs import CostModel, cost_model_for
+from dataplan_env.household import Household, load_household
+from dataplan_env.plan_channel import PlanStep, SharedPlan
+from dataplan_env.symbolic.facts import initial_fluents, split_fact
+from dataplan_env.symbolic.ground import GroundAction, Grounding, ground
+from dataplan_env.symbolic.replay import ReplayResult, replay
+from dataplan_env.symbolic.task import GroundOperator, GroundTask
+from dataplan_env.tasks import Goal, TaskError, TaskInstance, goal_for, instance_by_id
+from dataplan_env.tasks.resolve import resolve
+
+ACTOR_SETS = {"both": ("robot", "human"), "robot": ("robot",), "human": ("human",)}
+ALIASES = ("lama-first", "lama")
+
+
+@dataclass(frozen=True)
+class JointPlan:
+    """A plan for both actors (or one), validated and scheduled; durations and times in seconds."""
+
+    status: PlanStatus
+    household: str
+    tasks: tuple[TaskInstance, ...]
+    actors: tuple[str, ...]
+    setting: str
+    goal: Goal
+    steps: tuple[ScheduledStep, ...]
+    operators: int
+    timings: dict[str, float]
+    message: str = ""
+    validation: ReplayResult | None = None
+    planner: PlanResult | None = field(default=None, repr=False)
+
+    @property
+    def solved(self) -> bool:
+        return self.status is PlanStatus.SOLVED
+
+    @property
+    def length(self) -> int:
+        return len(self.steps)
+
+    @property
+    def schedule(self) -> Schedule:
+        return Schedule(self.steps)
+
+    @property
+    def cost_s(self) -> float:
+        """The paper's objective C(pi): the sum of all action durations [s]."""
+        return round(sum(s.duration for s in self.steps), 1)
+
+    @property
+    def makespan(self) -> float:
+        """[s] both actors working at once, each one action at a time."""
+        return round(self.schedule.makespan, 1)
+
+    def shared_plan(self, revision: int = 0) -> SharedPlan:
+        return SharedPlan(tuple(PlanStep(s.index, s.actor, s.action.name, s.predecessors, s.start, s.duration)
+                                for s in self.steps), revision)
+
+    def to_json(self) -> dict[str, Any]:
+        return {
+            "status": self.status.value,
+            "household": self.household,
+            "tasks": [t.instance for t in self.tasks],
+            "actors": list(self.actors),
+            "setting": self.setting,
+            "cost": self.cost_s,
+            "makespan": self.makespan,
+            "length": self.length,
+            "plan": [{"actor": s.actor, "action": s.action.schema, "args": list(s.action.args[1:]),
+                      "start": round(s.start, 1), "duration": s.duration} for s in self.steps],
+            "goal": list(self.goal.facts),
+            "timings": {k: round(v, 4) for k, v in self.timings.items()},
+            "operators": self.operators,
+            "message": self.message,
+        }
+
+
+# ------------------------------------------------------------------------------ cached per household
+_GROUNDINGS: dict[tuple[str, str, tuple[str, ...]], Grounding] = {}
+_OPERATORS: dict[tuple[str, str, tuple[str, ...], str, int], tuple[tuple[GroundOperator, ...], CostModel]] = {}
+
+
+def grounding(household: Household, actors: tuple[str, ...]) -> Grounding:
+    """The household grounded for ``actors``, once per process."""
+    key = (household.name, str(household.source), actors)
+    if key not in _GROUNDINGS:
+        _GROUNDINGS[key] = ground(household, actors)
+    return _GROUNDINGS[key]
+
+
+def costed_operators(household: Household, actors: tuple[str, ...], setting: str, seed: int = 0
+                     ) -> tuple[tuple[GroundOperator, ...], CostModel]:
+    """The grounding's operators with integer costs for one speed setting, once per process."""
+    key = (household.name, str(household.source), actors, setting, seed)
+    if key not in _OPERATORS:
+        model = cost_model_for(household, setting, seed)
+        ops = tuple(GroundOperator(a.name, a.pre_pos, a.pre_neg, a.add, a.delete, model.tenths(a.schema, a.args))
+                    for a in grounding(household, actors).actions)
+        _OPERATORS[key] = (ops, model)
+    return _OPERATORS[key]
+
+
+def _resolve_tasks(household: Household, tasks: Iterable[str | TaskInstance]) -> tuple[TaskInstance, ...]:
+    out = []
+    for t in tasks:
+        if isinstance(t, TaskInstance):
+            out.append(t)
+            continue
+        try:
+            out.append(instance_by_id(household, t))
+        except TaskError:
+            found = resolve(t, household)
+            if found is None:
+                raise TaskError(f"unknown task '{t}' for {household.name}; list the valid ones with "
+                                f"`dataplan tasks --household {household.name}`") from None
+            out.append(found)
+    return tuple(out)
+
+
+def _restrict(state: Iterable[str], actors: tuple[str, ...]) -> frozenset[str]:
+    """Drop facts about an actor that is not part of this plan."""
+    absent = {"robot", "human"} - set(actors)
+    return frozenset(f for f in state if not absent & set(split_fact(f)[1:]))
+
+
+def _unreachable(g: Grounding, init: frozenset[int], goal: Sequence[int]) -> list[str]:
+    """Goal facts not reachable even ignoring deletes: why a goal is unsolvable for these actors."""
+    reached = set(init)
+    pending = list(g.actions)
+    changed = True
+    while changed:
+        changed = False
+        rest = []
+        for a in pending:
+            if all(f in reached for f in a.pre_pos):
+                new = [f for f in a.add if f not in reached]
+                if new:
+                    reached.update(new)
+                    changed = True
+            else:
+                rest.append(a)
+        pending = rest
+    return [g.facts[f] for f in goal if f not in reached]
+
+
+def plan_joint(household: Household | str, tasks: Iterable[str | TaskInstance], *,
+               actors: Sequence[str] = ("robot", "human"), setting: str = "HFAS",
+               state: Iterable[str] | None = None, starts: dict[str, str] | None = None,
+               alias: str = "lama-first", time_limit_s: float = 10.0, seed: int = 0,
+               planner: FastDownward | None = None, save_dir: Path | None = None) -> JointPlan:
+    """Plan for ``tasks`` from ``state`` (fluent atoms; default: the household's initial state).
+
+    Raises :class:`TaskError` / :class:`HouseholdError` for unknown names; planner outcomes
+    (unsolvable, timeout, error) come back as a status with a message, never as an exception.
+    """
+    t0 = time.perf_counter()
+    if isinstance(household, str):
+        household = load_household(household)
+    actors = tuple(a for a in ("robot", "human") if a in actors)
+    if not actors:
+        raise ValueError("actors must include 'robot' and/or 'human'")
+    if alias not in ALIASES:
+        raise ValueError(f"unknown planner alias '{alias}'; valid: {', '.join(ALIASES)}")
+    instances = _resolve_tasks(household, tasks)
+    g = grounding(household, actors)
+    ops, model = costed_operators(household, actors, setting, seed)
+
+    fluents = _restrict(initial_fluents(household, actors, starts) if state is None else state, actors)
+    goal = goal_for(household, instances, fluents)
+    fluents = fluents | set(goal.incidents)
+    task = GroundTask(g.facts, g.state_of(fluents), tuple(g.fact_id(f) for f in goal.facts), (), ops)
+
+    def finish(status: PlanStatus, steps: tuple[GroundAction, ...], message: str, result: PlanResult | None,
+               translate_s: float) -> JointPlan:
+        durations = [model.seconds(a.schema, a.args) for a in steps]
+        sched = schedule(steps, durations, g.is_place)
+        check = replay(g, task.init, steps, task.goal_pos) if status is PlanStatus.SOLVED else None
+        if check is not None and not check.valid:
+            status, message = PlanStatus.ERROR, f"the planner's plan does not validate: {check.failure}"
+        timings = {"translate_s": translate_s, "search_s": result.search_s if result else 0.0,
+                   "total_s": time.perf_counter() - t0}
+        return JointPlan(status, household.name, instances, actors, setting, goal, sched.steps, len(ops),
+                         timings, message, check, result)
+
+    if all(f in task.init for f in task.goal_pos):
+        return finish(PlanStatus.SOLVED, (), "the goal already holds", None, 0.0)
+    missing = _unreachable(g, task.init, task.goal_pos)
+    if missing:
+        who = " and ".join(actors)
+        return finish(PlanStatus.UNSOLVABLE, (), f"{who} cannot reach {', '.join(missing)}"
+                      + ("" if len(actors) == 2 else "; try --actors both"), None, time.perf_counter() - t0)
+    sas = write_sas(task)
+    translate_s = time.perf_counter() - t0
+    planner = planner or default_planner()
+    result = planner.plan_sas(sas, alias=alias, time_limit_s=time_limit_s)
+    steps = tuple(g.action(name) for name in result.steps) if result.solved else ()
+    plan = finish(result.status, steps, result.message, result, translate_s)
+    if save_dir is not None:
+        save_plan(plan, g, fluents, model, Path(save_dir))
+    return plan
+
+
+@lru_cache(maxsize=1)
+def default_planner() -> FastDownward:
+    return FastDownward()
+
+
+def save_plan(plan: JointPlan, g: Grounding, state: frozenset[str], model: CostModel, out: Path) -> None:
+    """Write the exact domain, problem and plan used, for checking with any PDDL tool."""
+    out.mkdir(parents=True, exist_ok=True)
+    (out / "domain.pddl").write_text(paths.domain_path().read_text())
+    (out / "problem.pddl").write_text(write_problem(g, state, plan.goal.facts, model))
+    cost = sum(model.tenths(s.action.schema, s.action.args) for s in plan.steps)
+    lines = [f"({s.action.name})" for s in plan.steps] + [f"; cost = {cost} (general cost)"]
+    (out / "plan.txt").write_text("\n".join(lines) + "\n")
+
+
+def plan_single_actor(household_name: str, fluents: Iterable[str], task_ids: Sequence[str], actor: str,
+                      setting: str = "HFAS") -> list[str]:
+    """For scripted humans: ``actor``'s own plan for its tasks, as ground action names (empty if none)."""
+    plan = plan_joint(household_name, task_ids, actors=(actor,), setting=setting, state=fluents)
+    return [s.action.name for s in plan.steps] if plan.solved else []
