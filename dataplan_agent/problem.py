@@ -13,7 +13,7 @@ from dataplan_env.symbolic.ground import GroundAction, Grounding
 from dataplan_env.symbolic.task import GroundTask
 
 
-def action_tenths(model: CostModel) -> "callable":  # type: ignore[valid-type]
+def action_tenths(model: CostModel) -> callable:  # type: ignore[valid-type]
     def cost(action: GroundAction) -> int:
         return model.tenths(action.schema, action.args)
     return cost

@@ -173,11 +173,33 @@ def _kinds() -> dict[str, Any]:
         return tomllib.load(f)
 
 
+_KEYS = {
+    "top level": {"name", "description", "floor", "rooms", "doors", "places", "obstacles", "containers",
+                  "objects", "initial", "actors", "routines", "scenarios"},
+    "rooms": {"name", "bounds"},
+    "doors": {"between", "center", "width"},
+    "places": {"name", "kind", "room", "center", "size", "facing", "accepts"},
+    "obstacles": {"name", "room", "center", "size"},
+    "containers": {"name", "kind", "on", "props"},
+    "objects": {"name", "type", "on", "in", "props"},
+    "initial": {"dirty", "uncharged", "leftover", "remaining", "dusty", "dirty_rooms", "fire_hazard",
+                "decorations"},
+    "actor": {"start", "radius"},
+}
+
+
 class _Reader:
     """Reads one household table at a time and reports errors with the entry's location."""
 
     def __init__(self, source: str):
         self.source = source
+
+    def keys(self, table: Any, kind: str, where: str) -> None:
+        if not isinstance(table, dict):
+            raise self.fail(where, f"must be a table, got {table!r}")
+        for key in table:
+            if key not in _KEYS[kind]:
+                raise self.fail(where, f"unknown key '{key}'.{_choices(key, _KEYS[kind])}")
 
     def fail(self, where: str, message: str) -> HouseholdError:
         return HouseholdError(f"{self.source}: {where}: {message}")
@@ -235,6 +257,11 @@ def parse_household(data: Mapping[str, Any], source: str = "<household>", path: 
     """Build a :class:`Household` from parsed TOML data, validating every reference."""
     r = _Reader(source)
     kinds = _kinds()
+    r.keys(data, "top level", "top level")
+    for table in ("rooms", "doors", "places", "obstacles", "containers", "objects"):
+        for n, entry in enumerate(data.get(table, [])):
+            r.keys(entry, table, f"{table}[{n}]")
+    r.keys(data.get("initial", {}), "initial", "[initial]")
     name = r.get(data, "name", "top level", str)
     size = r.pair(r.get(data, "floor", "top level", dict), "size", "[floor]")
 
@@ -243,7 +270,7 @@ def parse_household(data: Mapping[str, Any], source: str = "<household>", path: 
         where = f"rooms[{n}]"
         rname = r.choice(r.get(t, "name", where, str), ROOM_NAMES, where, "room")
         b = r.get(t, "bounds", where, list)
-        if len(b) != 4 or not (b[0] < b[2] and b[1] < b[3]):
+        if len(b) != 4 or not all(isinstance(v, int | float) for v in b) or not (b[0] < b[2] and b[1] < b[3]):
             raise r.fail(where, f"'bounds' must be [xmin, ymin, xmax, ymax] with min < max, got {b!r}")
         rooms.append(Room(rname, tuple(float(v) for v in b)))  # type: ignore[arg-type]
     room_names = [rm.name for rm in rooms]
@@ -254,8 +281,8 @@ def parse_household(data: Mapping[str, Any], source: str = "<household>", path: 
     for n, t in enumerate(r.get(data, "doors", "top level", list)):
         where = f"doors[{n}]"
         between = r.get(t, "between", where, list)
-        if len(between) != 2:
-            raise r.fail(where, "'between' must name two rooms")
+        if len(between) != 2 or between[0] == between[1]:
+            raise r.fail(where, "'between' must name two different rooms")
         for rm in between:
             r.choice(rm, room_names, where, "room")
         doors.append(Door((between[0], between[1]), r.pair(t, "center", where),
@@ -346,6 +373,8 @@ def parse_household(data: Mapping[str, Any], source: str = "<household>", path: 
     foods = [i.name for i in items if i.type in ("food", "fruit", "vegetable")]
     devices = [i.name for i in items if i.type == "electronics"]
     fire = ini.get("fire_hazard")
+    if not isinstance(ini.get("decorations", {}), dict):
+        raise r.fail("[initial] decorations", "must be a table { decoration = \"place\" }")
     decorations = dict(ini.get("decorations", {}))
     for deco, target in decorations.items():
         r.choice(deco, [i.name for i in items if i.type == "decoration"], "[initial] decorations", "decoration")
@@ -373,6 +402,7 @@ def parse_household(data: Mapping[str, Any], source: str = "<household>", path: 
             raise r.fail("[actors]", f"missing [actors.{aname}]; both 'robot' and 'human' are required")
         t = actor_tables[aname]
         where = f"[actors.{aname}]"
+        r.keys(t, "actor", where)
         radius = float(r.get(t, "radius", where, (int, float)))
         if not 0.05 <= radius <= 0.6:
             raise r.fail(where, f"radius {radius} m out of range [0.05, 0.6]")
@@ -381,9 +411,38 @@ def parse_household(data: Mapping[str, Any], source: str = "<household>", path: 
     for extra in set(actor_tables) - set(ACTORS):
         raise r.fail("[actors]", f"unknown actor '{extra}'.{_choices(extra, ACTORS)}")
 
-    return Household(
+    household = Household(
         name=name, description=str(data.get("description", "")), size=size, rooms=tuple(rooms),
         doors=tuple(doors), places=tuple(places), obstacles=tuple(obstacles), items=tuple(items),
         initial=initial, actors=actors, routines=tuple(data.get("routines", ())),
         scenarios=tuple(data.get("scenarios", ())), source=path,
     )
+    _check_layout(household, r)
+    return household
+
+
+def _check_layout(h: Household, r: _Reader) -> None:
+    """Furniture inside its room and not overlapping; doors on the wall their two rooms share."""
+    from dataplan_env.geometry import wall_segments
+    from dataplan_env.layout import floor_plan
+
+    bounds = {rm.name: rm.bounds for rm in h.rooms}
+    boxes = [(p.name, p.room, p.center, p.size) for p in h.places]
+    boxes += [(o.name, o.room, o.center, o.size) for o in h.obstacles]
+    rects = []
+    for name, room, (cx, cy), (w, d) in boxes:
+        if w <= 0 or d <= 0:
+            raise r.fail(f"'{name}'", f"size must be positive, got {w} x {d} m")
+        x0, y0, x1, y1 = cx - w / 2, cy - d / 2, cx + w / 2, cy + d / 2
+        rx0, ry0, rx1, ry1 = bounds[room]
+        if x0 < rx0 - 1e-6 or y0 < ry0 - 1e-6 or x1 > rx1 + 1e-6 or y1 > ry1 + 1e-6:
+            raise r.fail(f"'{name}'", f"footprint [{x0:.2f}, {y0:.2f}, {x1:.2f}, {y1:.2f}] is not inside "
+                                      f"room '{room}' {list(bounds[room])}")
+        for other, (a0, b0, a1, b1) in rects:
+            if x0 < a1 - 1e-6 and a0 < x1 - 1e-6 and y0 < b1 - 1e-6 and b0 < y1 - 1e-6:
+                raise r.fail(f"'{name}'", f"footprint overlaps '{other}'; move one of them")
+        rects.append((name, (x0, y0, x1, y1)))
+    try:
+        wall_segments(floor_plan(h))
+    except ValueError as exc:
+        raise r.fail("floor plan", str(exc)) from None

@@ -55,7 +55,7 @@ class Domain:
         return tuple(chain)
 
 
-def _atom(p) -> Atom:  # noqa: ANN001 - pddl library objects
+def _atom(p) -> Atom:
     return p.name, tuple(t.name for t in p.terms)
 
 
@@ -84,7 +84,7 @@ def load_domain(path: Path | None = None) -> Domain:
             elif isinstance(lit, Not) and isinstance(lit.argument, Predicate):
                 pre_neg.append(_atom(lit.argument))
             else:
-                raise ValueError(f"action {action.name}: unsupported precondition {lit}")
+                raise ValueError(f"action {action.name}: unsupported precondition {lit}")  # noqa: TRY004
         eff = action.effect
         for lit in (eff.operands if isinstance(eff, And) else (eff,)):
             if isinstance(lit, Predicate):
@@ -95,7 +95,7 @@ def load_domain(path: Path | None = None) -> Domain:
                 fn = lit.operands[1]
                 cost = (fn.name, tuple(t.name for t in fn.terms))
             else:
-                raise ValueError(f"action {action.name}: unsupported effect {lit}")
+                raise ValueError(f"action {action.name}: unsupported effect {lit}")  # noqa: TRY004
         if cost is None:
             raise ValueError(f"action {action.name} has no (increase (total-cost) ...) effect")
         params = tuple((v.name, next(iter(v.type_tags))) for v in action.parameters)

@@ -72,6 +72,8 @@ def initial_fluents(household: Household, actors: tuple[str, ...] = ("robot", "h
             out.add(fact("dirty" if i.name in ini.dirty else "clean", i.name))
         if i.type == "electronics" and i.name not in ini.uncharged:
             out.add(fact("charged", i.name))
-        if i.type == "container" and "drink" in i.holds:
+    holders = {i.inside for i in household.items if i.inside}
+    for i in household.items:
+        if i.type == "container" and "drink" in i.holds and i.name not in holders:
             out.add(fact("empty", i.name))
     return frozenset(out)

@@ -96,7 +96,7 @@ def _ground_schema(schema: Schema, domain: Domain, by_type: dict[str, list[str]]
     static_pos = [a for a in schema.pre_pos if a[0] in static_preds]
     static_neg = [a for a in schema.pre_neg if a[0] in static_preds]
     # checks[k]: static atoms whose variables are all bound once variables[:k+1] are bound
-    def ready(atom, k):  # noqa: ANN001, ANN202
+    def ready(atom, k):
         return all(v in variables[: k + 1] or v not in variables for v in atom[1]) and any(
             v == variables[k] for v in atom[1])
     checks = [([a for a in static_pos if ready(a, k)], [a for a in static_neg if ready(a, k)])
@@ -149,7 +149,11 @@ def ground(household: Household, actors: tuple[str, ...] = ("robot", "human"),
     for schema in domain.schemas:
         for env in _ground_schema(schema, domain, by_type, statics, static_preds):
             args = tuple(env[v] for v, _ in schema.params)
-            dyn = lambda atoms: tuple(fid(_bind(a, env)) for a in atoms if a[0] not in static_preds)  # noqa: E731
+
+            def dyn(atoms: tuple, binding: dict[str, str] = env) -> tuple[int, ...]:
+                """Fact ids of the bound dynamic atoms (statics were checked while binding)."""
+                return tuple(fid(_bind(a, binding)) for a in atoms if a[0] not in static_preds)
+
             actions.append(GroundAction(
                 name=" ".join((schema.name, *args)), schema=schema.name, args=args,
                 pre_pos=dyn(schema.pre_pos), pre_neg=dyn(schema.pre_neg), add=dyn(schema.add),

@@ -43,7 +43,7 @@ class _Allocator:
         if not candidates:
             raise TaskError(f"{self.household.name} has no free {' or '.join(kinds)} for {purpose}")
 
-        def rank(c):  # noqa: ANN001, ANN202
+        def rank(c):
             dirty = fact("dirty", c.name) in self.state
             full = "drink" in c.holds and fact("empty", c.name) not in self.state
             return (dirty or full, full)
@@ -85,9 +85,11 @@ def _dish(household: Household, dish: str, alloc: _Allocator, serve: bool) -> li
     return out
 
 
-def _drink(household: Household, drink: str, alloc: _Allocator, where: str | None = None) -> list[str]:
+def _drink(household: Household, drink: str, alloc: _Allocator, purpose: str, where: str | None = None
+           ) -> list[str]:
+    """A cup of ``drink`` on a table; each task gets its own cup (``purpose`` is the task)."""
     brewed = "brewable" in household.item(drink).props
-    cup = alloc.take(("mug",) if brewed else ("glass", "mug"), f"drink:{drink}")
+    cup = alloc.take(("mug",) if brewed else ("glass", "mug"), f"{purpose}:{drink}")
     return [fact("poured", drink, cup), fact("on", cup, where or _place_of_kind(household, "dining_table"))]
 
 
@@ -103,11 +105,11 @@ def _task_goal(h: Household, task: TaskInstance, state: frozenset[str], alloc: _
     if f == "serve_food":
         return _dish(h, p[1], alloc, serve=True), []
     if f == "serve_drink":
-        return _drink(h, p[0], alloc), []
+        return _drink(h, p[0], alloc, task.instance), []
     if f == "prepare_medicines":
         table = _place_of_kind(h, "dining_table")
         meds = [fact("on", m, table) for m in _items(h, lambda i: i.type == "medicine")]
-        return meds + (_drink(h, "water", alloc) if "water" in h.item_names else []), []
+        return meds + (_drink(h, "water", alloc, task.instance) if "water" in h.item_names else []), []
     if f == "wash_dishes":
         return [fact("clean", d) for d in _items(h, lambda i: fact("dirty", i.name) in state
                                                  and "tableware" in i.flags)], []
@@ -131,7 +133,7 @@ def _task_goal(h: Household, task: TaskInstance, state: frozenset[str], alloc: _
         desk = _place_of_kind(h, "working_table")
         out = [fact("on", d, desk) for d in ("laptop",) if d in h.item_names]
         coffee = [d for d in ("coffee",) if d in h.item_names]
-        return out + (_drink(h, coffee[0], alloc, where=desk) if coffee else []), []
+        return out + (_drink(h, coffee[0], alloc, task.instance, where=desk) if coffee else []), []
     if f == "throw_leftovers":
         return [fact("disposed", i) for i in h.initial.leftover], []
     if f == "store_remaining_food":
