@@ -191,6 +191,10 @@ def plan_joint(household: Household | str, tasks: Iterable[str | TaskInstance], 
     fluents = _restrict(initial_fluents(household, actors, starts) if state is None else state, actors)
     goal = goal_for(household, instances, fluents)
     fluents = fluents | set(goal.incidents)
+    impossible = [f for f in goal.facts if f not in g.index]
+    if impossible:  # no action of these actors ever makes these facts true
+        empty = GroundTask(g.facts, g.state_of(fluents), (), (), ops)
+        return _unsolvable(household, instances, actors, setting, goal, len(ops), impossible, t0, empty)
     task = GroundTask(g.facts, g.state_of(fluents), tuple(g.fact_id(f) for f in goal.facts), (), ops)
 
     def finish(status: PlanStatus, steps: tuple[GroundAction, ...], message: str, result: PlanResult | None,
@@ -209,9 +213,7 @@ def plan_joint(household: Household | str, tasks: Iterable[str | TaskInstance], 
         return finish(PlanStatus.SOLVED, (), "the goal already holds", None, 0.0)
     missing = _unreachable(g, task.init, task.goal_pos)
     if missing:
-        who = " and ".join(actors)
-        return finish(PlanStatus.UNSOLVABLE, (), f"{who} cannot reach {', '.join(missing)}"
-                      + ("" if len(actors) == 2 else "; try --actors both"), None, time.perf_counter() - t0)
+        return _unsolvable(household, instances, actors, setting, goal, len(ops), missing, t0, task)
     sas = write_sas(task)
     translate_s = time.perf_counter() - t0
     planner = planner or default_planner()
@@ -221,6 +223,17 @@ def plan_joint(household: Household | str, tasks: Iterable[str | TaskInstance], 
     if save_dir is not None:
         save_plan(plan, g, fluents, model, Path(save_dir))
     return plan
+
+
+def _unsolvable(household: Household, instances: tuple[TaskInstance, ...], actors: tuple[str, ...],
+                setting: str, goal: Goal, operators: int, missing: Sequence[str], t0: float,
+                task: GroundTask) -> JointPlan:
+    who = " and ".join(actors)
+    hint = "" if len(actors) == 2 else "; the other actor may be able to (try --actors both)"
+    elapsed = time.perf_counter() - t0
+    return JointPlan(PlanStatus.UNSOLVABLE, household.name, instances, actors, setting, goal, (), operators,
+                     {"translate_s": elapsed, "search_s": 0.0, "total_s": elapsed},
+                     f"unsolvable: {who} can never make {', '.join(missing)} true{hint}")
 
 
 @lru_cache(maxsize=1)

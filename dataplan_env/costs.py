@@ -75,7 +75,7 @@ class CostModel:
             item = self.household.item(subject)
         except HouseholdError:
             item = None
-        if item is not None:
+        if item is not None and schema in factors["handling"]["actions"]:
             if "fragile" in item.props:
                 seconds *= float(factors["fragile"][actor])
             if "heavy" in item.props:

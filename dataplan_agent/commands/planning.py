@@ -31,7 +31,7 @@ def _timeline(plan: Any) -> str:
     header = (f"{plan.household}: {', '.join(t.title for t in plan.tasks)}  [{plan.setting}, "
               f"actors: {' + '.join(plan.actors)}]")
     lines = [header]
-    for s in plan.steps:
+    for s in sorted(plan.steps, key=lambda s: (s.start, s.index)):
         args = " ".join(s.action.args[1:])
         lines.append(f"  {s.start:7.1f}s  +{s.duration:6.1f}s  {s.actor:5}  {s.action.schema} {args}")
     lines.append(f"status {plan.status.value}: {plan.length} actions, makespan {plan.makespan:.1f} s, "
