@@ -1,0 +1,612 @@
+"""Run Fast Downward as a separate process: the ``downward`` search binary on SAS text, or the driver on PDDL.
+
+Fast Downward is GPL-3.0 and this project is MIT, so Fast Downward is only ever *executed* (its CLI),
+never imported: the install is found with :func:`importlib.util.find_spec`, which locates the
+``up_fast_downward`` package without running its ``__init__`` (which would also fail, as it imports
+``unified_planning``).
+
+Two routes, both returning a :class:`~dataplan_agent.planner.result.PlanResult` and never raising for
+planner outcomes:
+
+* :meth:`FastDownward.plan_task` / :meth:`FastDownward.plan_sas`: our own SAS text
+  (:func:`~dataplan_agent.planner.sas.write_sas`) piped into ``builds/release/bin/downward`` with the
+  search options that the driver aliases expand to (copied below as CLI strings).  About 10 ms per
+  call for small tasks, versus ~0.1 s for the driver (Python start-up + translator).
+  Time limit: **wall clock**, sub-second precision.  At the deadline the search gets ``SIGXCPU``, which
+  it handles like its own CPU-time limit (exit code 23, plans already written are kept); if it has not
+  exited one second later it is killed.  A CPU-time rlimit of ``ceil(limit) + 1`` s backs this up in
+  case this process dies.
+* :meth:`FastDownward.plan_pddl`: the official driver (``fast-downward.py``, run with
+  ``sys.executable``) in two calls, ``--translate`` then ``--search``, each timed separately (wall
+  clock, each including the driver's ~50 ms Python start-up).  Time limit: the driver's **CPU-time**
+  limit per component, rounded *up* to whole seconds (the driver only accepts whole seconds), plus a
+  wall-clock backstop of ``ceil(limit) + 5`` s per component.
+
+Results are cached in memory (LRU keyed by a SHA-256 of route, input text, alias and time limit); only
+``solved`` and ``unsolvable`` results are cached, since timeouts and errors may be transient.  A cache
+hit returns the very same :class:`PlanResult` object, timings included.  See :meth:`FastDownward.clear_cache`.
+"""
+
+from __future__ import annotations
+
+import hashlib
+import importlib.util
+import math
+import os
+import re
+import shutil
+import signal
+import subprocess
+import sys
+import tempfile
+import threading
+import time
+from collections import OrderedDict
+from dataclasses import dataclass, replace
+from pathlib import Path
+from typing import Literal, NamedTuple
+
+try:
+    import resource
+except ImportError:  # Windows: no rlimits, the wall-clock deadline still applies
+    resource = None  # type: ignore[assignment]
+
+from dataplan_agent.planner.result import PlanResult, PlanStatus
+from dataplan_agent.planner.sas import read_plan, unreachable_goals, write_sas
+from dataplan_env.symbolic.task import GroundTask
+
+__all__ = [
+    "ALIASES",
+    "LAMA_FIRST_OPTIONS",
+    "LAMA_OPTIONS",
+    "PIP_INSTALL_HINT",
+    "ROOT_ENV_VAR",
+    "Alias",
+    "CacheInfo",
+    "FastDownward",
+    "FastDownwardInstall",
+    "FastDownwardNotFoundError",
+    "locate_fast_downward",
+]
+
+Alias = Literal["lama-first", "lama"]
+
+PIP_INSTALL_HINT = "pip install up-fast-downward==1.0.0"
+ROOT_ENV_VAR = "DATAPLAN_FAST_DOWNWARD_ROOT"
+"""Optional override: a Fast Downward checkout/build dir containing ``fast-downward.py`` and ``builds/``."""
+
+# --- Search options -------------------------------------------------------------------------------
+# Copied from Fast Downward 26.6's driver/aliases.py (the up-fast-downward 1.0.0 wheel) with spaces and
+# newlines removed, exactly as the driver's set_options_for_alias() passes them to the search binary.
+# They are command-line arguments for a separate process, not imported code.
+
+LAMA_FIRST_OPTIONS: tuple[str, ...] = (
+    "--search",
+    ("let(hlm,eval_modify_costs(landmark_sum(lm_factory=lm_reasonable_orders_hps(lm_rhw()),pref=false),"
+    "cost_type=one),let(hff,eval_modify_costs(ff(),cost_type=one),"
+    "lazy_greedy([hff,hlm],preferred=[hff,hlm],cost_type=one,reopen_closed=false)))"),
+)
+"""``--alias lama-first``: greedy search with FF + landmark-sum, unit costs; stops at the first plan."""
+
+LAMA_OPTIONS: tuple[str, ...] = (
+    "--search",
+    "--if-unit-cost",
+    ("let(hlm,landmark_sum(lm_reasonable_orders_hps(lm_rhw()),pref=false),let(hff,ff(),"
+    "iterated([lazy_greedy([hff,hlm],preferred=[hff,hlm]),"
+    "lazy_wastar([hff,hlm],preferred=[hff,hlm],w=5),"
+    "lazy_wastar([hff,hlm],preferred=[hff,hlm],w=3),"
+    "lazy_wastar([hff,hlm],preferred=[hff,hlm],w=2),"
+    "lazy_wastar([hff,hlm],preferred=[hff,hlm],w=1)],repeat_last=true)))"),
+    "--if-non-unit-cost",
+    ("let(hlm1,eval_modify_costs(landmark_sum(lm_reasonable_orders_hps(lm_rhw()),pref=false),cost_type=one),"
+    "let(hff1,eval_modify_costs(ff(),cost_type=one),"
+    "let(hlm2,eval_modify_costs(landmark_sum(lm_reasonable_orders_hps(lm_rhw()),pref=false),"
+    "cost_type=plusone),"
+    "let(hff2,eval_modify_costs(ff(),cost_type=plusone),"
+    "iterated([lazy_greedy([hff1,hlm1],preferred=[hff1,hlm1],cost_type=one,reopen_closed=false),"
+    "lazy_greedy([hff2,hlm2],preferred=[hff2,hlm2],reopen_closed=false),"
+    "lazy_wastar([hff2,hlm2],preferred=[hff2,hlm2],w=5),"
+    "lazy_wastar([hff2,hlm2],preferred=[hff2,hlm2],w=3),"
+    "lazy_wastar([hff2,hlm2],preferred=[hff2,hlm2],w=2),"
+    "lazy_wastar([hff2,hlm2],preferred=[hff2,hlm2],w=1)],repeat_last=true)))))"),
+    "--always",
+)
+"""``--alias lama``: anytime LAMA-2011 without preferred landmarks; writes ``sas_plan.1``, ``.2``, ...
+each cheaper than the last, and runs until it proves the last one optimal or the time limit hits."""
+
+ALIASES: dict[str, tuple[str, ...]] = {"lama-first": LAMA_FIRST_OPTIONS, "lama": LAMA_OPTIONS}
+
+# --- Exit codes (driver/returncodes.py; https://www.fast-downward.org/latest/documentation/exit-codes/)
+SUCCESS = 0
+TRANSLATE_UNSOLVABLE = 10
+SEARCH_UNSOLVABLE = 11
+SEARCH_UNSOLVED_INCOMPLETE = 12
+SEARCH_UNSOLVABLE_WITHIN_BOUND = 13
+TRANSLATE_OUT_OF_MEMORY = 20
+TRANSLATE_OUT_OF_TIME = 21
+SEARCH_OUT_OF_MEMORY = 22
+SEARCH_OUT_OF_TIME = 23
+SEARCH_OUT_OF_MEMORY_AND_TIME = 24
+_EXIT_NAMES = {
+    1: "SEARCH_PLAN_FOUND_AND_OUT_OF_MEMORY", 2: "SEARCH_PLAN_FOUND_AND_OUT_OF_TIME",
+    3: "SEARCH_PLAN_FOUND_AND_OUT_OF_MEMORY_AND_TIME", 10: "TRANSLATE_UNSOLVABLE",
+    11: "SEARCH_UNSOLVABLE", 12: "SEARCH_UNSOLVED_INCOMPLETE", 13: "SEARCH_UNSOLVABLE_WITHIN_BOUND",
+    20: "TRANSLATE_OUT_OF_MEMORY", 21: "TRANSLATE_OUT_OF_TIME", 22: "SEARCH_OUT_OF_MEMORY",
+    23: "SEARCH_OUT_OF_TIME", 24: "SEARCH_OUT_OF_MEMORY_AND_TIME", 30: "TRANSLATE_CRITICAL_ERROR",
+    31: "TRANSLATE_INPUT_ERROR", 32: "SEARCH_CRITICAL_ERROR", 33: "SEARCH_INPUT_ERROR",
+    34: "SEARCH_UNSUPPORTED", 35: "DRIVER_CRITICAL_ERROR", 36: "DRIVER_INPUT_ERROR",
+    37: "DRIVER_UNSUPPORTED",
+}
+
+# SIGXCPU is what the kernel sends at a CPU rlimit; Fast Downward catches it and exits 23 gracefully.
+_DEADLINE_SIGNAL: int = getattr(signal, "SIGXCPU", signal.SIGTERM)  # no SIGXCPU on Windows
+_KILLED_BY_LIMIT = {-_DEADLINE_SIGNAL, -getattr(signal, "SIGKILL", 9)}
+_GRACE_S = 1.0  # after SIGXCPU at the deadline, wait this long before SIGKILL (seconds)
+_PDDL_BACKSTOP_S = 5.0  # wall-clock slack over the driver's own CPU limit (seconds)
+_COST_LINE = re.compile(r"^; cost = (\d+) \((?:unit cost|general cost)\)\s*$")
+_TAIL_LINES = 15
+_SAS_HINT = "check the SAS text (for a GroundTask, the grounding that write_sas encoded)"
+_PDDL_HINT = "check the domain and problem PDDL (pass save_dir to keep translate.log and search.log)"
+
+
+class FastDownwardNotFoundError(RuntimeError):
+    """Fast Downward (driver or search binary) is not installed where we look; the message names the fix."""
+
+
+@dataclass(frozen=True, slots=True)
+class FastDownwardInstall:
+    """Paths of a Fast Downward install: ``root/fast-downward.py`` and ``root/builds/release/bin/downward``."""
+
+    root: Path
+    driver: Path
+    search_binary: Path
+
+
+def locate_fast_downward(root: str | os.PathLike[str] | None = None) -> FastDownwardInstall:
+    """Find Fast Downward without importing it.
+
+    Looks in ``root`` if given, else in ``$DATAPLAN_FAST_DOWNWARD_ROOT``, else in the installed
+    ``up_fast_downward`` package (``<site-packages>/up_fast_downward/downward``).
+
+    Raises:
+        FastDownwardNotFoundError: with the ``pip install`` command (or the missing path) in the message.
+    """
+    if root is None and os.environ.get(ROOT_ENV_VAR):
+        root = os.environ[ROOT_ENV_VAR]
+    if root is None:
+        try:
+            spec = importlib.util.find_spec("up_fast_downward")  # does not run __init__
+        except (ImportError, ValueError):
+            spec = None
+        if spec is None or not spec.submodule_search_locations:
+            raise FastDownwardNotFoundError(
+                f"Fast Downward is not installed for {sys.executable}: the package 'up-fast-downward' "
+                f"was not found. Fix: {sys.executable} -m {PIP_INSTALL_HINT} "
+                f"(or set {ROOT_ENV_VAR} to a Fast Downward build directory)."
+            )
+        root = Path(next(iter(spec.submodule_search_locations))) / "downward"
+    root_path = Path(root)
+    driver = root_path / "fast-downward.py"
+    binary = root_path / "builds" / "release" / "bin" / ("downward.exe" if os.name == "nt" else "downward")
+    for path, what in ((driver, "driver"), (binary, "search binary")):
+        if not path.is_file():
+            raise FastDownwardNotFoundError(
+                f"Fast Downward {what} not found at {path}. Fix: reinstall it with "
+                f"`{sys.executable} -m {PIP_INSTALL_HINT} --force-reinstall`, or point {ROOT_ENV_VAR} "
+                "at a directory containing fast-downward.py and builds/release/bin/downward."
+            )
+    if not os.access(binary, os.X_OK):
+        raise FastDownwardNotFoundError(f"Fast Downward search binary {binary} is not executable. Fix: chmod +x it.")
+    return FastDownwardInstall(root=root_path, driver=driver, search_binary=binary)
+
+
+class CacheInfo(NamedTuple):
+    """Cache statistics of a :class:`FastDownward` instance."""
+
+    hits: int
+    misses: int
+    size: int
+    maxsize: int
+
+
+@dataclass(frozen=True, slots=True)
+class _Run:
+    """One finished subprocess: exit code (``None`` if we had to SIGKILL it), output, wall seconds."""
+
+    returncode: int | None
+    stdout: str
+    stderr: str
+    seconds: float
+    hit_deadline: bool
+
+
+def _tail(stdout: str, stderr: str) -> str:
+    text = stderr.strip() or stdout.strip()
+    lines = text.splitlines()[-_TAIL_LINES:]
+    return "\n".join(lines) if lines else "(no output)"
+
+
+def _collect_plans(work: Path, prefix: str = "sas_plan") -> list[tuple[tuple[str, ...], int]]:
+    """Complete plan files (``prefix``, ``prefix.1``, ``prefix.2``, ...) in the order written, as (steps, cost).
+
+    A file without the final ``; cost = N`` line (killed while writing) is skipped.
+    """
+    def index(path: Path) -> int | None:
+        if path.name == prefix:
+            return 0
+        suffix = path.name[len(prefix) + 1:]
+        return int(suffix) if path.name.startswith(prefix + ".") and suffix.isdigit() else None
+
+    files = sorted((i, p) for p in work.glob(prefix + "*") if (i := index(p)) is not None)
+    plans = []
+    for _, path in files:
+        text = path.read_text()
+        lines = text.rstrip("\n").splitlines()
+        match = _COST_LINE.match(lines[-1]) if lines else None
+        if match:
+            plans.append((tuple(read_plan(text)), int(match.group(1))))
+    return plans
+
+
+def _classify(
+    returncode: int | None,
+    hit_deadline: bool,
+    plans: list[tuple[tuple[str, ...], int]],
+    stdout: str,
+    stderr: str,
+    time_limit_s: float,
+    alias: str,
+    limit_kind: str,
+    input_hint: str = "check the input",
+) -> tuple[PlanStatus, str]:
+    """Map a search outcome to (status, message).  Plan files decide success, not the exit code.
+
+    ``returncode`` is ``None`` if the process had to be killed; ``limit_kind`` (e.g. ``"wall-clock"``)
+    and ``input_hint`` (what to check on bad input) only shape the message.
+    """
+    raise_hint = f"raise time_limit_s (CLI: --time-limit) above {time_limit_s:g} s"
+    code = "killed" if returncode is None else f"exit code {returncode} ({_EXIT_NAMES.get(returncode, '?')})"
+    if plans:
+        if returncode == SUCCESS:
+            return PlanStatus.SOLVED, ""
+        return PlanStatus.SOLVED, (
+            f"{alias} stopped at the {limit_kind} time limit of {time_limit_s:g} s ({code}); returning the "
+            f"best of {len(plans)} plan(s), cost {plans[-1][1]}. To look for cheaper plans, {raise_hint}."
+        )
+    if returncode in (TRANSLATE_UNSOLVABLE, SEARCH_UNSOLVABLE, SEARCH_UNSOLVABLE_WITHIN_BOUND):
+        return PlanStatus.UNSOLVABLE, (
+            f"Fast Downward proved the task unsolvable ({code}): no operator sequence reaches the goal from "
+            "the initial state. Check the goal facts, the initial state and the operators' preconditions."
+        )
+    if returncode == SEARCH_UNSOLVED_INCOMPLETE:
+        return PlanStatus.UNSOLVABLE, (
+            f"{alias} exhausted its search space without finding a plan ({code}); its searches are "
+            "complete, so the goal is unreachable from the initial state. Check the goal facts, the initial "
+            "state and the operators' preconditions."
+        )
+    if hit_deadline or returncode in (SEARCH_OUT_OF_TIME, TRANSLATE_OUT_OF_TIME, *_KILLED_BY_LIMIT):
+        return PlanStatus.TIMEOUT, (
+            f"no plan found within the {limit_kind} time limit of {time_limit_s:g} s ({alias}, {code}). "
+            f"Fix: {raise_hint}, or try alias 'lama-first', or make the task smaller."
+        )
+    if returncode in (TRANSLATE_OUT_OF_MEMORY, SEARCH_OUT_OF_MEMORY, SEARCH_OUT_OF_MEMORY_AND_TIME):
+        return PlanStatus.ERROR, (
+            f"Fast Downward ran out of memory ({code}). Fix: raise memory_limit_mb of FastDownward(...), "
+            "or make the task smaller."
+        )
+    if returncode == SUCCESS:
+        return PlanStatus.ERROR, f"Fast Downward exited 0 but wrote no complete plan file.\n{_tail(stdout, stderr)}"
+    return PlanStatus.ERROR, (
+        f"Fast Downward failed ({code}). Its output ends with:\n{_tail(stdout, stderr)}\n"
+        f"Exit codes 30-37 mean bad input or a crash: {input_hint}."
+    )
+
+
+def _cache_key(*parts: str) -> str:
+    h = hashlib.sha256()
+    for part in parts:
+        data = part.encode()
+        h.update(len(data).to_bytes(8, "little"))
+        h.update(data)
+    return h.hexdigest()
+
+
+def _check_args(alias: str, time_limit_s: float) -> None:
+    if alias not in ALIASES:
+        raise ValueError(f"unknown alias {alias!r}; use one of {sorted(ALIASES)}")
+    if not (isinstance(time_limit_s, (int, float)) and math.isfinite(time_limit_s) and time_limit_s > 0):
+        raise ValueError(f"time_limit_s must be a positive number of seconds, got {time_limit_s!r}")
+
+
+class FastDownward:
+    """Fast Downward behind a small, cached API.  Thread-safe; each call uses its own temp directory.
+
+    Args:
+        install: where Fast Downward is; default :func:`locate_fast_downward` (raises if missing).
+        cache_size: max number of cached results (LRU); ``0`` disables the cache.
+        memory_limit_mb: address-space limit for the search (and translator), MiB; ``None`` for none.
+    """
+
+    def __init__(
+        self,
+        install: FastDownwardInstall | None = None,
+        *,
+        cache_size: int = 256,
+        memory_limit_mb: int | None = 4096,
+    ) -> None:
+        self.install = install if install is not None else locate_fast_downward()
+        self.memory_limit_mb = memory_limit_mb
+        self._cache: OrderedDict[str, PlanResult] = OrderedDict()
+        self._cache_size = cache_size
+        self._lock = threading.Lock()
+        self._hits = 0
+        self._misses = 0
+
+    # --- cache ------------------------------------------------------------------------------------
+    def clear_cache(self) -> None:
+        """Drop all cached results and reset the hit/miss counters."""
+        with self._lock:
+            self._cache.clear()
+            self._hits = self._misses = 0
+
+    def cache_info(self) -> CacheInfo:
+        """Hits, misses, current and maximum size of the result cache."""
+        with self._lock:
+            return CacheInfo(self._hits, self._misses, len(self._cache), self._cache_size)
+
+    def _cache_get(self, key: str) -> PlanResult | None:
+        with self._lock:
+            result = self._cache.get(key)
+            if result is None:
+                self._misses += 1
+            else:
+                self._hits += 1
+                self._cache.move_to_end(key)
+            return result
+
+    def _cache_put(self, key: str, result: PlanResult) -> None:
+        if self._cache_size <= 0 or result.status not in (PlanStatus.SOLVED, PlanStatus.UNSOLVABLE):
+            return
+        with self._lock:
+            self._cache[key] = result
+            while len(self._cache) > self._cache_size:
+                self._cache.popitem(last=False)
+
+    # --- ground-task / SAS route ------------------------------------------------------------------
+    def plan_task(self, task: GroundTask, alias: Alias = "lama-first", time_limit_s: float = 5.0) -> PlanResult:
+        """Plan for a ground task: :func:`write_sas` + :meth:`plan_sas`.
+
+        Goals that no operator can reach are reported as ``unsolvable`` without running the search.
+        ``translate_s`` is the ``write_sas`` time; ``time_limit_s`` covers the search only (seconds).
+        """
+        _check_args(alias, time_limit_s)
+        t0 = time.perf_counter()
+        sas_text = write_sas(task)
+        translate_s = time.perf_counter() - t0
+        key = _cache_key("task", sas_text, alias, repr(float(time_limit_s)))
+        cached = self._cache_get(key)
+        if cached is not None:
+            return cached
+        missing = unreachable_goals(task)
+        if missing:
+            return PlanResult(
+                PlanStatus.UNSOLVABLE, (), None, translate_s, 0.0, time.perf_counter() - t0,
+                _count_operators(sas_text), alias,
+                f"unsolvable: goal {', '.join(missing)} can never hold (false initially and no operator "
+                "adds it, or true initially and none deletes it). Fix the goal, or add the missing "
+                "operators/objects to the grounding.",
+            )
+        result = self._search(sas_text, alias, time_limit_s)
+        result = replace(result, translate_s=translate_s, total_s=time.perf_counter() - t0)
+        self._cache_put(key, result)
+        return result
+
+    def plan_sas(self, sas_text: str, alias: Alias = "lama-first", time_limit_s: float = 5.0) -> PlanResult:
+        """Run the ``downward`` search binary on SAS text (format version 3) in a temp directory.
+
+        Args:
+            sas_text: the task, e.g. from :func:`~dataplan_agent.planner.sas.write_sas`.
+            alias: ``"lama-first"`` (first plan, fast) or ``"lama"`` (anytime: best plan found in time).
+            time_limit_s: wall-clock limit for the search, seconds (see module docstring).
+        """
+        _check_args(alias, time_limit_s)
+        t0 = time.perf_counter()
+        key = _cache_key("sas", sas_text, alias, repr(float(time_limit_s)))
+        cached = self._cache_get(key)
+        if cached is not None:
+            return cached
+        result = replace(self._search(sas_text, alias, time_limit_s), total_s=time.perf_counter() - t0)
+        self._cache_put(key, result)
+        return result
+
+    def _search(self, sas_text: str, alias: str, time_limit_s: float) -> PlanResult:
+        t0 = time.perf_counter()
+        work = Path(tempfile.mkdtemp(prefix="dataplan-fd-"))
+        try:
+            cmd = [str(self.install.search_binary), *ALIASES[alias], "--internal-plan-file", "sas_plan"]
+            run = self._run(cmd, work, sas_text, time_limit_s, deadline_signal=_DEADLINE_SIGNAL,
+                            cpu_limit_s=math.ceil(time_limit_s) + 1)
+            plans = _collect_plans(work)
+        except OSError as err:
+            return PlanResult(PlanStatus.ERROR, (), None, 0.0, 0.0, time.perf_counter() - t0,
+                              _count_operators(sas_text), alias,
+                              f"could not run {self.install.search_binary}: {err}. Fix: {PIP_INSTALL_HINT}")
+        finally:
+            shutil.rmtree(work, ignore_errors=True)
+        status, message = _classify(run.returncode, run.hit_deadline, plans, run.stdout, run.stderr,
+                                    time_limit_s, alias, "wall-clock", _SAS_HINT)
+        steps, cost = plans[-1] if plans else ((), None)
+        return PlanResult(status, steps, cost, 0.0, run.seconds, time.perf_counter() - t0,
+                          _count_operators(sas_text), alias, message, run.returncode)
+
+    # --- PDDL route (official driver) ---------------------------------------------------------------
+    def plan_pddl(
+        self,
+        domain_text: str,
+        problem_text: str,
+        alias: Alias = "lama-first",
+        time_limit_s: float = 5.0,
+        save_dir: str | os.PathLike[str] | None = None,
+    ) -> PlanResult:
+        """Plan for PDDL text through the official driver: ``--translate``, then ``--search``.
+
+        ``translate_s`` and ``search_s`` are the wall-clock times of the two driver calls (each includes
+        the driver's Python start-up).  ``time_limit_s`` is the driver's CPU-time limit for *each*
+        component, rounded up to whole seconds.
+
+        Args:
+            save_dir: if given, keep ``domain.pddl``, ``problem.pddl``, ``output.sas``, the plan files
+                and the driver logs (``translate.log``, ``search.log``) there; such calls always run
+                (they bypass the cache, so the files are written).
+        """
+        _check_args(alias, time_limit_s)
+        t0 = time.perf_counter()
+        key = _cache_key("pddl", domain_text, problem_text, alias, repr(float(time_limit_s)))
+        if save_dir is None:
+            cached = self._cache_get(key)
+            if cached is not None:
+                return cached
+        work = Path(save_dir) if save_dir is not None else Path(tempfile.mkdtemp(prefix="dataplan-fd-"))
+        try:
+            result = self._plan_pddl_in(work, domain_text, problem_text, alias, time_limit_s, save_dir is not None)
+        except OSError as err:
+            result = PlanResult(PlanStatus.ERROR, (), None, 0.0, 0.0, 0.0, 0, alias,
+                                f"could not run the Fast Downward driver {self.install.driver} in {work}: {err}. "
+                                f"Fix: check that the directory is writable, or reinstall ({PIP_INSTALL_HINT}).")
+        finally:
+            if save_dir is None:
+                shutil.rmtree(work, ignore_errors=True)
+        result = replace(result, total_s=time.perf_counter() - t0)
+        if save_dir is None:
+            self._cache_put(key, result)
+        return result
+
+    def _plan_pddl_in(
+        self, work: Path, domain_text: str, problem_text: str, alias: str, time_limit_s: float, keep_logs: bool
+    ) -> PlanResult:
+        work.mkdir(parents=True, exist_ok=True)
+        for stale in [*work.glob("sas_plan*"), work / "output.sas"]:
+            stale.unlink(missing_ok=True)
+        (work / "domain.pddl").write_text(domain_text)
+        (work / "problem.pddl").write_text(problem_text)
+        limit = f"{max(1, math.ceil(time_limit_s))}s"
+        mem = [] if self.memory_limit_mb is None else [f"{self.memory_limit_mb}M"]
+        driver = [sys.executable, str(self.install.driver)]
+        backstop = max(1, math.ceil(time_limit_s)) + _PDDL_BACKSTOP_S
+
+        translate_cmd = [*driver, "--translate-time-limit", limit,
+                         *(["--translate-memory-limit", *mem] if mem else []),
+                         "--sas-file", "output.sas", "--translate", "domain.pddl", "problem.pddl"]
+        tr = self._run(translate_cmd, work, None, backstop, deadline_signal=None, cpu_limit_s=None)
+        if keep_logs:
+            (work / "translate.log").write_text(tr.stdout + tr.stderr)
+        sas_path = work / "output.sas"
+        n_ops = _count_operators(sas_path.read_text()) if sas_path.is_file() else 0
+        if tr.returncode != SUCCESS or not sas_path.is_file():
+            status, message = _classify(tr.returncode, tr.hit_deadline, [], tr.stdout, tr.stderr,
+                                        time_limit_s, alias, "CPU (translator)", _PDDL_HINT)
+            if status is PlanStatus.ERROR:
+                message = "translator: " + message
+            return PlanResult(status, (), None, tr.seconds, 0.0, 0.0, n_ops, alias, message, tr.returncode)
+
+        search_cmd = [*driver, "--search-time-limit", limit,
+                      *(["--search-memory-limit", *mem] if mem else []),
+                      "--plan-file", "sas_plan", "--alias", alias, "--search", "output.sas"]
+        se = self._run(search_cmd, work, None, backstop, deadline_signal=None, cpu_limit_s=None)
+        if keep_logs:
+            (work / "search.log").write_text(se.stdout + se.stderr)
+        plans = _collect_plans(work)
+        status, message = _classify(se.returncode, se.hit_deadline, plans, se.stdout, se.stderr,
+                                    time_limit_s, alias, "CPU", _PDDL_HINT)
+        steps, cost = plans[-1] if plans else ((), None)
+        return PlanResult(status, steps, cost, tr.seconds, se.seconds, 0.0, n_ops, alias, message, se.returncode)
+
+    # --- process handling ---------------------------------------------------------------------------
+    def _run(
+        self,
+        cmd: list[str],
+        cwd: Path,
+        stdin_text: str | None,
+        deadline_s: float,
+        *,
+        deadline_signal: int | None,
+        cpu_limit_s: int | None,
+    ) -> _Run:
+        """Run ``cmd`` in its own process group; at ``deadline_s`` (wall seconds) send ``deadline_signal``
+        (or SIGKILL the group if ``None``), then SIGKILL the group after a grace period.
+
+        With ``cpu_limit_s`` the child also gets CPU-time (that many seconds) and memory rlimits.
+        """
+        t0 = time.perf_counter()
+        proc = subprocess.Popen(
+            cmd, cwd=cwd, text=True, errors="replace", start_new_session=True,
+            stdin=subprocess.PIPE if stdin_text is not None else subprocess.DEVNULL,
+            stdout=subprocess.PIPE, stderr=subprocess.PIPE,
+        )
+        if cpu_limit_s is not None:
+            self._limit_resources(proc.pid, cpu_limit_s)
+        hit_deadline = False
+        try:
+            try:
+                out, err = proc.communicate(stdin_text, timeout=deadline_s)
+            except subprocess.TimeoutExpired:
+                hit_deadline = True
+                if deadline_signal is not None:
+                    _signal_group(proc, deadline_signal)
+                    try:
+                        out, err = proc.communicate(timeout=_GRACE_S)
+                    except subprocess.TimeoutExpired:
+                        _kill_group(proc)
+                        out, err = proc.communicate()
+                else:
+                    _kill_group(proc)
+                    out, err = proc.communicate()
+        except BaseException:  # e.g. KeyboardInterrupt: never leave a planner running
+            _kill_group(proc)
+            proc.wait()
+            raise
+        seconds = time.perf_counter() - t0
+        rc: int | None = proc.returncode
+        if hit_deadline and rc is not None and rc < 0 and rc != -_DEADLINE_SIGNAL:
+            rc = None  # we killed it
+        return _Run(rc, out or "", err or "", seconds, hit_deadline)
+
+    def _limit_resources(self, pid: int, cpu_limit_s: int) -> None:
+        """Best-effort rlimits on a just-started child (Linux ``prlimit``; skipped elsewhere)."""
+        prlimit = getattr(resource, "prlimit", None)
+        if prlimit is None:
+            return
+        try:
+            prlimit(pid, resource.RLIMIT_CPU, (cpu_limit_s, cpu_limit_s + 1))
+            if self.memory_limit_mb is not None:
+                nbytes = self.memory_limit_mb * 1024 * 1024
+                prlimit(pid, resource.RLIMIT_AS, (nbytes, nbytes))
+        except (OSError, ValueError):
+            pass  # the child already exited, or limits are not permitted: the wall-clock deadline remains
+
+
+def _signal_group(proc: subprocess.Popen[str], sig: int) -> None:
+    """Send ``sig`` to the child's process group (POSIX; elsewhere to the child only)."""
+    try:
+        if hasattr(os, "killpg"):
+            os.killpg(proc.pid, sig)
+        else:
+            proc.send_signal(sig)
+    except (ProcessLookupError, PermissionError):
+        pass
+
+
+def _kill_group(proc: subprocess.Popen[str]) -> None:
+    if hasattr(os, "killpg"):
+        _signal_group(proc, signal.SIGKILL)
+    else:
+        proc.kill()
+
+
+def _count_operators(sas_text: str) -> int:
+    """Number of operators in SAS text (the count line after ``end_goal``)."""
+    idx = sas_text.find("end_goal\n")
+    if idx < 0:
+        return 0
+    line = sas_text[idx + 9: sas_text.find("\n", idx + 9)]
+    return int(line) if line.strip().isdigit() else 0
