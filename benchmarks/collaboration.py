@@ -20,12 +20,12 @@ from dataplan_agent.planning import plan_joint
 from dataplan_env.household import load_household
 from dataplan_env.tasks import default_instance, family_ids
 
-FIELDS = ("household", "setting", "tasks", "alias", "joint_makespan", "joint_cost", "robot_makespan",
+FIELDS = ("household", "setting", "tasks", "alias", "objective", "joint_makespan", "joint_cost", "robot_makespan",
           "human_makespan", "best_single_makespan", "zeta", "status")
 
 
-def run(alias: str, time_limit: float, out: Path | None, households: tuple[str, ...], limit: int | None
-        ) -> list[dict]:
+def run(alias: str, time_limit: float, households: tuple[str, ...], limit: int | None,
+        objective: str = "makespan") -> list[dict]:
     rows = []
     for name in households:
         h = load_household(name)
@@ -33,13 +33,15 @@ def run(alias: str, time_limit: float, out: Path | None, households: tuple[str, 
         pairs = list(itertools.combinations(defaults, 2))[:limit]
         for setting in ("HFAS", "AFHS"):
             for goal in pairs:
-                joint = plan_joint(h, goal, setting=setting, alias=alias, time_limit_s=time_limit)
+                joint = plan_joint(h, goal, setting=setting, alias=alias, time_limit_s=time_limit,
+                                   objective=objective)
                 single = {a: plan_joint(h, goal, actors=(a,), setting=setting, alias=alias,
                                         time_limit_s=time_limit) for a in ("robot", "human")}
                 spans = [p.makespan for p in single.values() if p.solved]
                 best = min(spans) if spans else None
                 rows.append({
                     "household": name, "setting": setting, "tasks": " ".join(goal), "alias": alias,
+                    "objective": objective,
                     "joint_makespan": joint.makespan if joint.solved else None,
                     "joint_cost": joint.cost_s if joint.solved else None,
                     "robot_makespan": single["robot"].makespan if single["robot"].solved else None,
@@ -48,12 +50,6 @@ def run(alias: str, time_limit: float, out: Path | None, households: tuple[str, 
                     "zeta": round(joint.makespan / best, 4) if joint.solved and best else None,
                     "status": joint.status.value,
                 })
-    if out:
-        out.mkdir(parents=True, exist_ok=True)
-        with open(out / "collaboration.csv", "w", newline="") as f:
-            w = csv.DictWriter(f, FIELDS)
-            w.writeheader()
-            w.writerows(rows)
     return rows
 
 
@@ -77,8 +73,20 @@ def main() -> None:
     ap.add_argument("--out", type=Path)
     ap.add_argument("--households", nargs="+", default=["household-1", "household-2"])
     ap.add_argument("--limit", type=int, help="only the first N pairs per household (quick look)")
+    ap.add_argument("--objective", nargs="+", default=["cost", "makespan"], choices=("cost", "makespan"))
     args = ap.parse_args()
-    summarise(run(args.alias, args.time_limit, args.out, tuple(args.households), args.limit))
+    rows = []
+    for objective in args.objective:
+        print(f"objective {objective}:")
+        part = run(args.alias, args.time_limit, tuple(args.households), args.limit, objective)
+        summarise(part)
+        rows += part
+    if args.out:
+        args.out.mkdir(parents=True, exist_ok=True)
+        with open(args.out / "collaboration.csv", "w", newline="") as f:
+            w = csv.DictWriter(f, FIELDS)
+            w.writeheader()
+            w.writerows(rows)
 
 
 if __name__ == "__main__":

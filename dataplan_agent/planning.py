@@ -34,6 +34,7 @@ from dataplan_env.tasks.resolve import resolve
 
 ACTOR_SETS = {"both": ("robot", "human"), "robot": ("robot",), "human": ("human",)}
 ALIASES = ("lama-first", "lama")
+OBJECTIVES = ("cost", "makespan")
 
 
 @dataclass(frozen=True)
@@ -170,8 +171,14 @@ def plan_joint(household: Household | str, tasks: Iterable[str | TaskInstance], 
                actors: Sequence[str] = ("robot", "human"), setting: str = "HFAS",
                state: Iterable[str] | None = None, starts: dict[str, str] | None = None,
                alias: str = "lama-first", time_limit_s: float = 10.0, seed: int = 0,
-               planner: FastDownward | None = None, save_dir: Path | None = None) -> JointPlan:
+               objective: str = "cost", planner: FastDownward | None = None,
+               save_dir: Path | None = None) -> JointPlan:
     """Plan for ``tasks`` from ``state`` (fluent atoms; default: the household's initial state).
+
+    ``objective="cost"`` is the paper's: one Fast Downward call minimising the sum of durations
+    C(pi), which never rewards parallel work.  ``objective="makespan"`` also tries every split of the
+    tasks between the two actors (each actor planned alone, the second from the first's end state,
+    both orders) and keeps the validated plan with the shortest schedule; it costs a few planner calls.
 
     Raises :class:`TaskError` / :class:`HouseholdError` for unknown names; planner outcomes
     (unsolvable, timeout, error) come back as a status with a message, never as an exception.
@@ -184,6 +191,8 @@ def plan_joint(household: Household | str, tasks: Iterable[str | TaskInstance], 
         raise ValueError("actors must include 'robot' and/or 'human'")
     if alias not in ALIASES:
         raise ValueError(f"unknown planner alias '{alias}'; valid: {', '.join(ALIASES)}")
+    if objective not in OBJECTIVES:
+        raise ValueError(f"unknown objective '{objective}'; valid: {', '.join(OBJECTIVES)}")
     instances = _resolve_tasks(household, tasks)
     g = grounding(household, actors)
     ops, model = costed_operators(household, actors, setting, seed)
@@ -220,9 +229,75 @@ def plan_joint(household: Household | str, tasks: Iterable[str | TaskInstance], 
     result = planner.plan_sas(sas, alias=alias, time_limit_s=time_limit_s)
     steps = tuple(g.action(name) for name in result.steps) if result.solved else ()
     plan = finish(result.status, steps, result.message, result, translate_s)
+    if objective == "makespan" and len(actors) == 2:
+        best = _best_split(household, instances, goal, fluents, setting, seed, alias, time_limit_s, planner)
+        if best is not None and (not plan.solved or _makespan(best, model, g) < plan.makespan - 1e-9):
+            steps, label = best
+            plan = finish(PlanStatus.SOLVED, steps, f"objective makespan: {label}", None, translate_s)
     if save_dir is not None:
         save_plan(plan, g, fluents, model, Path(save_dir))
     return plan
+
+
+def _makespan(candidate: tuple[tuple[GroundAction, ...], str], model: CostModel, g: Grounding) -> float:
+    steps = candidate[0]
+    return schedule(steps, [model.seconds(a.schema, a.args) for a in steps], g.is_place).makespan
+
+
+def _plan_alone(household: Household, actor: str, fluents: frozenset[str], literals: Sequence[str],
+                setting: str, seed: int, alias: str, time_limit_s: float, planner: FastDownward
+                ) -> tuple[GroundAction, ...] | None:
+    """One actor's plan for ``literals`` from ``fluents`` (None when it has none)."""
+    g1 = grounding(household, (actor,))
+    if any(f not in g1.index for f in literals):
+        return None
+    ops1, _ = costed_operators(household, (actor,), setting, seed)
+    init = g1.state_of(_restrict(fluents, (actor,)))
+    goal = tuple(g1.index[f] for f in literals)
+    if all(f in init for f in goal):
+        return ()
+    result = planner.plan_sas(write_sas(GroundTask(g1.facts, init, goal, (), ops1)), alias=alias,
+                              time_limit_s=time_limit_s)
+    return tuple(g1.action(n) for n in result.steps) if result.solved else None
+
+
+def _best_split(household: Household, instances: tuple[TaskInstance, ...], goal: Goal, fluents: frozenset[str],
+                setting: str, seed: int, alias: str, time_limit_s: float, planner: FastDownward
+                ) -> tuple[tuple[GroundAction, ...], str] | None:
+    """The shortest-makespan valid plan over task splits between the actors (see ``plan_joint``)."""
+    g = grounding(household, ("robot", "human"))
+    ops, model = costed_operators(household, ("robot", "human"), setting, seed)
+    per_task = dict(goal.per_task)
+    init = g.state_of(fluents)
+    goal_ids = tuple(g.index[f] for f in goal.facts)
+    best: tuple[float, tuple[GroundAction, ...], str] | None = None
+    n = len(instances)
+    for mask in range(1, 2 ** n - 1):  # every split with work for both actors
+        share = {"human": [t for i, t in enumerate(instances) if mask >> i & 1],
+                 "robot": [t for i, t in enumerate(instances) if not mask >> i & 1]}
+        for first, second in (("robot", "human"), ("human", "robot")):
+            lits_first = list(dict.fromkeys(f for t in share[first] for f in per_task[t.instance]))
+            steps1 = _plan_alone(household, first, fluents, lits_first, setting, seed, alias, time_limit_s,
+                                 planner)
+            if steps1 is None:
+                continue
+            joint1 = tuple(g.action(a.name) for a in steps1)
+            check1 = replay(g, init, joint1)
+            if not check1.valid:
+                continue
+            middle = frozenset(g.facts[f] for f in check1.final_state)
+            steps2 = _plan_alone(household, second, middle, goal.facts, setting, seed, alias, time_limit_s,
+                                 planner)
+            if steps2 is None:
+                continue
+            steps = joint1 + tuple(g.action(a.name) for a in steps2)
+            if not replay(g, init, steps, goal_ids).valid:
+                continue
+            span = schedule(steps, [model.seconds(a.schema, a.args) for a in steps], g.is_place).makespan
+            if best is None or span < best[0] - 1e-9:
+                label = "; ".join(f"{a}: {', '.join(t.instance for t in share[a])}" for a in ("robot", "human"))
+                best = (span, steps, f"{label} ({first} planned first)")
+    return None if best is None else (best[1], best[2])
 
 
 def _unsolvable(household: Household, instances: tuple[TaskInstance, ...], actors: tuple[str, ...],
