@@ -26,6 +26,9 @@ def main(argv: Sequence[str] | None = None) -> int:
 
     try:
         return int(args.func(args))
+    except BrokenPipeError:  # `dataplan scenarios | head`: the reader left; not an error of ours
+        sys.stderr.close()
+        return 0
     except (HouseholdError, ValueError, KeyError, FileNotFoundError) as exc:
         message = exc.args[0] if isinstance(exc, KeyError) and exc.args else exc
         print(f"dataplan: error: {message}", file=sys.stderr)

@@ -124,6 +124,11 @@ def costed_operators(household: Household, actors: tuple[str, ...], setting: str
     return _OPERATORS[key]
 
 
+def cost_model(household: Household, actors: tuple[str, ...], setting: str, seed: int = 0) -> CostModel:
+    """The cost model :func:`plan_joint` uses for these actors and setting."""
+    return costed_operators(household, actors, setting, seed)[1]
+
+
 def _resolve_tasks(household: Household, tasks: Iterable[str | TaskInstance]) -> tuple[TaskInstance, ...]:
     out = []
     for t in tasks:
@@ -266,7 +271,7 @@ def _best_split(household: Household, instances: tuple[TaskInstance, ...], goal:
                 ) -> tuple[tuple[GroundAction, ...], str] | None:
     """The shortest-makespan valid plan over task splits between the actors (see ``plan_joint``)."""
     g = grounding(household, ("robot", "human"))
-    ops, model = costed_operators(household, ("robot", "human"), setting, seed)
+    _ops, model = costed_operators(household, ("robot", "human"), setting, seed)
     per_task = dict(goal.per_task)
     init = g.state_of(fluents)
     goal_ids = tuple(g.index[f] for f in goal.facts)

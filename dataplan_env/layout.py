@@ -29,7 +29,8 @@ def approach_points(household: Household, radius: float) -> dict[str, tuple[floa
 def _distances(household_name: str, actor: str, seed: int) -> dict[tuple[str, str], float]:
     household = load_household(household_name)
     radius = household.actors[actor].radius
-    return geometry.travel_distances(floor_plan(household), approach_points(household, radius), radius, seed)
+    return geometry.travel_distances(floor_plan(household), approach_points(household, radius), radius, seed,
+                                     what="approach point of place")
 
 
 def travel_distances(household: Household, seed: int = 0) -> dict[str, dict[tuple[str, str], float]]:

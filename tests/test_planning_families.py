@@ -7,12 +7,14 @@ checks the schedule respects actor exclusivity and causal order.
 
 from __future__ import annotations
 
+import itertools
+
 import pytest
 
 from dataplan_agent.planning import grounding, plan_joint
 from dataplan_env.household import load_household
 from dataplan_env.symbolic.facts import initial_fluents
-from dataplan_env.symbolic.replay import apply, applicable
+from dataplan_env.symbolic.replay import applicable, apply
 from dataplan_env.tasks import default_instance, family_ids, goal_for
 
 HOUSEHOLDS = ("household-1", "household-2")
@@ -42,7 +44,7 @@ def test_family_jointly_and_alone(household_name: str, family: str) -> None:
         assert all(joint.steps[p].end <= s.start + 1e-9 for p in s.predecessors)
     for actor in ("robot", "human"):
         mine = sorted(joint.schedule.for_actor(actor), key=lambda s: s.start)
-        assert all(a.end <= b.start + 1e-9 for a, b in zip(mine, mine[1:]))
+        assert all(a.end <= b.start + 1e-9 for a, b in itertools.pairwise(mine))
     assert joint.makespan <= joint.cost_s + 1e-6
 
     for actor in ("human", "robot"):
