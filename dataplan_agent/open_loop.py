@@ -1,0 +1,77 @@
+"""The open-loop plan-executing robot: plan jointly once at reset, publish the plan, execute its part.
+
+At ``reset`` the robot calls :func:`dataplan_agent.planning.plan_joint` for its ``tasks`` from the
+env's current state, publishes the joint plan as a :class:`~dataplan_env.plan_channel.SharedPlan`
+(the expected human actions) and then executes its own steps in order, each once all its
+predecessors have ended.  There is no monitoring: when the human deviates (a skipped pick-up, an
+interrupt) the robot keeps waiting for the step it expects.  That is what the monitoring and
+replanning policy improves on.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable, Sequence
+from typing import Any
+
+import numpy as np
+
+from dataplan_env.humans.plan_following import PlanTracker
+
+
+class OpenLoopRobot:
+    """A policy for the ``"robot"`` agent (the protocol of :mod:`dataplan_env.humans.base`).
+
+    ``planner`` replaces :func:`~dataplan_agent.planning.plan_joint` (same keywords, returns an object
+    with ``solved`` and ``shared_plan()``); ``plan_kwargs`` go to it as well.
+    """
+
+    name = "open-loop"
+
+    def __init__(self, tasks: Sequence[str], *, actors: Sequence[str] = ("robot", "human"),
+                 alias: str = "lama-first", time_limit_s: float = 10.0,
+                 planner: Callable[..., Any] | None = None, **plan_kwargs: Any):
+        if isinstance(tasks, str) or not tasks:
+            raise ValueError(f"tasks must be a non-empty list of task ids, got {tasks!r}")
+        self.tasks = tuple(tasks)
+        self.actors = tuple(actors)
+        self.alias, self.time_limit_s = alias, time_limit_s
+        self._planner = planner
+        self.plan_kwargs = plan_kwargs  # more plan_joint keywords, e.g. objective="makespan"
+        self.plan: Any = None  # the last JointPlan
+        self.tracker: PlanTracker | None = None
+        self._view: Any = None
+
+    def reset(self, rng: np.random.Generator, env_view: Any) -> None:
+        from dataplan_agent.planning import plan_joint
+
+        self._view = env_view
+        planner = self._planner or plan_joint
+        self.plan = planner(env_view.household, self.tasks, actors=self.actors, setting=env_view.setting,
+                            state=env_view.fluents(), alias=self.alias, time_limit_s=self.time_limit_s,
+                            **self.plan_kwargs)
+        self.tracker = None
+        self._cycle = -1
+        if self.plan.solved:
+            shared = self.plan.shared_plan()
+            if "human" in self.actors:
+                env_view.publish_plan(shared)
+            self.tracker = PlanTracker(shared, env_view.agent)
+
+    def act(self, observation: dict[str, np.ndarray], info: dict[str, Any]) -> int:
+        tracker = self.tracker
+        if tracker is None:
+            return 0
+        if info["cycle"] != self._cycle:
+            self._cycle = info["cycle"]
+            tracker.observe(info["events"])
+        agent = self._view.agent
+        if info["current_actions"][agent] is not None:
+            return 0
+        step = tracker.next_step()
+        if step is None or not tracker.ready(step):
+            return 0
+        k = self._view.action_index(step.action)
+        if observation["action_mask"][k]:
+            tracker.start(step)
+            return k
+        return 0

@@ -1,0 +1,60 @@
+"""``dataplan simulate``: the open-loop robot and a scripted human in the symbolic env, summarised.
+
+:func:`simulate` returns exactly the keys the CLI prints with ``--json`` (see :data:`KEYS`) plus a
+``timeline`` of executed actions for the readable output.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from typing import Any
+
+from dataplan_agent.open_loop import OpenLoopRobot
+
+KEYS = ("success", "makespan", "sum_cost", "both_busy_s", "human_pickups", "pickup_failures", "events")
+
+
+def simulate(household: str, tasks: Sequence[str], human: Any = "plan-following", pickup_failures: int = 0,
+             interrupts: Sequence[Any] = (), setting: str = "HFAS", seed: int = 0,
+             max_time: float = 3600.0) -> dict[str, Any]:
+    """Run one episode: the robot plans jointly for ``tasks`` once and executes open loop.
+
+    ``human`` is a registered human model name or an object; ``pickup_failures=K`` makes the human's
+    first K pick-up attempts fail; ``interrupts`` are ``(time_s, utterance, [task ids])``.
+    Times in seconds; ``makespan`` is None when the goal was not reached.
+    """
+    import dataplan_env
+    from dataplan_env.env.runner import run_episode
+    from dataplan_env.humans import make_human
+
+    env = dataplan_env.make(dataplan_env.env_id_for(household), tasks=list(tasks), setting=setting,
+                            pickup_failures=pickup_failures, interrupts=list(interrupts), max_time=max_time)
+    robot = OpenLoopRobot(tasks)
+    record = run_episode(env, {"robot": robot, "human": make_human(human)}, seed=seed)
+    out: dict[str, Any] = {
+        "success": record.success,
+        "makespan": record.makespan,
+        "sum_cost": round(record.sum_cost, 1),
+        "both_busy_s": round(record.both_busy_s, 1),
+        "human_pickups": record.human_pickups,
+        "pickup_failures": record.pickup_failures,
+        "events": [dict(e) for e in record.events],
+        "timeline": [e.as_dict() for e in record.timeline],
+    }
+    return out
+
+
+def format_timeline(result: dict[str, Any]) -> str:
+    """A readable summary of :func:`simulate`'s result."""
+    lines = [f"{'start':>8} {'end':>8}  actor  action"]
+    for e in result["timeline"]:
+        note = "" if e["outcome"] == "done" else f"  ({e['outcome']})"
+        lines.append(f"{e['start']:8.1f} {e['end']:8.1f}  {e['actor']:5s}  {e['action']}{note}")
+    for ev in result["events"]:
+        lines.append(f"event at {ev['time']:.1f} s: {ev['type']} {ev.get('actor', '')} "
+                     f"{ev.get('action', ev.get('text', ''))}".rstrip())
+    makespan = "not reached" if result["makespan"] is None else f"{result['makespan']:.1f} s"
+    lines.append(f"success {result['success']}  makespan {makespan}  sum of costs {result['sum_cost']:.1f} s  "
+                 f"both busy {result['both_busy_s']:.1f} s  human pick-ups {result['human_pickups']} "
+                 f"({result['pickup_failures']} failed)")
+    return "\n".join(lines)

@@ -1,0 +1,233 @@
+"""``household-v0``: the PettingZoo AEC adapter around the event-clock :class:`~dataplan_env.env.core.Engine`.
+
+Agents ``"robot"`` and ``"human"`` are both external: any policy can drive either.  Every cycle both
+are stepped, robot then human; the engine advances after the human's step, so the state (and every
+observation) changes only at the end of a cycle and :func:`pettingzoo.utils.conversions.aec_to_parallel`
+is exact.
+
+Version history
+---------------
+* v0: symbolic fidelity, cycle-based event clock, shared reward (+1 per goal task completed,
+  ``-time_cost`` per second), pick-up failures and preference interrupts on the human side.
+"""
+
+from __future__ import annotations
+
+from typing import Any, ClassVar
+
+import numpy as np
+from gymnasium import spaces
+from pettingzoo import AECEnv
+from pettingzoo.utils.env_logger import EnvLogger
+from pettingzoo.utils.wrappers import OrderEnforcingWrapper
+
+from dataplan_env.env.compiled import AGENTS, Compiled
+from dataplan_env.env.config import EnvConfig
+from dataplan_env.env.core import OTHER, Engine
+from dataplan_env.env.view import EnvView, action_index, action_name
+
+
+class IllegalActionError(ValueError):
+    """An agent chose an action its mask forbids (pass ``illegal_action="wait"`` to turn these into waits)."""
+
+
+class HouseholdAEC(AECEnv):
+    """The raw AEC env; :func:`dataplan_env.make` wraps it in PettingZoo's ``OrderEnforcingWrapper``."""
+
+    metadata: ClassVar[dict[str, Any]] = {"render_modes": ["rgb_array", "ansi", "human"], "name": "household_v0",
+                "is_parallelizable": True, "render_fps": 4}
+
+    def __init__(self, compiled: Compiled, config: EnvConfig, *, human: Any = None,
+                 render_mode: str | None = None, env_id: str = "household-v0"):
+        super().__init__()
+        if render_mode is not None and render_mode not in self.metadata["render_modes"]:
+            raise ValueError(f"unknown render_mode '{render_mode}'; valid: None, "
+                             f"{', '.join(self.metadata['render_modes'])}")
+        self.env_id = env_id
+        self.config = config
+        self.engine = Engine(compiled, config)
+        self.render_mode = render_mode
+        self.human_model = human  # used by the Gymnasium robot env and the runner, never by step()
+        self.possible_agents = list(AGENTS)
+        self.agents = list(AGENTS)
+        n = self.engine.obs_size
+        self._obs_spaces = {a: spaces.Dict({
+            "observation": spaces.Box(0.0, 1.0, (n,), dtype=np.float32),
+            "action_mask": spaces.Box(0, 1, (1 + compiled.count[a],), dtype=np.int8)}) for a in AGENTS}
+        self._act_spaces = {a: spaces.Discrete(1 + compiled.count[a]) for a in AGENTS}
+        self.state_space = spaces.Box(0.0, 1.0, (len(self._state_index()),), dtype=np.float32)
+        self._seeder = np.random.default_rng()
+        self._pending: dict[str, int] = {}
+        self._extra_events: list[dict[str, Any]] = []
+        self._renderer: Any = None
+
+    # ------------------------------------------------------------------------------ spaces
+    def observation_space(self, agent: str) -> spaces.Dict:
+        return self._obs_spaces[agent]
+
+    def action_space(self, agent: str) -> spaces.Discrete:
+        return self._act_spaces[agent]
+
+    # ------------------------------------------------------------------------------ AEC API
+    def reset(self, seed: int | None = None, options: dict[str, Any] | None = None) -> None:
+        if seed is not None:
+            self._seeder = np.random.default_rng(seed)
+            episode_seed = int(seed)
+        else:
+            episode_seed = int(self._seeder.integers(2**63 - 1))
+        self.np_random_seed = episode_seed
+        self.engine.reset(episode_seed)
+        self.agents = list(AGENTS)
+        self.rewards = dict.fromkeys(AGENTS, 0.0)
+        self._cumulative_rewards = dict.fromkeys(AGENTS, 0.0)
+        self.terminations = dict.fromkeys(AGENTS, False)
+        self.truncations = dict.fromkeys(AGENTS, False)
+        self.infos = {a: self.engine.info(a) for a in AGENTS}
+        self.agent_selection = "robot"
+        self._skip_agent_selection = None
+        self._pending = {}
+        self._extra_events = []
+
+    def observe(self, agent: str) -> dict[str, np.ndarray]:
+        return self.engine.observation(agent)
+
+    def step(self, action: Any) -> None:
+        agent = self.agent_selection
+        if self.terminations[agent] or self.truncations[agent]:
+            self._was_dead_step(action)
+            return
+        self._pending[agent] = self._legal(agent, action)
+        self._cumulative_rewards[agent] = 0.0
+        if agent == "human":
+            reward, terminated, truncated = self.engine.advance(self._pending, tuple(self._extra_events))
+            self._extra_events = []
+            for a in AGENTS:
+                self.rewards[a] = reward
+                self.terminations[a] = terminated
+                self.truncations[a] = truncated
+                self.infos[a] = self.engine.info(a)
+            self._pending = {}
+            self.agent_selection = "robot"
+        else:
+            self._clear_rewards()
+            self.agent_selection = "human"
+        self._accumulate_rewards()
+
+    def _legal(self, agent: str, action: Any) -> int:
+        if action is None:
+            raise IllegalActionError(f"{agent} is not done; give an action index (0 = wait), not None")
+        try:
+            k = int(action)
+        except (TypeError, ValueError):
+            raise IllegalActionError(f"{agent}: an action is an integer index, got {action!r}") from None
+        if k != action or not 0 <= k < self._act_spaces[agent].n:
+            raise IllegalActionError(f"{agent}: action {action!r} is not in Discrete({self._act_spaces[agent].n}) "
+                                     "(0 = wait)")
+        if self.engine.mask(agent)[k]:
+            return k
+        if self.config.illegal_action == "wait":
+            self._extra_events.append({"type": "illegal", "time": self.engine.t, "actor": agent,
+                                       "action": action_name(self.engine, agent, k)})
+            return 0
+        raise IllegalActionError(self.why_illegal(agent, k) + "; pass illegal_action='wait' to make() to treat "
+                                 "illegal actions as wait")
+
+    def why_illegal(self, agent: str, k: int) -> str:
+        """A sentence saying why action ``k`` is masked out for ``agent`` now."""
+        e, c = self.engine, self.engine.compiled
+        name = action_name(e, agent, k)
+        if e.running[agent] is not None:
+            r = e.running[agent]
+            return (f"{agent} is busy with '{e.current_action(agent)}' until t={r.end:g} s and may only wait "
+                    f"(action 0), not '{name}'")
+        a = c.actions[c.internal(agent, k)]
+        facts = c.grounding.facts
+        missing = [facts[f] for f in a.pre_pos if not e.truth[f]]
+        present = [facts[f] for f in a.pre_neg if e.truth[f]]
+        locked = sorted(set(e.locked_objects(OTHER[agent])) & {c.objects[o] for o in c.locks[c.internal(agent, k)]})
+        parts = [f"missing {', '.join(missing)}" if missing else "",
+                 f"must be false: {', '.join(present)}" if present else "",
+                 f"locked by {OTHER[agent]}: {', '.join(locked)}" if locked else ""]
+        return f"{agent} cannot start '{name}' at t={e.t:g} s: " + "; ".join(p for p in parts if p)
+
+    def state(self) -> np.ndarray:
+        """Global state: facts, time, and both actors' busy flag, remaining fraction and schema one-hot."""
+        e = self.engine
+        robot, human = e._obs["robot"], e._obs["human"]
+        return np.concatenate([robot[: e.i_remaining + 1], human[e.i_busy: e.i_remaining + 1],
+                               human[e.i_other: e.i_other_remaining], robot[e.i_other: e.i_other_remaining],
+                               robot[e.i_utterance:]]).astype(np.float32)
+
+    def _state_index(self) -> range:
+        e = self.engine
+        n_schemas = e.i_other_remaining - e.i_other
+        return range(e.i_remaining + 1 + 2 + 2 * n_schemas + (e.obs_size - e.i_utterance))
+
+    def render(self) -> np.ndarray | str | None:
+        if self.render_mode is None:
+            return None
+        from dataplan_env import render
+
+        if self.render_mode == "rgb_array":
+            if self._renderer is None:
+                self._renderer = render.TopDownRenderer(self.engine.household)
+            return self._renderer.draw(self.engine)
+        text = render.timeline_text(self.engine)
+        if self.render_mode == "human":
+            print(text)
+            return None
+        return text
+
+    def close(self) -> None:
+        self._renderer = None
+
+    # ------------------------------------------------------------------------------ extras
+    def action_index(self, agent: str, name: str) -> int:
+        """Action index of a ground action name for ``agent`` (``"wait"`` is 0)."""
+        return action_index(self.engine, agent, name)
+
+    def action_name(self, agent: str, index: int) -> str:
+        return action_name(self.engine, agent, index)
+
+    def view(self, agent: str) -> EnvView:
+        """The handle a policy gets at reset: static description, action vocabulary, shared plan."""
+        return EnvView(self.engine, agent)
+
+    def publish_plan(self, plan: Any) -> None:
+        """Publish the robot's joint plan (:class:`~dataplan_env.plan_channel.SharedPlan`) to the human."""
+        self.engine.publish_plan(plan)
+
+    def observation_layout(self) -> dict[str, Any]:
+        """Where each feature sits in ``observation["observation"]`` (slices into the float32 vector)."""
+        e, c = self.engine, self.engine.compiled
+        return {
+            "facts": slice(0, c.n_facts), "fact_names": c.grounding.facts,
+            "time": e.i_time, "time_scale_s": self.config.max_time,
+            "busy": e.i_busy, "remaining": e.i_remaining,
+            "other_action_schema": slice(e.i_other, e.i_other_remaining), "schema_names": c.schemas,
+            "other_remaining": e.i_other_remaining,
+            "utterance": slice(e.i_utterance, e.obs_size),
+            "utterances": tuple(i.utterance for i in self.config.interrupts),
+            "size": e.obs_size,
+            "notes": ("facts are 0/1 per fluent of the grounding; time is t / max_time; busy is this agent's "
+                      "flag; remaining is the fraction of its current action still to run; the other actor's "
+                      "current action is a one-hot over the domain's schemas (all zero when idle) and its "
+                      "remaining fraction; utterance has one slot per configured interrupt, 1 for the most "
+                      "recent one heard"),
+        }
+
+    def __str__(self) -> str:
+        return self.env_id
+
+
+class OrderEnforcing(OrderEnforcingWrapper):
+    """PettingZoo's ``OrderEnforcingWrapper`` with ``last()`` delegated to the env in one call.
+
+    The inherited ``last()`` reads six attributes through the wrapper's ``__getattr__``; this is the
+    same check (reset first) and the same result, about 10 % faster per agent-step.
+    """
+
+    def last(self, observe: bool = True) -> tuple[Any, float, bool, bool, dict[str, Any]]:
+        if not self._has_reset:
+            EnvLogger.error_observe_before_reset()
+        return self.env.last(observe)

@@ -1,0 +1,145 @@
+"""Static tables of the event-clock engine, built once per (household, situation, speed setting).
+
+Actions are stored in *internal order*: the robot's ground actions, then the human's, each in
+grounding order, so an agent's slice of every per-action array is a contiguous view.  Agent action
+``k >= 1`` is internal action ``offset[agent] + k - 1``; ``k == 0`` is ``wait``.
+
+Preconditions are kept as per-fact user lists: when a fact becomes true, the "unsatisfied" count of
+every action with it as a positive precondition drops by one and that of every action with it as a
+negative precondition rises by one.  An action is applicable exactly when its count is zero, so the
+per-step work is proportional to the facts that changed, not to the number of actions.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Mapping
+from dataclasses import dataclass
+from functools import lru_cache
+
+import numpy as np
+
+from dataplan_env.costs import cost_model_for
+from dataplan_env.household import Household, load_household
+from dataplan_env.symbolic.domain import load_domain
+from dataplan_env.symbolic.ground import GroundAction, Grounding, ground, grounding_for
+from dataplan_env.symbolic.locks import lockable_objects
+
+AGENTS = ("robot", "human")
+PICKUP_SCHEMAS = ("pick", "take-out")  # actions that lift an item into the hand (subject to failure)
+
+
+@dataclass(frozen=True, eq=False)
+class Compiled:
+    household: Household
+    setting: str
+    grounding: Grounding
+    actions: tuple[GroundAction, ...]  # internal order
+    offset: Mapping[str, int]
+    count: Mapping[str, int]
+    duration: np.ndarray  # [s] per internal action, exactly the planner's tenths / 10
+    pos_flat: np.ndarray  # (fact id, action id) pairs of positive preconditions, as two arrays
+    pos_owner: np.ndarray
+    neg_flat: np.ndarray
+    neg_owner: np.ndarray
+    pos_users: tuple[np.ndarray, ...]  # per fact: internal actions needing it true
+    neg_users: tuple[np.ndarray, ...]  # per fact: internal actions needing it false
+    adds: tuple[tuple[int, ...], ...]
+    deletes: tuple[tuple[int, ...], ...]
+    locks: tuple[tuple[int, ...], ...]  # lockable object ids per internal action
+    objects: tuple[str, ...]  # lockable objects (items, containers, tools)
+    lock_users: Mapping[str, tuple[np.ndarray, ...]]  # agent -> object id -> local indices (0-based)
+    schemas: tuple[str, ...]  # the domain's action schemas, in file order
+    schema_id: np.ndarray  # per internal action
+    pickup: np.ndarray  # bool per internal action
+    names: Mapping[str, Mapping[str, int]]  # agent -> ground action name -> agent action index (>= 1)
+    fact_names: np.ndarray  # the grounding's facts as an object array (fast boolean indexing)
+
+    @property
+    def n_facts(self) -> int:
+        return len(self.grounding.facts)
+
+    def internal(self, agent: str, k: int) -> int:
+        return self.offset[agent] + k - 1
+
+    def need_for(self, truth: np.ndarray) -> np.ndarray:
+        """Unsatisfied precondition counts for a truth vector (vectorised, used at reset)."""
+        n = len(self.actions)
+        unsat = np.bincount(self.pos_owner[~truth[self.pos_flat]], minlength=n)
+        unsat += np.bincount(self.neg_owner[truth[self.neg_flat]], minlength=n)
+        return unsat.astype(np.int32)
+
+    def conflict(self, i: int, j: int) -> bool:
+        """Two actions that may not start together: shared locks, or one changes what the other uses."""
+        a, b = self.actions[i], self.actions[j]
+        if set(self.locks[i]) & set(self.locks[j]):
+            return True
+        writes_a, writes_b = set(a.add) | set(a.delete), set(b.add) | set(b.delete)
+        reads_a, reads_b = set(a.pre_pos) | set(a.pre_neg), set(b.pre_pos) | set(b.pre_neg)
+        return bool(writes_a & (reads_b | writes_b) or writes_b & reads_a)
+
+
+def _users(pairs_fact: list[int], pairs_action: list[int], n_facts: int) -> tuple[np.ndarray, ...]:
+    buckets: list[list[int]] = [[] for _ in range(n_facts)]
+    for f, a in zip(pairs_fact, pairs_action, strict=True):
+        buckets[f].append(a)
+    return tuple(np.asarray(b, dtype=np.intp) for b in buckets)
+
+
+def compile_household(household: Household, grounding: Grounding, setting: str) -> Compiled:
+    model = cost_model_for(household, setting)
+    by_actor = {agent: [a for a in grounding.actions if a.actor == agent] for agent in AGENTS}
+    actions = tuple(by_actor["robot"] + by_actor["human"])
+    offset = {"robot": 0, "human": len(by_actor["robot"])}
+    count = {agent: len(by_actor[agent]) for agent in AGENTS}
+    n_facts = len(grounding.facts)
+
+    pos_f, pos_a, neg_f, neg_a = [], [], [], []
+    for n, a in enumerate(actions):
+        for f in dict.fromkeys(a.pre_pos):
+            pos_f.append(f)
+            pos_a.append(n)
+        for f in dict.fromkeys(a.pre_neg):
+            neg_f.append(f)
+            neg_a.append(n)
+
+    objects = tuple(sorted({o for a in actions for o in lockable_objects(a, grounding.is_place)}))
+    object_id = {o: n for n, o in enumerate(objects)}
+    locks = tuple(tuple(sorted(object_id[o] for o in lockable_objects(a, grounding.is_place))) for a in actions)
+    lock_users = {}
+    for agent in AGENTS:
+        buckets: list[list[int]] = [[] for _ in objects]
+        for local, internal in enumerate(range(offset[agent], offset[agent] + count[agent])):
+            for o in locks[internal]:
+                buckets[o].append(local)
+        lock_users[agent] = tuple(np.asarray(b, dtype=np.intp) for b in buckets)
+
+    schemas = tuple(s.name for s in load_domain().schemas)
+    schema_index = {s: n for n, s in enumerate(schemas)}
+    names = {agent: {a.name: k + 1 for k, a in enumerate(by_actor[agent])} for agent in AGENTS}
+    return Compiled(
+        household=household, setting=setting, grounding=grounding, actions=actions, offset=offset, count=count,
+        duration=np.array([model.seconds(a.schema, a.args) for a in actions], dtype=np.float64),
+        pos_flat=np.asarray(pos_f, dtype=np.intp), pos_owner=np.asarray(pos_a, dtype=np.intp),
+        neg_flat=np.asarray(neg_f, dtype=np.intp), neg_owner=np.asarray(neg_a, dtype=np.intp),
+        pos_users=_users(pos_f, pos_a, n_facts), neg_users=_users(neg_f, neg_a, n_facts),
+        adds=tuple(a.add for a in actions), deletes=tuple(a.delete for a in actions), locks=locks,
+        objects=objects, lock_users=lock_users, schemas=schemas,
+        schema_id=np.array([schema_index[a.schema] for a in actions], dtype=np.intp),
+        pickup=np.array([a.schema in PICKUP_SCHEMAS for a in actions], dtype=bool), names=names,
+        fact_names=np.array(grounding.facts, dtype=object),
+    )
+
+
+@lru_cache(maxsize=16)
+def compiled_for(household_name: str, setting: str,
+                 situation: tuple[tuple[str, tuple[str, ...]], ...] = ()) -> Compiled:
+    """Cached tables for a named household (with a scenario's situation applied, if any)."""
+    from dataplan_env.env.scenario import situated
+
+    household = load_household(household_name)
+    if situation:
+        household = situated(household, dict(situation))
+        grounding = ground(household, AGENTS)
+    else:
+        grounding = grounding_for(household_name, AGENTS)
+    return compile_household(household, grounding, setting)

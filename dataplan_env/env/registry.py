@@ -1,0 +1,107 @@
+"""Env ids and :func:`make`.  Importing this module is cheap; PettingZoo is imported by ``make``."""
+
+from __future__ import annotations
+
+from collections.abc import Mapping
+from typing import TYPE_CHECKING, Any
+
+from dataplan_env.household import _choices
+
+if TYPE_CHECKING:
+    from dataplan_env.env.aec import HouseholdAEC
+
+ENV_IDS: Mapping[str, str] = {"household-v0": "household-1", "household-2-v0": "household-2"}
+"""Env id -> household name."""
+
+MAKE_KWARGS: Mapping[str, str] = {
+    "tasks": "goal task instance ids (default: boiled eggs for breakfast and a glass of juice)",
+    "scenario": "a scenario id from the household file's [[scenarios]] (instead of tasks)",
+    "setting": "speed setting: 'HFAS' (human fast, agent slow; default) or 'AFHS'",
+    "human": "human model for the Gymnasium robot env and the runner: a registered name or an object",
+    "sim": "'symbolic' (default); 'mujoco' plugs in next",
+    "render_mode": "None, 'rgb_array', 'ansi' or 'human' (prints the ansi text)",
+    "max_time": "truncation time [s] (default 3600)",
+    "max_cycles": "truncation after this many cycles (default None)",
+    "pickup_failures": "the human's first K pick-up attempts fail (default 0)",
+    "pickup_failure_prob": "each human pick-up attempt fails with this probability (default 0)",
+    "interrupts": "[(time_s, utterance, [task ids]), ...] preference changes",
+    "illegal_action": "'raise' (default) or 'wait'",
+    "time_cost": "reward per second elapsed, subtracted (default 0.001)",
+    "starts": "{actor: place} start places (default: the household file's)",
+    "wait_s": "clock tick [s] when both actors wait and nothing runs (default 1)",
+}
+
+
+def household_for(env_id: str) -> str:
+    if env_id not in ENV_IDS:
+        raise ValueError(f"unknown env id '{env_id}'.{_choices(env_id, ENV_IDS)}")
+    return ENV_IDS[env_id]
+
+
+def env_id_for(household: str) -> str:
+    """The env id of a household name (``"household-1"`` -> ``"household-v0"``)."""
+    for env_id, name in ENV_IDS.items():
+        if name == household:
+            return env_id
+    raise ValueError(f"no env id for household '{household}'.{_choices(household, ENV_IDS.values())}")
+
+
+def default_tasks(household: Any, wanted: tuple[str, ...]) -> tuple[str, ...]:
+    """``wanted`` where the household offers them, otherwise the same family's default instance."""
+    from dataplan_env.tasks.catalogue import default_instance, instances
+
+    offered = {i.instance for i in instances(household)}
+    return tuple(t if t in offered else default_instance(household, t.split("/", 1)[0]).instance for t in wanted)
+
+
+def make_raw(env_id: str = "household-v0", **kwargs: Any) -> HouseholdAEC:
+    """The unwrapped AEC env (see :func:`make` for the keywords)."""
+    from dataplan_env.env.aec import HouseholdAEC
+    from dataplan_env.env.compiled import compiled_for
+    from dataplan_env.env.config import DEFAULT_TASKS, EnvConfig
+    from dataplan_env.env.scenario import scenario_setup
+    from dataplan_env.household import load_household
+    from dataplan_env.humans.base import make_human
+
+    unknown = sorted(set(kwargs) - set(MAKE_KWARGS))
+    if unknown:
+        hint = _choices(unknown[0], MAKE_KWARGS)
+        raise TypeError(f"make('{env_id}') got unknown keyword argument(s) {', '.join(unknown)}.{hint}")
+    household = household_for(env_id)
+    sim = kwargs.pop("sim", "symbolic")
+    if sim == "mujoco":
+        raise NotImplementedError("sim='mujoco': the MuJoCo embodiment plugs in next; use sim='symbolic'")
+    human = make_human(kwargs.pop("human", "plan-following"))
+    render_mode = kwargs.pop("render_mode", None)
+    setting = kwargs.get("setting", "HFAS")
+    from dataplan_env.costs import check_setting
+
+    check_setting(setting)
+    situation: tuple[tuple[str, tuple[str, ...]], ...] = ()
+    scenario = kwargs.get("scenario")
+    if scenario is not None:
+        if "tasks" in kwargs:
+            raise ValueError("give tasks=... or scenario=..., not both (a scenario sets the tasks)")
+        setup = scenario_setup(load_household(household), scenario)
+        kwargs["tasks"] = setup.tasks
+        kwargs["interrupts"] = tuple(setup.interrupts) + tuple(kwargs.get("interrupts", ()))
+        situation = tuple(sorted(setup.situation.items()))
+    if "tasks" not in kwargs:
+        kwargs["tasks"] = default_tasks(load_household(household), DEFAULT_TASKS)
+    if isinstance(kwargs["tasks"], str):
+        kwargs["tasks"] = (kwargs["tasks"],)
+    config = EnvConfig(household=household, sim=sim, **kwargs)
+    compiled = compiled_for(household, setting, situation)
+    return HouseholdAEC(compiled, config, human=human, render_mode=render_mode, env_id=env_id)
+
+
+def make(env_id: str = "household-v0", **kwargs: Any) -> Any:
+    """``dataplan_env.make("household-v0", **kwargs)``: the PettingZoo AEC env, order-enforced.
+
+    Keywords (all optional; unknown ones raise ``TypeError`` listing these): tasks, scenario, setting,
+    human, sim, render_mode, max_time, max_cycles, pickup_failures, pickup_failure_prob, interrupts,
+    illegal_action, time_cost, starts, wait_s.  See :data:`MAKE_KWARGS`.
+    """
+    from dataplan_env.env.aec import OrderEnforcing
+
+    return OrderEnforcing(make_raw(env_id, **kwargs))

@@ -1,0 +1,106 @@
+"""Run one episode with a policy per agent and summarise it as an :class:`EpisodeRecord`."""
+
+from __future__ import annotations
+
+from collections.abc import Mapping, Sequence
+from dataclasses import dataclass, field
+from typing import Any
+
+import numpy as np
+
+from dataplan_env.env.compiled import AGENTS
+from dataplan_env.env.core import Engine, Executed
+
+
+@dataclass(frozen=True)
+class EpisodeRecord:
+    """One episode.  Times [s]; ``sum_cost`` is the paper's C(pi), the sum of executed durations."""
+
+    success: bool  # every goal task held at the end
+    makespan: float | None  # [s] when the goal became true (None if it never did)
+    sum_cost: float  # [s] sum of the durations of every action started (cut ones up to the end)
+    both_busy_s: float  # [s] time both actors were executing an action at once
+    human_pickups: int  # pick-up attempts the human started
+    pickup_failures: int  # of which failed (outcome model)
+    events: tuple[dict[str, Any], ...]  # failures, conflicts, illegal actions, utterances
+    timeline: tuple[Executed, ...]
+    time: float  # [s] the clock at the end
+    cycles: int
+    tasks: tuple[str, ...]  # the human's true tasks at the end
+    completed_tasks: tuple[str, ...]
+    episode_return: float  # the shared reward summed over the episode
+    seed: int | None = None
+    extras: Mapping[str, Any] = field(default_factory=dict)
+
+    def as_dict(self) -> dict[str, Any]:
+        return {
+            "success": self.success, "makespan": self.makespan, "sum_cost": self.sum_cost,
+            "both_busy_s": self.both_busy_s, "human_pickups": self.human_pickups,
+            "pickup_failures": self.pickup_failures, "events": [dict(e) for e in self.events],
+            "timeline": [e.as_dict() for e in self.timeline], "time": self.time, "cycles": self.cycles,
+            "tasks": list(self.tasks), "completed_tasks": list(self.completed_tasks),
+            "episode_return": self.episode_return, "seed": self.seed, **dict(self.extras),
+        }
+
+
+def overlap_s(timeline: Sequence[Executed]) -> float:
+    """[s] total time during which both actors were executing (each actor runs one action at a time)."""
+    robot = sorted((e.start, e.end) for e in timeline if e.actor == "robot")
+    human = sorted((e.start, e.end) for e in timeline if e.actor == "human")
+    total, j = 0.0, 0
+    for start, end in robot:
+        while j < len(human) and human[j][1] <= start:
+            j += 1
+        k = j
+        while k < len(human) and human[k][0] < end:
+            total += max(0.0, min(end, human[k][1]) - max(start, human[k][0]))
+            k += 1
+    return total
+
+
+def record_of(engine: Engine, episode_return: float = 0.0, seed: int | None = None,
+              extras: Mapping[str, Any] | None = None) -> EpisodeRecord:
+    timeline = tuple(engine.timeline)
+    return EpisodeRecord(
+        success=engine.all_done, makespan=engine.goal_time,
+        sum_cost=round(sum(e.end - e.start for e in timeline), 6), both_busy_s=round(overlap_s(timeline), 6),
+        human_pickups=engine.human_pickups, pickup_failures=engine.pickup_failures,
+        events=tuple(engine.history), timeline=timeline, time=engine.t, cycles=engine.cycle,
+        tasks=engine.tasks, completed_tasks=engine.completed, episode_return=episode_return, seed=seed,
+        extras=dict(extras or {}))
+
+
+def run_episode(env: Any, policies: Mapping[str, Any] | None = None, seed: int | None = 0,
+                max_cycles: int | None = None) -> EpisodeRecord:
+    """Reset ``env`` (a ``dataplan_env.make`` AEC env) with ``seed`` and run it to its end.
+
+    ``policies`` maps agents to objects with ``reset(rng, env_view)`` and ``act(observation, info)``;
+    a missing human uses the env's ``human=`` model, a missing robot waits.  Each policy's generator
+    is spawned from ``seed``.  ``max_cycles`` stops early (the record then reports the state so far).
+    """
+    from dataplan_env.humans.idle import IdleHuman
+
+    raw = env.unwrapped
+    chosen = dict(policies or {})
+    chosen.setdefault("human", raw.human_model)
+    chosen.setdefault("robot", IdleHuman())
+    unknown = set(chosen) - set(AGENTS)
+    if unknown:
+        raise KeyError(f"policies for unknown agents {sorted(unknown)}; agents: robot, human")
+    env.reset(seed=seed)
+    streams = np.random.SeedSequence(raw.np_random_seed).spawn(len(AGENTS))
+    for agent, stream in zip(AGENTS, streams, strict=True):
+        chosen[agent].reset(np.random.default_rng(stream), raw.view(agent))
+    total = 0.0
+    for agent in env.agent_iter():
+        observation, reward, terminated, truncated, info = env.last()
+        if agent == "robot":
+            total += reward  # the reward is shared: count it once
+        if terminated or truncated:
+            env.step(None)
+            continue
+        if max_cycles is not None and raw.engine.cycle >= max_cycles:
+            break
+        env.step(int(chosen[agent].act(observation, info)))
+    return record_of(raw.engine, total, seed)
+

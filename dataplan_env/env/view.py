@@ -1,0 +1,86 @@
+"""What a policy may know about the env besides its observation and info: the static description,
+the action vocabulary, durations and the shared-plan channel.  Never the human's true tasks."""
+
+from __future__ import annotations
+
+from dataplan_env.env.core import Engine
+from dataplan_env.household import Household
+from dataplan_env.plan_channel import SharedPlan
+
+
+class EnvView:
+    """A read-only handle for one agent's policy (``env.unwrapped.view(agent)``)."""
+
+    def __init__(self, engine: Engine, agent: str):
+        if agent not in engine.compiled.offset:
+            raise KeyError(f"unknown agent '{agent}'; agents: robot, human")
+        self._engine = engine
+        self.agent = agent
+
+    @property
+    def household(self) -> Household:
+        """The household the episode runs in (with a scenario's situation applied)."""
+        return self._engine.household
+
+    @property
+    def household_name(self) -> str:
+        return self._engine.household.name
+
+    @property
+    def setting(self) -> str:
+        return self._engine.config.setting
+
+    @property
+    def max_time(self) -> float:
+        """[s]"""
+        return self._engine.config.max_time
+
+    @property
+    def n_actions(self) -> int:
+        """Size of this agent's Discrete action space (wait included)."""
+        return 1 + self._engine.compiled.count[self.agent]
+
+    def action_index(self, name: str) -> int:
+        """The action index of a ground action name (``"pick robot egg fridge"``); ``"wait"`` is 0."""
+        return action_index(self._engine, self.agent, name)
+
+    def action_name(self, index: int) -> str:
+        return action_name(self._engine, self.agent, index)
+
+    def duration(self, index: int) -> float:
+        """[s] of an action index (0 for wait)."""
+        if index == 0:
+            return 0.0
+        c = self._engine.compiled
+        return float(c.duration[c.internal(self.agent, index)])
+
+    def fluents(self) -> tuple[str, ...]:
+        """The true facts now (the same list as ``info["facts"]``)."""
+        return self._engine.fluents()
+
+    @property
+    def shared_plan(self) -> SharedPlan | None:
+        return self._engine.shared_plan
+
+    def publish_plan(self, plan: SharedPlan) -> None:
+        self._engine.publish_plan(plan)
+
+
+def action_index(engine: Engine, agent: str, name: str) -> int:
+    key = name.strip().strip("()").lower()
+    if key == "wait":
+        return 0
+    names = engine.compiled.names[agent]
+    if key not in names:
+        actor = key.split(" ")[1] if " " in key else "?"
+        hint = f" (it is a {actor} action)" if actor in ("robot", "human") and actor != agent else ""
+        raise KeyError(f"'{name}' is not an action of {agent}{hint}; actions are 'wait' and ground actions "
+                       f"such as '{next(iter(names))}'")
+    return names[key]
+
+
+def action_name(engine: Engine, agent: str, index: int) -> str:
+    n = engine.compiled.count[agent]
+    if not 0 <= int(index) <= n:
+        raise IndexError(f"{agent} action index {index} out of range 0..{n} (0 = wait)")
+    return "wait" if index == 0 else engine.compiled.actions[engine.compiled.internal(agent, int(index))].name
