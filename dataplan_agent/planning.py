@@ -100,13 +100,14 @@ class JointPlan:
 
 
 # ------------------------------------------------------------------------------ cached per household
-_GROUNDINGS: dict[tuple[str, str, tuple[str, ...]], Grounding] = {}
-_OPERATORS: dict[tuple[str, str, tuple[str, ...], str, int], tuple[tuple[GroundOperator, ...], CostModel]] = {}
+# Keyed by the household's fingerprint: a scenario's situated household grounds differently.
+_GROUNDINGS: dict[tuple[str, tuple[str, ...]], Grounding] = {}
+_OPERATORS: dict[tuple[str, tuple[str, ...], str, int], tuple[tuple[GroundOperator, ...], CostModel]] = {}
 
 
 def grounding(household: Household, actors: tuple[str, ...]) -> Grounding:
     """The household grounded for ``actors``, once per process."""
-    key = (household.name, str(household.source), actors)
+    key = (household.fingerprint, actors)
     if key not in _GROUNDINGS:
         _GROUNDINGS[key] = ground(household, actors)
     return _GROUNDINGS[key]
@@ -115,7 +116,7 @@ def grounding(household: Household, actors: tuple[str, ...]) -> Grounding:
 def costed_operators(household: Household, actors: tuple[str, ...], setting: str, seed: int = 0
                      ) -> tuple[tuple[GroundOperator, ...], CostModel]:
     """The grounding's operators with integer costs for one speed setting, once per process."""
-    key = (household.name, str(household.source), actors, setting, seed)
+    key = (household.fingerprint, actors, setting, seed)
     if key not in _OPERATORS:
         model = cost_model_for(household, setting, seed)
         ops = tuple(GroundOperator(a.name, a.pre_pos, a.pre_neg, a.add, a.delete, model.tenths(a.schema, a.args))
@@ -331,8 +332,8 @@ def save_plan(plan: JointPlan, g: Grounding, state: frozenset[str], model: CostM
     (out / "plan.txt").write_text("\n".join(lines) + "\n")
 
 
-def plan_single_actor(household_name: str, fluents: Iterable[str], task_ids: Sequence[str], actor: str,
+def plan_single_actor(household: Household | str, fluents: Iterable[str], task_ids: Sequence[str], actor: str,
                       setting: str = "HFAS") -> list[str]:
     """For scripted humans: ``actor``'s own plan for its tasks, as ground action names (empty if none)."""
-    plan = plan_joint(household_name, task_ids, actors=(actor,), setting=setting, state=fluents)
+    plan = plan_joint(household, task_ids, actors=(actor,), setting=setting, state=fluents)
     return [s.action.name for s in plan.steps] if plan.solved else []

@@ -1,7 +1,8 @@
 """(state, goal tasks, actors present, speed setting) -> PDDL problem text, deterministically.
 
 The text is what ``--save`` writes next to the domain so any PDDL tool can check a plan; the fast
-path hands Fast Downward the same task already grounded (:func:`ground_task`), with the same costs.
+path (:mod:`dataplan_agent.planning`) hands Fast Downward the same task already grounded, with the
+same costs, as a SAS file.
 """
 
 from __future__ import annotations
@@ -9,18 +10,7 @@ from __future__ import annotations
 from collections.abc import Iterable
 
 from dataplan_env.costs import CostModel
-from dataplan_env.symbolic.ground import GroundAction, Grounding
-from dataplan_env.symbolic.task import GroundTask
-
-
-def action_tenths(model: CostModel) -> callable:  # type: ignore[valid-type]
-    def cost(action: GroundAction) -> int:
-        return model.tenths(action.schema, action.args)
-    return cost
-
-
-def ground_task(grounding: Grounding, state: Iterable[str], goal: Iterable[str], model: CostModel) -> GroundTask:
-    return grounding.task(state, goal, action_tenths(model))
+from dataplan_env.symbolic.ground import Grounding
 
 
 def _section(lines: list[str], indent: str = "    ") -> str:

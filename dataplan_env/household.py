@@ -9,10 +9,11 @@ and lists the valid choices, so a typo in a household file is a one-line fix.
 from __future__ import annotations
 
 import difflib
+import hashlib
 import tomllib
 from collections.abc import Iterable, Mapping
 from dataclasses import dataclass, field
-from functools import lru_cache
+from functools import cached_property, lru_cache
 from pathlib import Path
 from typing import Any
 
@@ -131,6 +132,11 @@ class Household:
     routines: tuple[Mapping[str, Any], ...] = ()
     scenarios: tuple[Mapping[str, Any], ...] = ()
     source: Path | None = None
+
+    @cached_property
+    def fingerprint(self) -> str:
+        """A digest of the whole description: two households plan alike iff fingerprints match."""
+        return hashlib.sha256(repr(self).encode()).hexdigest()[:16]
 
     def place(self, name: str) -> Place:
         for p in self.places:

@@ -25,9 +25,9 @@ from dataplan_agent.anticipation.prompts import (
     task_list_text,
 )
 from dataplan_agent.anticipation.scoring import overlap
-from dataplan_agent.anticipation.situation import Situation, apply_situation, situated_household
 from dataplan_env import paths
 from dataplan_env.household import HouseholdError, load_household
+from dataplan_env.situation import Situation, apply_situation, situated_household
 from dataplan_env.symbolic.facts import initial_fluents
 from dataplan_env.tasks.catalogue import instances
 

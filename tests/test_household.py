@@ -7,7 +7,6 @@ layout mistake in a household file shows up here with the offending entry named.
 from __future__ import annotations
 
 import copy
-import dataclasses
 import itertools
 import re
 import tomllib
@@ -26,6 +25,7 @@ from dataplan_env.household import (
     load_household,
     parse_household,
 )
+from dataplan_env.situation import situated_household
 from dataplan_env.tasks.catalogue import instances
 
 HOUSEHOLDS = ("household-1", "household-2")
@@ -393,19 +393,7 @@ SITUATION_KEYS = {"dirty", "uncharged", "leftover", "dirty_rooms", "unavailable"
 
 def situated(h: Household, situation: dict[str, list[str]]) -> Household:
     """The household with a scenario's ``situation`` applied (what the scenario's tasks may assume)."""
-    gone = set(situation.get("unavailable", ()))
-    ini = h.initial
-
-    def keep(names: tuple[str, ...], extra: str) -> tuple[str, ...]:
-        return tuple(n for n in dict.fromkeys(names + tuple(situation.get(extra, ()))) if n not in gone)
-
-    initial = dataclasses.replace(
-        ini, dirty=keep(ini.dirty, "dirty"), uncharged=keep(ini.uncharged, "uncharged"),
-        leftover=keep(ini.leftover, "leftover"), remaining=keep(ini.remaining, ""),
-        dusty=keep(ini.dusty, ""), dirty_rooms=keep(ini.dirty_rooms, "dirty_rooms"),
-        decorations={k: v for k, v in ini.decorations.items() if k not in gone})
-    items = tuple(i for i in h.items if i.name not in gone and i.inside not in gone)
-    return dataclasses.replace(h, items=items, initial=initial)
+    return situated_household(h, situation)
 
 
 def offered(h: Household) -> set[str]:

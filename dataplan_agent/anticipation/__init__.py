@@ -50,7 +50,6 @@ _EXPORTS = {
     ),
     "replay": ("RecordingStore", "ReplayAnticipator"),
     "scoring": ("Prediction", "ScoreMode", "score_per_respondent", "score_top4", "write_score_csvs"),
-    "situation": ("Situation", "apply_situation", "situated_household"),
 }
 _WHERE = {name: module for module, names in _EXPORTS.items() for name in names}
 
@@ -78,10 +77,8 @@ __all__ = [
     "ScoreMode",
     "ScoredTask",
     "SituatedPrompt",
-    "Situation",
     "TaskRef",
     "Timings",
-    "apply_situation",
     "build_prompt",
     "context_from_state",
     "default_recordings_dir",
@@ -94,7 +91,6 @@ __all__ = [
     "scene_json",
     "score_per_respondent",
     "score_top4",
-    "situated_household",
     "task_ref",
     "write_score_csvs",
 ]
@@ -114,6 +110,7 @@ def __dir__() -> list[str]:
 
 
 if TYPE_CHECKING:
+
     from .base import (
         API_KEY_ENV,
         DEFAULT_MODEL,
@@ -144,4 +141,3 @@ if TYPE_CHECKING:
     )
     from .replay import RecordingStore, ReplayAnticipator
     from .scoring import Prediction, ScoreMode, score_per_respondent, score_top4, write_score_csvs
-    from .situation import Situation, apply_situation, situated_household

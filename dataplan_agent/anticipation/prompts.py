@@ -33,6 +33,7 @@ from typing import Any
 
 from dataplan_env import paths
 from dataplan_env.household import Household, HouseholdError, _choices
+from dataplan_env.situation import Situation, apply_situation, situated_household
 from dataplan_env.symbolic.facts import fact, initial_fluents, split_fact
 from dataplan_env.tasks.catalogue import (
     TaskInstance,
@@ -44,7 +45,6 @@ from dataplan_env.tasks.catalogue import (
 )
 
 from .base import Prompt, check_k
-from .situation import Situation, apply_situation, situated_household
 
 __all__ = [
     "PROMPTING_MODES",

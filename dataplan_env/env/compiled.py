@@ -134,11 +134,11 @@ def compile_household(household: Household, grounding: Grounding, setting: str) 
 def compiled_for(household_name: str, setting: str,
                  situation: tuple[tuple[str, tuple[str, ...]], ...] = ()) -> Compiled:
     """Cached tables for a named household (with a scenario's situation applied, if any)."""
-    from dataplan_env.env.scenario import situated
+    from dataplan_env.situation import situated_household
 
     household = load_household(household_name)
     if situation:
-        household = situated(household, dict(situation))
+        household = situated_household(household, dict(situation))
         grounding = ground(household, AGENTS)
     else:
         grounding = grounding_for(household_name, AGENTS)

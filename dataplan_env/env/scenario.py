@@ -9,15 +9,12 @@
 
 from __future__ import annotations
 
-import dataclasses
 from collections.abc import Mapping
 from dataclasses import dataclass
 from typing import Any
 
 from dataplan_env.env.config import Interrupt
 from dataplan_env.household import Household, HouseholdError, _choices
-
-SITUATION_KEYS = ("dirty", "uncharged", "leftover", "dirty_rooms", "unavailable")
 
 
 @dataclass(frozen=True)
@@ -52,25 +49,3 @@ def scenario_setup(household: Household, scenario_id: str) -> ScenarioSetup:
 
 def _situation(s: Mapping[str, Any]) -> dict[str, tuple[str, ...]]:
     return {k: tuple(v) for k, v in dict(s.get("situation", {})).items()}
-
-
-def situated(household: Household, situation: Mapping[str, tuple[str, ...]]) -> Household:
-    """The household with a scenario's situation applied (unavailable items are removed)."""
-    unknown = set(situation) - set(SITUATION_KEYS)
-    if unknown:
-        raise HouseholdError(f"unknown situation keys {sorted(unknown)}; valid: {', '.join(SITUATION_KEYS)}")
-    if not situation:
-        return household
-    gone = set(situation.get("unavailable", ()))
-    ini = household.initial
-
-    def keep(names: tuple[str, ...], extra: str) -> tuple[str, ...]:
-        return tuple(n for n in dict.fromkeys(names + tuple(situation.get(extra, ()))) if n not in gone)
-
-    initial = dataclasses.replace(
-        ini, dirty=keep(ini.dirty, "dirty"), uncharged=keep(ini.uncharged, "uncharged"),
-        leftover=keep(ini.leftover, "leftover"), remaining=keep(ini.remaining, ""),
-        dusty=keep(ini.dusty, ""), dirty_rooms=keep(ini.dirty_rooms, "dirty_rooms"),
-        decorations={k: v for k, v in ini.decorations.items() if k not in gone})
-    items = tuple(i for i in household.items if i.name not in gone and i.inside not in gone)
-    return dataclasses.replace(household, items=items, initial=initial)

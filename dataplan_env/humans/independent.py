@@ -15,7 +15,9 @@ from typing import Any
 
 import numpy as np
 
-Planner = Callable[[str, Sequence[str], Sequence[str], str], list[str]]
+from dataplan_env.household import Household
+
+Planner = Callable[[Household, Sequence[str], Sequence[str], str], list[str]]  # (house, facts, tasks, actor)
 DEFAULT_PLANNER = "dataplan_agent.planning:plan_single_actor"
 
 
@@ -54,7 +56,7 @@ class IndependentHuman:
         self._planned_for = key
         self._tasks = info["tasks"]
         todo = [t for t in info["tasks"] if t not in info["completed_tasks"]] or list(info["tasks"])
-        args = (self._view.household_name, info["facts"], todo, self._view.agent)
+        args = (self._view.household, info["facts"], todo, self._view.agent)
         if self._default:
             plan = self.planner(*args, setting=self.setting or self._view.setting)  # type: ignore[call-arg]
         else:
