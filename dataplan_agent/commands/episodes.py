@@ -1,0 +1,94 @@
+"""`dataplan simulate` (open-loop plan execution with a scripted human) and `dataplan demo`
+(one DaTAPlan episode: anticipate offline -> plan jointly -> execute with the human in the env)."""
+
+from __future__ import annotations
+
+import argparse
+from typing import Any
+
+from dataplan_agent.commands.common import DEFAULT_HOUSEHOLD, emit
+
+
+def _interrupt(text: str) -> tuple[float, str, list[str]]:
+    """``"TIME:UTTERANCE"`` or ``"TIME:UTTERANCE:task1,task2"`` -> (seconds, utterance, new tasks)."""
+    parts = text.split(":", 2)
+    try:
+        when = float(parts[0])
+    except ValueError:
+        raise ValueError(f"--interrupt '{text}': expected TIME:UTTERANCE[:task,task], TIME in seconds") from None
+    if len(parts) < 2 or not parts[1].strip():
+        raise ValueError(f"--interrupt '{text}': the utterance is missing (TIME:UTTERANCE)")
+    tasks = [t for t in parts[2].split(",") if t] if len(parts) == 3 else []
+    return when, parts[1].strip(), tasks
+
+
+def cmd_simulate(args: argparse.Namespace) -> int:
+    from dataplan_agent.simulate import format_timeline, simulate
+
+    interrupts = [_interrupt(i) for i in args.interrupt]
+    if any(not tasks for _, _, tasks in interrupts):  # an utterance alone keeps the current tasks
+        interrupts = [(t, u, tasks or list(args.tasks)) for t, u, tasks in interrupts]
+    result = simulate(args.household, args.tasks, human=args.human, pickup_failures=args.pickup_failures,
+                      interrupts=interrupts, setting=args.setting, seed=args.seed)
+    if args.json:
+        emit({k: v for k, v in result.items() if k != "timeline"})
+    else:
+        print(format_timeline(result))
+    return 0 if result["success"] else 1
+
+
+def cmd_demo(args: argparse.Namespace) -> int:
+    """Anticipate the human's next tasks (offline), plan jointly for them, run the episode."""
+    import dataplan_env
+    from dataplan_agent.anticipation import build_prompt, make_anticipator, scenario_context
+    from dataplan_agent.open_loop import OpenLoopRobot
+    from dataplan_agent.simulate import format_timeline
+    from dataplan_env.env.runner import run_episode
+    from dataplan_env.household import load_household
+    from dataplan_env.humans import make_human
+
+    household = load_household(args.household)
+    scenario = args.scenario or next(s["id"] for s in household.scenarios if s["kind"] == "anticipation")
+    context = scenario_context(household, scenario)
+    anticipation = make_anticipator(household, "offline").anticipate(build_prompt(context, prompting="few-shot", k=4), 4)
+    predicted = [t.instance for t in anticipation.tasks]
+    print(f"{household.name}, scenario {scenario} at {context.time_of_day}: {context.description}")
+    print(f"anticipated ({anticipation.model}, {anticipation.status.value}): {', '.join(predicted)}")
+
+    env = dataplan_env.make(dataplan_env.env_id_for(household.name), scenario=scenario, setting=args.setting)
+    robot = OpenLoopRobot(predicted, objective=args.objective)
+    record = run_episode(env, {"robot": robot, "human": make_human("plan-following")}, seed=args.seed)
+    plan = robot.plan
+    print(f"joint plan: {plan.status.value}, {plan.length} actions, makespan {plan.makespan:.1f} s, sum of "
+          f"costs {plan.cost_s:.1f} s ({plan.timings['total_s']:.2f} s to plan, objective {args.objective})")
+    result: dict[str, Any] = record.as_dict()
+    print(format_timeline(result))
+    true_tasks = set(record.tasks)
+    print(f"the human's true tasks: {', '.join(record.tasks)}")
+    print(f"completed: {', '.join(record.completed_tasks) or 'none'}; anticipated {len(true_tasks & set(predicted))}"
+          f" of {len(true_tasks)} true tasks")
+    return 0 if plan.solved else 1
+
+
+def register(sub: Any) -> None:
+    s = sub.add_parser("simulate", help="plan jointly, run the episode with a scripted human, print it")
+    s.add_argument("--household", default=DEFAULT_HOUSEHOLD)
+    s.add_argument("--tasks", nargs="+", required=True, help="instance ids or free text")
+    s.add_argument("--human", default="plan-following",
+                   choices=("plan-following", "random", "idle", "independent"))
+    s.add_argument("--pickup-failures", type=int, default=0, metavar="K",
+                   help="the human's first K pick-up attempts fail")
+    s.add_argument("--interrupt", action="append", default=[], metavar="TIME:UTTERANCE[:TASKS]",
+                   help="a preference change at TIME seconds; TASKS (comma-separated ids) become the human's")
+    s.add_argument("--setting", choices=("HFAS", "AFHS"), default="HFAS")
+    s.add_argument("--seed", type=int, default=0)
+    s.add_argument("--json", action="store_true")
+    s.set_defaults(func=cmd_simulate)
+
+    d = sub.add_parser("demo", help="one DaTAPlan episode: anticipate (offline), plan jointly, collaborate")
+    d.add_argument("--household", default=DEFAULT_HOUSEHOLD)
+    d.add_argument("--scenario", help="an anticipation scenario id (default: the household's first)")
+    d.add_argument("--setting", choices=("HFAS", "AFHS"), default="HFAS")
+    d.add_argument("--objective", choices=("cost", "makespan"), default="makespan")
+    d.add_argument("--seed", type=int, default=0)
+    d.set_defaults(func=cmd_demo)

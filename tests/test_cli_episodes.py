@@ -1,0 +1,63 @@
+"""`dataplan simulate` and `dataplan demo` end to end (Fast Downward, the env, the offline anticipator)."""
+
+from __future__ import annotations
+
+import json
+
+import pytest
+
+from dataplan_agent.cli import main
+
+
+def run(capsys, *argv: str) -> tuple[int, str, str]:
+    code = main(list(argv))
+    out, err = capsys.readouterr()
+    return code, out, err
+
+
+def test_simulate_json_keys_and_collaboration(capsys) -> None:
+    code, out, _ = run(capsys, "simulate", "--tasks", "prepare_food/breakfast/boiled_eggs", "serve_drink/juice",
+                       "--json")
+    result = json.loads(out)
+    assert code == 0
+    assert set(result) == {"success", "makespan", "sum_cost", "both_busy_s", "human_pickups", "pickup_failures",
+                           "events"}
+    assert result["success"] and result["both_busy_s"] > 0
+    assert result["makespan"] < result["sum_cost"]
+
+
+@pytest.mark.parametrize("k", [1, 2])
+def test_pickup_failures_flag(capsys, k: int) -> None:
+    code, out, _ = run(capsys, "simulate", "--tasks", "serve_drink/juice", "prepare_office_bag",
+                       "--pickup-failures", str(k), "--seed", "3", "--json")
+    result = json.loads(out)
+    assert result["pickup_failures"] == k
+    assert sum(e["type"] == "pickup_failed" for e in result["events"]) == k
+    assert result["human_pickups"] >= k
+    again = json.loads(run(capsys, "simulate", "--tasks", "serve_drink/juice", "prepare_office_bag",
+                           "--pickup-failures", str(k), "--seed", "3", "--json")[1])
+    assert again == result  # reproducible for a seed
+    assert code in (0, 1)
+
+
+def test_interrupt_emits_utterance(capsys) -> None:
+    code, out, _ = run(capsys, "simulate", "--tasks", "serve_drink/juice", "--interrupt",
+                       "5:Guests are coming over:decorate", "--json")
+    result = json.loads(out)
+    said = [e for e in result["events"] if e.get("text") == "Guests are coming over"]
+    assert said and said[0]["time"] == pytest.approx(5.0)
+    assert not result["success"]  # the open-loop robot never learns the new task
+    assert code == 1
+
+
+def test_bad_interrupt_is_a_clear_error(capsys) -> None:
+    code, _, err = run(capsys, "simulate", "--tasks", "serve_drink/juice", "--interrupt", "soon:hello")
+    assert code == 2 and "TIME:UTTERANCE" in err
+
+
+def test_demo_runs_a_datplan_episode(capsys) -> None:
+    code, out, _ = run(capsys, "demo")
+    assert code == 0
+    assert "anticipated (offline, ok):" in out
+    assert "joint plan: solved" in out
+    assert "success True" in out
