@@ -29,10 +29,13 @@ def main(argv: Sequence[str] | None = None) -> int:
     except BrokenPipeError:  # `dataplan scenarios | head`: the reader left; not an error of ours
         sys.stderr.close()
         return 0
-    except (HouseholdError, ValueError, KeyError, FileNotFoundError) as exc:
+    except (HouseholdError, ValueError, KeyError, OSError) as exc:
         message = exc.args[0] if isinstance(exc, KeyError) and exc.args else exc
         print(f"dataplan: error: {message}", file=sys.stderr)
         return 2
+    except RuntimeError as exc:  # a missing tool (Fast Downward not installed), with its install hint
+        print(f"dataplan: error: {exc}", file=sys.stderr)
+        return 3
 
 
 if __name__ == "__main__":

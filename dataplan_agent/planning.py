@@ -27,7 +27,7 @@ from dataplan_env.household import Household, load_household
 from dataplan_env.plan_channel import PlanStep, SharedPlan
 from dataplan_env.symbolic.facts import initial_fluents, split_fact
 from dataplan_env.symbolic.ground import GroundAction, Grounding, ground
-from dataplan_env.symbolic.replay import ReplayResult, replay
+from dataplan_env.symbolic.replay import ReplayResult, eliminate_redundant, replay
 from dataplan_env.symbolic.task import GroundOperator, GroundTask
 from dataplan_env.tasks import Goal, TaskError, TaskInstance, goal_for, instance_by_id
 from dataplan_env.tasks.resolve import resolve
@@ -102,7 +102,7 @@ class JointPlan:
 # ------------------------------------------------------------------------------ cached per household
 # Keyed by the household's fingerprint: a scenario's situated household grounds differently.
 _GROUNDINGS: dict[tuple[str, tuple[str, ...]], Grounding] = {}
-_OPERATORS: dict[tuple[str, tuple[str, ...], str, int], tuple[tuple[GroundOperator, ...], CostModel]] = {}
+_OPERATORS: dict[tuple[str, tuple[str, ...], str], tuple[tuple[GroundOperator, ...], CostModel]] = {}
 
 
 def grounding(household: Household, actors: tuple[str, ...]) -> Grounding:
@@ -113,24 +113,25 @@ def grounding(household: Household, actors: tuple[str, ...]) -> Grounding:
     return _GROUNDINGS[key]
 
 
-def costed_operators(household: Household, actors: tuple[str, ...], setting: str, seed: int = 0
+def costed_operators(household: Household, actors: tuple[str, ...], setting: str
                      ) -> tuple[tuple[GroundOperator, ...], CostModel]:
     """The grounding's operators with integer costs for one speed setting, once per process."""
-    key = (household.fingerprint, actors, setting, seed)
+    key = (household.fingerprint, actors, setting)
     if key not in _OPERATORS:
-        model = cost_model_for(household, setting, seed)
+        model = cost_model_for(household, setting)  # the env uses the same (geometry seed 0)
         ops = tuple(GroundOperator(a.name, a.pre_pos, a.pre_neg, a.add, a.delete, model.tenths(a.schema, a.args))
                     for a in grounding(household, actors).actions)
         _OPERATORS[key] = (ops, model)
     return _OPERATORS[key]
 
 
-def cost_model(household: Household, actors: tuple[str, ...], setting: str, seed: int = 0) -> CostModel:
+def cost_model(household: Household, actors: tuple[str, ...], setting: str) -> CostModel:
     """The cost model :func:`plan_joint` uses for these actors and setting."""
-    return costed_operators(household, actors, setting, seed)[1]
+    return costed_operators(household, actors, setting)[1]
 
 
-def _resolve_tasks(household: Household, tasks: Iterable[str | TaskInstance]) -> tuple[TaskInstance, ...]:
+def resolve_tasks(household: Household, tasks: Iterable[str | TaskInstance]) -> tuple[TaskInstance, ...]:
+    """Instance ids, family ids (their default) or free text -> task instances; unknown text raises."""
     out = []
     for t in tasks:
         if isinstance(t, TaskInstance):
@@ -176,7 +177,7 @@ def _unreachable(g: Grounding, init: frozenset[int], goal: Sequence[int]) -> lis
 def plan_joint(household: Household | str, tasks: Iterable[str | TaskInstance], *,
                actors: Sequence[str] = ("robot", "human"), setting: str = "HFAS",
                state: Iterable[str] | None = None, starts: dict[str, str] | None = None,
-               alias: str = "lama-first", time_limit_s: float = 10.0, seed: int = 0,
+               alias: str = "lama-first", time_limit_s: float = 10.0,
                objective: str = "cost", planner: FastDownward | None = None,
                save_dir: Path | None = None) -> JointPlan:
     """Plan for ``tasks`` from ``state`` (fluent atoms; default: the household's initial state).
@@ -199,9 +200,9 @@ def plan_joint(household: Household | str, tasks: Iterable[str | TaskInstance], 
         raise ValueError(f"unknown planner alias '{alias}'; valid: {', '.join(ALIASES)}")
     if objective not in OBJECTIVES:
         raise ValueError(f"unknown objective '{objective}'; valid: {', '.join(OBJECTIVES)}")
-    instances = _resolve_tasks(household, tasks)
+    instances = resolve_tasks(household, tasks)
     g = grounding(household, actors)
-    ops, model = costed_operators(household, actors, setting, seed)
+    ops, model = costed_operators(household, actors, setting)
 
     fluents = _restrict(initial_fluents(household, actors, starts) if state is None else state, actors)
     goal = goal_for(household, instances, fluents)
@@ -213,14 +214,17 @@ def plan_joint(household: Household | str, tasks: Iterable[str | TaskInstance], 
     task = GroundTask(g.facts, g.state_of(fluents), tuple(g.fact_id(f) for f in goal.facts), (), ops)
 
     def finish(status: PlanStatus, steps: tuple[GroundAction, ...], message: str, result: PlanResult | None,
-               translate_s: float) -> JointPlan:
+               translate_s: float, search_s: float | None = None) -> JointPlan:
+        if status is PlanStatus.SOLVED and replay(g, task.init, steps, task.goal_pos).valid:
+            steps = eliminate_redundant(task.init, steps, task.goal_pos)
         durations = [model.seconds(a.schema, a.args) for a in steps]
         sched = schedule(steps, durations, g.is_place)
         check = replay(g, task.init, steps, task.goal_pos) if status is PlanStatus.SOLVED else None
         if check is not None and not check.valid:
             status, message = PlanStatus.ERROR, f"the planner's plan does not validate: {check.failure}"
-        timings = {"translate_s": translate_s, "search_s": result.search_s if result else 0.0,
-                   "total_s": time.perf_counter() - t0}
+        if search_s is None:
+            search_s = result.search_s if result else 0.0
+        timings = {"translate_s": translate_s, "search_s": search_s, "total_s": time.perf_counter() - t0}
         return JointPlan(status, household.name, instances, actors, setting, goal, sched.steps, len(ops),
                          timings, message, check, result)
 
@@ -236,10 +240,14 @@ def plan_joint(household: Household | str, tasks: Iterable[str | TaskInstance], 
     steps = tuple(g.action(name) for name in result.steps) if result.solved else ()
     plan = finish(result.status, steps, result.message, result, translate_s)
     if objective == "makespan" and len(actors) == 2:
-        best = _best_split(household, instances, goal, fluents, setting, seed, alias, time_limit_s, planner)
+        deadline = t0 + time_limit_s  # one budget for all the split searches
+        best, split_search_s = _best_split(household, instances, goal, fluents, setting, alias, deadline, planner)
+        search_s = result.search_s + split_search_s
         if best is not None and (not plan.solved or _makespan(best, model, g) < plan.makespan - 1e-9):
             steps, label = best
-            plan = finish(PlanStatus.SOLVED, steps, f"objective makespan: {label}", None, translate_s)
+            plan = finish(PlanStatus.SOLVED, steps, f"objective makespan: {label}", result, translate_s, search_s)
+        else:
+            plan = finish(plan.status, steps, plan.message, result, translate_s, search_s)
     if save_dir is not None:
         save_plan(plan, g, fluents, model, Path(save_dir))
     return plan
@@ -251,40 +259,43 @@ def _makespan(candidate: tuple[tuple[GroundAction, ...], str], model: CostModel,
 
 
 def _plan_alone(household: Household, actor: str, fluents: frozenset[str], literals: Sequence[str],
-                setting: str, seed: int, alias: str, time_limit_s: float, planner: FastDownward
-                ) -> tuple[GroundAction, ...] | None:
-    """One actor's plan for ``literals`` from ``fluents`` (None when it has none)."""
+                setting: str, alias: str, deadline: float, planner: FastDownward
+                ) -> tuple[tuple[GroundAction, ...] | None, float]:
+    """One actor's plan for ``literals`` from ``fluents`` (None when it has none), and the search time."""
     g1 = grounding(household, (actor,))
-    if any(f not in g1.index for f in literals):
-        return None
-    ops1, _ = costed_operators(household, (actor,), setting, seed)
+    remaining = deadline - time.perf_counter()
+    if any(f not in g1.index for f in literals) or remaining <= 0.05:
+        return None, 0.0
+    ops1, _ = costed_operators(household, (actor,), setting)
     init = g1.state_of(_restrict(fluents, (actor,)))
     goal = tuple(g1.index[f] for f in literals)
     if all(f in init for f in goal):
-        return ()
+        return (), 0.0
     result = planner.plan_sas(write_sas(GroundTask(g1.facts, init, goal, (), ops1)), alias=alias,
-                              time_limit_s=time_limit_s)
-    return tuple(g1.action(n) for n in result.steps) if result.solved else None
+                              time_limit_s=remaining)
+    return (tuple(g1.action(n) for n in result.steps) if result.solved else None), result.search_s
 
 
 def _best_split(household: Household, instances: tuple[TaskInstance, ...], goal: Goal, fluents: frozenset[str],
-                setting: str, seed: int, alias: str, time_limit_s: float, planner: FastDownward
-                ) -> tuple[tuple[GroundAction, ...], str] | None:
-    """The shortest-makespan valid plan over task splits between the actors (see ``plan_joint``)."""
+                setting: str, alias: str, deadline: float, planner: FastDownward
+                ) -> tuple[tuple[tuple[GroundAction, ...], str] | None, float]:
+    """The shortest-makespan valid plan over task splits between the actors (see ``plan_joint``),
+    and the total search time of the planner calls it made (all within one ``deadline``)."""
     g = grounding(household, ("robot", "human"))
-    _ops, model = costed_operators(household, ("robot", "human"), setting, seed)
+    _ops, model = costed_operators(household, ("robot", "human"), setting)
     per_task = dict(goal.per_task)
     init = g.state_of(fluents)
     goal_ids = tuple(g.index[f] for f in goal.facts)
     best: tuple[float, tuple[GroundAction, ...], str] | None = None
+    searched = 0.0
     n = len(instances)
     for mask in range(1, 2 ** n - 1):  # every split with work for both actors
         share = {"human": [t for i, t in enumerate(instances) if mask >> i & 1],
                  "robot": [t for i, t in enumerate(instances) if not mask >> i & 1]}
         for first, second in (("robot", "human"), ("human", "robot")):
             lits_first = list(dict.fromkeys(f for t in share[first] for f in per_task[t.instance]))
-            steps1 = _plan_alone(household, first, fluents, lits_first, setting, seed, alias, time_limit_s,
-                                 planner)
+            steps1, spent = _plan_alone(household, first, fluents, lits_first, setting, alias, deadline, planner)
+            searched += spent
             if steps1 is None:
                 continue
             joint1 = tuple(g.action(a.name) for a in steps1)
@@ -292,8 +303,8 @@ def _best_split(household: Household, instances: tuple[TaskInstance, ...], goal:
             if not check1.valid:
                 continue
             middle = frozenset(g.facts[f] for f in check1.final_state)
-            steps2 = _plan_alone(household, second, middle, goal.facts, setting, seed, alias, time_limit_s,
-                                 planner)
+            steps2, spent = _plan_alone(household, second, middle, goal.facts, setting, alias, deadline, planner)
+            searched += spent
             if steps2 is None:
                 continue
             steps = joint1 + tuple(g.action(a.name) for a in steps2)
@@ -303,7 +314,7 @@ def _best_split(household: Household, instances: tuple[TaskInstance, ...], goal:
             if best is None or span < best[0] - 1e-9:
                 label = "; ".join(f"{a}: {', '.join(t.instance for t in share[a])}" for a in ("robot", "human"))
                 best = (span, steps, f"{label} ({first} planned first)")
-    return None if best is None else (best[1], best[2])
+    return (None if best is None else (best[1], best[2])), searched
 
 
 def _unsolvable(household: Household, instances: tuple[TaskInstance, ...], actors: tuple[str, ...],

@@ -24,9 +24,12 @@ def simulate(household: str, tasks: Sequence[str], human: Any = "plan-following"
     Times in seconds; ``makespan`` is None when the goal was not reached.
     """
     import dataplan_env
+    from dataplan_agent.planning import resolve_tasks
     from dataplan_env.env.runner import run_episode
+    from dataplan_env.household import load_household
     from dataplan_env.humans import make_human
 
+    tasks = [t.instance for t in resolve_tasks(load_household(household), tasks)]  # free text allowed
     env = dataplan_env.make(dataplan_env.env_id_for(household), tasks=list(tasks), setting=setting,
                             pickup_failures=pickup_failures, interrupts=list(interrupts), max_time=max_time)
     robot = OpenLoopRobot(tasks)

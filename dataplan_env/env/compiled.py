@@ -13,7 +13,7 @@ per-step work is proportional to the facts that changed, not to the number of ac
 from __future__ import annotations
 
 from collections.abc import Mapping
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from functools import lru_cache
 
 import numpy as np
@@ -53,6 +53,8 @@ class Compiled:
     pickup: np.ndarray  # bool per internal action
     names: Mapping[str, Mapping[str, int]]  # agent -> ground action name -> agent action index (>= 1)
     fact_names: np.ndarray  # the grounding's facts as an object array (fast boolean indexing)
+    writers: tuple[np.ndarray, ...] = ()  # per fact: internal actions adding or deleting it
+    _interference: dict[tuple[int, str], np.ndarray] = field(default_factory=dict, repr=False)
 
     @property
     def n_facts(self) -> int:
@@ -67,6 +69,29 @@ class Compiled:
         unsat = np.bincount(self.pos_owner[~truth[self.pos_flat]], minlength=n)
         unsat += np.bincount(self.neg_owner[truth[self.neg_flat]], minlength=n)
         return unsat.astype(np.int32)
+
+    def interference(self, running: int, agent: str) -> np.ndarray:
+        """``agent``'s actions (0-based local indices) that may not start while ``running`` runs.
+
+        Effects apply at the end, so an action that would change a fact the running one needs or
+        changes, or that needs a fact the running one will change, would make the outcome depend on
+        timing (closing the fridge while the other actor takes the egg out of it).
+        """
+        key = (running, agent)
+        cached = self._interference.get(key)
+        if cached is None:
+            r = self.actions[running]
+            reads, writes = set(r.pre_pos) | set(r.pre_neg), set(r.add) | set(r.delete)
+            users: set[int] = set()
+            for f in reads | writes:
+                users.update(self.writers[f].tolist())
+            for f in writes:
+                users.update(self.pos_users[f].tolist())
+                users.update(self.neg_users[f].tolist())
+            lo, n = self.offset[agent], self.count[agent]
+            cached = np.asarray(sorted(u - lo for u in users if lo <= u < lo + n), dtype=np.intp)
+            self._interference[key] = cached
+        return cached
 
     def conflict(self, i: int, j: int) -> bool:
         """Two actions that may not start together: shared locks, or one changes what the other uses."""
@@ -102,6 +127,12 @@ def compile_household(household: Household, grounding: Grounding, setting: str) 
             neg_f.append(f)
             neg_a.append(n)
 
+    wr_f, wr_a = [], []
+    for n, a in enumerate(actions):
+        for f in dict.fromkeys(a.add + a.delete):
+            wr_f.append(f)
+            wr_a.append(n)
+
     objects = tuple(sorted({o for a in actions for o in lockable_objects(a, grounding.is_place)}))
     object_id = {o: n for n, o in enumerate(objects)}
     locks = tuple(tuple(sorted(object_id[o] for o in lockable_objects(a, grounding.is_place))) for a in actions)
@@ -126,7 +157,7 @@ def compile_household(household: Household, grounding: Grounding, setting: str) 
         objects=objects, lock_users=lock_users, schemas=schemas,
         schema_id=np.array([schema_index[a.schema] for a in actions], dtype=np.intp),
         pickup=np.array([a.schema in PICKUP_SCHEMAS for a in actions], dtype=bool), names=names,
-        fact_names=np.array(grounding.facts, dtype=object),
+        fact_names=np.array(grounding.facts, dtype=object), writers=_users(wr_f, wr_a, n_facts),
     )
 
 

@@ -48,9 +48,9 @@ class Interrupt:
             if unknown:
                 raise ValueError(f"unknown interrupt keys {sorted(unknown)}; valid: time_s, utterance, tasks")
             return cls(value.get("time_s", value.get("time")), value.get("utterance"),  # type: ignore[arg-type]
-                       tuple(value.get("tasks", ())))
+                       value.get("tasks", ()))
         if isinstance(value, tuple | list) and len(value) == 3:
-            return cls(value[0], value[1], tuple(value[2]))
+            return cls(value[0], value[1], value[2])  # a bare string for tasks is rejected, not split
         raise ValueError(f"an interrupt is (time_s, utterance, [task ids]), got {value!r}")
 
 

@@ -1,11 +1,13 @@
 """The symbolic household on an event clock: a pure engine, free of PettingZoo and Gymnasium.
 
 One *cycle* is one event.  At the start of a cycle each actor's mask is computed from the current
-state (preconditions hold now, no object locked by the other actor; a busy actor may only ``wait``).
+state (preconditions hold now, no object locked by the other actor, nothing that would change what
+the other actor's running action needs or changes; a busy actor may only ``wait``).
 Both actors then choose (robot first), the chosen actions start at the current time ``t`` (if the
 human's conflicts with the robot's new action, the robot's wins and the human's becomes a wait with
 a ``conflict`` event), and the clock jumps to the next completion (or interrupt, or ``max_time``;
-``wait_s`` if nothing runs).  Every action ending then applies its effects (delete, then add; robot
+``wait_s`` if nothing runs; straight to the next interrupt when nothing runs and every task is
+done).  Every action ending then applies its effects (delete, then add; robot
 before human on ties) and releases its locks, due interrupts fire, and goal tasks are checked.
 
 Because the state changes only at the end of a cycle, the parallel API is exact, and plan-following
@@ -170,9 +172,12 @@ class Engine:
         for r in self.running.values():
             if r is not None and r.end < nxt:
                 nxt = r.end
+        pending = self._next_interrupt < len(self.config.interrupts)
         if nxt == np.inf:
-            nxt = t + self.config.wait_s
-        if self._next_interrupt < len(self.config.interrupts):
+            # nothing runs: tick, or, when every task is done, jump to the human's next change of mind
+            nxt = self.config.interrupts[self._next_interrupt].time_s if pending and self.all_done \
+                else t + self.config.wait_s
+        if pending:
             nxt = min(nxt, self.config.interrupts[self._next_interrupt].time_s)
         nxt = min(nxt, self.config.max_time)
         self.t = nxt
@@ -186,7 +191,8 @@ class Engine:
         if self._goal_dirty:
             reward += self._check_tasks()
         self.cycle += 1
-        terminated = self.all_done
+        # the episode ends when the human's tasks are done and the human will not change them again
+        terminated = self.all_done and self._next_interrupt >= len(self.config.interrupts)
         truncated = not terminated and (nxt >= self.config.max_time or (
             self.config.max_cycles is not None and self.cycle >= self.config.max_cycles))
         if terminated and self.goal_time is None:
@@ -347,6 +353,7 @@ class Engine:
                     users = self._lock_masks[agent]
                     for obj in locks[ro.action]:
                         m[users[obj]] = False
+                    m[self.compiled.interference(ro.action, agent) + 1] = False
                 self._mask[agent] = m
             else:
                 current[agent] = self._action_names[r.action]

@@ -41,7 +41,11 @@ def scenario_setup(household: Household, scenario_id: str) -> ScenarioSetup:
     s = scenarios[scenario_id]
     if s.get("kind") == "preference-change":
         base = scenarios[s["after"]]
-        delay = max(0, _minutes(s["time_of_day"]) - _minutes(base["time_of_day"])) * 60.0
+        delay = (_minutes(s["time_of_day"]) - _minutes(base["time_of_day"])) * 60.0
+        if delay < 0:
+            raise HouseholdError(f"{household.name}: preference change '{scenario_id}' at {s['time_of_day']} "
+                                 f"comes before the scenario it interrupts ('{s['after']}' at "
+                                 f"{base['time_of_day']}); fix one of the times")
         interrupt = Interrupt(delay, s["utterance"], tuple(s["expected"]))
         return ScenarioSetup(scenario_id, _situation(base), tuple(base["expected"]), (interrupt,))
     return ScenarioSetup(scenario_id, _situation(s), tuple(s["expected"]), ())

@@ -43,3 +43,27 @@ def replay(grounding: Grounding, init: frozenset[int], steps: Sequence[GroundAct
     if unmet:
         return ReplayResult(False, len(steps), state, f"goal not reached: {', '.join(unmet)} false at the end")
     return ReplayResult(True, len(steps), state, None)
+
+
+def eliminate_redundant(init: frozenset[int], steps: Sequence[GroundAction], goal: Iterable[int]
+                        ) -> tuple[GroundAction, ...]:
+    """Greedy action elimination (Nakhost & Mueller 2010): drop a step and every later step that is no
+    longer applicable; keep the shorter plan when the goal still holds.  Satisficing planners leave
+    detours (a last walk back to the charger); this removes them without changing what is achieved.
+    """
+    goal = tuple(goal)
+    plan = list(steps)
+    prefix_state = init
+    i = 0
+    while i < len(plan):
+        state, kept = prefix_state, []
+        for action in plan[i + 1:]:
+            if applicable(action, state):
+                state = apply(action, state)
+                kept.append(action)
+        if all(g in state for g in goal):
+            plan = plan[:i] + kept  # step i (and the steps that needed it) were not needed
+        else:
+            prefix_state = apply(plan[i], prefix_state)
+            i += 1
+    return tuple(plan)

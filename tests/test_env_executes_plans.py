@@ -1,0 +1,61 @@
+"""Contract 1 in the env itself: every joint plan executes action by action and reaches its goal,
+with the plan-following human and the open-loop robot, at exactly the schedule's makespan."""
+
+from __future__ import annotations
+
+import random
+
+import pytest
+
+import dataplan_env
+from dataplan_agent.open_loop import OpenLoopRobot
+from dataplan_env.env.runner import run_episode
+from dataplan_env.household import load_household
+from dataplan_env.humans import make_human
+from dataplan_env.tasks import default_instance, family_ids, instances
+
+
+def _episode(household: str, tasks: list[str], setting: str = "HFAS", **kw):
+    env = dataplan_env.make(dataplan_env.env_id_for(household), tasks=tasks, setting=setting, **kw)
+    robot = OpenLoopRobot(tasks)
+    record = run_episode(env, {"robot": robot, "human": make_human("plan-following")}, seed=0)
+    return robot.plan, record
+
+
+@pytest.mark.parametrize("household", ["household-1", "household-2"])
+@pytest.mark.parametrize("family", family_ids())
+def test_every_family_plan_runs_in_the_env(household: str, family: str) -> None:
+    task = default_instance(load_household(household), family).instance
+    plan, record = _episode(household, [task])
+    assert plan.solved, plan.message
+    assert record.success, record.events
+    assert record.makespan == pytest.approx(plan.schedule.makespan, abs=1e-6)
+    assert [e.action for e in sorted(record.timeline, key=lambda e: (e.start, e.actor))] == [
+        s.action.name for s in sorted(plan.steps, key=lambda s: (s.start, s.actor))]
+
+
+@pytest.mark.parametrize("seed", range(6))
+def test_random_multi_task_goals_run_at_the_planned_makespan(seed: int) -> None:
+    rng = random.Random(seed)
+    household = ("household-1", "household-2")[seed % 2]
+    offered = [t.instance for t in instances(load_household(household))]
+    tasks = rng.sample(offered, 3)
+    setting = ("HFAS", "AFHS")[seed // 2 % 2]
+    plan, record = _episode(household, tasks, setting)
+    if not plan.solved:  # a few random combinations contradict each other; those are reported, not run
+        assert plan.status.value in ("unsolvable", "timeout"), plan.message
+        return
+    assert record.success
+    assert record.makespan == pytest.approx(plan.schedule.makespan, abs=1e-6)
+
+
+def test_scenario_interrupt_fires_after_the_first_tasks_are_done() -> None:
+    """A preference change scheduled after the robot's tasks are finished still happens."""
+    env = dataplan_env.make("household-v0", tasks=["serve_drink/juice"],
+                            interrupts=[(900.0, "Guests are coming over", ["decorate"])])
+    record = run_episode(env, {"robot": OpenLoopRobot(["serve_drink/juice"]),
+                               "human": make_human("plan-following")}, seed=0)
+    said = [e for e in record.events if e["type"] == "utterance"]
+    assert [e["time"] for e in said] == [900.0]
+    assert record.tasks == ("decorate",)  # the human's true tasks changed
+    assert not record.success  # the open-loop robot never learns about the decorations
