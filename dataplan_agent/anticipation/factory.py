@@ -50,6 +50,7 @@ def make_anticipator(
     config: ClaudeConfig | None = None,
     api_key: str | None = None,
     cycle: bool = False,
+    fallback: bool = True,
 ) -> Anticipator:
     """The anticipator called ``llm`` for ``household`` (tasks resolve against its catalogue).
 
@@ -61,6 +62,9 @@ def make_anticipator(
         config: Claude request settings (base URL, timeouts, retries).
         api_key: an explicit key (tests); otherwise ``$ANTHROPIC_API_KEY`` is read.
         cycle: replay wraps around when a prompt has fewer recordings than calls.
+        fallback: wrap ``claude`` in a fallback to the offline anticipator (interactive use); the
+            benchmarks pass ``False`` so that an unavailable model counts as errors, not as offline
+            answers.
     """
     if llm not in LLM_CHOICES:
         raise ValueError(f"unknown anticipator '{llm}'.{_choices(llm, LLM_CHOICES)}")
@@ -72,4 +76,4 @@ def make_anticipator(
     if llm == "replay":
         return ReplayAnticipator(store, resolve, model=config.model if config else model, cycle=cycle)
     claude = ClaudeAnticipator(resolve, config or ClaudeConfig(model=model), api_key=api_key, recorder=store)
-    return FallbackAnticipator(claude, offline)
+    return FallbackAnticipator(claude, offline) if fallback else claude

@@ -145,13 +145,8 @@ def cmd_anticipate(args: argparse.Namespace) -> int:
 
 # ------------------------------------------------------------------------------------ bench h1
 def _load_h1() -> Any:
-    try:
-        from benchmarks import h1
-    except ImportError as exc:
-        raise FileNotFoundError(
-            "`dataplan bench` needs the repository's benchmarks/ folder: run it from a "
-            f"checkout installed with `pip install -e .` ({exc})"
-        ) from exc
+    from dataplan_agent.bench import h1
+
     return h1
 
 
@@ -210,6 +205,11 @@ def cmd_bench_h1(args: argparse.Namespace) -> int:
     else:
         print(h1.format_summary(run.reports, by_household, title=title))
         print(f"wrote {', '.join(str(p) for p in run.paths)}")
+    failed = [t for t in getattr(run, "trials", ()) if t.status == "error"]
+    if failed:
+        print(f"dataplan: {len(failed)} anticipation call(s) failed (status error, see trials.csv); "
+              "they count as zero overlap", file=sys.stderr)
+        return 1
     return 0
 
 

@@ -1,0 +1,1 @@
+"""Benchmark libraries behind ``dataplan bench``; ``benchmarks/*.py`` are thin scripts over them."""
