@@ -82,7 +82,7 @@ class CostModel:
                 seconds *= float(factors["heavy"][actor])
         if schema in factors["priority"]["actions"]:
             seconds *= float(factors["priority"][actor])
-        if schema in ("vacuum", "mop"):
+        if schema in factors["cleaning"]["actions"]:
             room = next(r for r in self.household.rooms if r.name == subject)
             x0, y0, x1, y1 = room.bounds
             seconds *= (x1 - x0) * (y1 - y0) / float(factors["cleaning"]["reference_area"])

@@ -23,11 +23,12 @@ ACTORS = ("robot", "human")
 FACINGS = ("north", "south", "east", "west")
 ITEM_TYPES = (
     "food", "fruit", "vegetable", "drink", "clothes", "electronics", "medicine", "tool", "decoration",
-    "stationery",
+    "stationery", "plant",
 )
 OBJECT_PROPS = (
-    "boilable", "fryable", "toastable", "bakeable", "sliceable", "rinsable", "pourable", "brewable",
-    "fragile", "heavy", "fixed", "vacuum-cleaner", "mop-tool", "duster", "extinguisher",
+    "boilable", "fryable", "toastable", "bakeable", "sliceable", "peelable", "rinsable", "pourable", "brewable",
+    "steepable", "candle", "fragile", "heavy", "fixed", "vacuum-cleaner", "mop-tool", "broom", "cloth", "duster",
+    "extinguisher", "lighter", "cling-film",
 )
 ROOM_NAMES = ("kitchen", "livingroom", "bathroom", "storeroom")
 
@@ -383,10 +384,13 @@ def parse_household(data: Mapping[str, Any], source: str = "<household>", path: 
         raise r.fail("[initial] decorations", "must be a table { decoration = \"place\" }")
     decorations = dict(ini.get("decorations", {}))
     for deco, target in decorations.items():
-        r.choice(deco, [i.name for i in items if i.type == "decoration"], "[initial] decorations", "decoration")
+        # decorations, and vases (containers) to arrange the flowers in
+        r.choice(deco, [i.name for i in items if i.type == "decoration" or "vase" in i.flags],
+                 "[initial] decorations", "decoration")
         r.choice(target, place_names, "[initial] decorations", "place")
-        if "decoration" not in place_by_name[target].accepts:
-            raise r.fail("[initial] decorations", f"'{target}' does not accept decorations")
+        if item_by_name[deco].type not in place_by_name[target].accepts:
+            what = "decorations" if item_by_name[deco].type == "decoration" else "vases (containers)"
+            raise r.fail("[initial] decorations", f"'{target}' does not accept {what}")
     initial = Initial(
         dirty=names("dirty", cleanables, "dish or clothes"),
         uncharged=names("uncharged", devices, "electronic device"),

@@ -59,3 +59,18 @@ def test_scenario_interrupt_fires_after_the_first_tasks_are_done() -> None:
     assert [e["time"] for e in said] == [900.0]
     assert record.tasks == ("decorate",)  # the human's true tasks changed
     assert not record.success  # the open-loop robot never learns about the decorations
+
+
+@pytest.mark.parametrize("household", ["household-1", "household-2"])
+def test_every_scenario_builds_an_env(household: str) -> None:
+    """Each scenario of the household files makes an env; preference changes come after their base."""
+    h = load_household(household)
+    for s in h.scenarios:
+        env = dataplan_env.make(dataplan_env.env_id_for(household), scenario=s["id"])
+        env.reset(seed=0)
+        interrupts = env.unwrapped.engine.config.interrupts
+        if s["kind"] == "preference-change":
+            assert len(interrupts) == 1 and interrupts[0].time_s > 0
+            assert interrupts[0].utterance == s["utterance"]
+        else:
+            assert not interrupts

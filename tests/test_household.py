@@ -151,8 +151,9 @@ def test_every_reference_is_valid(house: Household) -> None:
         assert n in items, n
     assert set(ini.dirty_rooms) <= rooms
     assert ini.fire_hazard in places
-    for deco, target in ini.decorations.items():
-        assert items[deco].type == "decoration" and "decoration" in places[target].accepts, deco
+    for deco, target in ini.decorations.items():  # decorations, and vases for the flowers
+        assert items[deco].type == "decoration" or "vase" in items[deco].flags, deco
+        assert items[deco].type in places[target].accepts, deco
     for actor in ("robot", "human"):
         assert h.actors[actor].start in places, actor
     assert h.actors["robot"].start != h.actors["human"].start

@@ -18,7 +18,10 @@ from dataplan_env.symbolic.replay import applicable, apply
 from dataplan_env.tasks import default_instance, family_ids, goal_for
 
 HOUSEHOLDS = ("household-1", "household-2")
-HUMAN_ONLY_FACTS = ("(ironed ", "(sliced ")  # iron and slice need can-iron / can-slice: human only
+# Facts only human-only actions make (can-iron, can-slice, can-peel, can-light; see
+# dataplan_env.symbolic.facts.CAPABILITIES).  No default instance needs a robot-only action: the robot's
+# auto-vacuum is an alternative to the vacuum cleaner, which the human uses.
+HUMAN_ONLY_FACTS = ("(ironed ", "(sliced ", "(peeled ", "(lit ")
 
 
 def _replay_ok(household_name, plan) -> None:
@@ -52,7 +55,8 @@ def test_family_jointly_and_alone(household_name: str, family: str) -> None:
         needs_human = any(f.startswith(HUMAN_ONLY_FACTS) for f in goal_for(h, [task], initial_fluents(h)).facts)
         if actor == "robot" and needs_human:
             assert not alone.solved
-            assert "can never make" in alone.message and ("ironed" in alone.message or "sliced" in alone.message)
+            assert "can never make" in alone.message
+            assert any(f in alone.message for f in HUMAN_ONLY_FACTS), alone.message
             continue
         assert alone.solved, f"{actor} alone: {alone.message}"
         assert {s.actor for s in alone.steps} <= {actor}

@@ -267,3 +267,44 @@ def test_goals_follow_the_current_state(house: Household) -> None:
     first = house.initial.uncharged[0]
     later = goal_for(house, by_id(house, "charge_devices"), state | {f"(charged {first})"}).facts
     assert f"(charged {first})" not in later
+
+
+def test_laundry_puts_clothes_away_unless_a_task_lays_them_out() -> None:
+    h1 = load_household("household-1")
+    state = (initial_fluents(h1) - {"(clean office_clothes)"}) | {"(dirty office_clothes)"}
+    alone = goal_for(h1, by_id(h1, "do_laundry"), state).facts
+    for c in ("office_clothes", "gym_clothes", "towel"):
+        assert {f"(clean {c})", f"(dry {c})", f"(folded {c})", f"(on {c} closet)"} <= set(alone), c
+    both = goal_for(h1, by_id(h1, "do_laundry", "prepare_clothes/office"), state)
+    assert not _consistent(both.facts), both.facts
+    assert "(on office_clothes ironing_board)" in both.facts and "(on office_clothes closet)" not in both.facts
+    assert "(on gym_clothes closet)" in both.facts
+
+
+def test_goals_of_the_richer_tasks(house: Household) -> None:
+    state = initial_fluents(house)
+
+    def facts(task: str) -> set[str]:
+        return set(goal_for(house, by_id(house, task), state).facts)
+
+    assert {"(peeled potato)", "(fried potato)"} <= facts("prepare_food/dinner/fries")
+    assert {"(peeled potato)", "(boiled potato)", "(drained potato)"} <= facts("prepare_food/dinner/boiled_potatoes")
+    assert "(peeled potato)" not in facts("prepare_food/dinner/baked_potatoes")
+    assert {"(boiled pasta)", "(drained pasta)"} <= facts("prepare_food/dinner/pasta")
+    assert facts("prepare_food/dinner/leftovers") == {"(heated lasagna)"}
+    tea = facts("serve_drink/tea")
+    assert any(f.startswith("(poured tea mug_") for f in tea)
+    medicines = facts("prepare_medicines")
+    assert "(sorted medicines pill_box)" in medicines and "(on pill_box dining_table)" in medicines
+    assert "(trash-out dustbin)" in facts("throw_leftovers")
+    assert all(f"(on {i} fridge)" in facts("store_remaining_food") for i in house.initial.remaining)
+    assert any(f.startswith("(wrapped ") for f in facts("store_remaining_food"))
+    decorate = facts("decorate")
+    assert {"(in flowers flower_vase)", "(lit candles)"} <= decorate
+    assert "(curtains-open livingroom_window)" in facts("setup_office_table")
+    methods = {i.params[1] for i in instances(house) if i.family == "clean_room" and i.params[0] == "kitchen"}
+    assert methods == {"vacuum", "mop", "sweep", "wipe", "air"}
+    bathroom = {i.params[1] for i in instances(house) if i.family == "clean_room" and i.params[0] == "bathroom"}
+    assert "air" not in bathroom  # no window in the bathroom
+    for method, done in (("sweep", "swept"), ("wipe", "wiped"), ("air", "aired")):
+        assert facts(f"clean_room/kitchen/{method}") == {f"({done} kitchen)"}

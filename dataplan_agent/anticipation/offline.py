@@ -235,7 +235,8 @@ class _Scorer:
             return []
         text = normalise(" ".join((self.c.description, *self.c.requirements, self.c.utterance or "")))
         if any(_has(text, p) for p in self.kb.cleaning.get("thorough", ())):
-            return methods
+            thorough = self.kb.cleaning.get("thorough_methods")
+            return [m for m in methods if m in thorough] if thorough else methods
         if any(_has(text, p) for p in self.kb.cleaning.get("mop", ())) and "mop" in methods:
             return ["mop"]
         used = [

@@ -8,9 +8,13 @@ from __future__ import annotations
 
 from dataplan_env.household import Household
 
-CAPABILITIES = {"can-slice": ("human",), "can-iron": ("human",)}  # who can do the human-only actions
-_PROP_PREDICATES = ("boilable", "fryable", "toastable", "bakeable", "sliceable", "rinsable", "pourable",
-                    "brewable", "vacuum-cleaner", "mop-tool", "duster", "extinguisher")
+# Who can do the actions only one actor can: the knife (slice, peel), the iron and an open flame (light
+# candles) are the human's; the robot's own suction unit (auto-vacuum) is the robot's.
+CAPABILITIES = {"can-slice": ("human",), "can-iron": ("human",), "can-peel": ("human",), "can-light": ("human",),
+                "can-auto-vacuum": ("robot",)}
+_PROP_PREDICATES = ("boilable", "fryable", "toastable", "bakeable", "sliceable", "peelable", "rinsable", "pourable",
+                    "brewable", "steepable", "candle", "vacuum-cleaner", "mop-tool", "broom", "cloth", "duster",
+                    "extinguisher", "lighter", "cling-film")
 
 
 def fact(predicate: str, *args: str) -> str:
@@ -72,6 +76,8 @@ def initial_fluents(household: Household, actors: tuple[str, ...] = ("robot", "h
             out.add(fact("dirty" if i.name in ini.dirty else "clean", i.name))
         if i.type == "electronics" and i.name not in ini.uncharged:
             out.add(fact("charged", i.name))
+        if "peelable" in i.props:
+            out.add(fact("unpeeled", i.name))
     holders = {i.inside for i in household.items if i.inside}
     for i in household.items:
         if i.type == "container" and "drink" in i.holds and i.name not in holders:

@@ -61,19 +61,24 @@ def make_instance(family: str, params: tuple[str, ...] = ()) -> TaskInstance:
     return TaskInstance("/".join((family, *params)), family, params, _title(family, params), params)
 
 
+# What a dish's method needs besides its ingredients: a vessel kind, and places with these flags.
+_VESSEL = {"boil": "pot", "fry": "pan", "bake": "tray", "slice": "bowl", "cereal": "bowl", "toast": None,
+           "heat": "plate"}
+_APPLIANCES = {"bake": ("oven",), "toast": ("toaster",), "slice": ("worksurface",), "heat": ("microwave",)}
+_ALSO_NEEDS = {"peeled": ("worksurface",), "drained": ("sink",)}
+
+
 def available_dishes(household: Household) -> list[str]:
-    """Dishes the household has every ingredient and vessel for."""
+    """Dishes the household has every ingredient, vessel and appliance for."""
     names = set(household.item_names) - set(household.initial.leftover)
     kinds = {c.kind for c in household.containers()}
-    vessel = {"boil": "pot", "fry": "pan", "slice": "bowl", "cereal": "bowl", "toast": None}
     out = []
     for dish, spec in task_data()["dishes"].items():
-        need = vessel[spec["method"]]
-        if set(spec["ingredients"]) <= names and (need is None or need in kinds):
-            if spec["method"] == "toast" and not household.places_with("toaster"):
-                continue
-            if spec["method"] == "slice" and not household.places_with("worksurface"):
-                continue
+        need = _VESSEL[spec["method"]]
+        flags = _APPLIANCES.get(spec["method"], ()) + tuple(f for a in spec.get("also", ())
+                                                           for f in _ALSO_NEEDS[a])
+        if (set(spec["ingredients"]) <= names and (need is None or need in kinds)
+                and all(household.places_with(f) for f in flags)):
             out.append(dish)
     return out
 
@@ -86,7 +91,21 @@ def available_drinks(household: Household) -> list[str]:
         item = household.item(drink)
         if "brewable" in item.props and not household.places_with("coffee-machine"):
             continue
+        if "steepable" in item.props and not household.containers("kettle"):
+            continue
         out.append(drink)
+    return out
+
+
+def cleaning_methods(household: Household, room: str) -> list[str]:
+    """The cleaning methods (``[methods]`` in tasks.toml) the household can apply to ``room``."""
+    out = []
+    for method, spec in task_data()["methods"].items():
+        if "tool" in spec and not any(spec["tool"] in i.props for i in household.items):
+            continue
+        if "place" in spec and not any(p.kind == spec["place"] for p in household.places_in(room)):
+            continue
+        out.append(method)
     return out
 
 
@@ -106,9 +125,7 @@ def instances(household: Household) -> list[TaskInstance]:
         elif family == "clean_room":
             rooms = list(household.initial.dirty_rooms) + [r for r in household.room_names
                                                            if r not in household.initial.dirty_rooms]
-            tools = [m for m, prop in (("vacuum", "vacuum-cleaner"), ("mop", "mop-tool"))
-                     if any(prop in i.props for i in household.items)]
-            out += [make_instance(family, (r, m)) for r in rooms for m in tools]
+            out += [make_instance(family, (r, m)) for r in rooms for m in cleaning_methods(household, r)]
         elif family == "extinguish_fire":
             if household.initial.fire_hazard:
                 out.append(make_instance(family))

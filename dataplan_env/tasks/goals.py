@@ -31,11 +31,13 @@ class Goal:
 class _Allocator:
     """Hands out containers for one goal: clean, empty ones first, each to one purpose."""
 
-    def __init__(self, household: Household, state: frozenset[str]):
+    def __init__(self, household: Household, state: frozenset[str], laid_out: frozenset[str] = frozenset()):
         self.household, self.state = household, state
         self.taken: dict[str, str] = {}
+        self.laid_out = laid_out  # clothes a task of this goal lays out (so laundry does not put them away)
 
     def take(self, kinds: tuple[str, ...], purpose: str) -> str:
+        """A container of one of ``kinds`` (clean and empty first, then in the order of ``kinds``)."""
         if purpose in self.taken:
             return self.taken[purpose]
         used = set(self.taken.values())
@@ -46,7 +48,7 @@ class _Allocator:
         def rank(c):
             dirty = fact("dirty", c.name) in self.state
             full = "drink" in c.holds and fact("empty", c.name) not in self.state
-            return (dirty or full, full)
+            return (dirty or full, full, kinds.index(c.kind))
 
         choice = min(candidates, key=rank).name
         self.taken[purpose] = choice
@@ -64,9 +66,9 @@ def _dish(household: Household, dish: str, alloc: _Allocator, serve: bool) -> li
     spec = task_data()["dishes"][dish]
     method, ingredients = spec["method"], spec["ingredients"]
     table = _place_of_kind(household, "dining_table")
-    out: list[str] = []
-    if method in ("boil", "fry", "toast"):
-        done = {"boil": "boiled", "fry": "fried", "toast": "toasted"}[method]
+    out: list[str] = [fact(state, i) for state in spec.get("also", ()) for i in ingredients]
+    if method in ("boil", "fry", "bake", "toast", "heat"):
+        done = {"boil": "boiled", "fry": "fried", "bake": "baked", "toast": "toasted", "heat": "heated"}[method]
         out += [fact(done, i) for i in ingredients]
         if serve:
             plate = alloc.take(("plate",), f"dish:{dish}")
@@ -88,8 +90,9 @@ def _dish(household: Household, dish: str, alloc: _Allocator, serve: bool) -> li
 def _drink(household: Household, drink: str, alloc: _Allocator, purpose: str, where: str | None = None
            ) -> list[str]:
     """A cup of ``drink`` on a table; each task gets its own cup (``purpose`` is the task)."""
-    brewed = "brewable" in household.item(drink).props
-    cup = alloc.take(("mug",) if brewed else ("glass", "mug"), f"{purpose}:{drink}")
+    props = household.item(drink).props
+    kinds = ("mug",) if "brewable" in props else ("mug", "glass") if "steepable" in props else ("glass", "mug")
+    cup = alloc.take(kinds, f"{purpose}:{drink}")  # coffee in a mug; tea in a mug if one is free
     return [fact("poured", drink, cup), fact("on", cup, where or _place_of_kind(household, "dining_table"))]
 
 
@@ -107,16 +110,29 @@ def _task_goal(h: Household, task: TaskInstance, state: frozenset[str], alloc: _
     if f == "serve_drink":
         return _drink(h, p[0], alloc, task.instance), []
     if f == "prepare_medicines":
+        # the day's pills sorted into the pill box, on the table with a glass of water
         table = _place_of_kind(h, "dining_table")
-        meds = [fact("on", m, table) for m in _items(h, lambda i: i.type == "medicine")]
+        medicines = _items(h, lambda i: i.type == "medicine")
+        if h.containers("pill_box"):
+            box = alloc.take(("pill_box",), "pill box")
+            meds = [fact("sorted", m, box) for m in medicines] + [fact("on", box, table)]
+        else:
+            meds = [fact("on", m, table) for m in medicines]
         return meds + (_drink(h, "water", alloc, task.instance) if "water" in h.item_names else []), []
     if f == "wash_dishes":
         return [fact("clean", d) for d in _items(h, lambda i: fact("dirty", i.name) in state
                                                  and "tableware" in i.flags)], []
     if f == "do_laundry":
+        # washed, dried, folded and put away in the closet (unless another task lays them out)
         dirty = _items(h, lambda i: i.type == "clothes" and (fact("dirty", i.name) in state
                                                               or fact("wet", i.name) in state))
-        return [g for c in dirty for g in (fact("clean", c), fact("dry", c))], []
+        closet = [p.name for p in h.places if p.kind == "closet"]
+        out = []
+        for c in dirty:
+            out += [fact("clean", c), fact("dry", c), fact("folded", c)]
+            if closet and c not in alloc.laid_out:
+                out.append(fact("on", c, closet[0]))
+        return out, []
     if f == "prepare_clothes":
         clothes, board = f"{p[0]}_clothes", _place_of_kind(h, "ironing_board")
         out = [fact("on", clothes, board), fact("clean", clothes), fact("dry", clothes)]
@@ -128,19 +144,36 @@ def _task_goal(h: Household, task: TaskInstance, state: frozenset[str], alloc: _
         bag = alloc.take(("bag",), "office bag")
         return [fact("in", s, bag) for s in _items(h, lambda i: i.type == "stationery")], []
     if f == "clean_room":
-        return [fact("vacuumed" if p[1] == "vacuum" else "mopped", p[0])], []
+        return [fact(task_data()["methods"][p[1]]["done"], p[0])], []
     if f == "setup_office_table":
+        # the laptop and a coffee on the desk, and the curtains of the desk's room open for daylight
         desk = _place_of_kind(h, "working_table")
         out = [fact("on", d, desk) for d in ("laptop",) if d in h.item_names]
+        out += [fact("curtains-open", w.name) for w in h.places_in(h.place(desk).room) if "window" in w.flags]
         coffee = [d for d in ("coffee",) if d in h.item_names]
         return out + (_drink(h, coffee[0], alloc, task.instance, where=desk) if coffee else []), []
     if f == "throw_leftovers":
-        return [fact("disposed", i) for i in h.initial.leftover], []
+        # thrown away, and the full bin bag taken out
+        bins = [p.name for p in h.places if "dustbin" in p.flags]
+        return [fact("disposed", i) for i in h.initial.leftover] + [fact("trash-out", b) for b in bins[:1]], []
     if f == "store_remaining_food":
+        # covered with cling film (cooked food) and put in the fridge
         fridge = _place_of_kind(h, "fridge")
-        return [fact("on", i, fridge) for i in h.initial.remaining], []
+        film = any("cling-film" in i.props for i in h.items)
+        return [g for i in h.initial.remaining for g in (
+            [fact("wrapped", i)] if film and h.item(i).type == "food" else []) + [fact("on", i, fridge)]], []
     if f == "decorate":
-        return [fact("on", d, target) for d, target in h.initial.decorations.items()], []
+        # decorations in place, flowers arranged in the (filled) vase, candles lit
+        out = []
+        flowers = _items(h, lambda i: i.type == "plant")
+        for d, target in h.initial.decorations.items():
+            out.append(fact("on", d, target))
+            item = h.item(d)
+            if "vase" in item.flags:
+                out += [fact("in", fl, d) for fl in flowers[:1]]
+            if "candle" in item.props:
+                out.append(fact("lit", d))
+        return out, []
     if f == "dust_electronics":
         return [fact("dusted", d) for d in h.initial.dusty if h.item(d).type == "electronics"], []
     if f == "extinguish_fire":
@@ -155,7 +188,9 @@ def _task_goal(h: Household, task: TaskInstance, state: frozenset[str], alloc: _
 
 def goal_for(household: Household, tasks: Iterable[TaskInstance], state: frozenset[str]) -> Goal:
     """The conjunction of the tasks' goals in ``state`` (fluent fact strings)."""
-    alloc = _Allocator(household, state)
+    tasks = tuple(tasks)
+    laid_out = frozenset(f"{t.params[0]}_clothes" for t in tasks if t.family == "prepare_clothes")
+    alloc = _Allocator(household, state, laid_out)
     literals: list[str] = []
     incidents: list[str] = []
     per_task = []
