@@ -15,7 +15,7 @@ from typing import Any
 
 import numpy as np
 
-from dataplan_env.humans.plan_following import PlanTracker
+from dataplan_env.humans.plan_following import PlanFollowingHuman, PlanTracker
 
 
 class OpenLoopRobot:
@@ -38,40 +38,27 @@ class OpenLoopRobot:
         self._planner = planner
         self.plan_kwargs = plan_kwargs  # more plan_joint keywords, e.g. objective="makespan"
         self.plan: Any = None  # the last JointPlan
-        self.tracker: PlanTracker | None = None
-        self._view: Any = None
+        self._follower: PlanFollowingHuman | None = None
 
     def reset(self, rng: np.random.Generator, env_view: Any) -> None:
         from dataplan_agent.planning import plan_joint
 
-        self._view = env_view
         planner = self._planner or plan_joint
         self.plan = planner(env_view.household, self.tasks, actors=self.actors, setting=env_view.setting,
                             state=env_view.fluents(), alias=self.alias, time_limit_s=self.time_limit_s,
                             **self.plan_kwargs)
-        self.tracker = None
-        self._cycle = -1
+        self._follower = None
         if self.plan.solved:
             shared = self.plan.shared_plan()
             if "human" in self.actors:
                 env_view.publish_plan(shared)
-            self.tracker = PlanTracker(shared, env_view.agent)
+            # the robot's own part is followed exactly like a plan-following human follows the human part
+            self._follower = PlanFollowingHuman(plan=shared, retry_failed_pickups=False)
+            self._follower.reset(rng, env_view)
+
+    @property
+    def tracker(self) -> PlanTracker | None:
+        return None if self._follower is None else self._follower.tracker
 
     def act(self, observation: dict[str, np.ndarray], info: dict[str, Any]) -> int:
-        tracker = self.tracker
-        if tracker is None:
-            return 0
-        if info["cycle"] != self._cycle:
-            self._cycle = info["cycle"]
-            tracker.observe(info["events"])
-        agent = self._view.agent
-        if info["current_actions"][agent] is not None:
-            return 0
-        step = tracker.next_step()
-        if step is None or not tracker.ready(step):
-            return 0
-        k = self._view.action_index(step.action)
-        if observation["action_mask"][k]:
-            tracker.start(step)
-            return k
-        return 0
+        return 0 if self._follower is None else self._follower.act(observation, info)

@@ -15,7 +15,8 @@ from functools import lru_cache
 from typing import Any
 
 from dataplan_env import paths
-from dataplan_env.household import Household, HouseholdError, _choices
+from dataplan_env.household import Household, HouseholdError
+from dataplan_env.names import did_you_mean
 
 SETTINGS = ("HFAS", "AFHS")
 
@@ -28,7 +29,7 @@ def cost_factors() -> dict[str, Any]:
 
 def check_setting(setting: str) -> str:
     if setting not in SETTINGS:
-        raise HouseholdError(f"unknown speed setting '{setting}'.{_choices(setting, SETTINGS)}")
+        raise HouseholdError(f"unknown speed setting '{setting}'.{did_you_mean(setting, SETTINGS)}")
     return setting
 
 

@@ -8,7 +8,6 @@ and lists the valid choices, so a typo in a household file is a one-line fix.
 
 from __future__ import annotations
 
-import difflib
 import hashlib
 import tomllib
 from collections.abc import Iterable, Mapping
@@ -18,6 +17,7 @@ from pathlib import Path
 from typing import Any
 
 from dataplan_env import paths
+from dataplan_env.names import did_you_mean
 
 ACTORS = ("robot", "human")
 FACINGS = ("north", "south", "east", "west")
@@ -37,11 +37,6 @@ class HouseholdError(ValueError):
     """A household file is malformed; the message names the entry and the valid choices."""
 
 
-def _choices(name: str, valid: Iterable[str]) -> str:
-    valid = sorted(valid)
-    close = difflib.get_close_matches(name, valid, n=1)
-    hint = f" Did you mean '{close[0]}'?" if close else ""
-    return f"{hint} Valid choices: {', '.join(valid)}."
 
 
 @dataclass(frozen=True)
@@ -143,13 +138,13 @@ class Household:
         for p in self.places:
             if p.name == name:
                 return p
-        raise HouseholdError(f"{self.name}: unknown place '{name}'.{_choices(name, self.place_names)}")
+        raise HouseholdError(f"{self.name}: unknown place '{name}'.{did_you_mean(name, self.place_names)}")
 
     def item(self, name: str) -> Item:
         for i in self.items:
             if i.name == name:
                 return i
-        raise HouseholdError(f"{self.name}: unknown object '{name}'.{_choices(name, self.item_names)}")
+        raise HouseholdError(f"{self.name}: unknown object '{name}'.{did_you_mean(name, self.item_names)}")
 
     @property
     def place_names(self) -> tuple[str, ...]:
@@ -206,7 +201,7 @@ class _Reader:
             raise self.fail(where, f"must be a table, got {table!r}")
         for key in table:
             if key not in _KEYS[kind]:
-                raise self.fail(where, f"unknown key '{key}'.{_choices(key, _KEYS[kind])}")
+                raise self.fail(where, f"unknown key '{key}'.{did_you_mean(key, _KEYS[kind])}")
 
     def fail(self, where: str, message: str) -> HouseholdError:
         return HouseholdError(f"{self.source}: {where}: {message}")
@@ -232,7 +227,7 @@ class _Reader:
     def choice(self, value: str, valid: Iterable[str], where: str, what: str) -> str:
         valid = tuple(valid)
         if value not in valid:
-            raise self.fail(where, f"unknown {what} '{value}'.{_choices(value, valid)}")
+            raise self.fail(where, f"unknown {what} '{value}'.{did_you_mean(value, valid)}")
         return value
 
 
@@ -242,7 +237,7 @@ def load_household(name_or_path: str | Path) -> Household:
     if path.suffix != ".toml":
         if str(name_or_path) not in paths.household_names():
             raise HouseholdError(
-                f"unknown household '{name_or_path}'.{_choices(str(name_or_path), paths.household_names())}"
+                f"unknown household '{name_or_path}'.{did_you_mean(str(name_or_path), paths.household_names())}"
             )
         path = paths.household_path(str(name_or_path))
     return _load_cached(path.resolve(), path.stat().st_mtime_ns if path.exists() else 0)
@@ -419,7 +414,7 @@ def parse_household(data: Mapping[str, Any], source: str = "<household>", path: 
         actors[aname] = ActorSpec(aname, r.choice(r.get(t, "start", where, str), place_names, where, "place"),
                                   radius)
     for extra in set(actor_tables) - set(ACTORS):
-        raise r.fail("[actors]", f"unknown actor '{extra}'.{_choices(extra, ACTORS)}")
+        raise r.fail("[actors]", f"unknown actor '{extra}'.{did_you_mean(extra, ACTORS)}")
 
     household = Household(
         name=name, description=str(data.get("description", "")), size=size, rooms=tuple(rooms),

@@ -23,7 +23,8 @@ from collections.abc import Iterable, Mapping
 from dataclasses import dataclass, replace
 from typing import Any
 
-from dataplan_env.household import Household, HouseholdError, _choices
+from dataplan_env.household import Household, HouseholdError
+from dataplan_env.names import did_you_mean
 from dataplan_env.symbolic.facts import fact, split_fact
 
 __all__ = ["SITUATION_KEYS", "Situation", "apply_situation", "situated_household"]
@@ -56,7 +57,7 @@ class Situation:
         for key in data:
             if key not in SITUATION_KEYS:
                 raise HouseholdError(
-                    f"{household.name}: {where}: unknown key '{key}'.{_choices(key, SITUATION_KEYS)}"
+                    f"{household.name}: {where}: unknown key '{key}'.{did_you_mean(key, SITUATION_KEYS)}"
                 )
         cleanables = [i.name for i in household.items if i.type == "clothes" or "tableware" in i.flags]
         valid = {
@@ -77,7 +78,7 @@ class Situation:
             for name in names:
                 if name not in valid[key]:
                     raise HouseholdError(
-                        f"{household.name}: {where}: '{key}' names '{name}'.{_choices(str(name), valid[key])}"
+                        f"{household.name}: {where}: '{key}' names '{name}'.{did_you_mean(str(name), valid[key])}"
                     )
             values[key] = names
         return cls(**values)

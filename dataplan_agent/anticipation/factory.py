@@ -18,7 +18,8 @@ from __future__ import annotations
 import os
 from pathlib import Path
 
-from dataplan_env.household import Household, _choices
+from dataplan_env.household import Household
+from dataplan_env.names import did_you_mean
 
 from .base import DEFAULT_MODEL, Anticipator
 from .catalogue import resolver_for
@@ -67,7 +68,7 @@ def make_anticipator(
             answers.
     """
     if llm not in LLM_CHOICES:
-        raise ValueError(f"unknown anticipator '{llm}'.{_choices(llm, LLM_CHOICES)}")
+        raise ValueError(f"unknown anticipator '{llm}'.{did_you_mean(llm, LLM_CHOICES)}")
     offline = OfflineAnticipator(household)
     if llm == "offline":
         return offline

@@ -44,7 +44,8 @@ from pathlib import Path
 from typing import Any
 
 from dataplan_env import paths
-from dataplan_env.household import Household, HouseholdError, _choices
+from dataplan_env.household import Household, HouseholdError
+from dataplan_env.names import did_you_mean
 from dataplan_env.symbolic.facts import fact
 from dataplan_env.tasks.catalogue import TaskInstance, family_ids, instances, task_data
 from dataplan_env.tasks.resolve import normalise
@@ -155,7 +156,7 @@ class OfflineKnowledge:
             family = pattern.split("/")[0]
             if family not in families:
                 raise ValueError(
-                    f"{source}: task pattern '{pattern}' names no task family.{_choices(family, families)}"
+                    f"{source}: task pattern '{pattern}' names no task family.{did_you_mean(family, families)}"
                 )
 
 

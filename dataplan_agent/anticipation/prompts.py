@@ -32,7 +32,8 @@ from functools import lru_cache
 from typing import Any
 
 from dataplan_env import paths
-from dataplan_env.household import Household, HouseholdError, _choices
+from dataplan_env.household import Household, HouseholdError
+from dataplan_env.names import did_you_mean
 from dataplan_env.situation import Situation, apply_situation, situated_household
 from dataplan_env.symbolic.facts import fact, initial_fluents, split_fact
 from dataplan_env.tasks.catalogue import (
@@ -78,13 +79,13 @@ def load_template(name: str) -> string.Template:
     path = paths.assets_dir() / "prompts" / f"{name}.txt"
     if not path.is_file():
         valid = sorted(p.stem for p in path.parent.glob("*.txt"))
-        raise FileNotFoundError(f"prompt template {path} does not exist.{_choices(name, valid)}")
+        raise FileNotFoundError(f"prompt template {path} does not exist.{did_you_mean(name, valid)}")
     return string.Template(path.read_text(encoding="utf-8"))
 
 
 def _template_for(prompting: str) -> string.Template:
     if prompting not in PROMPTING_MODES:
-        raise ValueError(f"unknown prompting mode '{prompting}'.{_choices(prompting, PROMPTING_MODES)}")
+        raise ValueError(f"unknown prompting mode '{prompting}'.{did_you_mean(prompting, PROMPTING_MODES)}")
     return load_template(prompting.replace("-", "_"))
 
 
@@ -156,7 +157,7 @@ def find_scenario(household: Household, scenario_id: str) -> Mapping[str, Any]:
         if table.get("id") == scenario_id:
             return table
     ids = [str(s.get("id")) for s in household.scenarios]
-    raise ValueError(f"{household.name} has no scenario '{scenario_id}'.{_choices(scenario_id, ids)}")
+    raise ValueError(f"{household.name} has no scenario '{scenario_id}'.{did_you_mean(scenario_id, ids)}")
 
 
 def _instance_of(household: Household, instance_id: str, where: str) -> TaskInstance:
@@ -164,7 +165,7 @@ def _instance_of(household: Household, instance_id: str, where: str) -> TaskInst
     family, *params = instance_id.split("/")
     if family not in family_ids():
         raise HouseholdError(
-            f"{household.name}: {where}: unknown task '{instance_id}'.{_choices(family, family_ids())}"
+            f"{household.name}: {where}: unknown task '{instance_id}'.{did_you_mean(family, family_ids())}"
         )
     return make_instance(family, tuple(params))
 

@@ -42,7 +42,8 @@ from dataplan_agent.anticipation.scoring import (
     write_score_csvs,
 )
 from dataplan_env import paths
-from dataplan_env.household import Household, _choices, load_household
+from dataplan_env.household import Household, load_household
+from dataplan_env.names import did_you_mean
 
 __all__ = [
     "KINDS",
@@ -135,13 +136,13 @@ class H1Config:
 
     def __post_init__(self) -> None:
         if self.llm not in LLM_CHOICES:
-            raise ValueError(f"unknown anticipator '{self.llm}'.{_choices(self.llm, LLM_CHOICES)}")
+            raise ValueError(f"unknown anticipator '{self.llm}'.{did_you_mean(self.llm, LLM_CHOICES)}")
         if self.prompting not in PROMPTING_MODES:
             raise ValueError(
-                f"unknown prompting mode '{self.prompting}'.{_choices(self.prompting, PROMPTING_MODES)}"
+                f"unknown prompting mode '{self.prompting}'.{did_you_mean(self.prompting, PROMPTING_MODES)}"
             )
         if self.kind not in KINDS:
-            raise ValueError(f"unknown scenario kind '{self.kind}'.{_choices(self.kind, KINDS)}")
+            raise ValueError(f"unknown scenario kind '{self.kind}'.{did_you_mean(self.kind, KINDS)}")
         if (
             isinstance(self.repetitions, bool)
             or not isinstance(self.repetitions, int)
@@ -242,7 +243,7 @@ def project_scenarios(
 ) -> list[tuple[Household, Mapping[str, Any]]]:
     """(household, scenario table) pairs of one kind, households in name order; ids must be unique."""
     if kind not in KINDS:
-        raise ValueError(f"unknown scenario kind '{kind}'.{_choices(kind, KINDS)}")
+        raise ValueError(f"unknown scenario kind '{kind}'.{did_you_mean(kind, KINDS)}")
     out: list[tuple[Household, Mapping[str, Any]]] = []
     seen: dict[str, str] = {}
     for name in households or paths.household_names():

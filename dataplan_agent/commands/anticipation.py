@@ -48,9 +48,9 @@ def _scenario_home(scenario: str, household: str | None) -> Any:
         ids += [str(s.get("id")) for s in h.scenarios]
         if any(s.get("id") == scenario for s in h.scenarios):
             return h
-    from dataplan_env.household import _choices
+    from dataplan_env.names import did_you_mean
 
-    raise ValueError(f"no household has a scenario '{scenario}'.{_choices(scenario, ids)}")
+    raise ValueError(f"no household has a scenario '{scenario}'.{did_you_mean(scenario, ids)}")
 
 
 # ------------------------------------------------------------------------------------ scenarios

@@ -7,11 +7,11 @@ model and the render mode are not: they do not change what happens, only who act
 from __future__ import annotations
 
 import math
-from collections.abc import Iterable, Mapping
+from collections.abc import Mapping
 from dataclasses import dataclass, field
 from typing import Any
 
-from dataplan_env.household import _choices
+from dataplan_env.names import did_you_mean
 
 DEFAULT_TASKS = ("prepare_food/breakfast/boiled_eggs", "serve_drink/juice")
 ILLEGAL_ACTION_MODES = ("raise", "wait")
@@ -84,7 +84,7 @@ class EnvConfig:
             raise ValueError(f"illegal_action must be one of {', '.join(ILLEGAL_ACTION_MODES)}, "
                              f"got {self.illegal_action!r}")
         if self.sim not in SIMS:
-            raise ValueError(f"unknown sim '{self.sim}'.{_choices(str(self.sim), SIMS)}")
+            raise ValueError(f"unknown sim '{self.sim}'.{did_you_mean(str(self.sim), SIMS)}")
         _positive(self.max_time, "max_time")
         _positive(self.wait_s, "wait_s")
         if self.max_cycles is not None and (not isinstance(self.max_cycles, int) or self.max_cycles < 1):
@@ -97,13 +97,9 @@ class EnvConfig:
             raise ValueError(f"time_cost must be a finite number (reward per second), got {self.time_cost!r}")
         for actor in self.starts:
             if actor not in AGENTS:
-                raise ValueError(f"starts: unknown actor '{actor}'.{_choices(actor, AGENTS)}")
+                raise ValueError(f"starts: unknown actor '{actor}'.{did_you_mean(actor, AGENTS)}")
 
 
 def _positive(value: object, name: str) -> None:
     if not (isinstance(value, int | float) and math.isfinite(value) and value > 0):
         raise ValueError(f"{name} must be a positive number of seconds, got {value!r}")
-
-
-def interrupts_from(values: Iterable[Any]) -> tuple[Interrupt, ...]:
-    return tuple(Interrupt.coerce(v) for v in values)

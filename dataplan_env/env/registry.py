@@ -5,7 +5,7 @@ from __future__ import annotations
 from collections.abc import Mapping
 from typing import TYPE_CHECKING, Any
 
-from dataplan_env.household import _choices
+from dataplan_env.names import did_you_mean
 
 if TYPE_CHECKING:
     from dataplan_env.env.aec import HouseholdAEC
@@ -34,7 +34,7 @@ MAKE_KWARGS: Mapping[str, str] = {
 
 def household_for(env_id: str) -> str:
     if env_id not in ENV_IDS:
-        raise ValueError(f"unknown env id '{env_id}'.{_choices(env_id, ENV_IDS)}")
+        raise ValueError(f"unknown env id '{env_id}'.{did_you_mean(env_id, ENV_IDS)}")
     return ENV_IDS[env_id]
 
 
@@ -43,7 +43,7 @@ def env_id_for(household: str) -> str:
     for env_id, name in ENV_IDS.items():
         if name == household:
             return env_id
-    raise ValueError(f"no env id for household '{household}'.{_choices(household, ENV_IDS.values())}")
+    raise ValueError(f"no env id for household '{household}'.{did_you_mean(household, ENV_IDS.values())}")
 
 
 def default_tasks(household: Any, wanted: tuple[str, ...]) -> tuple[str, ...]:
@@ -65,7 +65,7 @@ def make_raw(env_id: str = "household-v0", **kwargs: Any) -> HouseholdAEC:
 
     unknown = sorted(set(kwargs) - set(MAKE_KWARGS))
     if unknown:
-        hint = _choices(unknown[0], MAKE_KWARGS)
+        hint = did_you_mean(unknown[0], MAKE_KWARGS)
         raise TypeError(f"make('{env_id}') got unknown keyword argument(s) {', '.join(unknown)}.{hint}")
     household = household_for(env_id)
     sim = kwargs.pop("sim", "symbolic")

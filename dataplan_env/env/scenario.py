@@ -14,7 +14,8 @@ from dataclasses import dataclass
 from typing import Any
 
 from dataplan_env.env.config import Interrupt
-from dataplan_env.household import Household, HouseholdError, _choices
+from dataplan_env.household import Household, HouseholdError
+from dataplan_env.names import did_you_mean
 
 
 @dataclass(frozen=True)
@@ -37,7 +38,7 @@ def scenario_setup(household: Household, scenario_id: str) -> ScenarioSetup:
         raise HouseholdError(f"{household.name} defines no [[scenarios]]; pass tasks=[...] instead")
     if scenario_id not in scenarios:
         raise HouseholdError(f"{household.name} has no scenario '{scenario_id}'."
-                             f"{_choices(scenario_id, [str(k) for k in scenarios])}")
+                             f"{did_you_mean(scenario_id, [str(k) for k in scenarios])}")
     s = scenarios[scenario_id]
     if s.get("kind") == "preference-change":
         base = scenarios[s["after"]]

@@ -7,10 +7,10 @@ straight from TOML (lists) are accepted and the objects stay hashable.
 
 from __future__ import annotations
 
-import difflib
-from collections.abc import Iterable
 from dataclasses import dataclass
 from typing import Any
+
+from dataplan_env.names import did_you_mean
 
 _TOL = 1e-9  # [m] geometric tolerance for "lies on" / "touches" tests
 
@@ -23,11 +23,6 @@ def _pair(value: Any, what: str) -> tuple[float, float]:
         raise ValueError(f"{what} must be a pair of numbers [m], got {value!r}") from None
 
 
-def _did_you_mean(name: str, valid: Iterable[str]) -> str:
-    valid = sorted(valid)
-    close = difflib.get_close_matches(name, valid, n=1)
-    hint = f" Did you mean '{close[0]}'?" if close else ""
-    return f"{hint} Known rooms: {', '.join(valid)}."
 
 
 @dataclass(frozen=True)
@@ -185,7 +180,7 @@ class FloorPlan:
         for d in self.doors:
             for rn in d.between:
                 if rn not in known:
-                    raise ValueError(f"{d.label}: unknown room '{rn}'.{_did_you_mean(rn, known)}")
+                    raise ValueError(f"{d.label}: unknown room '{rn}'.{did_you_mean(rn, known, 'Known rooms')}")
         onames = [o.name for o in self.obstacles]
         dup = sorted({n for n in onames if onames.count(n) > 1})
         if dup:
@@ -206,7 +201,7 @@ class FloorPlan:
         for r in self.rooms:
             if r.name == name:
                 return r
-        raise ValueError(f"unknown room '{name}'.{_did_you_mean(name, (r.name for r in self.rooms))}")
+        raise ValueError(f"unknown room '{name}'.{did_you_mean(name, (r.name for r in self.rooms), 'Known rooms')}")
 
     def room_at(self, x: float, y: float) -> str | None:
         """Name of the room containing ``(x, y)`` [m] (first match on a shared edge), or None."""

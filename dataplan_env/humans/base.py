@@ -20,7 +20,7 @@ from typing import TYPE_CHECKING, Any, Protocol, runtime_checkable
 
 import numpy as np
 
-from dataplan_env.household import _choices
+from dataplan_env.names import did_you_mean
 
 if TYPE_CHECKING:
     from dataplan_env.env.view import EnvView
@@ -43,7 +43,7 @@ class HumanModel(Protocol):
 
 def human_class(name: str) -> type:
     if name not in HUMAN_MODELS:
-        raise ValueError(f"unknown human model '{name}'.{_choices(name, HUMAN_MODELS)} "
+        raise ValueError(f"unknown human model '{name}'.{did_you_mean(name, HUMAN_MODELS)} "
                          "Or pass an object with reset(rng, env_view) and act(observation, info).")
     module, cls = HUMAN_MODELS[name].split(":")
     return getattr(importlib.import_module(module), cls)

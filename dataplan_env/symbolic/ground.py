@@ -3,19 +3,18 @@
 Objects are fixed per household, so grounding happens once per (household, actors) and is cached;
 static preconditions are checked while parameters are bound (so the join stays small) and then
 compiled away.  The result lists every operator with its fact indices; costs are attached separately
-(they depend on the speed setting), see :func:`with_costs`.
+(they depend on the speed setting): see ``dataplan_agent.planning.costed_operators``.
 """
 
 from __future__ import annotations
 
-from collections.abc import Callable, Iterable
+from collections.abc import Iterable
 from dataclasses import dataclass
 from functools import lru_cache
 
 from dataplan_env.household import Household, load_household
 from dataplan_env.symbolic import facts as F
 from dataplan_env.symbolic.domain import Domain, Schema, load_domain
-from dataplan_env.symbolic.task import GroundOperator, GroundTask
 
 
 @dataclass(frozen=True)
@@ -75,14 +74,6 @@ class Grounding:
 
     def state_of(self, fluents: Iterable[str]) -> frozenset[int]:
         return frozenset(self.index[f] for f in fluents if f in self.index)
-
-    def task(self, init: Iterable[str], goal: Iterable[str], cost: Callable[[GroundAction], int],
-             goal_neg: Iterable[str] = ()) -> GroundTask:
-        """A planning task over this grounding; ``cost`` maps an action to tenths of a second."""
-        ops = tuple(GroundOperator(a.name, a.pre_pos, a.pre_neg, a.add, a.delete, cost(a))
-                    for a in self.actions)
-        return GroundTask(self.facts, self.state_of(init), tuple(self.fact_id(g) for g in goal),
-                          tuple(self.fact_id(g) for g in goal_neg), ops)
 
 
 def _bind(atom: tuple[str, tuple[str, ...]], env: dict[str, str]) -> str:

@@ -13,7 +13,8 @@ from functools import lru_cache
 from typing import Any
 
 from dataplan_env import paths
-from dataplan_env.household import Household, HouseholdError, _choices
+from dataplan_env.household import Household, HouseholdError
+from dataplan_env.names import did_you_mean
 
 
 class TaskError(HouseholdError):
@@ -149,4 +150,4 @@ def instance_by_id(household: Household, instance: str) -> TaskInstance:
             return inst
     if instance in family_ids():
         return default_instance(household, instance)
-    raise TaskError(f"{household.name} has no task '{instance}'.{_choices(instance, [i.instance for i in offered])}")
+    raise TaskError(f"{household.name} has no task '{instance}'.{did_you_mean(instance, [i.instance for i in offered])}")

@@ -24,8 +24,6 @@ class Goal:
     incidents: tuple[str, ...] = ()
     per_task: tuple[tuple[str, tuple[str, ...]], ...] = ()  # (instance id, its literals)
 
-    def satisfied_tasks(self, state: frozenset[str]) -> tuple[str, ...]:
-        return tuple(inst for inst, lits in self.per_task if all(f in state for f in lits))
 
 
 class _Allocator:
