@@ -132,6 +132,9 @@ class Engine:
             o[: self.compiled.n_facts] = self.truth
         events: list[dict[str, Any]] = []
         self._fire_interrupts(events)
+        self._check_tasks()  # tasks that already hold count as done from the start (no reward)
+        if self.all_done:
+            self.goal_time = 0.0
         self.events = tuple(events)
         self._begin_cycle()
 
