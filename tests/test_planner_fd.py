@@ -18,6 +18,7 @@ from pathlib import Path
 import pytest
 
 from dataplan_agent.planner import fast_downward as fdmod
+from dataplan_agent.planner import outcomes
 from dataplan_agent.planner.fast_downward import (
     LAMA_FIRST_OPTIONS,
     LAMA_OPTIONS,
@@ -378,7 +379,7 @@ def test_collect_plans_order_and_incomplete_files(tmp_path: Path) -> None:
     (tmp_path / "sas_plan.11").write_text("(a x)\n")  # killed while writing
     for stray in ("sas_plan.bak", "sas_plan_3", "sas_planner"):
         (tmp_path / stray).write_text("(a x)\n; cost = 1 (general cost)\n")
-    plans = fdmod._collect_plans(tmp_path)
+    plans = outcomes.collect_plans(tmp_path)
     assert [cost for _, cost in plans] == [30, 25, 20]
     assert plans[-1][0] == ("a x", "b 10")
 
@@ -400,7 +401,7 @@ def test_collect_plans_order_and_incomplete_files(tmp_path: Path) -> None:
 ])
 def test_classify_exit_codes(rc: int | None, hit_deadline: bool, has_plan: bool, status: PlanStatus) -> None:
     plans = [(("a",), 5)] if has_plan else []
-    got, message = fdmod._classify(rc, hit_deadline, plans, "out line", "err line", 2.0, "lama", "wall-clock")
+    got, message = outcomes.classify(rc, hit_deadline, plans, "out line", "err line", 2.0, "lama", "wall-clock")
     assert got is status
     if status is PlanStatus.TIMEOUT:
         assert "--time-limit" in message

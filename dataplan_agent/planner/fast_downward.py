@@ -30,10 +30,8 @@ hit returns the very same :class:`PlanResult` object, timings included.  See :me
 from __future__ import annotations
 
 import hashlib
-import importlib.util
 import math
 import os
-import re
 import shutil
 import signal
 import subprocess
@@ -51,8 +49,16 @@ try:
 except ImportError:  # Windows: no rlimits, the wall-clock deadline still applies
     resource = None  # type: ignore[assignment]
 
+from dataplan_agent.planner.install import (
+    PIP_INSTALL_HINT,
+    ROOT_ENV_VAR,
+    FastDownwardInstall,
+    FastDownwardNotFoundError,
+    locate_fast_downward,
+)
+from dataplan_agent.planner.outcomes import DEADLINE_SIGNAL, SUCCESS, classify, collect_plans
 from dataplan_agent.planner.result import PlanResult, PlanStatus
-from dataplan_agent.planner.sas import read_plan, unreachable_goals, write_sas
+from dataplan_agent.planner.sas import unreachable_goals, write_sas
 from dataplan_env.symbolic.task import GroundTask
 
 __all__ = [
@@ -71,9 +77,6 @@ __all__ = [
 
 Alias = Literal["lama-first", "lama"]
 
-PIP_INSTALL_HINT = "pip install up-fast-downward==1.0.0"
-ROOT_ENV_VAR = "DATAPLAN_FAST_DOWNWARD_ROOT"
-"""Optional override: a Fast Downward checkout/build dir containing ``fast-downward.py`` and ``builds/``."""
 
 # --- Search options -------------------------------------------------------------------------------
 # Copied from Fast Downward 26.6's driver/aliases.py (the up-fast-downward 1.0.0 wheel) with spaces and
@@ -116,88 +119,10 @@ each cheaper than the last, and runs until it proves the last one optimal or the
 
 ALIASES: dict[str, tuple[str, ...]] = {"lama-first": LAMA_FIRST_OPTIONS, "lama": LAMA_OPTIONS}
 
-# --- Exit codes (driver/returncodes.py; https://www.fast-downward.org/latest/documentation/exit-codes/)
-SUCCESS = 0
-TRANSLATE_UNSOLVABLE = 10
-SEARCH_UNSOLVABLE = 11
-SEARCH_UNSOLVED_INCOMPLETE = 12
-SEARCH_UNSOLVABLE_WITHIN_BOUND = 13
-TRANSLATE_OUT_OF_MEMORY = 20
-TRANSLATE_OUT_OF_TIME = 21
-SEARCH_OUT_OF_MEMORY = 22
-SEARCH_OUT_OF_TIME = 23
-SEARCH_OUT_OF_MEMORY_AND_TIME = 24
-_EXIT_NAMES = {
-    1: "SEARCH_PLAN_FOUND_AND_OUT_OF_MEMORY", 2: "SEARCH_PLAN_FOUND_AND_OUT_OF_TIME",
-    3: "SEARCH_PLAN_FOUND_AND_OUT_OF_MEMORY_AND_TIME", 10: "TRANSLATE_UNSOLVABLE",
-    11: "SEARCH_UNSOLVABLE", 12: "SEARCH_UNSOLVED_INCOMPLETE", 13: "SEARCH_UNSOLVABLE_WITHIN_BOUND",
-    20: "TRANSLATE_OUT_OF_MEMORY", 21: "TRANSLATE_OUT_OF_TIME", 22: "SEARCH_OUT_OF_MEMORY",
-    23: "SEARCH_OUT_OF_TIME", 24: "SEARCH_OUT_OF_MEMORY_AND_TIME", 30: "TRANSLATE_CRITICAL_ERROR",
-    31: "TRANSLATE_INPUT_ERROR", 32: "SEARCH_CRITICAL_ERROR", 33: "SEARCH_INPUT_ERROR",
-    34: "SEARCH_UNSUPPORTED", 35: "DRIVER_CRITICAL_ERROR", 36: "DRIVER_INPUT_ERROR",
-    37: "DRIVER_UNSUPPORTED",
-}
-
-# SIGXCPU is what the kernel sends at a CPU rlimit; Fast Downward catches it and exits 23 gracefully.
-_DEADLINE_SIGNAL: int = getattr(signal, "SIGXCPU", signal.SIGTERM)  # no SIGXCPU on Windows
-_KILLED_BY_LIMIT = {-_DEADLINE_SIGNAL, -getattr(signal, "SIGKILL", 9)}
 _GRACE_S = 1.0  # after SIGXCPU at the deadline, wait this long before SIGKILL (seconds)
 _PDDL_BACKSTOP_S = 5.0  # wall-clock slack over the driver's own CPU limit (seconds)
-_COST_LINE = re.compile(r"^; cost = (\d+) \((?:unit cost|general cost)\)\s*$")
-_TAIL_LINES = 15
 _SAS_HINT = "check the SAS text (for a GroundTask, the grounding that write_sas encoded)"
 _PDDL_HINT = "check the domain and problem PDDL (pass save_dir to keep translate.log and search.log)"
-
-
-class FastDownwardNotFoundError(RuntimeError):
-    """Fast Downward (driver or search binary) is not installed where we look; the message names the fix."""
-
-
-@dataclass(frozen=True, slots=True)
-class FastDownwardInstall:
-    """Paths of a Fast Downward install: ``root/fast-downward.py`` and ``root/builds/release/bin/downward``."""
-
-    root: Path
-    driver: Path
-    search_binary: Path
-
-
-def locate_fast_downward(root: str | os.PathLike[str] | None = None) -> FastDownwardInstall:
-    """Find Fast Downward without importing it.
-
-    Looks in ``root`` if given, else in ``$DATAPLAN_FAST_DOWNWARD_ROOT``, else in the installed
-    ``up_fast_downward`` package (``<site-packages>/up_fast_downward/downward``).
-
-    Raises:
-        FastDownwardNotFoundError: with the ``pip install`` command (or the missing path) in the message.
-    """
-    if root is None and os.environ.get(ROOT_ENV_VAR):
-        root = os.environ[ROOT_ENV_VAR]
-    if root is None:
-        try:
-            spec = importlib.util.find_spec("up_fast_downward")  # does not run __init__
-        except (ImportError, ValueError):
-            spec = None
-        if spec is None or not spec.submodule_search_locations:
-            raise FastDownwardNotFoundError(
-                f"Fast Downward is not installed for {sys.executable}: the package 'up-fast-downward' "
-                f"was not found. Fix: {sys.executable} -m {PIP_INSTALL_HINT} "
-                f"(or set {ROOT_ENV_VAR} to a Fast Downward build directory)."
-            )
-        root = Path(next(iter(spec.submodule_search_locations))) / "downward"
-    root_path = Path(root)
-    driver = root_path / "fast-downward.py"
-    binary = root_path / "builds" / "release" / "bin" / ("downward.exe" if os.name == "nt" else "downward")
-    for path, what in ((driver, "driver"), (binary, "search binary")):
-        if not path.is_file():
-            raise FastDownwardNotFoundError(
-                f"Fast Downward {what} not found at {path}. Fix: reinstall it with "
-                f"`{sys.executable} -m {PIP_INSTALL_HINT} --force-reinstall`, or point {ROOT_ENV_VAR} "
-                "at a directory containing fast-downward.py and builds/release/bin/downward."
-            )
-    if not os.access(binary, os.X_OK):
-        raise FastDownwardNotFoundError(f"Fast Downward search binary {binary} is not executable. Fix: chmod +x it.")
-    return FastDownwardInstall(root=root_path, driver=driver, search_binary=binary)
 
 
 class CacheInfo(NamedTuple):
@@ -218,88 +143,6 @@ class _Run:
     stderr: str
     seconds: float
     hit_deadline: bool
-
-
-def _tail(stdout: str, stderr: str) -> str:
-    text = stderr.strip() or stdout.strip()
-    lines = text.splitlines()[-_TAIL_LINES:]
-    return "\n".join(lines) if lines else "(no output)"
-
-
-def _collect_plans(work: Path, prefix: str = "sas_plan") -> list[tuple[tuple[str, ...], int]]:
-    """Complete plan files (``prefix``, ``prefix.1``, ``prefix.2``, ...) in the order written, as (steps, cost).
-
-    A file without the final ``; cost = N`` line (killed while writing) is skipped.
-    """
-    def index(path: Path) -> int | None:
-        if path.name == prefix:
-            return 0
-        suffix = path.name[len(prefix) + 1:]
-        return int(suffix) if path.name.startswith(prefix + ".") and suffix.isdigit() else None
-
-    files = sorted((i, p) for p in work.glob(prefix + "*") if (i := index(p)) is not None)
-    plans = []
-    for _, path in files:
-        text = path.read_text()
-        lines = text.rstrip("\n").splitlines()
-        match = _COST_LINE.match(lines[-1]) if lines else None
-        if match:
-            plans.append((tuple(read_plan(text)), int(match.group(1))))
-    return plans
-
-
-def _classify(
-    returncode: int | None,
-    hit_deadline: bool,
-    plans: list[tuple[tuple[str, ...], int]],
-    stdout: str,
-    stderr: str,
-    time_limit_s: float,
-    alias: str,
-    limit_kind: str,
-    input_hint: str = "check the input",
-) -> tuple[PlanStatus, str]:
-    """Map a search outcome to (status, message).  Plan files decide success, not the exit code.
-
-    ``returncode`` is ``None`` if the process had to be killed; ``limit_kind`` (e.g. ``"wall-clock"``)
-    and ``input_hint`` (what to check on bad input) only shape the message.
-    """
-    raise_hint = f"raise time_limit_s (CLI: --time-limit) above {time_limit_s:g} s"
-    code = "killed" if returncode is None else f"exit code {returncode} ({_EXIT_NAMES.get(returncode, '?')})"
-    if plans:
-        if returncode == SUCCESS:
-            return PlanStatus.SOLVED, ""
-        return PlanStatus.SOLVED, (
-            f"{alias} stopped at the {limit_kind} time limit of {time_limit_s:g} s ({code}); returning the "
-            f"best of {len(plans)} plan(s), cost {plans[-1][1]}. To look for cheaper plans, {raise_hint}."
-        )
-    if returncode in (TRANSLATE_UNSOLVABLE, SEARCH_UNSOLVABLE, SEARCH_UNSOLVABLE_WITHIN_BOUND):
-        return PlanStatus.UNSOLVABLE, (
-            f"Fast Downward proved the task unsolvable ({code}): no operator sequence reaches the goal from "
-            "the initial state. Check the goal facts, the initial state and the operators' preconditions."
-        )
-    if returncode == SEARCH_UNSOLVED_INCOMPLETE:
-        return PlanStatus.UNSOLVABLE, (
-            f"{alias} exhausted its search space without finding a plan ({code}); its searches are "
-            "complete, so the goal is unreachable from the initial state. Check the goal facts, the initial "
-            "state and the operators' preconditions."
-        )
-    if hit_deadline or returncode in (SEARCH_OUT_OF_TIME, TRANSLATE_OUT_OF_TIME, *_KILLED_BY_LIMIT):
-        return PlanStatus.TIMEOUT, (
-            f"no plan found within the {limit_kind} time limit of {time_limit_s:g} s ({alias}, {code}). "
-            f"Fix: {raise_hint}, or try alias 'lama-first', or make the task smaller."
-        )
-    if returncode in (TRANSLATE_OUT_OF_MEMORY, SEARCH_OUT_OF_MEMORY, SEARCH_OUT_OF_MEMORY_AND_TIME):
-        return PlanStatus.ERROR, (
-            f"Fast Downward ran out of memory ({code}). Fix: raise memory_limit_mb of FastDownward(...), "
-            "or make the task smaller."
-        )
-    if returncode == SUCCESS:
-        return PlanStatus.ERROR, f"Fast Downward exited 0 but wrote no complete plan file.\n{_tail(stdout, stderr)}"
-    return PlanStatus.ERROR, (
-        f"Fast Downward failed ({code}). Its output ends with:\n{_tail(stdout, stderr)}\n"
-        f"Exit codes 30-37 mean bad input or a crash: {input_hint}."
-    )
 
 
 def _cache_key(*parts: str) -> str:
@@ -424,16 +267,16 @@ class FastDownward:
         work = Path(tempfile.mkdtemp(prefix="dataplan-fd-"))
         try:
             cmd = [str(self.install.search_binary), *ALIASES[alias], "--internal-plan-file", "sas_plan"]
-            run = self._run(cmd, work, sas_text, time_limit_s, deadline_signal=_DEADLINE_SIGNAL,
+            run = self._run(cmd, work, sas_text, time_limit_s, deadline_signal=DEADLINE_SIGNAL,
                             cpu_limit_s=math.ceil(time_limit_s) + 1)
-            plans = _collect_plans(work)
+            plans = collect_plans(work)
         except OSError as err:
             return PlanResult(PlanStatus.ERROR, (), None, 0.0, 0.0, time.perf_counter() - t0,
                               _count_operators(sas_text), alias,
                               f"could not run {self.install.search_binary}: {err}. Fix: {PIP_INSTALL_HINT}")
         finally:
             shutil.rmtree(work, ignore_errors=True)
-        status, message = _classify(run.returncode, run.hit_deadline, plans, run.stdout, run.stderr,
+        status, message = classify(run.returncode, run.hit_deadline, plans, run.stdout, run.stderr,
                                     time_limit_s, alias, "wall-clock", _SAS_HINT)
         steps, cost = plans[-1] if plans else ((), None)
         return PlanResult(status, steps, cost, 0.0, run.seconds, time.perf_counter() - t0,
@@ -503,7 +346,7 @@ class FastDownward:
         sas_path = work / "output.sas"
         n_ops = _count_operators(sas_path.read_text()) if sas_path.is_file() else 0
         if tr.returncode != SUCCESS or not sas_path.is_file():
-            status, message = _classify(tr.returncode, tr.hit_deadline, [], tr.stdout, tr.stderr,
+            status, message = classify(tr.returncode, tr.hit_deadline, [], tr.stdout, tr.stderr,
                                         time_limit_s, alias, "CPU (translator)", _PDDL_HINT)
             if status is PlanStatus.ERROR:
                 message = "translator: " + message
@@ -515,8 +358,8 @@ class FastDownward:
         se = self._run(search_cmd, work, None, backstop, deadline_signal=None, cpu_limit_s=None)
         if keep_logs:
             (work / "search.log").write_text(se.stdout + se.stderr)
-        plans = _collect_plans(work)
-        status, message = _classify(se.returncode, se.hit_deadline, plans, se.stdout, se.stderr,
+        plans = collect_plans(work)
+        status, message = classify(se.returncode, se.hit_deadline, plans, se.stdout, se.stderr,
                                     time_limit_s, alias, "CPU", _PDDL_HINT)
         steps, cost = plans[-1] if plans else ((), None)
         return PlanResult(status, steps, cost, tr.seconds, se.seconds, 0.0, n_ops, alias, message, se.returncode)
@@ -567,7 +410,7 @@ class FastDownward:
             raise
         seconds = time.perf_counter() - t0
         rc: int | None = proc.returncode
-        if hit_deadline and rc is not None and rc < 0 and rc != -_DEADLINE_SIGNAL:
+        if hit_deadline and rc is not None and rc < 0 and rc != -DEADLINE_SIGNAL:
             rc = None  # we killed it
         return _Run(rc, out or "", err or "", seconds, hit_deadline)
 
