@@ -17,9 +17,9 @@ import numpy as np
 from pettingzoo.utils.conversions import aec_to_parallel
 
 from dataplan_env.env.registry import make, make_raw
+from dataplan_env.env.runner import policy_rngs
 
 ROBOT_ENV_ID = "dataplan_env/HouseholdRobot-v0"
-HUMAN_STREAM = 1  # the human model's generator: SeedSequence([seed, HUMAN_STREAM])
 
 
 def env(**kwargs: Any) -> Any:
@@ -56,7 +56,7 @@ class HouseholdRobotEnv(gymnasium.Env):
         super().reset(seed=seed)
         episode_seed = seed if seed is not None else int(self.np_random.integers(2**63 - 1))
         self.aec.reset(seed=episode_seed)
-        self.human.reset(np.random.default_rng([episode_seed, HUMAN_STREAM]), self._human_view)
+        self.human.reset(policy_rngs(episode_seed)["human"], self._human_view)
         return self.aec.observe("robot"), self.aec.infos["robot"]
 
     def step(self, action: Any) -> tuple[dict[str, np.ndarray], float, bool, bool, dict[str, Any]]:

@@ -88,9 +88,8 @@ def run_episode(env: Any, policies: Mapping[str, Any] | None = None, seed: int |
     if unknown:
         raise KeyError(f"policies for unknown agents {sorted(unknown)}; agents: robot, human")
     env.reset(seed=seed)
-    streams = np.random.SeedSequence(raw.np_random_seed).spawn(len(AGENTS))
-    for agent, stream in zip(AGENTS, streams, strict=True):
-        chosen[agent].reset(np.random.default_rng(stream), raw.view(agent))
+    for agent, rng in policy_rngs(raw.np_random_seed).items():
+        chosen[agent].reset(rng, raw.view(agent))
     total = 0.0
     for agent in env.agent_iter():
         observation, reward, terminated, truncated, info = env.last()
@@ -104,3 +103,9 @@ def run_episode(env: Any, policies: Mapping[str, Any] | None = None, seed: int |
         env.step(int(chosen[agent].act(observation, info)))
     return record_of(raw.engine, total, seed)
 
+
+def policy_rngs(episode_seed: int | None) -> dict[str, np.random.Generator]:
+    """The generators the policies of an episode get: one independent stream per agent, derived from
+    the episode's seed (the same in :func:`run_episode` and the Gymnasium robot env)."""
+    streams = np.random.SeedSequence(episode_seed).spawn(len(AGENTS))
+    return {agent: np.random.default_rng(stream) for agent, stream in zip(AGENTS, streams, strict=True)}
