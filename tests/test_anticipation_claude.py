@@ -365,3 +365,15 @@ def test_importing_the_package_does_not_import_anthropic() -> None:
 def test_public_names_resolve(module: object) -> None:
     for name in module.__all__:  # type: ignore[attr-defined]
         assert hasattr(module, name), name
+
+
+def test_plain_http_to_another_host_warns_about_the_key() -> None:
+    import warnings as _w
+
+    from dataplan_agent.anticipation.claude import ClaudeConfig
+
+    with _w.catch_warnings():
+        _w.simplefilter("error")
+        ClaudeConfig(base_url="http://127.0.0.1:8080")  # local test servers are fine
+    with pytest.warns(UserWarning, match="unencrypted"):
+        ClaudeConfig(base_url="http://models.example.org")

@@ -17,6 +17,7 @@ import json
 import logging
 import os
 import time
+import warnings
 from dataclasses import dataclass
 from typing import TYPE_CHECKING, Any
 from urllib.parse import urlsplit
@@ -100,6 +101,9 @@ def _check_url(url: str) -> None:
         raise ValueError(
             f"ClaudeConfig.base_url must be an http(s) URL such as 'https://api.anthropic.com', got {url!r}"
         )
+    if parts.scheme == "http" and parts.hostname not in ("127.0.0.1", "localhost", "::1"):
+        warnings.warn(f"ClaudeConfig.base_url {url!r} is plain http to another host: the API key would "
+                      "travel unencrypted; use https", stacklevel=3)
 
 
 class MalformedResponseError(ValueError):
