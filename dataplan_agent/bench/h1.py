@@ -33,6 +33,7 @@ from dataplan_agent.anticipation.factory import LLM_CHOICES, make_anticipator
 from dataplan_agent.anticipation.normalize import assess, conclude
 from dataplan_agent.anticipation.prompts import PROMPTING_MODES, build_prompt, scenario_context, scenarios_of
 from dataplan_agent.anticipation.scoring import (
+    SUMMARY_HEADER,
     OverlapSummary,
     Prediction,
     ScoreReport,
@@ -478,15 +479,7 @@ def score_responses(
 
 # ----------------------------------------------------------------------------------------------- printing
 
-_COLUMNS = (
-    "n",
-    "mean_overlap",
-    "overlap_ge_50",
-    "overlap_ge_75",
-    "parse_failures",
-    "hallucinations",
-    "errors",
-)
+_COLUMNS = tuple(c for c in SUMMARY_HEADER if c not in ("mode", "k"))  # the figures, printed per mode
 
 
 def _cells(s: OverlapSummary | HouseholdSummary) -> list[str]:
