@@ -26,7 +26,7 @@ from dataplan_env.costs import CostModel, cost_model_for
 from dataplan_env.household import Household, load_household
 from dataplan_env.plan_channel import PlanStep, SharedPlan
 from dataplan_env.symbolic.facts import initial_fluents, split_fact
-from dataplan_env.symbolic.ground import GroundAction, Grounding, ground
+from dataplan_env.symbolic.ground import GroundAction, Grounding, grounding_of
 from dataplan_env.symbolic.replay import ReplayResult, eliminate_redundant, replay
 from dataplan_env.symbolic.task import GroundOperator, GroundTask
 from dataplan_env.tasks import Goal, TaskError, TaskInstance, goal_for, instance_by_id
@@ -101,16 +101,12 @@ class JointPlan:
 
 # ------------------------------------------------------------------------------ cached per household
 # Keyed by the household's fingerprint: a scenario's situated household grounds differently.
-_GROUNDINGS: dict[tuple[str, tuple[str, ...]], Grounding] = {}
 _OPERATORS: dict[tuple[str, tuple[str, ...], str], tuple[tuple[GroundOperator, ...], CostModel]] = {}
 
 
 def grounding(household: Household, actors: tuple[str, ...]) -> Grounding:
-    """The household grounded for ``actors``, once per process."""
-    key = (household.fingerprint, actors)
-    if key not in _GROUNDINGS:
-        _GROUNDINGS[key] = ground(household, actors)
-    return _GROUNDINGS[key]
+    """The household grounded for ``actors``, once per process (shared with the env)."""
+    return grounding_of(household, actors)
 
 
 def costed_operators(household: Household, actors: tuple[str, ...], setting: str

@@ -21,7 +21,7 @@ import numpy as np
 from dataplan_env.costs import cost_model_for
 from dataplan_env.household import Household, load_household
 from dataplan_env.symbolic.domain import load_domain
-from dataplan_env.symbolic.ground import GroundAction, Grounding, ground, grounding_for
+from dataplan_env.symbolic.ground import GroundAction, Grounding, grounding_of
 from dataplan_env.symbolic.locks import lockable_objects
 
 AGENTS = ("robot", "human")
@@ -170,7 +170,4 @@ def compiled_for(household_name: str, setting: str,
     household = load_household(household_name)
     if situation:
         household = situated_household(household, dict(situation))
-        grounding = ground(household, AGENTS)
-    else:
-        grounding = grounding_for(household_name, AGENTS)
-    return compile_household(household, grounding, setting)
+    return compile_household(household, grounding_of(household, AGENTS), setting)

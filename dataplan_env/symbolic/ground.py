@@ -10,7 +10,6 @@ from __future__ import annotations
 
 from collections.abc import Iterable
 from dataclasses import dataclass
-from functools import lru_cache
 
 from dataplan_env.household import Household, load_household
 from dataplan_env.symbolic import facts as F
@@ -153,7 +152,18 @@ def ground(household: Household, actors: tuple[str, ...] = ("robot", "human"),
     return Grounding(household.name, actors, tuple(facts), index, tuple(actions), statics, objects)
 
 
-@lru_cache(maxsize=16)
+_CACHE: dict[tuple[str, tuple[str, ...]], Grounding] = {}
+
+
+def grounding_of(household: Household, actors: tuple[str, ...] = ("robot", "human")) -> Grounding:
+    """The household grounded for ``actors``, once per process (keyed by the household's fingerprint,
+    so a scenario's situated household gets its own grounding)."""
+    key = (household.fingerprint, tuple(actors))
+    if key not in _CACHE:
+        _CACHE[key] = ground(household, tuple(actors))
+    return _CACHE[key]
+
+
 def grounding_for(household_name: str, actors: tuple[str, ...] = ("robot", "human")) -> Grounding:
     """Cached grounding of a named household."""
-    return ground(load_household(household_name), actors)
+    return grounding_of(load_household(household_name), actors)
