@@ -216,6 +216,8 @@ class ReplayAnticipator:
     def anticipate_repetition(self, prompt: Prompt, k: int, repetition: int) -> AnticipationResult:
         """Replay recording number ``repetition`` (0-based) of ``prompt``."""
         check_k(k)
+        if repetition < 0:
+            raise ValueError(f"repetition must be >= 0, got {repetition}")
         start = time.perf_counter()
         key = prompt_key(self.model, prompt.system, prompt.user)
         recordings = self.store.load(key)
