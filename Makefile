@@ -18,6 +18,7 @@ demo: $(BIN)/dataplan
 
 test: $(BIN)/dataplan
 	$(BIN)/ruff check dataplan_env dataplan_agent benchmarks tests
+	$(BIN)/mypy
 	$(BIN)/python -m pytest -q
 
 bench: $(BIN)/dataplan

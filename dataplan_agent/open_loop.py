@@ -15,6 +15,7 @@ from typing import Any
 
 import numpy as np
 
+from dataplan_agent.planner.fast_downward import Alias
 from dataplan_env.humans.plan_following import PlanFollowingHuman, PlanTracker
 
 
@@ -28,7 +29,7 @@ class OpenLoopRobot:
     name = "open-loop"
 
     def __init__(self, tasks: Sequence[str], *, actors: Sequence[str] = ("robot", "human"),
-                 alias: str = "lama-first", time_limit_s: float = 10.0,
+                 alias: Alias = "lama-first", time_limit_s: float = 10.0,
                  planner: Callable[..., Any] | None = None, **plan_kwargs: Any):
         if isinstance(tasks, str) or not tasks:
             raise ValueError(f"tasks must be a non-empty list of task ids, got {tasks!r}")

@@ -16,7 +16,7 @@ from functools import lru_cache
 from pathlib import Path
 from typing import Any
 
-from dataplan_agent.planner.fast_downward import FastDownward
+from dataplan_agent.planner.fast_downward import Alias, FastDownward
 from dataplan_agent.planner.result import PlanResult, PlanStatus
 from dataplan_agent.planner.sas import write_sas
 from dataplan_agent.problem import write_problem
@@ -173,7 +173,7 @@ def _unreachable(g: Grounding, init: frozenset[int], goal: Sequence[int]) -> lis
 def plan_joint(household: Household | str, tasks: Iterable[str | TaskInstance], *,
                actors: Sequence[str] = ("robot", "human"), setting: str = "HFAS",
                state: Iterable[str] | None = None, starts: dict[str, str] | None = None,
-               alias: str = "lama-first", time_limit_s: float = 10.0,
+               alias: Alias = "lama-first", time_limit_s: float = 10.0,
                objective: str = "cost", planner: FastDownward | None = None,
                save_dir: Path | None = None) -> JointPlan:
     """Plan for ``tasks`` from ``state`` (fluent atoms; default: the household's initial state).
@@ -255,7 +255,7 @@ def _makespan(candidate: tuple[tuple[GroundAction, ...], str], model: CostModel,
 
 
 def _plan_alone(household: Household, actor: str, fluents: frozenset[str], literals: Sequence[str],
-                setting: str, alias: str, deadline: float, planner: FastDownward
+                setting: str, alias: Alias, deadline: float, planner: FastDownward
                 ) -> tuple[tuple[GroundAction, ...] | None, float]:
     """One actor's plan for ``literals`` from ``fluents`` (None when it has none), and the search time."""
     g1 = grounding(household, (actor,))
@@ -273,7 +273,7 @@ def _plan_alone(household: Household, actor: str, fluents: frozenset[str], liter
 
 
 def _best_split(household: Household, instances: tuple[TaskInstance, ...], goal: Goal, fluents: frozenset[str],
-                setting: str, alias: str, deadline: float, planner: FastDownward
+                setting: str, alias: Alias, deadline: float, planner: FastDownward
                 ) -> tuple[tuple[tuple[GroundAction, ...], str] | None, float]:
     """The shortest-makespan valid plan over task splits between the actors (see ``plan_joint``),
     and the total search time of the planner calls it made (all within one ``deadline``)."""

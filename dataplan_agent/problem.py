@@ -27,7 +27,7 @@ def write_problem(grounding: Grounding, state: Iterable[str], goal: Iterable[str
 
     fluents = sorted(set(state))
     statics = sorted(grounding.statics)
-    costs = {}
+    costs: dict[str, None] = {}  # an ordered set
     for action in grounding.actions:
         fn, args = action.cost_term
         costs[f"(= ({fn} {' '.join(args)}) {model.tenths(action.schema, action.args)})"] = None

@@ -10,7 +10,7 @@
 
 from __future__ import annotations
 
-from typing import Any, ClassVar
+from typing import Any
 
 import gymnasium
 import numpy as np
@@ -39,7 +39,7 @@ class HouseholdRobotEnv(gymnasium.Env):
     plan-following human through ``env.unwrapped.publish_plan(shared_plan)``.
     """
 
-    metadata: ClassVar[dict[str, Any]] = {"render_modes": ["rgb_array", "ansi"], "render_fps": 4}
+    metadata: dict[str, Any] = {"render_modes": ["rgb_array", "ansi"], "render_fps": 4}  # noqa: RUF012 - Env declares it
 
     def __init__(self, env_id: str = "household-v0", human: Any = "plan-following",
                  render_mode: str | None = None, **kwargs: Any):

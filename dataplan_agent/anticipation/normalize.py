@@ -108,6 +108,7 @@ def conclude(
     """
     parsed = [a for a in assessments if a.parse.ok]
     responses = tuple(a.text for a in assessments)
+    message: str | None
     chosen = max(reversed(parsed), key=lambda a: len(a.tasks)) if parsed else None
     if chosen is None or (error is not None and not chosen.tasks):
         if error is not None:

@@ -345,9 +345,9 @@ class _Scorer:
             for name in names.get(key, ()):
                 for pattern in kb.facts.get(key, ()):
                     why.setdefault((pattern, None), []).append(f"{name} is {key}")
-        for room in names.get("dirty_rooms", ()):
+        for dirty_room in names.get("dirty_rooms", ()):
             for pattern in kb.facts.get("dirty_room", ()):
-                why.setdefault((pattern, room), []).append(f"the {room} is dirty")
+                why.setdefault((pattern, dirty_room), []).append(f"the {dirty_room} is dirty")
         if names.get("fire"):
             for pattern in kb.facts.get("fire", ()):
                 why.setdefault((pattern, None), []).append("something is on fire")

@@ -322,7 +322,7 @@ def scene_description(household: Household, fluents: frozenset[str]) -> dict[str
                     objects[item.name] = ([f"in {inside}"] if inside else []) + states
             places[place.name] = {"state": place_state, "objects": objects}
         rooms[room.name] = {"state": room_state, "places": places}
-    actors = {}
+    actors: dict[str, Any] = {}
     for f in sorted(state):
         parts = split_fact(f)
         if parts[0] == "at" and len(parts) == 3:

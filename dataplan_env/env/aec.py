@@ -136,8 +136,8 @@ class HouseholdAEC(AECEnv):
         """A sentence saying why action ``k`` is masked out for ``agent`` now."""
         e, c = self.engine, self.engine.compiled
         name = action_name(e, agent, k)
-        if e.running[agent] is not None:
-            r = e.running[agent]
+        r = e.running[agent]
+        if r is not None:
             return (f"{agent} is busy with '{e.current_action(agent)}' until t={r.end:g} s and may only wait "
                     f"(action 0), not '{name}'")
         a = c.actions[c.internal(agent, k)]

@@ -341,7 +341,7 @@ class Engine:
     def _begin_cycle(self) -> None:
         t, running, locks = self.t, self.running, self.compiled.locks
         time_feature = min(t / self.config.max_time, 1.0)
-        current = {}
+        current: dict[str, str | None] = {}
         for agent, other in _PAIRS:
             o = self._obs[agent]
             o[self.i_time] = time_feature

@@ -99,7 +99,7 @@ def _ompl() -> tuple[Any, Any, Any]:
 def _motion_validator_class() -> type:
     ob = _ompl()[0]
 
-    class ExactMotionValidator(ob.MotionValidator):
+    class ExactMotionValidator(ob.MotionValidator):  # type: ignore[name-defined,misc]  # OMPL base class
         """Analytic swept-disc test of a straight motion (no sampling, so no resolution to tune)."""
 
         def __init__(self, si: Any, model: CollisionModel) -> None:

@@ -166,10 +166,10 @@ class FloorPlan:
                     f"room '{r.name}' bounds ({b.xmin:g}, {b.ymin:g}, {b.xmax:g}, {b.ymax:g}) leave the floor "
                     f"[0, {w:g}] x [0, {h:g}] m; shrink the room or enlarge the floor"
                 )
-        for i, a in enumerate(self.rooms):
-            for b in self.rooms[i + 1:]:
-                if a.bounds.overlap_area(b.bounds) > 1e-9:
-                    raise ValueError(f"rooms '{a.name}' and '{b.name}' overlap; rooms must tile the floor")
+        for i, first in enumerate(self.rooms):
+            for second in self.rooms[i + 1:]:
+                if first.bounds.overlap_area(second.bounds) > 1e-9:
+                    raise ValueError(f"rooms '{first.name}' and '{second.name}' overlap; rooms must tile the floor")
         covered = sum(r.bounds.area for r in self.rooms)
         if abs(covered - w * h) > 1e-6 * max(1.0, w * h):
             raise ValueError(

@@ -119,13 +119,13 @@ def walls(plan: FloorPlan) -> tuple[Wall, ...]:
             if v - u <= _TOL:
                 continue
             mid = (u + v) / 2
-            rooms = tuple(sorted({n for lo, hi, n in edges if lo - _TOL <= mid <= hi + _TOL}, key=order.get))
-            door = next((d for lo, hi, d in line_gaps if lo < mid < hi), None)
-            if door is not None:
-                if set(rooms) != set(door.between):
+            rooms = tuple(sorted({n for lo, hi, n in edges if lo - _TOL <= mid <= hi + _TOL}, key=lambda n: order[n]))
+            gap = next((d for lo, hi, d in line_gaps if lo < mid < hi), None)
+            if gap is not None:
+                if set(rooms) != set(gap.between):
                     raise ValueError(
-                        f"{door.label}: the gap lies on an edge of {', '.join(repr(r) for r in rooms)}, "
-                        f"not on an edge shared by exactly '{door.between[0]}' and '{door.between[1]}'"
+                        f"{gap.label}: the gap lies on an edge of {', '.join(repr(r) for r in rooms)}, "
+                        f"not on an edge shared by exactly '{gap.between[0]}' and '{gap.between[1]}'"
                     )
                 continue
             if rooms:

@@ -200,9 +200,9 @@ def parse_household(data: Mapping[str, Any], source: str = "<household>", path: 
 
     # Every name is unique across the whole house: names are the join key for PDDL and MuJoCo.
     seen: dict[str, str] = {}
-    for kind_name, names in (("room", room_names), ("place", place_names),
+    for kind_name, group in (("room", room_names), ("place", place_names),
                              ("item", [i.name for i in items]), ("obstacle", [o.name for o in obstacles])):
-        for nm in names:
+        for nm in group:
             if nm in seen:
                 raise r.fail(f"{kind_name} '{nm}'", f"name already used by a {seen[nm]}; names must be unique")
             if not nm.replace("_", "").isalnum() or nm != nm.lower():
@@ -297,7 +297,7 @@ def _check_layout(h: Household, r: _Reader) -> None:
     bounds = {rm.name: rm.bounds for rm in h.rooms}
     boxes = [(p.name, p.room, p.center, p.size) for p in h.places]
     boxes += [(o.name, o.room, o.center, o.size) for o in h.obstacles]
-    rects = []
+    rects: list[tuple[str, tuple[float, float, float, float]]] = []
     for name, room, (cx, cy), (w, d) in boxes:
         if w <= 0 or d <= 0:
             raise r.fail(f"'{name}'", f"size must be positive, got {w} x {d} m")

@@ -50,6 +50,7 @@ class PlanTracker:
                 self.failed, self.running = self.running, None
 
     def _ended(self, actor: str, action: str) -> None:
+        step: PlanStep | None
         if actor == self.actor and self.running is not None and self.running.action == action:
             step, self.running = self.running, None
         else:

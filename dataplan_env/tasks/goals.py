@@ -11,7 +11,7 @@ from __future__ import annotations
 from collections.abc import Callable, Iterable
 from dataclasses import dataclass
 
-from dataplan_env.household import Household
+from dataplan_env.household import Household, Item
 from dataplan_env.symbolic.facts import fact
 from dataplan_env.tasks.catalogue import TaskError, TaskInstance, task_data
 
@@ -94,7 +94,7 @@ def _drink(household: Household, drink: str, alloc: _Allocator, purpose: str, wh
     return [fact("poured", drink, cup), fact("on", cup, where or _place_of_kind(household, "dining_table"))]
 
 
-def _items(household: Household, test: Callable[[object], bool]) -> list[str]:
+def _items(household: Household, test: Callable[[Item], bool]) -> list[str]:
     return [i.name for i in household.items if test(i)]
 
 
