@@ -60,4 +60,29 @@ def test_demo_runs_a_datplan_episode(capsys) -> None:
     assert code == 0
     assert "anticipated (offline, ok):" in out
     assert "joint plan: solved" in out
+    assert "replans: 0;" in out  # nothing deviates in the default scenario
     assert "success True" in out
+
+
+def test_demo_open_loop_policy(capsys) -> None:
+    code, out, _ = run(capsys, "demo", "--policy", "open-loop", "--objective", "cost")
+    assert code == 0
+    assert "anticipated (offline, ok):" in out and "joint plan: solved" in out
+    assert "replans:" not in out  # the open-loop robot never replans
+    assert "success True" in out
+
+
+@pytest.mark.parametrize("policy, success", [("datplan", True), ("open-loop", False)])
+def test_demo_preference_change_needs_the_closed_loop(capsys, policy: str, success: bool) -> None:
+    code, out, _ = run(capsys, "demo", "--scenario", "h1-guests", "--objective", "cost", "--policy", policy)
+    assert code == 0  # the first plan was solved
+    assert "utterance  Guests are coming over tonight." in out
+    assert ("re-anticipated at 1200.0 s" in out) is success
+    assert ("replans: 1 (utterance at 1200.0 s)" in out) is success
+    assert f"success {success}" in out
+
+
+def test_demo_rejects_an_unknown_policy(capsys) -> None:
+    with pytest.raises(SystemExit):
+        main(["demo", "--policy", "closed"])
+    assert "invalid choice" in capsys.readouterr().err

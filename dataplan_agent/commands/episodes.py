@@ -1,5 +1,6 @@
 """`dataplan simulate` (open-loop plan execution with a scripted human) and `dataplan demo`
-(one DaTAPlan episode: anticipate offline -> plan jointly -> execute with the human in the env)."""
+(one DaTAPlan episode: anticipate offline -> plan jointly -> execute with the human in the env, monitor
+and replan; ``--policy open-loop`` for the plan-once robot)."""
 
 from __future__ import annotations
 
@@ -38,10 +39,16 @@ def cmd_simulate(args: argparse.Namespace) -> int:
 
 
 def cmd_demo(args: argparse.Namespace) -> int:
-    """Anticipate the human's next tasks (offline), plan jointly for them, run the episode."""
+    """Anticipate the human's next tasks (offline), plan jointly for them, run the episode.
+
+    ``--policy datplan`` (default) runs :class:`~dataplan_agent.policy.DaTAPlanRobot` (it anticipates,
+    plans, monitors and replans itself); ``--policy open-loop`` anticipates once here and runs
+    :class:`~dataplan_agent.open_loop.OpenLoopRobot` for those tasks (no monitoring).
+    """
     import dataplan_env
-    from dataplan_agent.anticipation import build_prompt, make_anticipator, scenario_context
+    from dataplan_agent.anticipation import build_prompt, find_scenario, make_anticipator, scenario_context
     from dataplan_agent.open_loop import OpenLoopRobot
+    from dataplan_agent.policy import DaTAPlanRobot
     from dataplan_agent.simulate import format_timeline
     from dataplan_env.env.runner import run_episode
     from dataplan_env.household import load_household
@@ -49,25 +56,50 @@ def cmd_demo(args: argparse.Namespace) -> int:
 
     household = load_household(args.household)
     scenario = args.scenario or next(s["id"] for s in household.scenarios if s["kind"] == "anticipation")
-    context = scenario_context(household, scenario)
-    anticipation = make_anticipator(household, "offline").anticipate(build_prompt(context, prompting="few-shot", k=4), 4)
-    predicted = [t.instance for t in anticipation.tasks]
+    table = find_scenario(household, scenario)
+    # a preference-change scenario runs its "after" scenario first; its utterance comes as an interrupt
+    context = scenario_context(household, str(table["after"]) if table.get("kind") == "preference-change"
+                               else scenario)
     print(f"{household.name}, scenario {scenario} at {context.time_of_day}: {context.description}")
-    print(f"anticipated ({anticipation.model}, {anticipation.status.value}): {', '.join(predicted)}")
-
+    anticipator = make_anticipator(household, "offline")
     env = dataplan_env.make(dataplan_env.env_id_for(household.name), scenario=scenario, setting=args.setting)
-    robot = OpenLoopRobot(predicted, objective=args.objective)
-    record = run_episode(env, {"robot": robot, "human": make_human("plan-following")}, seed=args.seed)
-    plan = robot.plan
-    print(f"joint plan: {plan.status.value}, {plan.length} actions, makespan {plan.makespan:.1f} s, sum of "
-          f"costs {plan.cost_s:.1f} s ({plan.timings['total_s']:.2f} s to plan, objective {args.objective})")
+    if args.policy == "open-loop":
+        anticipation = anticipator.anticipate(build_prompt(context, prompting="few-shot", k=4), 4)
+        predicted = [t.instance for t in anticipation.tasks]
+        print(f"anticipated ({anticipation.model}, {anticipation.status.value}): {', '.join(predicted)}")
+        robot = OpenLoopRobot(predicted, objective=args.objective)
+        record = run_episode(env, {"robot": robot, "human": make_human("plan-following")}, seed=args.seed)
+        plan = robot.plan
+        print(f"joint plan: {plan.status.value}, {plan.length} actions, makespan {plan.makespan:.1f} s, sum of "
+              f"costs {plan.cost_s:.1f} s ({plan.timings['total_s']:.2f} s to plan, objective {args.objective})")
+        solved, final = plan.solved, predicted
+    else:
+        datplan = DaTAPlanRobot(anticipator, k=4, scenario=scenario, objective=args.objective)
+        record = run_episode(env, {"robot": datplan, "human": make_human("plan-following")}, seed=args.seed)
+        log = datplan.record
+        first = log.anticipations[0]
+        predicted = list(log.anticipated)
+        print(f"anticipated ({getattr(anticipator, 'model', 'offline')}, {first.status}): {', '.join(predicted)}")
+        p0 = log.plans[0] if log.plans else None
+        if p0 is None:
+            print("joint plan: none (nothing anticipated)")
+        else:
+            print(f"joint plan: {p0.status}, {p0.length} actions, makespan {p0.makespan:.1f} s, sum of costs "
+                  f"{p0.cost_s:.1f} s ({p0.planning_s:.2f} s to plan, objective {args.objective})")
+        reasons = ", ".join(f"{p.reason} at {p.time:.1f} s" for p in log.replans)
+        print(f"replans: {log.n_replans}{' (' + reasons + ')' if reasons else ''}; planning {log.planning_s:.2f} s "
+              f"in total")
+        for again in log.anticipations[1:]:
+            print(f"re-anticipated at {again.time:.1f} s after \"{again.utterance}\" ({again.status}): "
+                  f"{', '.join(again.tasks) or 'none'}")
+        solved, final = p0 is not None and p0.status == "solved", list(log.final_tasks)
     result: dict[str, Any] = record.as_dict()
     print(format_timeline(result))
     true_tasks = set(record.tasks)
     print(f"the human's true tasks: {', '.join(record.tasks)}")
-    print(f"completed: {', '.join(record.completed_tasks) or 'none'}; anticipated {len(true_tasks & set(predicted))}"
+    print(f"completed: {', '.join(record.completed_tasks) or 'none'}; anticipated {len(true_tasks & set(final))}"
           f" of {len(true_tasks)} true tasks")
-    return 0 if plan.solved else 1
+    return 0 if solved else 1
 
 
 def register(sub: Any) -> None:
@@ -87,8 +119,10 @@ def register(sub: Any) -> None:
 
     d = sub.add_parser("demo", help="one DaTAPlan episode: anticipate (offline), plan jointly, collaborate")
     d.add_argument("--household", default=DEFAULT_HOUSEHOLD)
-    d.add_argument("--scenario", help="an anticipation scenario id (default: the household's first)")
+    d.add_argument("--scenario", help="a scenario id (default: the household's first anticipation scenario)")
     d.add_argument("--setting", choices=("HFAS", "AFHS"), default="HFAS")
     d.add_argument("--objective", choices=("cost", "makespan"), default="makespan")
+    d.add_argument("--policy", choices=("datplan", "open-loop"), default="datplan",
+                   help="datplan: monitor, replan and re-anticipate; open-loop: plan once, execute")
     d.add_argument("--seed", type=int, default=0)
     d.set_defaults(func=cmd_demo)

@@ -123,6 +123,8 @@ class PlanFollowingHuman:
         agent = self._view.agent
         if self.tracker is None or self.tracker.plan is not plan:
             self.tracker = PlanTracker(plan, agent)  # a new revision: follow it from its start
+            # the plan was made from the state these events led to: they are not progress on it
+            self._cycle = info["cycle"]
         tracker = self.tracker
         if info["cycle"] != self._cycle:
             self._cycle = info["cycle"]

@@ -1,0 +1,317 @@
+"""The closed-loop DaTAPlan robot: anticipate -> plan jointly -> execute -> monitor -> replan / re-anticipate.
+
+:class:`DaTAPlanRobot` is a policy for the ``"robot"`` agent (the two-method protocol of
+:mod:`dataplan_env.humans.base`: ``reset(rng, env_view)`` and ``act(observation, info)``).
+
+1. **At reset** it asks its anticipator for the human's next ``k`` tasks, plans jointly for them with
+   :func:`~dataplan_agent.planning.plan_joint` from the env's current state, publishes the joint plan
+   (revision 0) on the shared-plan channel (the expected human actions) and follows its own part, each
+   step once its predecessors have ended, exactly like :class:`~dataplan_agent.open_loop.OpenLoopRobot`.
+
+   The anticipation prompt: with ``scenario=`` (the id the env was made with, ``make(..., scenario=S)``)
+   it is the scenario's context (:func:`~dataplan_agent.anticipation.prompts.scenario_context`; for a
+   preference-change scenario the anticipation scenario it interrupts, since the utterance has not been
+   said yet at reset); otherwise ``context=`` if given, else
+   :func:`~dataplan_agent.anticipation.prompts.context_from_state` of the env's current state (with
+   ``time_of_day`` / ``description`` if given).  The env view does not expose the scenario id, so the
+   caller passes it.
+
+2. **Monitoring** (``adapt=True``).  Every cycle it reads ``info["events"]`` against the published plan's
+   human part: a ``pickup_failed`` of a human step of the plan, or the human starting an action that is
+   not its next planned step, is a *deviation*.  The robot then stops starting new steps and, at the first
+   cycle when **both actors are idle**, replans jointly from the current state for the same anticipated
+   tasks and publishes the plan with the next revision (a plan-following human restarts from its first
+   step).  Why wait: effects apply when an action ends and the objects it touches stay locked until then,
+   so only when nothing runs is the observed state the state the next plan starts from; a plan from a
+   mid-action state would count on objects that are locked and on effects that have not happened.
+
+3. **Preference change** (``adapt=True``).  On an ``utterance`` event it re-anticipates: the same context
+   with the utterance (:meth:`~dataplan_agent.anticipation.prompts.AnticipationContext.with_utterance`),
+   the current state's facts and the time of day advanced by the episode's clock; the new tasks replace
+   the anticipated ones and the robot replans for them at the next both-idle cycle.
+
+4. ``adapt=False`` is the paper's non-adaptive baseline: steps 2 and 3 are off, so the robot keeps
+   executing its original plan (open loop, like :class:`~dataplan_agent.open_loop.OpenLoopRobot` with
+   anticipated tasks): after a human deviation it keeps waiting for the steps it expects, and it never
+   hears an utterance.
+
+5. :attr:`DaTAPlanRobot.record` is a frozen :class:`PolicyRecord` for benchmarks: the anticipated tasks,
+   every anticipation and every (re)plan with its episode time, reason and planning time, and the totals.
+
+A plan that is not found (unsolvable, timeout) leaves the robot waiting; the record keeps its status.
+"""
+
+from __future__ import annotations
+
+import time
+from collections.abc import Callable, Sequence
+from dataclasses import dataclass, replace
+from typing import Any
+
+import numpy as np
+
+from dataplan_agent.planner.fast_downward import Alias
+from dataplan_env.humans.plan_following import PlanFollowingHuman, PlanTracker, is_pickup
+from dataplan_env.plan_channel import SharedPlan
+
+REASONS = ("initial", "pickup_failed", "unexpected_action", "utterance")
+"""Why a plan was made: at reset, a failed human pick-up, the human starting an unplanned action, a
+preference change."""
+
+
+@dataclass(frozen=True)
+class AnticipationRecord:
+    """One call of the anticipator.  ``time`` is the episode clock [s]; ``elapsed_s`` is wall time."""
+
+    time: float
+    utterance: str | None
+    tasks: tuple[str, ...]
+    status: str
+    elapsed_s: float
+
+
+@dataclass(frozen=True)
+class PlanRecord:
+    """One joint plan the robot computed (the initial one or a replan)."""
+
+    time: float  # [s] episode clock when it was computed
+    reason: str  # one of REASONS
+    revision: int  # the SharedPlan revision it was published as
+    tasks: tuple[str, ...]  # the anticipated tasks it plans for
+    status: str  # PlanStatus value
+    length: int
+    makespan: float  # [s] planned
+    cost_s: float  # [s] planned sum of durations
+    planning_s: float  # wall time of plan_joint
+
+
+@dataclass(frozen=True)
+class PolicyRecord:
+    """What the policy did in one episode (frozen; ``as_dict`` for CSV/JSON rows)."""
+
+    anticipated: tuple[str, ...]  # the tasks anticipated at reset
+    final_tasks: tuple[str, ...]  # the tasks the last plan was for
+    anticipations: tuple[AnticipationRecord, ...]
+    plans: tuple[PlanRecord, ...]  # plans[0] is the initial plan, the rest are replans
+    deviations: int  # deviations observed (several may lead to one replan)
+
+    @property
+    def replans(self) -> tuple[PlanRecord, ...]:
+        return self.plans[1:]
+
+    @property
+    def n_replans(self) -> int:
+        return len(self.plans) - 1 if self.plans else 0
+
+    @property
+    def planning_s(self) -> float:
+        """Total planning wall time [s], the initial plan included."""
+        return round(sum(p.planning_s for p in self.plans), 6)
+
+    @property
+    def anticipation_s(self) -> float:
+        return round(sum(a.elapsed_s for a in self.anticipations), 6)
+
+    def as_dict(self) -> dict[str, Any]:
+        return {
+            "anticipated": list(self.anticipated), "final_tasks": list(self.final_tasks),
+            "replans": self.n_replans, "replan_reasons": [p.reason for p in self.replans],
+            "planning_s": self.planning_s, "anticipation_s": self.anticipation_s, "deviations": self.deviations,
+            "plans": [dict(p.__dict__, tasks=list(p.tasks)) for p in self.plans],
+            "anticipations": [dict(a.__dict__, tasks=list(a.tasks)) for a in self.anticipations],
+        }
+
+
+def _advance_clock(time_of_day: str, seconds: float) -> str:
+    """``"HH:MM"`` plus ``seconds`` (wrapping at midnight); ``""`` or a malformed time stays as it is."""
+    try:
+        hours, minutes = (int(x) for x in time_of_day.split(":"))
+    except ValueError:
+        return time_of_day
+    total = (hours * 60 + minutes + int(seconds // 60)) % (24 * 60)
+    return f"{total // 60:02d}:{total % 60:02d}"
+
+
+class DaTAPlanRobot:
+    """The DaTAPlan robot policy (see the module docstring).
+
+    Args:
+        anticipator: anything with ``anticipate(prompt, k)`` (``make_anticipator(household, "offline")``).
+        k: how many tasks to anticipate.
+        scenario: the scenario id the env was made with, for the anticipation context.
+        context: an :class:`~dataplan_agent.anticipation.prompts.AnticipationContext` to use instead.
+        time_of_day, description: for a context built from the env's state (no scenario, no context).
+        prompting: ``"few-shot"`` or ``"cot"``.
+        actors: ``("robot", "human")`` (joint) or ``("robot",)`` (no collaboration).
+        alias, time_limit_s, objective: passed to :func:`~dataplan_agent.planning.plan_joint`; the
+            speed setting is the env's.
+        adapt: monitor and replan / re-anticipate (``False``: the non-adaptive baseline).
+        planner: replaces ``plan_joint`` (same keywords), e.g. for tests.
+    """
+
+    name = "datplan"
+
+    def __init__(self, anticipator: Any, *, k: int = 4, scenario: str | None = None, context: Any = None,
+                 time_of_day: str = "", description: str = "", prompting: str = "few-shot",
+                 actors: Sequence[str] = ("robot", "human"), alias: Alias = "lama-first",
+                 time_limit_s: float = 10.0, objective: str = "cost", adapt: bool = True,
+                 planner: Callable[..., Any] | None = None):
+        if not hasattr(anticipator, "anticipate"):
+            raise TypeError(f"anticipator must have anticipate(prompt, k), got {anticipator!r}")
+        if not isinstance(k, int) or k < 1:
+            raise ValueError(f"k must be a positive integer, got {k!r}")
+        self.anticipator, self.k = anticipator, k
+        self.scenario, self.context = scenario, context
+        self.time_of_day, self.description, self.prompting = time_of_day, description, prompting
+        self.actors = tuple(actors)
+        self.alias, self.time_limit_s, self.objective = alias, time_limit_s, objective
+        self.adapt = adapt
+        self._planner = planner
+        self.plan: Any = None  # the last JointPlan
+        self.tasks: tuple[str, ...] = ()  # the anticipated tasks the robot currently plans for
+        self._reset_state()
+
+    def _reset_state(self) -> None:
+        self._view: Any = None
+        self._rng = np.random.default_rng(0)
+        self._base_context: Any = None
+        self._follower: PlanFollowingHuman | None = None
+        self._human: PlanTracker | None = None  # the monitor's view of the human part of the plan
+        self._human_running: str | None = None
+        self._revision = -1
+        self._pending: str | None = None  # the reason of a pending replan
+        self._cycle = -1
+        self._anticipated: tuple[str, ...] = ()
+        self._anticipations: list[AnticipationRecord] = []
+        self._plans: list[PlanRecord] = []
+        self._deviations = 0
+
+    # ----------------------------------------------------------------------------------- protocol
+    def reset(self, rng: np.random.Generator, env_view: Any) -> None:
+        self._reset_state()
+        self._rng, self._view = rng, env_view
+        self._base_context = self._initial_context(env_view)
+        self.tasks = self._anticipate(0.0, None)
+        self._anticipated = self.tasks
+        self._replan(0.0, "initial", None)
+
+    def act(self, observation: dict[str, np.ndarray], info: dict[str, Any]) -> int:
+        if self.adapt and info["cycle"] != self._cycle:
+            self._cycle = info["cycle"]
+            self._monitor(info)
+        if self._pending is not None:
+            current = info["current_actions"]
+            if current["robot"] is not None or current.get("human") is not None:
+                return 0  # start nothing new; replan once nothing runs (see the module docstring)
+            self._replan(float(info["time"]), self._pending, info)
+        return 0 if self._follower is None else int(self._follower.act(observation, info))
+
+    # ----------------------------------------------------------------------------------- results
+    @property
+    def record(self) -> PolicyRecord:
+        return PolicyRecord(self._anticipated, self.tasks, tuple(self._anticipations), tuple(self._plans),
+                            self._deviations)
+
+    @property
+    def revision(self) -> int:
+        """The revision of the last plan computed (-1 before any)."""
+        return self._revision
+
+    @property
+    def replans(self) -> int:
+        return self.record.n_replans
+
+    @property
+    def tracker(self) -> PlanTracker | None:
+        return None if self._follower is None else self._follower.tracker
+
+    # ----------------------------------------------------------------------------------- anticipation
+    def _initial_context(self, env_view: Any) -> Any:
+        from dataplan_agent.anticipation import context_from_state, find_scenario, scenario_context
+        from dataplan_env.household import load_household
+
+        if self.context is not None:
+            return self.context
+        scenario = self.scenario or getattr(env_view, "scenario", None)
+        if scenario:
+            base = load_household(env_view.household_name)  # scenario_context applies the situation itself
+            table = find_scenario(base, scenario)
+            if table.get("kind") == "preference-change":  # its utterance comes later, as an interrupt
+                scenario = str(table["after"])
+            return scenario_context(base, scenario)
+        return context_from_state(env_view.household, frozenset(env_view.fluents()), time_of_day=self.time_of_day,
+                                  description=self.description)
+
+    def _anticipate(self, now: float, utterance: str | None) -> tuple[str, ...]:
+        from dataplan_agent.anticipation import build_prompt
+
+        context = self._base_context
+        if utterance is not None:  # the re-anticipation path: the context plus what was said, as of now
+            context = replace(context.with_utterance(utterance,
+                                                     time_of_day=_advance_clock(context.time_of_day, now) or None),
+                              fluents=frozenset(self._view.fluents()))
+        t0 = time.perf_counter()
+        result = self.anticipator.anticipate(build_prompt(context, prompting=self.prompting, k=self.k), self.k)
+        tasks = tuple(t.instance for t in result.tasks) if result.usable else ()
+        self._anticipations.append(AnticipationRecord(now, utterance, tasks, result.status.value,
+                                                      round(time.perf_counter() - t0, 6)))
+        return tasks
+
+    # ----------------------------------------------------------------------------------- planning
+    def _replan(self, now: float, reason: str, info: dict[str, Any] | None) -> None:
+        from dataplan_agent.planning import plan_joint
+
+        self._pending = None
+        self._follower, self._human = None, None
+        if not self.tasks:  # nothing anticipated: nothing to plan for
+            self.plan = None
+            return
+        t0 = time.perf_counter()
+        planner = self._planner or plan_joint
+        view = self._view
+        self.plan = planner(view.household, self.tasks, actors=self.actors, setting=view.setting,
+                            state=view.fluents(), alias=self.alias, time_limit_s=self.time_limit_s,
+                            objective=self.objective)
+        elapsed = time.perf_counter() - t0
+        self._revision += 1
+        self._plans.append(PlanRecord(now, reason, self._revision, self.tasks, self.plan.status.value,
+                                      self.plan.length, self.plan.makespan, self.plan.cost_s, round(elapsed, 6)))
+        if not self.plan.solved:
+            return
+        shared: SharedPlan = self.plan.shared_plan(self._revision)
+        if "human" in self.actors:
+            view.publish_plan(shared)
+        self._follower = PlanFollowingHuman(plan=shared, retry_failed_pickups=False)
+        self._follower.reset(self._rng, view)
+        self._human = PlanTracker(shared, "human")
+        self._human_running = None  # the follower skips this cycle's events itself (they led to the plan)
+
+    # ----------------------------------------------------------------------------------- monitoring
+    def _monitor(self, info: dict[str, Any]) -> None:
+        for ev in info["events"]:
+            kind = ev["type"]
+            if kind == "utterance":
+                self.tasks = self._anticipate(float(info["time"]), str(ev["text"]))
+                self._pending = "utterance"
+                continue
+            if ev.get("actor") != "human" or self._human is None:
+                continue
+            tracker = self._human
+            if kind == "start":
+                expected = tracker.next_step()
+                if self._human_running is None and (expected is None or expected.action != ev["action"]):
+                    self._deviation("unexpected_action")
+                self._human_running = ev["action"]
+            elif kind == "end":
+                tracker.observe((ev,))
+                self._human_running = None
+            elif kind == "pickup_failed":
+                self._human_running = None
+                if is_pickup(ev["action"]) and any(s.action == ev["action"] and s.index not in tracker.ended
+                                                    for s in tracker.mine):
+                    self._deviation("pickup_failed")
+
+    def _deviation(self, reason: str) -> None:
+        self._deviations += 1
+        if self._pending is None:
+            self._pending = reason
