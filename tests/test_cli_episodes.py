@@ -86,3 +86,21 @@ def test_demo_rejects_an_unknown_policy(capsys) -> None:
     with pytest.raises(SystemExit):
         main(["demo", "--policy", "closed"])
     assert "invalid choice" in capsys.readouterr().err
+
+
+def test_interrupt_without_tasks_takes_the_matching_scenarios_tasks(capsys) -> None:
+    from dataplan_env.household import load_household
+
+    guests = next(s for s in load_household("household-1").scenarios if s["id"] == "h1-guests")
+    code, out, _ = run(capsys, "simulate", "--tasks", "serve_drink/juice", "--interrupt",
+                       f"30:{guests['utterance']}", "--json")
+    said = [e for e in json.loads(out)["events"] if e["type"] == "utterance"]
+    assert said[0]["tasks"] == guests["expected"]  # the human's true tasks changed to the authored ones
+    assert code == 1  # and the open-loop robot did not follow
+
+
+def test_interrupt_with_an_unknown_utterance_uses_the_offline_reading(capsys) -> None:
+    _, out, _ = run(capsys, "simulate", "--tasks", "serve_drink/juice", "--interrupt", "30:I feel unwell",
+                    "--json")
+    said = [e for e in json.loads(out)["events"] if e["type"] == "utterance"]
+    assert "prepare_medicines" in said[0]["tasks"]

@@ -23,12 +23,31 @@ def _interrupt(text: str) -> tuple[float, str, list[str]]:
     return when, parts[1].strip(), tasks
 
 
+def _tasks_for_utterance(household_name: str, utterance: str) -> list[str]:
+    """The human's new tasks after ``utterance`` when ``--interrupt`` names none: those of the
+    household's preference-change scenario with the same utterance, else what the offline model
+    reads into it (its cue words, e.g. guests -> decorate, serve a drink, vacuum the living room)."""
+    from dataplan_agent.anticipation import build_prompt, make_anticipator
+    from dataplan_agent.anticipation.prompts import context_from_state
+    from dataplan_env.household import load_household
+
+    household = load_household(household_name)
+    said = utterance.strip().rstrip(".!").lower()
+    for s in household.scenarios:
+        if s.get("kind") == "preference-change" and str(s["utterance"]).strip().rstrip(".!").lower() == said:
+            return list(s["expected"])
+    result = make_anticipator(household, "offline").anticipate(
+        build_prompt(context_from_state(household, utterance=utterance)), 4)
+    if not result.tasks:
+        raise ValueError(f"--interrupt: no tasks follow from '{utterance}'; name them (TIME:UTTERANCE:task,task)")
+    return [t.instance for t in result.tasks]
+
+
 def cmd_simulate(args: argparse.Namespace) -> int:
     from dataplan_agent.simulate import format_timeline, simulate
 
     interrupts = [_interrupt(i) for i in args.interrupt]
-    if any(not tasks for _, _, tasks in interrupts):  # an utterance alone keeps the current tasks
-        interrupts = [(t, u, tasks or list(args.tasks)) for t, u, tasks in interrupts]
+    interrupts = [(t, u, tasks or _tasks_for_utterance(args.household, u)) for t, u, tasks in interrupts]
     result = simulate(args.household, args.tasks, human=args.human, pickup_failures=args.pickup_failures,
                       interrupts=interrupts, setting=args.setting, seed=args.seed)
     if args.json:
@@ -111,7 +130,8 @@ def register(sub: Any) -> None:
     s.add_argument("--pickup-failures", type=int, default=0, metavar="K",
                    help="the human's first K pick-up attempts fail")
     s.add_argument("--interrupt", action="append", default=[], metavar="TIME:UTTERANCE[:TASKS]",
-                   help="a preference change at TIME seconds; TASKS (comma-separated ids) become the human's")
+                   help="a preference change at TIME seconds; TASKS (comma-separated ids) become the human's "
+                        "(default: the matching scenario's, else the offline model's reading of the utterance)")
     s.add_argument("--setting", choices=("HFAS", "AFHS"), default="HFAS")
     s.add_argument("--seed", type=int, default=0)
     s.add_argument("--json", action="store_true")
