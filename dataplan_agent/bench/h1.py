@@ -70,7 +70,9 @@ GROUND_TRUTH_SOURCE = "authored"
 
 def git_revision(root: Path | None = None) -> str:
     """The checkout's commit (read from ``.git`` without running git), or ``"unknown"``."""
-    root = root or Path(__file__).resolve().parents[1]
+    if root is None:  # the checkout this file lives in (none for an installed wheel)
+        here = Path(__file__).resolve()
+        root = next((p for p in here.parents if (p / ".git").exists()), here.parent)
     git = root / ".git"
     try:
         if git.is_file():  # a worktree: "gitdir: <path>"

@@ -13,7 +13,7 @@ import warnings
 from pathlib import Path
 from typing import Any
 
-from dataplan_agent.commands.common import DEFAULT_HOUSEHOLD, emit
+from dataplan_agent.commands.common import DEFAULT_HOUSEHOLD, bench_subparsers, emit
 
 LLMS = ("offline", "claude", "replay")
 PROMPTINGS = ("few-shot", "cot")
@@ -254,18 +254,6 @@ def _add_llm_options(p: argparse.ArgumentParser) -> None:
     p.add_argument("--json", action="store_true", help="print one JSON document")
 
 
-def _bench_subparsers(sub: Any) -> Any:
-    """The ``bench`` command's sub-commands (created on first use, so other modules can add theirs)."""
-    bench = sub.choices.get("bench")
-    if bench is None:
-        bench = sub.add_parser("bench", help="run a benchmark of the paper's hypotheses")
-        bench.add_subparsers(dest="benchmark", required=True)
-    for action in bench._actions:
-        if isinstance(action, argparse._SubParsersAction):
-            return action
-    raise RuntimeError("the bench parser has no sub-commands")  # pragma: no cover - internal invariant
-
-
 def register(sub: Any) -> None:
     s = sub.add_parser("scenarios", help="list the anticipation and preference-change scenarios")
     s.add_argument("--household", default=None, help="one household (default: all)")
@@ -283,7 +271,7 @@ def register(sub: Any) -> None:
     _add_llm_options(a)
     a.set_defaults(func=cmd_anticipate)
 
-    h = _bench_subparsers(sub).add_parser(
+    h = bench_subparsers(sub).add_parser(
         "h1", help="H1: anticipation overlap with the expected tasks (or score recorded responses)"
     )
     h.add_argument("--out", required=True, help="directory for responses.csv, summary.csv, ...")

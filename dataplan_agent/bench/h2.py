@@ -1,0 +1,216 @@
+"""H2: does anticipation lower the execution cost and plan length?  (``dataplan bench h2``)
+
+For every anticipation scenario of the households, the routine is 4 tasks: the offline anticipator's
+answer for the scenario (``tasks="anticipated"``, default) or the scenario's ``expected`` list
+(``tasks="expected"``). Anticipation level ``n`` (0..4) plans the routine ``n`` tasks at a time, jointly
+for both actors (DaTAPlan, :func:`~dataplan_agent.planning.plan_joint`), each chunk from the previous
+chunk's end state; level 0 (no anticipation) is the paper's baseline "a classical planner computing the
+actions for one high-level task at a time" (chunks of 1), so level 1 equals level 0 by construction and
+level 4 is one joint plan for all 4 tasks. Every level of a scenario starts from the same (situated)
+initial state: paired trials. Measures (the paper's): execution cost C(pi) (sum of action durations,
+both actors) and plan length (number of actions), summed over the chunks, and their ratios to level 0.
+The makespan (both actors in parallel) is recorded too.
+
+The planner gets ``time_limit_s`` per call and, on a timeout, ``time_increment_s`` more per retry up to
+``max_time_limit_s`` (the paper's increasing search limit). The run is deterministic (``seed`` is 0).
+
+``trials.csv``: one row per (household, scenario, level); ``summary.csv``: one row per (household,
+level) with the mean and std of the ratios over the scenarios with a solved plan at that level and 0.
+"""
+
+from __future__ import annotations
+
+import time
+from collections.abc import Sequence
+from dataclasses import dataclass, fields
+from pathlib import Path
+from typing import Any
+
+from dataplan_agent.bench.records import (
+    SEP,
+    TrialLog,
+    fnum,
+    mean_std,
+    provenance,
+    read_rows,
+    table,
+    write_rows,
+)
+from dataplan_agent.planner.fast_downward import Alias
+
+__all__ = ["H2Config", "H2Summary", "H2Trial", "format_h2", "run_h2", "summarise_h2"]
+
+TASK_SOURCES = ("anticipated", "expected")
+KEY = ("household", "scenario", "tasks_source", "level", "setting", "alias", "objective")
+
+
+@dataclass(frozen=True)
+class H2Config:
+    households: tuple[str, ...] = ()  # default: every household file
+    scenarios: tuple[str, ...] = ()  # default: every anticipation scenario
+    tasks: str = "anticipated"  # or "expected"
+    levels: tuple[int, ...] = (0, 1, 2, 3, 4)
+    setting: str = "HFAS"
+    alias: Alias = "lama-first"
+    objective: str = "cost"
+    time_limit_s: float = 5.0
+    time_increment_s: float = 5.0
+    max_time_limit_s: float = 20.0
+
+    def __post_init__(self) -> None:
+        if self.tasks not in TASK_SOURCES:
+            raise ValueError(f"tasks must be one of {', '.join(TASK_SOURCES)}, got {self.tasks!r}")
+        if not self.levels or any(not 0 <= n <= 4 for n in self.levels):
+            raise ValueError(f"levels must be anticipation levels in 0..4, got {self.levels!r}")
+
+
+@dataclass(frozen=True)
+class H2Trial:
+    """One scenario at one anticipation level; the field names are the ``trials.csv`` header."""
+
+    household: str
+    scenario: str
+    tasks_source: str
+    tasks: str  # the routine, "; "-separated, in order
+    level: int  # tasks anticipated (planned jointly) at a time; 0 = none (one at a time)
+    chunks: str  # e.g. "2+2"
+    setting: str
+    alias: str
+    objective: str
+    status: str  # solved, or the first failing chunk's status
+    cost_s: float | None  # sum of action durations over the chunks [s]
+    length: int | None  # number of actions over the chunks
+    makespan_s: float | None  # sum of the chunks' makespans [s]
+    planning_s: float  # wall time of the planner calls
+    baseline_cost_s: float | None  # level 0
+    baseline_length: int | None
+    cost_ratio: float | None  # cost_s / baseline_cost_s
+    length_ratio: float | None
+    seed: int
+    env_version: str
+    git_revision: str
+
+
+@dataclass(frozen=True)
+class H2Summary:
+    household: str
+    level: int
+    n: int  # scenarios with a solved plan at this level and at level 0
+    cost_ratio: float | None
+    cost_ratio_std: float | None
+    length_ratio: float | None
+    length_ratio_std: float | None
+    mean_cost_s: float | None
+    mean_length: float | None
+
+
+TRIALS_HEADER = tuple(f.name for f in fields(H2Trial))
+SUMMARY_HEADER = tuple(f.name for f in fields(H2Summary))
+
+
+def _routine(household: Any, table_: Any, source: str) -> tuple[Any, tuple[str, ...]]:
+    """The situated household of a scenario and its 4 tasks (anticipated offline, or expected)."""
+    from dataplan_agent.anticipation.factory import make_anticipator
+    from dataplan_agent.anticipation.prompts import build_prompt, scenario_context
+    from dataplan_agent.bench.h1 import _expected
+
+    context = scenario_context(household, str(table_["id"]))
+    if source == "expected":
+        return context.household, tuple(t.instance for t in _expected(household, table_))
+    result = make_anticipator(context.household, "offline").anticipate(build_prompt(context, k=4), 4)
+    return context.household, tuple(t.instance for t in result.tasks)
+
+
+def _plan(config: H2Config, household: Any, tasks: Sequence[str], state: frozenset[str] | None) -> Any:
+    from dataplan_agent.planner.result import PlanStatus
+    from dataplan_agent.planning import plan_joint
+
+    limit = config.time_limit_s
+    while True:
+        plan = plan_joint(household, tasks, setting=config.setting, state=state, alias=config.alias,
+                          time_limit_s=limit, objective=config.objective)
+        if plan.status is not PlanStatus.TIMEOUT or limit >= config.max_time_limit_s:
+            return plan
+        limit = min(limit + config.time_increment_s, config.max_time_limit_s)
+
+
+def _level(config: H2Config, household: Any, tasks: tuple[str, ...], level: int) -> dict[str, Any]:
+    """Plan the routine ``max(level, 1)`` tasks at a time, each chunk from the previous end state."""
+    from dataplan_agent.planning import grounding
+
+    size = max(level, 1)
+    chunks = [tasks[i:i + size] for i in range(0, len(tasks), size)]
+    state: frozenset[str] | None = None
+    cost = makespan = 0.0
+    length = 0
+    t0 = time.perf_counter()
+    status = "solved"
+    for chunk in chunks:
+        plan = _plan(config, household, chunk, state)
+        if not plan.solved or plan.validation is None:
+            status = plan.status.value
+            break
+        cost += plan.cost_s
+        makespan += plan.makespan
+        length += plan.length
+        g = grounding(household, plan.actors)
+        state = frozenset(g.facts[f] for f in plan.validation.final_state)
+    ok = status == "solved"
+    return {"chunks": "+".join(str(len(c)) for c in chunks), "status": status,
+            "cost_s": round(cost, 1) if ok else None, "length": length if ok else None,
+            "makespan_s": round(makespan, 1) if ok else None,
+            "planning_s": round(time.perf_counter() - t0, 4)}
+
+
+def _ratio(a: float | None, b: float | None) -> float | None:
+    return round(a / b, 4) if a is not None and b else None
+
+
+def run_h2(config: H2Config, out_dir: str | Path) -> list[H2Summary]:
+    """Run the missing trials into ``out_dir/trials.csv``, write ``summary.csv``, return the summary."""
+    from dataplan_agent.bench.h1 import project_scenarios
+
+    out = Path(out_dir)
+    log = TrialLog(out / "trials.csv", H2Trial, KEY)
+    prov = provenance()
+    for household, table_ in project_scenarios("anticipation", config.households):
+        sid = str(table_["id"])
+        if config.scenarios and sid not in config.scenarios:
+            continue
+        common: dict[str, Any] = {"household": household.name, "scenario": sid, "tasks_source": config.tasks,
+                  "setting": config.setting, "alias": config.alias, "objective": config.objective}
+        todo = [n for n in config.levels if not log.has(level=n, **common)]
+        if not todo:
+            continue
+        situated, tasks = _routine(household, table_, config.tasks)
+        baseline = _level(config, situated, tasks, 0)
+        for n in todo:
+            result = baseline if n <= 1 else _level(config, situated, tasks, n)
+            log.append(H2Trial(
+                **common, tasks=SEP.join(tasks), level=n, **result,
+                baseline_cost_s=baseline["cost_s"], baseline_length=baseline["length"],
+                cost_ratio=_ratio(result["cost_s"], baseline["cost_s"]),
+                length_ratio=_ratio(result["length"], baseline["length"]), seed=0, **prov))
+    summary = summarise_h2(read_rows(out / "trials.csv"))
+    write_rows(out / "summary.csv", SUMMARY_HEADER, summary)
+    return summary
+
+
+def summarise_h2(rows: Sequence[dict[str, str]]) -> list[H2Summary]:
+    """The summary of ``trials.csv`` rows: per household and level, mean/std over solved scenarios."""
+    groups: dict[tuple[str, int], list[dict[str, str]]] = {}
+    for r in rows:
+        groups.setdefault((r["household"], int(r["level"])), []).append(r)
+    out = []
+    for (household, level), rs in sorted(groups.items()):
+        ok = [r for r in rs if r["cost_ratio"] != "" and r["length_ratio"] != ""]
+        cost, cost_sd = mean_std([float(r["cost_ratio"]) for r in ok])
+        length, length_sd = mean_std([float(r["length_ratio"]) for r in ok])
+        mean_cost, _ = mean_std([fnum(r["cost_s"]) or 0.0 for r in ok])
+        mean_len, _ = mean_std([float(r["length"]) for r in ok])
+        out.append(H2Summary(household, level, len(ok), cost, cost_sd, length, length_sd, mean_cost, mean_len))
+    return out
+
+
+def format_h2(summary: Sequence[H2Summary], title: str = "") -> str:
+    return table(SUMMARY_HEADER, summary, title)

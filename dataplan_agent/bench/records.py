@@ -1,0 +1,154 @@
+"""Trial records shared by the H2-H4 benchmarks: CSV writing, resuming, provenance and summary helpers.
+
+Contract (ARCHITECTURE.md, 10): one frozen dataclass per trial whose field names are the CSV header, with
+``seed``, ``env_version`` and ``git_revision`` columns; ``DIR/trials.csv`` is appended to one row per
+trial, so a run that stops can be resumed (trials whose key is already in the file are skipped); summaries
+are computed from ``trials.csv`` only (:func:`read_rows`), never from in-memory results.
+"""
+
+from __future__ import annotations
+
+import csv
+import math
+import statistics
+from collections.abc import Iterable, Sequence
+from dataclasses import asdict, fields
+from pathlib import Path
+from typing import Any
+
+from dataplan_agent.bench.h1 import _package_version, git_revision
+
+__all__ = [
+    "PROVENANCE",
+    "TrialLog",
+    "cell",
+    "fnum",
+    "header_of",
+    "mean_std",
+    "provenance",
+    "read_rows",
+    "table",
+    "write_rows",
+]
+
+PROVENANCE = ("seed", "env_version", "git_revision")
+"""Columns every trial record has."""
+
+SEP = "; "
+"""Separator of list-valued cells (task lists)."""
+
+
+def provenance() -> dict[str, Any]:
+    """``env_version`` (the installed ``dataplan`` version) and ``git_revision`` of this checkout."""
+    return {"env_version": _package_version(), "git_revision": git_revision()}
+
+
+def header_of(record_type: type) -> tuple[str, ...]:
+    """The CSV header of a record dataclass (its field names); checks the provenance columns are there."""
+    names = tuple(f.name for f in fields(record_type))
+    missing = [p for p in PROVENANCE if p not in names]
+    if missing:
+        raise TypeError(f"{record_type.__name__} lacks the provenance column(s) {', '.join(missing)}")
+    return names
+
+
+def cell(value: Any) -> str:
+    """How a value is written to a CSV cell (and how resume keys are compared)."""
+    if value is None:
+        return ""
+    if isinstance(value, float):
+        return "" if math.isnan(value) else f"{value:.6g}"
+    if isinstance(value, tuple | list):
+        return SEP.join(str(v) for v in value)
+    return str(value)
+
+
+def fnum(text: str) -> float | None:
+    """A numeric cell back as a float (``None`` for an empty cell)."""
+    return float(text) if text not in ("", None) else None
+
+
+def read_rows(path: Path) -> list[dict[str, str]]:
+    """The rows of a CSV file as dicts of strings (``[]`` if the file does not exist)."""
+    if not path.is_file():
+        return []
+    with path.open(newline="", encoding="utf-8") as handle:
+        return list(csv.DictReader(handle))
+
+
+def write_rows(path: Path, header: Sequence[str], rows: Iterable[Any]) -> Path:
+    """Write ``rows`` (dataclasses or dicts) to ``path`` under ``header``, replacing the file."""
+    path.parent.mkdir(parents=True, exist_ok=True)
+    with path.open("w", newline="", encoding="utf-8") as handle:
+        writer = csv.writer(handle)
+        writer.writerow(header)
+        for row in rows:
+            values = row if isinstance(row, dict) else asdict(row)
+            writer.writerow([cell(values[h]) for h in header])
+    return path
+
+
+class TrialLog:
+    """``DIR/trials.csv`` for one record type: which keys are done, and appending new trials.
+
+    ``key`` names the fields that identify a trial (its configuration, not its results). A file written
+    by a different record type (another header) is an error rather than silently mixed.
+    """
+
+    def __init__(self, path: Path, record_type: type, key: Sequence[str]) -> None:
+        self.path, self.header, self.key = path, header_of(record_type), tuple(key)
+        unknown = [k for k in self.key if k not in self.header]
+        if unknown:
+            raise ValueError(f"key field(s) {', '.join(unknown)} are not columns of {record_type.__name__}")
+        self.done: set[tuple[str, ...]] = set()
+        if path.is_file():
+            with path.open(newline="", encoding="utf-8") as handle:
+                found = tuple(next(csv.reader(handle), ()))
+            if found != self.header:
+                raise ValueError(
+                    f"{path} has another header than {record_type.__name__}'s; use a new --out directory "
+                    "(or delete the file) instead of mixing benchmarks"
+                )
+            self.done = {tuple(row[k] for k in self.key) for row in read_rows(path)}
+
+    def key_of(self, **values: Any) -> tuple[str, ...]:
+        return tuple(cell(values[k]) for k in self.key)
+
+    def has(self, **values: Any) -> bool:
+        """Whether the trial with these key values is already in the file."""
+        return self.key_of(**values) in self.done
+
+    def append(self, record: Any) -> None:
+        """Add one trial row (creating the file with its header on first use) and flush it to disk."""
+        self.path.parent.mkdir(parents=True, exist_ok=True)
+        new = not self.path.is_file()
+        values = asdict(record)
+        with self.path.open("a", newline="", encoding="utf-8") as handle:
+            writer = csv.writer(handle)
+            if new:
+                writer.writerow(self.header)
+            writer.writerow([cell(values[h]) for h in self.header])
+        self.done.add(self.key_of(**values))
+
+
+def mean_std(values: Sequence[float]) -> tuple[float | None, float | None]:
+    """Mean and population standard deviation (``None, None`` for no values)."""
+    if not values:
+        return None, None
+    return statistics.fmean(values), statistics.pstdev(values)
+
+
+def table(header: Sequence[str], rows: Sequence[Any], title: str = "") -> str:
+    """A plain-text table of summary rows (dataclasses or dicts), numbers to 3 decimals."""
+
+    def text(v: Any) -> str:
+        if isinstance(v, float):
+            return f"{v:.3f}"
+        return "-" if v is None else str(v)
+
+    body = [[text((r if isinstance(r, dict) else asdict(r))[h]) for h in header] for r in rows]
+    widths = [max([len(h), *(len(b[i]) for b in body)]) for i, h in enumerate(header)]
+    lines = [title] if title else []
+    lines.append("  ".join(h.rjust(w) for h, w in zip(header, widths, strict=True)))
+    lines += ["  ".join(v.rjust(w) for v, w in zip(b, widths, strict=True)) for b in body]
+    return "\n".join(lines)

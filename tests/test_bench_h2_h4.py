@@ -1,0 +1,133 @@
+"""`dataplan bench h2|h3|h4` on tiny configurations: headers, rows, summaries recomputed from trials.csv,
+resuming, and a hand-checked H4 case (Fast Downward, the env, the offline anticipator)."""
+
+from __future__ import annotations
+
+import csv
+import statistics
+from pathlib import Path
+
+import pytest
+
+from dataplan_agent.bench import h2, h3, h4
+from dataplan_agent.bench.records import PROVENANCE
+from dataplan_agent.cli import main
+
+
+def rows(path: Path) -> tuple[list[str], list[dict[str, str]]]:
+    with path.open(newline="") as f:
+        reader = csv.DictReader(f)
+        return list(reader.fieldnames or []), list(reader)
+
+
+def run(argv: list[str], capsys: pytest.CaptureFixture[str]) -> str:
+    assert main(argv) == 0
+    return capsys.readouterr().out
+
+
+def check_files(out: Path, trials_header: tuple[str, ...], summary_header: tuple[str, ...]
+                ) -> tuple[list[dict[str, str]], list[dict[str, str]]]:
+    head, trials = rows(out / "trials.csv")
+    assert tuple(head) == trials_header and set(PROVENANCE) <= set(head)
+    assert trials and all(r["git_revision"] and r["env_version"] for r in trials)
+    shead, summary = rows(out / "summary.csv")
+    assert tuple(shead) == summary_header and summary
+    return trials, summary
+
+
+def close(cell: str, value: float | None, abs_tol: float = 1e-6) -> None:
+    """A CSV cell equals a recomputed value (cells hold 6 significant digits; ratios are rounded to 4)."""
+    assert (cell == "") if value is None else float(cell) == pytest.approx(value, rel=1e-5, abs=abs_tol)
+
+
+def resumes(argv: list[str], out: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    before = (out / "trials.csv").read_text()
+    run(argv, capsys)
+    assert (out / "trials.csv").read_text() == before  # nothing re-run, nothing added
+
+
+def test_h2(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    out = tmp_path / "h2"
+    argv = ["bench", "h2", "--out", str(out), "--household", "household-1", "--scenario", "h1-morning-office",
+            "--levels", "0", "1", "4"]
+    text = run(argv, capsys)
+    assert "cost_ratio" in text and "household-1" in text
+    trials, summary = check_files(out, h2.TRIALS_HEADER, h2.SUMMARY_HEADER)
+    assert [int(r["level"]) for r in trials] == [0, 1, 4]
+    level = {int(r["level"]): r for r in trials}
+    assert level[0]["chunks"] == "1+1+1+1" and level[4]["chunks"] == "4"
+    assert len(level[4]["tasks"].split("; ")) == 4 and level[0]["status"] == "solved"
+    assert level[0]["cost_ratio"] == "1" and level[1]["cost_s"] == level[0]["cost_s"]  # 1 at a time, both
+    for r in trials:
+        close(r["cost_ratio"], float(r["cost_s"]) / float(r["baseline_cost_s"]), 1e-4)
+    for s in summary:
+        mine = [r for r in trials if r["household"] == s["household"] and r["level"] == s["level"]]
+        close(s["cost_ratio"], statistics.fmean(float(r["cost_ratio"]) for r in mine))
+        close(s["length_ratio"], statistics.fmean(float(r["length_ratio"]) for r in mine))
+        assert int(s["n"]) == len(mine)
+    resumes(argv, out, capsys)
+
+
+def test_h3(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    out = tmp_path / "h3"
+    argv = ["bench", "h3", "--out", str(out), "--trials", "2", "--robot-rooms", "kitchen",
+            "--human-rooms", "storeroom"]
+    text = run(argv, capsys)
+    assert "mean zeta, joint objective cost" in text
+    trials, summary = check_files(out, tuple(h3.H3Trial.__dataclass_fields__), h3.SUMMARY_HEADER)
+    assert len(trials) == 2 * 2 * 2  # trials x settings x objectives
+    assert {(r["robot_start"], r["human_start"]) for r in trials} == {("fridge", "storage_shelf")}
+    for r in trials:
+        if r["zeta"]:
+            close(r["zeta"], float(r["joint_makespan_s"]) / float(r["baseline_makespan_s"]), 1e-4)
+            alone = [float(r[c]) for c in ("robot_alone_makespan_s", "human_alone_makespan_s") if r[c]]
+            assert float(r["baseline_makespan_s"]) == min(alone)
+    assert len(summary) == 4  # objectives x settings x 1 x 1
+    for s in summary:
+        z = [float(r["zeta"]) for r in trials if r["zeta"] and (r["objective"], r["setting"]) ==
+             (s["objective"], s["setting"])]
+        assert int(s["n"]) == len(z)
+        close(s["zeta"], statistics.fmean(z))
+        close(s["zeta_below_1"], sum(v < 1 for v in z) / len(z))
+    assert len({r["tasks"] for r in trials if r["trial"] == "0"}) == 1  # paired: same goal in every cell
+    resumes(argv, out, capsys)
+
+
+GOALS = ["do_laundry", "serve_drink/juice,prepare_food/breakfast/toast,do_laundry"]
+
+
+def test_h4_hand_checked(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    out = tmp_path / "h4"
+    argv = ["bench", "h4", "--out", str(out), "--errors", "1", *(a for g in GOALS for a in ("--goal", g))]
+    text = run(argv, capsys)
+    assert "fraction" in text
+    trials, summary = check_files(out, tuple(h4.H4Trial.__dataclass_fields__), h4.SUMMARY_HEADER)
+    by_n = {int(r["n_tasks"]): r for r in trials}
+    # hand-checked: the human's one pick-up fails and is not retried; the adaptive robot replans once and
+    # reaches the goal; without adaptation the laundry alone never gets done (fraction 0), and of the
+    # 3-task goal the toast and the laundry are done in the adaptive run's time, the juice is not (2/3)
+    for n in (1, 3):
+        r = by_n[n]
+        assert r["adaptive_success"] == "True" and r["adaptive_replans"] == "1" and r["adaptive_failures"] == "1"
+        assert r["baseline_time_s"] == r["adaptive_makespan_s"] and r["baseline_success"] == "False"
+    assert by_n[1]["fraction"] == "0"
+    assert by_n[3]["baseline_completed"] == "2" and float(by_n[3]["fraction"]) == pytest.approx(2 / 3, abs=1e-4)
+    for s in summary:
+        mine = [r for r in trials if r["n_tasks"] == s["n_tasks"] and s["errors"] in ("all", r["errors"])]
+        close(s["fraction"], statistics.fmean(float(r["fraction"]) for r in mine))
+        close(s["fraction_std"], statistics.pstdev(float(r["fraction"]) for r in mine))
+        close(s["adaptive_success"], statistics.fmean(r["adaptive_success"] == "True" for r in mine))
+    resumes(argv, out, capsys)
+
+
+def test_h4_seeded_goals_are_eligible_and_reproducible() -> None:
+    config = h4.H4Config(task_counts=(2,), goals_per_count=2)
+    goals = h4.goals_h4(config)
+    assert goals == h4.goals_h4(config) and [(n, j) for n, j, _ in goals] == [(2, 0), (2, 1)]
+    assert all(len(set(t)) == 2 for _, _, t in goals)
+
+
+def test_a_trials_file_of_another_benchmark_is_refused(tmp_path: Path) -> None:
+    (tmp_path / "trials.csv").write_text("a,b\n1,2\n")
+    with pytest.raises(ValueError, match="another header"):
+        h4.run_h4(h4.H4Config(goals=(("do_laundry",),), errors=(1,)), tmp_path)
