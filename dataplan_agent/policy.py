@@ -149,7 +149,7 @@ class DaTAPlanRobot:
         planner: replaces ``plan_joint`` (same keywords), e.g. for tests.
     """
 
-    name = "datplan"
+    name = "dataplan"
 
     def __init__(self, anticipator: Any, *, k: int = 4, scenario: str | None = None, context: Any = None,
                  time_of_day: str = "", description: str = "", prompting: str = "few-shot",

@@ -55,7 +55,7 @@ def test_bad_interrupt_is_a_clear_error(capsys) -> None:
     assert code == 2 and "TIME:UTTERANCE" in err
 
 
-def test_demo_runs_a_datplan_episode(capsys) -> None:
+def test_demo_runs_a_dataplan_episode(capsys) -> None:
     code, out, _ = run(capsys, "demo")
     assert code == 0
     assert "anticipated (offline, ok):" in out
@@ -72,7 +72,7 @@ def test_demo_open_loop_policy(capsys) -> None:
     assert "success True" in out
 
 
-@pytest.mark.parametrize("policy, success", [("datplan", True), ("open-loop", False)])
+@pytest.mark.parametrize("policy, success", [("dataplan", True), ("open-loop", False)])
 def test_demo_preference_change_needs_the_closed_loop(capsys, policy: str, success: bool) -> None:
     code, out, _ = run(capsys, "demo", "--scenario", "h1-guests", "--objective", "cost", "--policy", policy)
     assert code == 0  # the first plan was solved

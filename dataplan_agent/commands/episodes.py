@@ -60,7 +60,7 @@ def cmd_simulate(args: argparse.Namespace) -> int:
 def cmd_demo(args: argparse.Namespace) -> int:
     """Anticipate the human's next tasks (offline), plan jointly for them, run the episode.
 
-    ``--policy datplan`` (default) runs :class:`~dataplan_agent.policy.DaTAPlanRobot` (it anticipates,
+    ``--policy dataplan`` (default) runs :class:`~dataplan_agent.policy.DaTAPlanRobot` (it anticipates,
     plans, monitors and replans itself); ``--policy open-loop`` anticipates once here and runs
     :class:`~dataplan_agent.open_loop.OpenLoopRobot` for those tasks (no monitoring).
     """
@@ -86,16 +86,16 @@ def cmd_demo(args: argparse.Namespace) -> int:
         anticipation = anticipator.anticipate(build_prompt(context, prompting="few-shot", k=4), 4)
         predicted = [t.instance for t in anticipation.tasks]
         print(f"anticipated ({anticipation.model}, {anticipation.status.value}): {', '.join(predicted)}")
-        robot = OpenLoopRobot(predicted, objective=args.objective)
-        record = run_episode(env, {"robot": robot, "human": make_human("plan-following")}, seed=args.seed)
-        plan = robot.plan
+        open_loop = OpenLoopRobot(predicted, objective=args.objective)
+        record = run_episode(env, {"robot": open_loop, "human": make_human("plan-following")}, seed=args.seed)
+        plan = open_loop.plan
         print(f"joint plan: {plan.status.value}, {plan.length} actions, makespan {plan.makespan:.1f} s, sum of "
               f"costs {plan.cost_s:.1f} s ({plan.timings['total_s']:.2f} s to plan, objective {args.objective})")
         solved, final = plan.solved, predicted
     else:
-        datplan = DaTAPlanRobot(anticipator, k=4, scenario=scenario, objective=args.objective)
-        record = run_episode(env, {"robot": datplan, "human": make_human("plan-following")}, seed=args.seed)
-        log = datplan.record
+        robot = DaTAPlanRobot(anticipator, k=4, scenario=scenario, objective=args.objective)
+        record = run_episode(env, {"robot": robot, "human": make_human("plan-following")}, seed=args.seed)
+        log = robot.record
         first = log.anticipations[0]
         predicted = list(log.anticipated)
         print(f"anticipated ({getattr(anticipator, 'model', 'offline')}, {first.status}): {', '.join(predicted)}")
@@ -142,7 +142,7 @@ def register(sub: Any) -> None:
     d.add_argument("--scenario", help="a scenario id (default: the household's first anticipation scenario)")
     d.add_argument("--setting", choices=("HFAS", "AFHS"), default="HFAS")
     d.add_argument("--objective", choices=("cost", "makespan"), default="makespan")
-    d.add_argument("--policy", choices=("datplan", "open-loop"), default="datplan",
-                   help="datplan: monitor, replan and re-anticipate; open-loop: plan once, execute")
+    d.add_argument("--policy", choices=("dataplan", "open-loop"), default="dataplan",
+                   help="dataplan: monitor, replan and re-anticipate; open-loop: plan once, execute")
     d.add_argument("--seed", type=int, default=0)
     d.set_defaults(func=cmd_demo)
