@@ -175,13 +175,15 @@ def plan_joint(household: Household | str, tasks: Iterable[str | TaskInstance], 
                state: Iterable[str] | None = None, starts: dict[str, str] | None = None,
                alias: Alias = "lama-first", time_limit_s: float = 10.0,
                objective: str = "cost", planner: FastDownward | None = None,
-               save_dir: Path | None = None) -> JointPlan:
+               save_dir: Path | None = None, goal: Goal | None = None) -> JointPlan:
     """Plan for ``tasks`` from ``state`` (fluent atoms; default: the household's initial state).
 
     ``objective="cost"`` is the paper's: one Fast Downward call minimising the sum of durations
     C(pi), which never rewards parallel work.  ``objective="makespan"`` also tries every split of the
     tasks between the two actors (each actor planned alone, the second from the first's end state,
     both orders) and keeps the validated plan with the shortest schedule; it costs a few planner calls.
+    ``goal`` overrides the goal mapping (e.g. literals computed once for a whole routine and planned
+    for in parts); by default the tasks' goal is computed from ``state``.
 
     Raises :class:`TaskError` / :class:`HouseholdError` for unknown names; planner outcomes
     (unsolvable, timeout, error) come back as a status with a message, never as an exception.
@@ -201,7 +203,7 @@ def plan_joint(household: Household | str, tasks: Iterable[str | TaskInstance], 
     ops, model = costed_operators(household, actors, setting)
 
     fluents = _restrict(initial_fluents(household, actors, starts) if state is None else state, actors)
-    goal = goal_for(household, instances, fluents)
+    goal = goal if goal is not None else goal_for(household, instances, fluents)
     fluents = fluents | set(goal.incidents)
     impossible = [f for f in goal.facts if f not in g.index]
     if impossible:  # no action of these actors ever makes these facts true

@@ -131,3 +131,12 @@ def test_a_trials_file_of_another_benchmark_is_refused(tmp_path: Path) -> None:
     (tmp_path / "trials.csv").write_text("a,b\n1,2\n")
     with pytest.raises(ValueError, match="another header"):
         h4.run_h4(h4.H4Config(goals=(("do_laundry",),), errors=(1,)), tmp_path)
+
+
+def test_h4_resume_keys_on_the_goal_tasks(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    """Two different explicit goals into one directory are two trials, not one skipped as done."""
+    out = tmp_path / "h4"
+    for goal in ("do_laundry", "throw_leftovers"):
+        run(["bench", "h4", "--out", str(out), "--errors", "1", "--goal", goal], capsys)
+    _, trials = rows(out / "trials.csv")
+    assert sorted(r["tasks"] for r in trials) == ["do_laundry", "throw_leftovers"]

@@ -121,23 +121,33 @@ def _routine(household: Any, table_: Any, source: str) -> tuple[Any, tuple[str, 
     return context.household, tuple(t.instance for t in result.tasks)
 
 
-def _plan(config: H2Config, household: Any, tasks: Sequence[str], state: frozenset[str] | None) -> Any:
+def _plan(config: H2Config, household: Any, tasks: Sequence[str], state: frozenset[str] | None,
+          goal: Any) -> Any:
     from dataplan_agent.planner.result import PlanStatus
     from dataplan_agent.planning import plan_joint
 
     limit = config.time_limit_s
     while True:
         plan = plan_joint(household, tasks, setting=config.setting, state=state, alias=config.alias,
-                          time_limit_s=limit, objective=config.objective)
+                          time_limit_s=limit, objective=config.objective, goal=goal)
         if plan.status is not PlanStatus.TIMEOUT or limit >= config.max_time_limit_s:
             return plan
         limit = min(limit + config.time_increment_s, config.max_time_limit_s)
 
 
 def _level(config: H2Config, household: Any, tasks: tuple[str, ...], level: int) -> dict[str, Any]:
-    """Plan the routine ``max(level, 1)`` tasks at a time, each chunk from the previous end state."""
-    from dataplan_agent.planning import grounding
+    """Plan the routine ``max(level, 1)`` tasks at a time, each chunk from the previous end state.
 
+    Every level plans for the same literals: the routine's goal is computed once, from the initial
+    state, and each chunk gets its own tasks' literals plus those of the chunks before it (a finished
+    task is not undone), so all levels end in the same goal and the trials are paired.
+    """
+    from dataplan_agent.planning import grounding, resolve_tasks
+    from dataplan_env.symbolic.facts import initial_fluents
+    from dataplan_env.tasks import Goal, goal_for
+
+    full = goal_for(household, resolve_tasks(household, tasks), initial_fluents(household))
+    literals = dict(full.per_task)
     size = max(level, 1)
     chunks = [tasks[i:i + size] for i in range(0, len(tasks), size)]
     state: frozenset[str] | None = None
@@ -145,8 +155,13 @@ def _level(config: H2Config, household: Any, tasks: tuple[str, ...], level: int)
     length = 0
     t0 = time.perf_counter()
     status = "solved"
-    for chunk in chunks:
-        plan = _plan(config, household, chunk, state)
+    done: list[str] = []
+    for number, chunk in enumerate(chunks):
+        ids = [t.instance for t in resolve_tasks(household, chunk)]
+        wanted = tuple(dict.fromkeys(f for t in [*done, *ids] for f in literals[t]))
+        goal = Goal(wanted, full.incidents if number == 0 else (), tuple((t, literals[t]) for t in ids))
+        plan = _plan(config, household, chunk, state, goal)
+        done += ids
         if not plan.solved or plan.validation is None:
             status = plan.status.value
             break

@@ -38,7 +38,7 @@ from dataplan_agent.planner.fast_downward import Alias
 __all__ = ["GoalAnticipator", "H4Config", "H4Summary", "H4Trial", "format_h4", "goals_h4", "run_h4",
            "summarise_h4"]
 
-KEY = ("household", "setting", "n_tasks", "goal", "errors", "seed", "alias")
+KEY = ("household", "setting", "n_tasks", "goal", "tasks", "errors", "seed", "alias")
 MAX_DRAWS = 40
 
 
@@ -176,7 +176,7 @@ def run_h4(config: H4Config, out_dir: str | Path) -> list[H4Summary]:
         for errors in config.errors:
             common: dict[str, Any] = {"household": config.household, "setting": config.setting, "n_tasks": n, "goal": j,
                       "errors": errors, "seed": config.seed, "alias": config.alias}
-            if log.has(**common):
+            if log.has(**common, tasks=SEP.join(tasks)):  # the goal's tasks are part of the key
                 continue
             adaptive, a_log = _episode(config, tasks, errors, True, config.max_time)
             limit = adaptive.makespan if adaptive.success and adaptive.makespan else config.max_time

@@ -133,7 +133,7 @@ class Engine:
         events: list[dict[str, Any]] = []
         self._fire_interrupts(events)
         self._check_tasks()  # tasks that already hold count as done from the start (no reward)
-        if self.all_done:
+        if self.all_done and self._next_interrupt >= len(self.config.interrupts):
             self.goal_time = 0.0
         self.events = tuple(events)
         self._begin_cycle()
