@@ -263,8 +263,9 @@ class DaTAPlanRobot:
 
         self._pending = None
         self._follower, self._human = None, None
-        if not self.tasks:  # nothing anticipated: nothing to plan for
+        if not self.tasks:  # nothing anticipated: nothing to plan for, and the old plan is void
             self.plan = None
+            self._withdraw()
             return
         t0 = time.perf_counter()
         planner = self._planner or plan_joint
@@ -277,6 +278,7 @@ class DaTAPlanRobot:
         self._plans.append(PlanRecord(now, reason, self._revision, self.tasks, self.plan.status.value,
                                       self.plan.length, self.plan.makespan, self.plan.cost_s, round(elapsed, 6)))
         if not self.plan.solved:
+            self._withdraw(bump=False)  # this revision number is the failed plan's
             return
         shared: SharedPlan = self.plan.shared_plan(self._revision)
         if "human" in self.actors:
@@ -285,6 +287,12 @@ class DaTAPlanRobot:
         self._follower.reset(self._rng, view)
         self._human = PlanTracker(shared, "human")
         self._human_running = None  # the follower skips this cycle's events itself (they led to the plan)
+
+    def _withdraw(self, bump: bool = True) -> None:
+        """Publish an empty revision so that a plan-following human stops following a stale plan."""
+        self._revision += bump
+        if "human" in self.actors and self._view is not None:
+            self._view.publish_plan(SharedPlan((), self._revision))
 
     # ----------------------------------------------------------------------------------- monitoring
     def _monitor(self, info: dict[str, Any]) -> None:
