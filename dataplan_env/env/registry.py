@@ -14,6 +14,7 @@ ENV_IDS: Mapping[str, str] = {"household-v0": "household-1", "household-2-v0": "
 """Env id -> household name."""
 
 MAKE_KWARGS: Mapping[str, str] = {
+    "household": "a household name or the path of your own household .toml (default: the id's house)",
     "tasks": "goal task instance ids (default: boiled eggs for breakfast and a glass of juice)",
     "scenario": "a scenario id from the household file's [[scenarios]] (instead of tasks)",
     "setting": "speed setting: 'HFAS' (human fast, agent slow; default) or 'AFHS'",
@@ -68,6 +69,10 @@ def make_raw(env_id: str = "household-v0", **kwargs: Any) -> HouseholdAEC:
         hint = did_you_mean(unknown[0], MAKE_KWARGS)
         raise TypeError(f"make('{env_id}') got unknown keyword argument(s) {', '.join(unknown)}.{hint}")
     household = household_for(env_id)
+    custom = kwargs.pop("household", None)
+    if custom is not None:  # your own house: validated here, loaded by name or path from then on
+        load_household(str(custom))
+        household = str(custom)
     sim = kwargs.pop("sim", "symbolic")
     if sim == "mujoco":
         raise NotImplementedError("sim='mujoco': the MuJoCo embodiment plugs in next; use sim='symbolic'")
@@ -98,7 +103,7 @@ def make_raw(env_id: str = "household-v0", **kwargs: Any) -> HouseholdAEC:
 def make(env_id: str = "household-v0", **kwargs: Any) -> Any:
     """``dataplan_env.make("household-v0", **kwargs)``: the PettingZoo AEC env, order-enforced.
 
-    Keywords (all optional; unknown ones raise ``TypeError`` listing these): tasks, scenario, setting,
+    Keywords (all optional; unknown ones raise ``TypeError`` listing these): household, tasks, scenario, setting,
     human, sim, render_mode, max_time, max_cycles, pickup_failures, pickup_failure_prob, interrupts,
     illegal_action, time_cost, starts, wait_s.  See :data:`MAKE_KWARGS`.
     """
