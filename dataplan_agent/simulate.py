@@ -30,13 +30,13 @@ def simulate(household: str, tasks: Sequence[str], human: Any = "plan-following"
     from dataplan_env.humans import make_human
 
     tasks = [t.instance for t in resolve_tasks(load_household(household), tasks)]  # free text allowed
-    env = dataplan_env.make(dataplan_env.env_id_for(household), tasks=list(tasks), setting=setting,
+    env = dataplan_env.make("household-v0", household=household, tasks=list(tasks), setting=setting,
                             pickup_failures=pickup_failures, interrupts=list(interrupts), max_time=max_time)
     robot = OpenLoopRobot(tasks)
     record = run_episode(env, {"robot": robot, "human": make_human(human)}, seed=seed)
     out: dict[str, Any] = {
         "success": record.success,
-        "makespan": record.makespan,
+        "makespan": None if record.makespan is None else round(record.makespan, 3),
         "sum_cost": round(record.sum_cost, 1),
         "both_busy_s": round(record.both_busy_s, 1),
         "human_pickups": record.human_pickups,

@@ -46,3 +46,14 @@ def test_a_broken_household_file_is_refused_by_make(tmp_path: Path) -> None:
     bad.write_text(load_household("household-1").source.read_text().replace('kind = "fridge"', 'kind = "frige"', 1))
     with pytest.raises(HouseholdError, match="Did you mean 'fridge'"):
         dataplan_env.make("household-v0", household=str(bad))
+
+
+def test_simulate_runs_on_a_household_file(house_with_casual_clothes_laid_out: Path, capsys) -> None:
+    import json
+
+    from dataplan_agent.cli import main
+
+    code = main(["simulate", "--household", str(house_with_casual_clothes_laid_out), "--tasks",
+                 "serve_drink/juice", "--json"])
+    result = json.loads(capsys.readouterr().out)
+    assert code == 0 and result["success"] and result["both_busy_s"] >= 0

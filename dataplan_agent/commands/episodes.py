@@ -81,7 +81,7 @@ def cmd_demo(args: argparse.Namespace) -> int:
                                else scenario)
     print(f"{household.name}, scenario {scenario} at {context.time_of_day}: {context.description}")
     anticipator = make_anticipator(household, "offline")
-    env = dataplan_env.make(dataplan_env.env_id_for(household.name), scenario=scenario, setting=args.setting)
+    env = dataplan_env.make("household-v0", household=args.household, scenario=scenario, setting=args.setting)
     if args.policy == "open-loop":
         anticipation = anticipator.anticipate(build_prompt(context, prompting="few-shot", k=4), 4)
         predicted = [t.instance for t in anticipation.tasks]
