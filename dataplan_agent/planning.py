@@ -228,13 +228,14 @@ def plan_joint(household: Household | str, tasks: Iterable[str | TaskInstance], 
 
     if all(f in task.init for f in task.goal_pos):
         return finish(PlanStatus.SOLVED, (), "the goal already holds", None, 0.0)
-    missing = _unreachable(g, task.init, task.goal_pos)
-    if missing:
-        return _unsolvable(household, instances, actors, setting, goal, len(ops), missing, t0, task)
     sas = write_sas(task)
     translate_s = time.perf_counter() - t0
     planner = planner or default_planner()
     result = planner.plan_sas(sas, alias=alias, time_limit_s=time_limit_s)
+    if result.status is PlanStatus.UNSOLVABLE:  # name what cannot be reached (not on the hot path)
+        missing = _unreachable(g, task.init, task.goal_pos)
+        if missing:
+            return _unsolvable(household, instances, actors, setting, goal, len(ops), missing, t0, task)
     steps = tuple(g.action(name) for name in result.steps) if result.solved else ()
     plan = finish(result.status, steps, result.message, result, translate_s)
     if objective == "makespan" and len(actors) == 2:
