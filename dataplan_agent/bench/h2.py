@@ -32,6 +32,7 @@ from dataplan_agent.bench.records import (
     fnum,
     mean_std,
     provenance,
+    ratio,
     read_rows,
     table,
     write_rows,
@@ -177,10 +178,6 @@ def _level(config: H2Config, household: Any, tasks: tuple[str, ...], level: int)
             "planning_s": round(time.perf_counter() - t0, 4)}
 
 
-def _ratio(a: float | None, b: float | None) -> float | None:
-    return round(a / b, 4) if a is not None and b else None
-
-
 def run_h2(config: H2Config, out_dir: str | Path) -> list[H2Summary]:
     """Run the missing trials into ``out_dir/trials.csv``, write ``summary.csv``, return the summary."""
     from dataplan_agent.bench.h1 import project_scenarios
@@ -204,8 +201,8 @@ def run_h2(config: H2Config, out_dir: str | Path) -> list[H2Summary]:
             log.append(H2Trial(
                 **common, tasks=SEP.join(tasks), level=n, **result,
                 baseline_cost_s=baseline["cost_s"], baseline_length=baseline["length"],
-                cost_ratio=_ratio(result["cost_s"], baseline["cost_s"]),
-                length_ratio=_ratio(result["length"], baseline["length"]), seed=0, **prov))
+                cost_ratio=ratio(result["cost_s"], baseline["cost_s"]),
+                length_ratio=ratio(result["length"], baseline["length"]), seed=0, **prov))
     summary = summarise_h2(read_rows(out / "trials.csv"))
     write_rows(out / "summary.csv", SUMMARY_HEADER, summary)
     return summary

@@ -30,7 +30,16 @@ from typing import Any
 
 import numpy as np
 
-from dataplan_agent.bench.records import SEP, TrialLog, mean_std, provenance, read_rows, table, write_rows
+from dataplan_agent.bench.records import (
+    SEP,
+    TrialLog,
+    mean_std,
+    provenance,
+    ratio,
+    read_rows,
+    table,
+    write_rows,
+)
 from dataplan_agent.planner.fast_downward import Alias
 
 __all__ = ["H3Config", "H3Summary", "H3Trial", "format_h3", "goals_h3", "run_h3", "summarise_h3"]
@@ -116,10 +125,6 @@ def goals_h3(household: Any, trials: int, seed: int, k: int) -> list[tuple[str, 
             for i in range(trials)]
 
 
-def _ratio(a: float | None, b: float | None) -> float | None:
-    return round(a / b, 4) if a is not None and b else None
-
-
 def run_h3(config: H3Config, out_dir: str | Path) -> list[H3Summary]:
     from dataplan_agent.planning import plan_joint
     from dataplan_env.household import load_household
@@ -163,8 +168,8 @@ def run_h3(config: H3Config, out_dir: str | Path) -> list[H3Summary]:
                             robot_alone_makespan_s=alone["robot"].makespan if alone["robot"].solved else None,
                             human_alone_makespan_s=alone["human"].makespan if alone["human"].solved else None,
                             baseline_actor=best, baseline_makespan_s=base_span, baseline_cost_s=base_cost,
-                            zeta=_ratio(joint.makespan, base_span) if ok else None,
-                            zeta_cost=_ratio(joint.cost_s, base_cost) if ok else None,
+                            zeta=ratio(joint.makespan, base_span) if ok else None,
+                            zeta_cost=ratio(joint.cost_s, base_cost) if ok else None,
                             planning_s=round(single_s + time.perf_counter() - t1, 4), **prov))
     summary = summarise_h3(read_rows(out / "trials.csv"))
     write_rows(out / "summary.csv", SUMMARY_HEADER, summary)

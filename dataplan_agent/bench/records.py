@@ -152,3 +152,8 @@ def table(header: Sequence[str], rows: Sequence[Any], title: str = "") -> str:
     lines.append("  ".join(h.rjust(w) for h, w in zip(header, widths, strict=True)))
     lines += ["  ".join(v.rjust(w) for v, w in zip(b, widths, strict=True)) for b in body]
     return "\n".join(lines)
+
+
+def ratio(a: float | None, b: float | None) -> float | None:
+    """``a / b`` rounded to 4 digits, or None when either is missing (or ``b`` is 0)."""
+    return round(a / b, 4) if a is not None and b else None
