@@ -37,7 +37,7 @@ def test_pickup_failures_flag(capsys, k: int) -> None:
     again = json.loads(run(capsys, "simulate", "--tasks", "serve_drink/juice", "prepare_office_bag",
                            "--pickup-failures", str(k), "--seed", "3", "--json")[1])
     assert again == result  # reproducible for a seed
-    assert code in (0, 1)
+    assert code == 0 and result["success"]  # the plan-following human retries a failed pick-up
 
 
 def test_interrupt_emits_utterance(capsys) -> None:
