@@ -1,0 +1,86 @@
+"""The simulator seam: what the episode asks of whatever acts its actions out.
+
+The *episode* (:mod:`dataplan_env.env.episode`) owns the symbolic truth: facts, locks, goals,
+interrupts, reward and termination.  An *executor* owns the bodies and the clock of each running
+action: the episode tells it that an actor starts a ground action at time ``t`` (with the duration the
+cost model gives and the outcome the episode's outcome model intends), asks when the next running
+action ends, and advances it to a time, getting back the actions that ended there with their outcome.
+
+An executor may end an action *later* than its nominal end (the robot yielding to the human), never
+earlier; the episode re-reads :meth:`Executor.next_end` after every start, so an end may be postponed
+by an action the other actor starts later.  Outcomes are reported, not applied: the episode applies
+effects (``done``) or not (``pickup_failed``).
+
+Implementations: :class:`dataplan_env.sim.symbolic.SymbolicExecutor` (fixed durations, no bodies) and
+the MuJoCo embodiment in :mod:`dataplan_env.sim.mujoco`.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from enum import StrEnum
+from typing import Any, Protocol, runtime_checkable
+
+from dataplan_env.symbolic.ground import GroundAction
+
+
+class Outcome(StrEnum):
+    """How an action ended."""
+
+    DONE = "done"  # its effects apply
+    PICKUP_FAILED = "pickup_failed"  # a pick-up that did not lift the item: no effects
+    CUT = "cut"  # still running when the episode ended (only in the timeline)
+
+
+@dataclass(frozen=True, slots=True)
+class ActionStart:
+    """One action starting: who, what, when, for how long nominally, and what should come of it."""
+
+    actor: str  # "robot" or "human"
+    action: GroundAction
+    start: float  # [s]
+    nominal_end: float  # [s] start + the cost model's duration (exactly the planner's tenths / 10)
+    intended: Outcome  # what the episode's outcome model decided (DONE, or PICKUP_FAILED when injected)
+
+
+@dataclass(frozen=True, slots=True)
+class ActionEnd:
+    """One action that ended at ``end`` [s] with ``outcome``; ``yielded`` [s] = end - nominal end."""
+
+    actor: str
+    end: float
+    outcome: Outcome
+    yielded: float = 0.0
+
+
+@runtime_checkable
+class Executor(Protocol):
+    """Acts actions out.  All times in seconds of episode time."""
+
+    def reset(self, seed: int | None, facts: tuple[str, ...], starts: dict[str, str]) -> None:
+        """A new episode from ``facts`` (true PDDL atoms) with actors at ``starts`` (actor -> place)."""
+
+    def start(self, start: ActionStart) -> None:
+        """``start.actor`` (idle) begins ``start.action`` at ``start.start`` (the current time)."""
+
+    def next_end(self) -> float:
+        """The earliest end among running actions [s] (``inf`` when nothing runs)."""
+
+    def end_of(self, actor: str) -> float:
+        """When ``actor``'s running action is now expected to end [s] (``inf`` when idle)."""
+
+    def advance(self, t: float) -> list[ActionEnd]:
+        """Move every body to time ``t`` (never past :meth:`next_end`) and report the actions that
+        ended at ``t``, robot before human."""
+
+    def cut(self, t: float) -> None:
+        """The episode ended at ``t``: stop whatever runs (no outcomes)."""
+
+    def poses(self) -> dict[str, Any]:
+        """Poses for ``info`` and rendering (empty for an executor without bodies)."""
+
+    def stats(self) -> dict[str, float]:
+        """Episode statistics for ``info`` (e.g. ``min_separation`` [m], ``robot_yield_s`` [s])."""
+
+    def close(self) -> None:
+        """Release simulator resources (renderers, ...)."""
