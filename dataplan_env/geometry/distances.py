@@ -4,12 +4,16 @@ Distances are lengths of collision-free paths from :func:`dataplan_env.geometry.
 under the triangle inequality (if going ``a -> c -> b`` through another query point is shorter than
 the path planned for ``a -> b``, that concatenated path, which is also collision-free, is used).  They
 are computed once per (floor-plan geometry, points, radius, seed, planner settings, ``CODE_VERSION``)
-and stored as JSON under the cache directory; a corrupt or mismatching cache file is recomputed.
+and stored as JSON under the cache directory together with the polyline behind every distance (so a
+body can follow exactly the path its travel cost came from) and a sha256 digest of that content; an
+unreadable, corrupt, edited or mismatching cache file is reported (a warning naming its path) and
+recomputed.
 """
 
 from __future__ import annotations
 
 import hashlib
+import itertools
 import json
 import logging
 import math
@@ -70,18 +74,53 @@ def cache_file(cache_dir: FsPath, key: str) -> FsPath:
     return cache_dir / f"travel-{key}.json"
 
 
-def _load(path: FsPath, key: str, names: list[str]) -> list[list[float]] | None:
+FORMAT = 2  # file layout: matrix + path polylines + content digest (older files are recomputed)
+
+
+def _digest(names: list[str], matrix: list[list[float]], paths: list[list[list[float]]]) -> str:
+    """sha256 of the stored content, so a file edited or damaged after writing is detected on read."""
+    blob = json.dumps([names, matrix, paths], separators=(",", ":"), allow_nan=False)
+    return hashlib.sha256(blob.encode()).hexdigest()
+
+
+def _pair_index(n: int, i: int, j: int) -> int:
+    """Index of the unordered pair ``i < j`` in the upper-triangle order used for stored paths."""
+    return i * n - i * (i + 1) // 2 + (j - i - 1)
+
+
+def _check_paths(paths: Any, n: int, matrix: list[list[float]]) -> list[list[list[float]]]:
+    if not isinstance(paths, list) or len(paths) != n * (n - 1) // 2:
+        raise ValueError("paths have the wrong count")
+    out = []
+    for k, poly in enumerate(paths):
+        pts = [[float(x), float(y)] for x, y in poly]
+        if len(pts) < 2 or any(not (math.isfinite(x) and math.isfinite(y)) for x, y in pts):
+            raise ValueError(f"path {k} is not a finite polyline")
+        out.append(pts)
+    for i in range(n):
+        for j in range(i + 1, n):
+            pts = out[_pair_index(n, i, j)]
+            length = sum(math.dist(a, b) for a, b in itertools.pairwise(pts))
+            if abs(length - matrix[i][j]) > 1e-6 * max(1.0, matrix[i][j]):
+                raise ValueError(f"path {i}-{j} is {length:.6f} m long but the distance is {matrix[i][j]:.6f} m")
+    return out
+
+
+def _load(path: FsPath, key: str, names: list[str]) -> tuple[list[list[float]], list[list[list[float]]]] | None:
+    """The cached (matrix, paths), or None (with a warning naming ``path``) when absent or invalid."""
     try:
-        text = path.read_text(encoding="utf-8")
+        text = path.read_bytes().decode("utf-8")
     except FileNotFoundError:
         return None
-    except OSError as e:
+    except (OSError, UnicodeDecodeError) as e:
         log.warning("cannot read travel-distance cache %s (%s); recomputing", path, e)
         return None
     try:
         data = json.loads(text)
         if data["key"] != key or data["version"] != CODE_VERSION or data["names"] != names:
             raise ValueError("key, version or names do not match")
+        if data.get("format") != FORMAT:
+            raise ValueError(f"format {data.get('format')!r} is not {FORMAT} (no stored paths)")
         matrix = data["matrix"]
         n = len(names)
         if len(matrix) != n or any(len(row) != n for row in matrix):
@@ -89,14 +128,19 @@ def _load(path: FsPath, key: str, names: list[str]) -> list[list[float]] | None:
         out = [[float(v) for v in row] for row in matrix]
         if any(not (math.isfinite(v) and v >= 0) for row in out for v in row):
             raise ValueError("matrix holds a negative or non-finite distance")
-        return out
+        paths = _check_paths(data["paths"], n, out)
+        if data.get("digest") != _digest(names, out, paths):
+            raise ValueError("content digest does not match (the file was changed after it was written)")
+        return out, paths
     except (ValueError, KeyError, TypeError, AttributeError) as e:
-        log.warning("ignoring corrupt travel-distance cache %s (%s); recomputing", path, e)
+        log.warning("ignoring invalid travel-distance cache %s (%s); recomputing", path, e)
         return None
 
 
-def _store(path: FsPath, key: str, names: list[str], matrix: list[list[float]], meta: dict[str, Any]) -> None:
-    data = {"version": CODE_VERSION, "key": key, **meta, "names": names, "matrix": matrix}
+def _store(path: FsPath, key: str, names: list[str], matrix: list[list[float]], paths: list[list[list[float]]],
+           meta: dict[str, Any]) -> None:
+    data = {"version": CODE_VERSION, "format": FORMAT, "key": key, **meta, "names": names, "matrix": matrix,
+            "paths": paths, "digest": _digest(names, matrix, paths)}
     try:
         path.parent.mkdir(parents=True, exist_ok=True)
         fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=path.parent)
@@ -118,9 +162,11 @@ def _store(path: FsPath, key: str, names: list[str], matrix: list[list[float]], 
 
 
 def _compute(plan: FloorPlan, names: list[str], pts: dict[str, Point], radius: float, seed: int,
-             time_limit_s: float, restarts: int, what: str) -> list[list[float]]:
+             time_limit_s: float, restarts: int, what: str) -> tuple[list[list[float]], list[list[list[float]]]]:
+    """Distances closed under the triangle inequality, and the polyline realising each (upper triangle)."""
     n = len(names)
     d = [[0.0] * n for _ in range(n)]
+    direct: dict[tuple[int, int], tuple[Point, ...]] = {}
     for i in range(n):
         for j in range(i + 1, n):
             a, b = names[i], names[j]
@@ -130,15 +176,33 @@ def _compute(plan: FloorPlan, names: list[str], pts: dict[str, Point], radius: f
             except NoPathError as e:
                 raise NoPathError(f"{what} '{a}' -> {what} '{b}': {e}") from None
             d[i][j] = d[j][i] = path.length
-    # Triangle closure (Floyd-Warshall): concatenations of valid paths are valid paths.
+            direct[(i, j)] = path.points
+            direct[(j, i)] = tuple(reversed(path.points))
+    # Triangle closure (Floyd-Warshall): concatenations of valid paths are valid paths.  ``via[i][j]`` is
+    # the intermediate point of the shortest route, or -1 for the directly planned path.
+    via = [[-1] * n for _ in range(n)]
     for k in range(n):
         dk = d[k]
         for i in range(n):
             dik = d[i][k]
             di = d[i]
             for j in range(n):
-                di[j] = min(di[j], dik + dk[j])
-    return d
+                if dik + dk[j] < di[j]:
+                    di[j] = dik + dk[j]
+                    via[i][j] = k
+
+    def route(i: int, j: int) -> list[Point]:
+        k = via[i][j]
+        if k < 0:
+            return list(direct[(i, j)])
+        return route(i, k)[:-1] + route(k, j)
+
+    paths = []
+    for i in range(n):
+        for j in range(i + 1, n):
+            poly = route(i, j)
+            paths.append([[float(x), float(y)] for x, y in poly])
+    return d, paths
 
 
 def travel_distances(
@@ -164,6 +228,26 @@ def travel_distances(
     naming the pair when no path is found within ``time_limit_s`` [s] plus the longer retry.
     """
     radius = float(radius)
+    names, pts = _checked(plan, points, radius, what)
+    matrix, _ = _table(plan, names, pts, radius, seed, cache_dir, use_cache, time_limit_s, restarts, what)
+    return {(a, b): matrix[i][j] for i, a in enumerate(names) for j, b in enumerate(names)}
+
+
+def _table(plan: FloorPlan, names: list[str], pts: dict[str, Point], radius: float, seed: int,
+           cache_dir: str | os.PathLike[str] | None, use_cache: bool, time_limit_s: float, restarts: int,
+           what: str = "point") -> tuple[list[list[float]], list[list[list[float]]]]:
+    key = cache_key(plan, pts, radius, seed, time_limit_s, restarts)
+    path = cache_file(FsPath(cache_dir) if cache_dir is not None else default_cache_dir(), key)
+    loaded = _load(path, key, names) if use_cache else None
+    if loaded is None:
+        loaded = _compute(plan, names, pts, radius, int(seed), time_limit_s, restarts, what)
+        if use_cache:
+            _store(path, key, names, *loaded, {"radius": radius, "seed": int(seed)})
+    return loaded
+
+
+def _checked(plan: FloorPlan, points: Mapping[str, Point], radius: float, what: str
+             ) -> tuple[list[str], dict[str, Point]]:
     names = sorted(str(n) for n in points)
     pts = {str(n): (float(p[0]), float(p[1])) for n, p in points.items()}
     problems: list[str] = []
@@ -174,12 +258,36 @@ def travel_distances(
             problems.append(str(e))
     if problems:
         raise BlockedPointError("\n".join(problems))
+    return names, pts
 
-    key = cache_key(plan, pts, radius, seed, time_limit_s, restarts)
-    path = cache_file(FsPath(cache_dir) if cache_dir is not None else default_cache_dir(), key)
-    matrix = _load(path, key, names) if use_cache else None
-    if matrix is None:
-        matrix = _compute(plan, names, pts, radius, int(seed), time_limit_s, restarts, what)
-        if use_cache:
-            _store(path, key, names, matrix, {"radius": radius, "seed": int(seed)})
-    return {(a, b): matrix[i][j] for i, a in enumerate(names) for j, b in enumerate(names)}
+
+def travel_paths(
+    plan: FloorPlan,
+    points: Mapping[str, Point],
+    radius: float,
+    seed: int,
+    cache_dir: str | os.PathLike[str] | None = None,
+    *,
+    use_cache: bool = True,
+    time_limit_s: float = DEFAULT_TIME_LIMIT_S,
+    restarts: int = DEFAULT_RESTARTS,
+    what: str = "point",
+) -> dict[tuple[str, str], tuple[Point, ...]]:
+    """The polyline [m] behind every distance of :func:`travel_distances` (same arguments, same cache).
+
+    ``paths[(a, b)]`` runs from point ``a`` to point ``b``; its length is ``travel_distances(...)[(a, b)]``
+    (to 1e-6 relative), so a body moving along it covers exactly the distance the cost came from.
+    ``(a, a)`` is the single point ``a`` twice.
+    """
+    radius = float(radius)
+    names, pts = _checked(plan, points, radius, what)
+    _, paths = _table(plan, names, pts, radius, seed, cache_dir, use_cache, time_limit_s, restarts, what)
+    n = len(names)
+    out: dict[tuple[str, str], tuple[Point, ...]] = {}
+    for i, a in enumerate(names):
+        out[(a, a)] = (pts[a], pts[a])
+        for j in range(i + 1, n):
+            poly = tuple((p[0], p[1]) for p in paths[_pair_index(n, i, j)])
+            out[(a, names[j])] = poly
+            out[(names[j], a)] = tuple(reversed(poly))
+    return out
