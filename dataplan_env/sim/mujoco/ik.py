@@ -20,6 +20,7 @@ from dataplan_env.sim.mujoco import models
 DT = 0.05  # [s] integration step of the IK loop (not simulated time)
 TOLERANCE = 0.005  # [m] position error accepted as reached
 MAX_ITERS = 200
+CARRY = {"robot": (0.45, 0.0, 1.1), "human": (0.35, -0.2, 1.15)}  # [m] grip in the base frame when carrying
 
 
 @dataclass(frozen=True)
@@ -75,6 +76,8 @@ class ArmIK:
         self._lo = model.jnt_range[:, 0].copy()
         self._hi = model.jnt_range[:, 1].copy()
         self._limited = model.jnt_limited.astype(bool)
+        carry = CARRY[actor]
+        self.carry = self.solve((0.0, 0.0, 0.0), np.array(carry)).q
 
     def _rest_pose(self) -> np.ndarray:
         q = self.model.qpos0.copy()

@@ -1,0 +1,372 @@
+"""The MuJoCo embodiment behind the simulator seam: every action acted out in exactly its duration.
+
+:class:`MujocoExecutor` implements :class:`dataplan_env.sim.base.Executor`.  The episode keeps the
+facts; this executor moves the bodies and checks each action's effect physically at its end (held item
+within :data:`GRASP_TOLERANCE` of the hand and lifted; placed item on or in its place; a moved base at
+its destination).  An injected pick-up failure is acted out (the hand closes beside the item, no weld)
+and detected by the same check.  With ``failure_source="episode"`` (default) the physical outcome must
+equal the intended one, else :class:`EmbodimentMismatch` is raised; with ``"physics"`` the physical
+check decides the outcome.
+
+Modes: ``"kinematic"`` (default) sets poses along the motions and evaluates them only at the events
+(grasp/release moments and action ends; plus every frame when recording video); ``"hybrid"`` steps
+``mj_step`` for the items (grasps are welds, released items fall and settle) while the actors stay
+kinematic.  Units: metres [m], seconds [s].
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+
+from dataplan_env.sim.avoidance import DEFAULT_CLEARANCE, Avoidance, household_paths
+from dataplan_env.sim.base import ActionEnd, ActionStart, Outcome
+from dataplan_env.sim.motion import BasePath, hold
+from dataplan_env.sim.mujoco import acting
+from dataplan_env.sim.mujoco.acting import Act
+from dataplan_env.sim.mujoco.ik import ArmIK, qpos_map
+from dataplan_env.sim.mujoco.scene import Scene, build_scene
+from dataplan_env.sim.mujoco.world import InHand, Inside, OnSlot, Placements, compose, relative
+
+MODES = ("kinematic", "hybrid")
+FAILURE_SOURCES = ("episode", "physics")
+CAMERAS = ("overview", "follow")
+GRASP_TOLERANCE = 0.03  # [m] hand-to-item distance for a grasp to close and for a held item
+LIFT_MIN = 0.02  # [m] a pick must raise the item at least this much
+PLACE_TOLERANCE = 0.03  # [m] height tolerance of a placed item
+BASE_TOLERANCE = 0.01  # [m] a moved base must end this close to its destination
+_ORDER = ("robot", "human")
+
+
+class EmbodimentMismatch(RuntimeError):
+    """The physical outcome of an action disagrees with the symbolic episode."""
+
+
+@dataclass(frozen=True)
+class MujocoOptions:
+    """Settings of the embodiment (the ``make(..., sim="mujoco")`` keywords)."""
+
+    mode: str = "kinematic"
+    failure_source: str = "episode"
+    camera: str = "overview"
+    width: int = 640  # [px]
+    height: int = 480  # [px]
+    avoidance: bool = False
+    clearance: float = DEFAULT_CLEARANCE  # [m]
+
+    def __post_init__(self) -> None:
+        for name, value, valid in (("mode", self.mode, MODES), ("failure_source", self.failure_source,
+                                   FAILURE_SOURCES), ("camera", self.camera, CAMERAS)):
+            if value not in valid:
+                raise ValueError(f"{name} must be one of {', '.join(valid)}, got {value!r}")
+        for name, px in (("width", self.width), ("height", self.height)):
+            if not isinstance(px, int) or not 16 <= px <= 4096:
+                raise ValueError(f"render {name} must be an integer number of pixels in [16, 4096], got {px!r}")
+
+
+class MujocoExecutor:
+    """Acts a household episode out in MuJoCo (see the module docstring)."""
+
+    def __init__(self, compiled: Any, options: MujocoOptions | None = None) -> None:
+        import mujoco
+
+        self._mj = mujoco
+        self.options = options or MujocoOptions()
+        self.compiled = compiled
+        self.household = compiled.household
+        self.scene: Scene = build_scene(self.household, self.options.width, self.options.height)
+        self.model = self.scene.model
+        self.data = mujoco.MjData(self.model)
+        self.facts = compiled.grounding.facts
+        self.paths = household_paths(self.household)
+        self.ik = {a: ArmIK(a) for a in _ORDER}
+        self.qmap = {a: qpos_map(self.ik[a], self.scene.actor_joints[a]) for a in _ORDER}
+        self.placements = Placements(self.scene)
+        self.avoidance = Avoidance(self.options.avoidance, self.options.clearance)
+        self.hybrid = self.options.mode == "hybrid"
+        self._dt = float(self.model.opt.timestep)
+        self.recorder: Any = None  # a render.Recorder collects frames while advancing
+        self.reset(None, (), {})
+
+    # ------------------------------------------------------------------ protocol
+    def reset(self, seed: int | None, facts: tuple[str, ...], starts: dict[str, str]) -> None:
+        mj = self._mj
+        mj.mj_resetData(self.model, self.data)
+        self.data.eq_active[:] = 0
+        self.model.geom_contype[list(self.scene.item_geom.values())] = 1
+        self.model.geom_conaffinity[list(self.scene.item_geom.values())] = 1
+        self.t = 0.0
+        self._tick = 0
+        self.acts: dict[str, Act | None] = {a: None for a in _ORDER}
+        self.checks = 0
+        self.check_failures: list[str] = []
+        at = {a: starts.get(a) or self.household.actors[a].start for a in _ORDER}
+        for f in facts:
+            p = f.strip("()").split()
+            if p[0] == "at" and p[1] in at:
+                at[p[1]] = p[2]
+        self.at = at
+        self.base = {a: self.scene.places[at[a]].approach[a] for a in _ORDER}
+        self.q = {a: self.ik[a].rest.copy() for a in _ORDER}
+        self.placements.reset(tuple(facts))
+        self.avoidance.reset({a: self.base[a][:2] for a in _ORDER})
+        self._write_actors(0.0)
+        mj.mj_kinematics(self.model, self.data)
+        for item in self.scene.shapes:
+            self._write_item(item)
+        mj.mj_forward(self.model, self.data)
+
+    def start(self, start: ActionStart) -> None:
+        a = start.action
+        actor = start.actor
+        duration = start.nominal_end - start.start
+        adds, dels = acting.effects_of(self.facts, a.add, a.delete)
+        kind, item, dest = acting.classify(a.schema, adds, dels)
+        base = self.base[actor]
+        act = Act(actor, a.name, kind, start.start, duration, self.at[actor], base, hold(self.q[actor]), item=item,
+                  dest=dest, fail=start.intended == Outcome.PICKUP_FAILED)
+        if kind == "move":
+            target = a.args[2]
+            pts = self.paths[actor][(a.args[1], target)]
+            act.path = BasePath(pts, base[2], self.scene.places[target].approach[actor][2])
+            act.place = target
+            self.avoidance.start(actor, start.start, act.path, duration)
+        else:
+            self.avoidance.start(actor, start.start, None, duration)
+            self._plan_arm(act)
+        self.acts[actor] = act
+
+    def next_end(self) -> float:
+        ends = [self.end_of(a) for a in _ORDER]
+        return min(ends)
+
+    def end_of(self, actor: str) -> float:
+        act = self.acts[actor]
+        if act is None:
+            return math.inf
+        return self.avoidance.end_of(actor, act.start + act.duration)
+
+    def advance(self, t: float) -> list[ActionEnd]:
+        times = sorted({e for act in self.acts.values() if act is not None and not act.fired
+                        and (e := act.event_time) is not None and self.t < e <= t + 1e-9})
+        if self.recorder is not None:
+            times = sorted(set(times) | set(self.recorder.frame_times(self.t, t)))
+        for tt in [*times, t]:
+            self._go_to(tt)
+            for act in self.acts.values():
+                if act is not None and not act.fired and act.event_time is not None and act.event_time <= tt + 1e-9:
+                    self._event(act)
+            if self.recorder is not None and tt in self.recorder.pending:
+                self.recorder.capture(self, tt)
+        self.avoidance.advance(t)
+        ended = []
+        for actor in _ORDER:
+            act = self.acts[actor]
+            if act is not None and self.end_of(actor) <= t + 1e-9:
+                nominal = act.start + act.duration
+                outcome = self._check_end(act, Outcome.PICKUP_FAILED if act.fail else Outcome.DONE)
+                yielded = self.avoidance.finish(actor)
+                ended.append(ActionEnd(actor, nominal + yielded, outcome, yielded))
+                self._finish(act)
+        return ended
+
+    def cut(self, t: float) -> None:
+        self._go_to(t)
+        for actor in _ORDER:
+            self.avoidance.finish(actor)
+        self.acts = {a: None for a in _ORDER}
+
+    def poses(self) -> dict[str, Any]:
+        d = self.data
+        out: dict[str, Any] = {}
+        for actor in _ORDER:
+            x, y, yaw = self._base_at(actor, self.t)
+            out[actor] = {"base": (round(x, 4), round(y, 4), round(yaw, 4)),
+                          "hand": tuple(round(float(v), 4) for v in d.site_xpos[self.scene.grip_site[actor]]),
+                          "holding": {i: tuple(round(float(v), 4) for v in d.xpos[self.scene.item_body[i]])
+                                      for i in self.placements.held_by(actor)}}
+        return out
+
+    def stats(self) -> dict[str, float]:
+        return {**self.avoidance.stats(), "pose_checks": float(self.checks),
+                "pose_check_failures": float(len(self.check_failures))}
+
+    def close(self) -> None:
+        if self.recorder is not None:
+            self.recorder.close()
+            self.recorder = None
+
+    # ------------------------------------------------------------------ acting
+    def _item_pos(self, item: str) -> np.ndarray:
+        return self.data.xpos[self.scene.item_body[item]].copy()  # type: ignore[no-any-return]
+
+    def _plan_arm(self, act: Act) -> None:
+        actor, ik, base = act.actor, self.ik[act.actor], act.base
+        q_now = self.q[actor]
+        up = np.array([0.0, 0.0, acting.APPROACH_HEIGHT])
+        if act.kind == "grasp" and act.item is not None:
+            target = self._item_pos(act.item)
+            act.start_z = float(target[2])
+            if act.fail:
+                c, s = math.cos(base[2]), math.sin(base[2])
+                target = target + acting.MISS_OFFSET * np.array([-s, c, 0.0])
+            above, at = ik.solve(base, target + up, q_now), ik.solve(base, target, q_now)
+            act.keys = acting.reach_keys(q_now, above.q, at.q, ik.carry if not act.fail else ik.rest)
+            act.ik_error = max(above.error, at.error)
+        elif act.kind == "release" and act.item is not None:
+            target = self._release_target(act)
+            grip = self.data.site_xpos[self.scene.grip_site[actor]]
+            target = target + (grip - self._item_pos(act.item))
+            above, at = ik.solve(base, target + up, q_now), ik.solve(base, target, q_now)
+            act.keys = acting.reach_keys(q_now, above.q, at.q, ik.rest)
+            act.ik_error = max(above.error, at.error)
+        elif not self.placements.held_by(actor):
+            info = self.scene.places[act.place]
+            x, y = info.slots[0]
+            over = ik.solve(base, np.array([x, y, info.shape.height + acting.GESTURE_HEIGHT]), q_now)
+            act.keys = acting.gesture_keys(q_now, over.q) if over.ok else hold(q_now)
+
+    def _release_target(self, act: Act) -> np.ndarray:
+        assert act.item is not None
+        kind, where = act.dest if act.dest is not None else ("place", act.place)
+        if kind == "in":
+            index = len(self.placements.contents(where))
+            return self._item_pos(where) + self.placements.inside_offset(act.item, where, index)
+        near = self.base[act.actor][:2]
+        slot = self.placements.free_slot(where, near)
+        act.extra["slot"] = slot
+        return self.placements.slot_pose(act.item, where, slot)
+
+    def _event(self, act: Act) -> None:
+        """The hand closes (grasp), opens (release) or an item drops (scrape) at the act's event time."""
+        act.fired = True
+        item = act.item
+        if item is None:
+            return
+        d, sc = self.data, self.scene
+        if act.kind == "grasp":
+            grip = d.site_xpos[sc.grip_site[act.actor]]
+            if np.linalg.norm(grip - d.xpos[sc.item_body[item]]) <= GRASP_TOLERANCE and (act.actor, item) in sc.welds:
+                hb = sc.hand_body[act.actor]
+                rel_pos, rel_quat = relative(d.xpos[hb], d.xquat[hb], d.xpos[sc.item_body[item]],
+                                             d.xquat[sc.item_body[item]])
+                self.placements.hold(item, act.actor, rel_pos, rel_quat)
+                self._weld(act.actor, item, rel_pos, rel_quat, True)
+        elif act.kind == "release":
+            if not isinstance(self.placements.where.get(item), InHand):
+                return
+            self._weld(act.actor, item, None, None, False)
+            kind, where = act.dest if act.dest is not None else ("place", act.place)
+            if kind == "in":
+                self.placements.put_in(item, where)
+            else:
+                self.placements.put_on(item, where, int(act.extra.get("slot", self.placements.free_slot(where))))
+            self._write_item(item, settle=True)
+        elif act.kind == "drop":
+            self.placements.put_on(item, act.place)
+            self._write_item(item, settle=True)
+
+    def _weld(self, actor: str, item: str, rel_pos: Any, rel_quat: Any, on: bool) -> None:
+        eq = self.scene.welds.get((actor, item))
+        if eq is None:
+            return
+        if on:
+            self.model.eq_data[eq, 0:3] = 0.0
+            self.model.eq_data[eq, 3:6] = rel_pos
+            self.model.eq_data[eq, 6:10] = rel_quat
+        self.data.eq_active[eq] = 1 if on else 0
+        g = self.scene.item_geom[item]
+        self.model.geom_contype[g] = 0 if on else 1
+        self.model.geom_conaffinity[g] = 0 if on else 1
+
+    def _finish(self, act: Act) -> None:
+        actor = act.actor
+        self.q[actor] = act.keys.at(1.0).copy()
+        if act.kind == "move":
+            self.at[actor] = act.place
+            self.base[actor] = self.scene.places[act.place].approach[actor]
+        self.acts[actor] = None
+
+    # ------------------------------------------------------------------ checks
+    def _check_end(self, act: Act, intended: Outcome) -> Outcome:
+        """Physical outcome of ``act`` at its end; raises on a disagreement the episode cannot accept."""
+        from dataplan_env.sim.mujoco.checks import physical_check
+
+        self.checks += 1
+        ok, outcome, why = physical_check(self, act)
+        if not ok:
+            self.check_failures.append(f"{act.name} at {self.t:.1f} s: {why}")
+            raise EmbodimentMismatch(f"MuJoCo: '{act.name}' ended at {self.t:.1f} s but {why}")
+        if outcome != intended and self.options.failure_source == "episode":
+            raise EmbodimentMismatch(
+                f"MuJoCo: '{act.name}' ended at {self.t:.1f} s with the physical outcome '{outcome}' but the "
+                f"episode intended '{intended}' ({why}); use failure_source='physics' to let physics decide")
+        return outcome
+
+    # ------------------------------------------------------------------ poses
+    def _base_at(self, actor: str, t: float) -> tuple[float, float, float]:
+        act = self.acts[actor]
+        if act is None or act.path is None:
+            return self.base[actor]
+        return act.path.at(self.avoidance.progress(actor, t))
+
+    def _write_actors(self, t: float) -> None:
+        qpos = self.data.qpos
+        for actor in _ORDER:
+            act = self.acts[actor]
+            q = self.q[actor] if act is None else act.keys.at(act.fraction(t))
+            full = q.copy()
+            full[0:3] = self._base_at(actor, t)
+            qpos[self.scene.actor_qadr[actor]] = full[self.qmap[actor]]
+
+    def _item_pose(self, item: str) -> tuple[np.ndarray, np.ndarray]:
+        p = self.placements.where.get(item)
+        d, sc = self.data, self.scene
+        if isinstance(p, InHand):
+            hb = sc.hand_body[p.actor]
+            return compose(d.xpos[hb], d.xquat[hb], np.array(p.rel_pos), np.array(p.rel_quat))
+        if isinstance(p, Inside):
+            cpos, cquat = self._item_pose(p.container)
+            return compose(cpos, cquat, self.placements.inside_offset(item, p.container, p.index),
+                           np.array([1.0, 0.0, 0.0, 0.0]))
+        if isinstance(p, OnSlot):
+            return self.placements.slot_pose(item, p.place, p.slot), np.array([1.0, 0.0, 0.0, 0.0])
+        return d.xpos[sc.item_body[item]].copy(), d.xquat[sc.item_body[item]].copy()
+
+    def _write_item(self, item: str, settle: bool = False) -> None:
+        a = self.scene.item_qadr[item]
+        pos, quat = self._item_pose(item)
+        self.data.qpos[a:a + 3] = pos
+        self.data.qpos[a + 3:a + 7] = quat
+        v = self.scene.item_dadr[item]
+        self.data.qvel[v:v + 6] = 0.0
+
+    def _kinematic_items(self) -> list[str]:
+        """Items whose pose follows a hand or container (all moved ones in kinematic mode)."""
+        where = self.placements.where
+        if self.hybrid:
+            return [i for i, p in where.items() if isinstance(p, Inside)]
+        return [i for i, p in where.items() if not isinstance(p, OnSlot)]
+
+    def _go_to(self, t: float) -> None:
+        """Bodies to time ``t`` [s]: poses set (kinematic) or physics stepped on the integer grid (hybrid)."""
+        mj = self._mj
+        if self.hybrid:
+            target = int(round(t / self._dt))
+            while self._tick < target:
+                self._tick += 1
+                self._write_actors(self._tick * self._dt)
+                for item in self._kinematic_items():
+                    self._write_item(item)
+                mj.mj_step(self.model, self.data)
+        self._write_actors(t)
+        mj.mj_kinematics(self.model, self.data)
+        if not self.hybrid:
+            for item in self._kinematic_items():
+                self._write_item(item)
+        mj.mj_kinematics(self.model, self.data)
+        mj.mj_comPos(self.model, self.data)
+        self.t = t
