@@ -88,6 +88,9 @@ class MujocoExecutor:
         self.avoidance = Avoidance(self.options.avoidance, self.options.clearance)
         self.hybrid = self.options.mode == "hybrid"
         self._dt = float(self.model.opt.timestep)
+        m = self.model
+        self._actor_dofs = np.array([m.jnt_dofadr[m.joint(j).id] for a in _ORDER for j in self.scene.actor_joints[a]],
+                                    dtype=np.intp)
         self.recorder: Any = None  # a render.Recorder collects frames while advancing
         self.reset(None, (), {})
 
@@ -344,6 +347,20 @@ class MujocoExecutor:
         v = self.scene.item_dadr[item]
         self.data.qvel[v:v + 6] = 0.0
 
+    def _collide(self, riding: list[str]) -> None:
+        """Items riding in a container or a hand do not collide (hybrid mode)."""
+        geoms = self.scene.item_geom
+        flags = np.ones(len(geoms), dtype=np.int32)
+        index = {item: k for k, item in enumerate(geoms)}
+        for item in riding:
+            flags[index[item]] = 0
+        for item in self.placements.where:
+            if isinstance(self.placements.where[item], InHand):
+                flags[index[item]] = 0
+        ids = list(geoms.values())
+        self.model.geom_contype[ids] = flags
+        self.model.geom_conaffinity[ids] = flags
+
     def _kinematic_items(self) -> list[str]:
         """Items whose pose follows a hand or container (all moved ones in kinematic mode)."""
         where = self.placements.where
@@ -356,10 +373,13 @@ class MujocoExecutor:
         mj = self._mj
         if self.hybrid:
             target = int(round(t / self._dt))
+            riding = self._kinematic_items()
+            self._collide(riding)
             while self._tick < target:
                 self._tick += 1
                 self._write_actors(self._tick * self._dt)
-                for item in self._kinematic_items():
+                self.data.qvel[self._actor_dofs] = 0.0
+                for item in riding:
                     self._write_item(item)
                 mj.mj_step(self.model, self.data)
         self._write_actors(t)

@@ -23,7 +23,7 @@ from dataplan_env.sim.mujoco import models
 from dataplan_env.sim.mujoco.bodies import ItemShape, PlaceShape, item_shape, place_shape
 
 WALL_HEIGHT = 1.2  # [m] half-height walls, so the robot-following camera sees over them
-SLOT_SPACING = 0.22  # [m] between item slots on a surface
+SLOT_SPACING = 0.26  # [m] between item slots on a surface
 SLOT_DEPTHS = (0.16, 0.34, 0.52)  # [m] from the front (facing) edge: rows of slots
 HANDS = {"robot": models.ROBOT_PREFIX + "robot0:gripper_link", "human": models.HUMAN_PREFIX + "cmu_rhand"}
 GRIP_SITES = {"robot": models.ROBOT_PREFIX + models.ROBOT_GRIP_SITE,
@@ -82,10 +82,8 @@ def _slots(center: tuple[float, float], size: tuple[float, float], facing: str, 
     offsets = sorted((k - (n_across - 1) / 2) * SLOT_SPACING for k in range(n_across))
     offsets.sort(key=abs)
     out = []
-    for row in SLOT_DEPTHS:
-        if row > depth - margin and out:
-            break
-        inset = min(row, depth / 2)
+    rows = [r for r in SLOT_DEPTHS if r <= depth - margin - 0.05] or [depth / 2]
+    for inset in rows:
         for off in offsets:
             if facing == "north":
                 out.append((cx + off, cy + d / 2 - inset))
@@ -149,8 +147,8 @@ def _add_item(world: Any, mj: Any, name: str, shape: ItemShape, rgba: list[float
     g.size = list(shape.size) + [0.0] * (3 - len(shape.size))
     g.mass = shape.mass
     g.rgba = rgba
-    g.condim = 4
-    g.friction = [1.0, 0.01, 0.001]
+    g.condim = 6 if shape.shape == "sphere" else 4  # spheres get rolling friction, or they roll away
+    g.friction = [1.0, 0.02, 0.02]
 
 
 def _add_walls(world: Any, mj: Any, plan: geometry.FloorPlan) -> None:
@@ -168,6 +166,7 @@ def _add_env(spec: Any, mj: Any, household: Household, width: int, height: int) 
     spec.visual.global_.offheight = max(480, height)
     spec.visual.headlight.ambient = [0.45, 0.45, 0.45]
     spec.option.timestep = 0.002
+    spec.option.enableflags |= mj.mjtEnableBit.mjENBL_SLEEP  # resting items sleep (hybrid mode speed)
     w, h = household.size
     world = spec.worldbody
     floor = world.add_geom()
@@ -210,8 +209,11 @@ def build_scene(household: Household, width: int = 640, height: int = 480) -> Sc
     cam.name, cam.pos, cam.fovy = "follow", [-2.2, 0.0, 2.3], 60.0
     cam.alt.type = mj.mjtOrientation.mjORIENTATION_XYAXES
     cam.alt.xyaxes = [0.0, -1.0, 0.0, 0.62, 0.0, 0.78]
+    robot.body("robot0:base_link").sleep = mj.mjtSleepPolicy.mjSLEEP_NEVER
+    human = models.humanoid_spec()
+    human.body("walker").sleep = mj.mjtSleepPolicy.mjSLEEP_NEVER
     world.add_frame().attach_body(robot.body("robot0:base_link"), models.ROBOT_PREFIX, "")
-    world.add_frame().attach_body(models.humanoid_spec().body("walker"), models.HUMAN_PREFIX, "")
+    world.add_frame().attach_body(human.body("walker"), models.HUMAN_PREFIX, "")
     for actor, hand in HANDS.items():
         for item in household.items:
             if not item.pickable:
@@ -224,6 +226,8 @@ def build_scene(household: Household, width: int = 640, height: int = 480) -> Sc
             eq.active = False
             eq.data = np.zeros_like(np.asarray(eq.data))
             eq.data[10] = 1.0  # torque scale
+            eq.solref = [0.004, 1.0]  # stiff: a held item keeps up with a walking hand
+            eq.solimp = [0.95, 0.99, 0.001, 0.5, 2.0]
     model = spec.compile()
     return _indexed(Scene(household, spec, model, places, shapes))
 
