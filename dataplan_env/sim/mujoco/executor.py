@@ -27,7 +27,7 @@ from dataplan_env.sim.base import ActionEnd, ActionStart, Outcome
 from dataplan_env.sim.motion import BasePath, hold
 from dataplan_env.sim.mujoco import acting
 from dataplan_env.sim.mujoco.acting import Act
-from dataplan_env.sim.mujoco.ik import ArmIK, qpos_map
+from dataplan_env.sim.mujoco.ik import CARRY, ArmIK, qpos_map
 from dataplan_env.sim.mujoco.scene import Scene, build_scene
 from dataplan_env.sim.mujoco.world import InHand, Inside, OnSlot, Placements, compose, relative
 
@@ -197,6 +197,18 @@ class MujocoExecutor:
         return {**self.avoidance.stats(), "pose_checks": float(self.checks),
                 "pose_check_failures": float(len(self.check_failures))}
 
+    def placement_facts(self) -> frozenset[str]:
+        """Where the items are, as PDDL atoms: ``(on i p)``, ``(in i c)``, ``(holding a i)``."""
+        out = set()
+        for item, p in self.placements.where.items():
+            if isinstance(p, OnSlot):
+                out.add(f"(on {item} {p.place})")
+            elif isinstance(p, Inside):
+                out.add(f"(in {item} {p.container})")
+            else:
+                out.add(f"(holding {p.actor} {item})")
+        return frozenset(out)
+
     def close(self) -> None:
         if self.recorder is not None:
             self.recorder.close()
@@ -217,7 +229,9 @@ class MujocoExecutor:
                 c, s = math.cos(base[2]), math.sin(base[2])
                 target = target + acting.MISS_OFFSET * np.array([-s, c, 0.0])
             above, at = ik.solve(base, target + up, q_now), ik.solve(base, target, q_now)
-            act.keys = acting.reach_keys(q_now, above.q, at.q, ik.carry if not act.fail else ik.rest)
+            high = target[2] + 0.08 > CARRY[actor][2]  # a high shelf: carry the item where it was lifted to
+            back = ik.rest if act.fail else above.q if high else ik.carry
+            act.keys = acting.reach_keys(q_now, above.q, at.q, back)
             act.ik_error = max(above.error, at.error)
         elif act.kind == "release" and act.item is not None:
             target = self._release_target(act)
@@ -372,7 +386,7 @@ class MujocoExecutor:
         """Bodies to time ``t`` [s]: poses set (kinematic) or physics stepped on the integer grid (hybrid)."""
         mj = self._mj
         if self.hybrid:
-            target = int(round(t / self._dt))
+            target = round(t / self._dt)
             riding = self._kinematic_items()
             self._collide(riding)
             while self._tick < target:

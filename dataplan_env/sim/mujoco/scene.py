@@ -24,7 +24,8 @@ from dataplan_env.sim.mujoco.bodies import ItemShape, PlaceShape, item_shape, pl
 
 WALL_HEIGHT = 1.2  # [m] half-height walls, so the robot-following camera sees over them
 SLOT_SPACING = 0.26  # [m] between item slots on a surface
-SLOT_DEPTHS = (0.16, 0.34, 0.52)  # [m] from the front (facing) edge: rows of slots
+SLOT_DEPTHS = (0.13, 0.29)  # [m] from the front (facing) edge: rows of slots (within the arms' reach)
+SLOT_REACH = 0.4  # [m] slots lie at most this far sideways from where the actors stand
 HANDS = {"robot": models.ROBOT_PREFIX + "robot0:gripper_link", "human": models.HUMAN_PREFIX + "cmu_rhand"}
 GRIP_SITES = {"robot": models.ROBOT_PREFIX + models.ROBOT_GRIP_SITE,
               "human": models.HUMAN_PREFIX + models.HUMAN_HAND_SITE}
@@ -78,7 +79,7 @@ def _slots(center: tuple[float, float], size: tuple[float, float], facing: str, 
     """Item positions on a footprint: rows parallel to the facing edge, front row first, centre first."""
     (cx, cy), (w, d) = center, size
     across, depth = (w, d) if facing in ("north", "south") else (d, w)
-    n_across = max(1, int((across - 2 * margin) // SLOT_SPACING) + 1)
+    n_across = max(1, int((min(across - 2 * margin, 2 * SLOT_REACH)) // SLOT_SPACING) + 1)
     offsets = sorted((k - (n_across - 1) / 2) * SLOT_SPACING for k in range(n_across))
     offsets.sort(key=abs)
     out = []
