@@ -157,3 +157,58 @@ def test_a_pick_lifts_the_item_into_the_hand() -> None:
     pos = ex.data.xpos[ex.scene.item_body[item]]
     assert np.linalg.norm(grip - pos) < 0.03 and pos[2] > z0 + 0.02
     assert item in ex.poses()["robot"]["holding"]
+
+
+# ---------------------------------------------------------------------------------------------- rendering
+def _renderer_or_skip(ex):
+    from dataplan_env.sim.mujoco.render import RenderUnavailable
+
+    try:
+        return ex.render()
+    except RenderUnavailable as e:
+        pytest.skip(f"no OpenGL backend for offscreen rendering: {e}")
+
+
+def test_rendered_frames_are_non_trivial_for_both_cameras() -> None:
+    env = dataplan_env.make("household-v0", tasks=["serve_drink/juice"])
+    env.reset(seed=0)
+    ex = MujocoExecutor(env.unwrapped.engine.compiled, MujocoOptions(width=320, height=240))
+    ex.reset(0, env.unwrapped.engine.fluents(), {})
+    try:
+        top = _renderer_or_skip(ex)
+        follow = ex.render("follow")
+        for img in (top, follow):
+            assert img.shape == (240, 320, 3) and img.dtype == np.uint8
+            assert img.std() > 20  # structure, not a blank frame
+            assert len(np.unique(img.reshape(-1, 3), axis=0)) > 50  # many colours: walls, furniture, items
+        assert np.abs(top.astype(int) - follow.astype(int)).mean() > 10  # two different views
+        with pytest.raises(ValueError, match="valid: overview, follow"):
+            ex.render("side")
+    finally:
+        ex.close()
+
+
+def test_a_short_video_is_written_and_readable(tmp_path) -> None:
+    import imageio.v3 as iio
+
+    env, facts0, record = joint_plan_episode("household-1", "HFAS", ["serve_drink/juice"])
+    ex = MujocoExecutor(env.unwrapped.engine.compiled, MujocoOptions(width=320, height=240))
+    try:
+        ex.reset(0, facts0, {})
+        _renderer_or_skip(ex)
+        recorder = ex.record(fps=2.0, camera="follow")
+        move = next(e for e in record.timeline if e.actor == "robot" and e.action.startswith("move "))
+        first = [e for e in record.timeline if e.end <= move.end]
+        replay(ex, env.unwrapped.engine.compiled, first, facts0, {})
+        n = len(recorder.frames)
+        assert n >= 2 * max(e.end for e in first)  # frames between events: interpolated motion
+        path = recorder.write(tmp_path / "clip.mp4")
+        video = iio.imread(path)
+        assert video.shape[0] == n and video.shape[1:] == (240, 320, 3)
+        k0 = int(move.start * 2) + 1
+        moving = [np.abs(video[k + 1].astype(int) - video[k].astype(int)).mean() for k in range(k0, n - 1)]
+        assert min(moving) > 1.0  # every frame of the move differs: the camera follows the moving robot
+        with pytest.raises(ValueError, match=r"\.mp4 or \.gif"):
+            recorder.write(tmp_path / "clip.avi")
+    finally:
+        ex.close()

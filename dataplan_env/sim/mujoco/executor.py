@@ -28,6 +28,7 @@ from dataplan_env.sim.motion import BasePath, hold
 from dataplan_env.sim.mujoco import acting
 from dataplan_env.sim.mujoco.acting import Act
 from dataplan_env.sim.mujoco.ik import CARRY, ArmIK, qpos_map
+from dataplan_env.sim.mujoco.render import FrameRenderer, Recorder
 from dataplan_env.sim.mujoco.scene import Scene, build_scene
 from dataplan_env.sim.mujoco.world import InHand, Inside, OnSlot, Placements, compose, relative
 
@@ -91,7 +92,8 @@ class MujocoExecutor:
         m = self.model
         self._actor_dofs = np.array([m.jnt_dofadr[m.joint(j).id] for a in _ORDER for j in self.scene.actor_joints[a]],
                                     dtype=np.intp)
-        self.recorder: Any = None  # a render.Recorder collects frames while advancing
+        self.recorder: Recorder | None = None  # collects frames while advancing (see record())
+        self._frames: FrameRenderer | None = None
         self.reset(None, (), {})
 
     # ------------------------------------------------------------------ protocol
@@ -121,6 +123,9 @@ class MujocoExecutor:
         for item in self.scene.shapes:
             self._write_item(item)
         mj.mj_forward(self.model, self.data)
+        if self.recorder is not None:  # a new episode: its frames follow the previous ones from t = 0
+            self.recorder.restart()
+            self.recorder.capture(self, 0.0)
 
     def start(self, start: ActionStart) -> None:
         a = start.action
@@ -209,10 +214,26 @@ class MujocoExecutor:
                 out.add(f"(holding {p.actor} {item})")
         return frozenset(out)
 
+    def render(self, camera: str | None = None) -> np.ndarray:
+        """An RGB frame (H, W, 3) uint8 of the current state from ``camera`` (default: the option's)."""
+        if self._frames is None:
+            self._frames = FrameRenderer(self.model, self.options.height, self.options.width)
+        return self._frames.render(self.data, camera or self.options.camera)
+
+    def record(self, fps: float = 10.0, camera: str | None = None) -> Recorder:
+        """Start collecting frames at ``fps`` [1/s of episode time] while advancing; returns the recorder."""
+        self.recorder = Recorder(FrameRenderer(self.model, self.options.height, self.options.width), fps,
+                                 camera or self.options.camera)
+        self.recorder.capture(self, self.t)
+        return self.recorder
+
     def close(self) -> None:
         if self.recorder is not None:
             self.recorder.close()
             self.recorder = None
+        if self._frames is not None:
+            self._frames.close()
+            self._frames = None
 
     # ------------------------------------------------------------------ acting
     def _item_pos(self, item: str) -> np.ndarray:
