@@ -1,18 +1,28 @@
 """Speed of the symbolic household env: agent-steps per second with random masked actions, reset time.
 
     python benchmarks/env_speed.py [--env household-v0] [--steps 200000] [--resets 200] [--seed 0]
+    python benchmarks/env_speed.py --against OTHER_CHECKOUT [--rounds 5] [--steps 40000]
 
 Both agents pick uniformly among their legal actions (``wait`` included) through the public AEC
 API (``make`` -> ``agent_iter``/``last``/``step``, i.e. with PettingZoo's order-enforcing wrapper
 and fresh observation copies every step).  One agent-step is one ``env.step`` call.  Episodes are
 reset when they end; reset time is measured separately (median over ``--resets`` resets).
+
+``--against DIR`` compares with another checkout of the project (e.g. ``git worktree add /tmp/before
+REV``) in one run: rounds alternate between a fresh process on this checkout and one on ``DIR``
+(through ``PYTHONPATH``), and the medians and their ratio are printed, so machine noise hits both alike.
 """
 
 from __future__ import annotations
 
 import argparse
+import json
+import os
 import statistics
+import subprocess
+import sys
 import time
+from pathlib import Path
 
 import numpy as np
 
@@ -55,13 +65,38 @@ def measure(env_id: str = "household-v0", steps: int = 200_000, resets: int = 20
             "median_reset_ms": 1000 * statistics.median(reset_times), "make_s": make_s}
 
 
+def _one_process(checkout: Path, args: argparse.Namespace) -> dict[str, float]:
+    env = dict(os.environ, PYTHONPATH=str(checkout))
+    code = ("import json, sys; sys.path.insert(0, sys.argv[1]); from env_speed import measure; "
+            "print(json.dumps(measure(sys.argv[2], int(sys.argv[3]), int(sys.argv[4]), int(sys.argv[5]))))")
+    out = subprocess.run([sys.executable, "-c", code, str(Path(__file__).parent), args.env, str(args.steps),
+                          str(args.resets), str(args.seed)], env=env, check=True, capture_output=True, text=True)
+    return json.loads(out.stdout.strip().splitlines()[-1])
+
+
+def compare(args: argparse.Namespace) -> None:
+    here, there = Path(__file__).resolve().parents[1], Path(args.against).resolve()
+    rates: dict[str, list[float]] = {"this": [], "other": []}
+    for _ in range(args.rounds):
+        rates["this"].append(_one_process(here, args)["agent_steps_per_s"])
+        rates["other"].append(_one_process(there, args)["agent_steps_per_s"])
+    mine, theirs = statistics.median(rates["this"]), statistics.median(rates["other"])
+    print(f"{args.env}: this checkout {mine:,.0f} agent-steps/s, {there} {theirs:,.0f} (medians of {args.rounds} "
+          f"alternating rounds of {args.steps:,} steps); ratio {mine / theirs:.3f}")
+
+
 def main(argv: list[str] | None = None) -> int:
     p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     p.add_argument("--env", default="household-v0")
     p.add_argument("--steps", type=int, default=200_000)
     p.add_argument("--resets", type=int, default=200)
     p.add_argument("--seed", type=int, default=0)
+    p.add_argument("--against", help="another checkout of the project to compare with, in one run")
+    p.add_argument("--rounds", type=int, default=5, help="alternating rounds with --against")
     args = p.parse_args(argv)
+    if args.against:
+        compare(args)
+        return 0
     r = measure(args.env, args.steps, args.resets, args.seed)
     print(f"{args.env}: {r['agent_steps_per_s']:,.0f} agent-steps/s "
           f"({r['agent_steps']:,} steps, {r['episodes_finished']} episodes finished), "

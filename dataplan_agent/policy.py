@@ -228,13 +228,12 @@ class DaTAPlanRobot:
     # ----------------------------------------------------------------------------------- anticipation
     def _initial_context(self, env_view: Any) -> Any:
         from dataplan_agent.anticipation import context_from_state, find_scenario, scenario_context
-        from dataplan_env.household import load_household
 
         if self.context is not None:
             return self.context
         scenario = self.scenario or getattr(env_view, "scenario", None)
         if scenario:
-            base = load_household(env_view.household_name)  # scenario_context applies the situation itself
+            base = env_view.base_household  # scenario_context applies the situation itself
             table = find_scenario(base, scenario)
             if table.get("kind") == "preference-change":  # its utterance comes later, as an interrupt
                 scenario = str(table["after"])

@@ -13,7 +13,7 @@ from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 
 from dataplan_env.symbolic.ground import GroundAction
-from dataplan_env.symbolic.locks import lockable_objects
+from dataplan_env.symbolic.interference import footprint, overlap_forbidden
 
 
 @dataclass(frozen=True)
@@ -51,20 +51,11 @@ class Schedule:
 
 
 def partial_order(steps: Sequence[GroundAction], is_place: Callable[[str], bool]) -> list[tuple[int, ...]]:
-    """Direct predecessors of each step (a transitively redundant superset is fine)."""
-    reads = [frozenset(a.pre_pos) | frozenset(a.pre_neg) for a in steps]
-    writes = [frozenset(a.add) | frozenset(a.delete) for a in steps]
-    locks = [lockable_objects(a, is_place) for a in steps]
-    preds: list[tuple[int, ...]] = []
-    for j, b in enumerate(steps):
-        mine = []
-        for i in range(j):
-            a = steps[i]
-            if (a.actor == b.actor or writes[i] & reads[j] or reads[i] & writes[j] or writes[i] & writes[j]
-                    or locks[i] & locks[j]):
-                mine.append(i)
-        preds.append(tuple(mine))
-    return preds
+    """Direct predecessors of each step (a transitively redundant superset is fine): the earlier steps
+    of the same actor and those that :func:`~dataplan_env.symbolic.interference.interferes` with it."""
+    prints = [footprint(a, is_place) for a in steps]
+    return [tuple(i for i in range(j) if steps[i].actor == b.actor or overlap_forbidden(prints[i], prints[j]))
+            for j, b in enumerate(steps)]
 
 
 def schedule(steps: Sequence[GroundAction], durations: Sequence[float],

@@ -10,11 +10,12 @@ from collections.abc import Sequence
 from typing import Any
 
 from dataplan_agent.open_loop import OpenLoopRobot
+from dataplan_env.household import Household, resolve_household
 
 KEYS = ("success", "makespan", "sum_cost", "both_busy_s", "human_pickups", "pickup_failures", "events")
 
 
-def simulate(household: str, tasks: Sequence[str], human: Any = "plan-following", pickup_failures: int = 0,
+def simulate(household: Household | str, tasks: Sequence[str], human: Any = "plan-following", pickup_failures: int = 0,
              interrupts: Sequence[Any] = (), setting: str = "HFAS", seed: int = 0,
              max_time: float = 3600.0) -> dict[str, Any]:
     """Run one episode: the robot plans jointly for ``tasks`` once and executes open loop.
@@ -26,10 +27,10 @@ def simulate(household: str, tasks: Sequence[str], human: Any = "plan-following"
     import dataplan_env
     from dataplan_agent.planning import resolve_tasks
     from dataplan_env.env.runner import run_episode
-    from dataplan_env.household import load_household
     from dataplan_env.humans import make_human
 
-    tasks = [t.instance for t in resolve_tasks(load_household(household), tasks)]  # free text allowed
+    household = resolve_household(household)
+    tasks = [t.instance for t in resolve_tasks(household, tasks)]  # free text allowed
     env = dataplan_env.make("household-v0", household=household, tasks=list(tasks), setting=setting,
                             pickup_failures=pickup_failures, interrupts=list(interrupts), max_time=max_time)
     robot = OpenLoopRobot(tasks)

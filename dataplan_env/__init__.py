@@ -24,6 +24,7 @@ _LAZY = {
     "parallel_env": "dataplan_env.wrappers",
     "IllegalActionError": "dataplan_env.env.aec",
     "Interrupt": "dataplan_env.env.config",
+    "Policy": "dataplan_env.policy",
 }
 
 __all__ = [
@@ -34,6 +35,7 @@ __all__ = [
     "HouseholdRobotEnv",
     "IllegalActionError",
     "Interrupt",
+    "Policy",
     "env_id_for",
     "make",
     "make_human",

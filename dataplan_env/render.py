@@ -15,7 +15,7 @@ from dataplan_env.household import Household
 from dataplan_env.layout import approach_points
 
 if TYPE_CHECKING:
-    from dataplan_env.env.core import Engine
+    from dataplan_env.env.episode import Episode
 
 SCALE = 70  # pixels per metre
 HEADER, FOOTER, MARGIN = 44, 46, 10  # pixels
@@ -87,24 +87,24 @@ class TopDownRenderer:
         x1, y0 = self._xy(b[2], b[3])
         return x0, y0, x1, y1
 
-    def actor_position(self, engine: Engine, actor: str, at: dict[str, str]) -> tuple[float, float]:
+    def actor_position(self, episode: Episode, actor: str, at: dict[str, str]) -> tuple[float, float]:
         """[m] the actor's approach point, or a point along its move when it is moving."""
         pts = self.points[actor]
-        r = engine.running[actor]
+        r = episode.running[actor]
         if r is not None:
-            action = engine.compiled.actions[r.action]
+            action = episode.compiled.actions[r.action]
             if action.schema == "move":
-                frac = min(max((engine.t - r.start) / max(r.end - r.start, 1e-9), 0.0), 1.0)
+                frac = min(max((episode.t - r.start) / max(r.end - r.start, 1e-9), 0.0), 1.0)
                 (x0, y0), (x1, y1) = pts[action.args[1]], pts[action.args[2]]
                 return x0 + frac * (x1 - x0), y0 + frac * (y1 - y0)
         return pts.get(at.get(actor, ""), (0.0, 0.0))
 
-    def draw(self, engine: Engine) -> np.ndarray:
+    def draw(self, episode: Episode) -> np.ndarray:
         from PIL import ImageDraw
 
         img = self.base.copy()
         d = ImageDraw.Draw(img)
-        facts = engine.fluents()
+        facts = episode.fluents()
         where = item_locations(facts)
         contents: dict[str, list[str]] = {}
         for item, (rel, holder) in where.items():
@@ -133,7 +133,7 @@ class TopDownRenderer:
                 d.text((x0 + 4, top + 10 * n), "· " + text, fill=(60, 60, 140), font=self.small)
         at = actor_places(facts)
         for actor in ("robot", "human"):
-            x, y = self._xy(*self.actor_position(engine, actor, at))
+            x, y = self._xy(*self.actor_position(episode, actor, at))
             radius = self.household.actors[actor].radius * SCALE
             d.ellipse((x - radius, y - radius, x + radius, y + radius), fill=ACTOR_COLOURS[actor], outline=WALL)
             d.text((x - 4, y - 7), actor[0].upper(), fill=(255, 255, 255), font=self.font)
@@ -141,14 +141,14 @@ class TopDownRenderer:
             if carried:
                 d.text((x + radius + 2, y - 6), "holds " + ", ".join(carried), fill=ACTOR_COLOURS[actor],
                        font=self.font)
-        done = len([t for t in engine.tasks if t in engine.completed])
-        d.text((MARGIN, 6), f"t = {engine.t:7.1f} s   cycle {engine.cycle}   tasks done {done}/{len(engine.tasks)}",
+        done = len([t for t in episode.tasks if t in episode.completed])
+        d.text((MARGIN, 6), f"t = {episode.t:7.1f} s   cycle {episode.cycle}   tasks done {done}/{len(episode.tasks)}",
                fill=TEXT, font=self.big)
-        if engine.utterance:
-            d.text((MARGIN, 25), f'human: "{engine.utterance}"', fill=(160, 40, 40), font=self.font)
+        if episode.utterance:
+            d.text((MARGIN, 25), f'human: "{episode.utterance}"', fill=(160, 40, 40), font=self.font)
         for n, actor in enumerate(("robot", "human")):
-            r = engine.running[actor]
-            text = "idle" if r is None else (f"{engine.current_action(actor)}  "
+            r = episode.running[actor]
+            text = "idle" if r is None else (f"{episode.current_action(actor)}  "
                                              f"[{r.start:.1f} -> {r.end:.1f} s]")
             d.text((MARGIN, self.height - FOOTER + 4 + 20 * n), f"{actor}: {text}", fill=ACTOR_COLOURS[actor],
                    font=self.font)
@@ -160,23 +160,23 @@ def _bounds(center: tuple[float, float], size: tuple[float, float]) -> tuple[flo
     return cx - w / 2, cy - h / 2, cx + w / 2, cy + h / 2
 
 
-def timeline_text(engine: Engine, last: int = 20) -> str:
+def timeline_text(episode: Episode, last: int = 20) -> str:
     """The ``ansi`` render: clock, current actions, the last ``last`` executed actions and the events."""
-    done = [t for t in engine.tasks if t in engine.completed]
-    header = (f"{engine.household.name}  t = {engine.t:.1f} s  cycle {engine.cycle}  "
-              f"tasks {len(done)}/{len(engine.tasks)} done: {', '.join(engine.tasks)}")
+    done = [t for t in episode.tasks if t in episode.completed]
+    header = (f"{episode.household.name}  t = {episode.t:.1f} s  cycle {episode.cycle}  "
+              f"tasks {len(done)}/{len(episode.tasks)} done: {', '.join(episode.tasks)}")
     lines = [header]
     for actor in ("robot", "human"):
-        r = engine.running[actor]
-        now = "idle" if r is None else f"{engine.current_action(actor)} [{r.start:.1f} -> {r.end:.1f} s]"
+        r = episode.running[actor]
+        now = "idle" if r is None else f"{episode.current_action(actor)} [{r.start:.1f} -> {r.end:.1f} s]"
         lines.append(f"  {actor:5s} now: {now}")
-    if engine.utterance:
-        lines.append(f'  human said: "{engine.utterance}"')
+    if episode.utterance:
+        lines.append(f'  human said: "{episode.utterance}"')
     lines.append("  timeline:")
-    for e in engine.timeline[-last:]:
+    for e in episode.timeline[-last:]:
         lines.append(f"    {e.start:8.1f} - {e.end:8.1f} s  {e.actor:5s}  {e.action}"
                      + ("" if e.outcome == "done" else f"  ({e.outcome})"))
-    for ev in engine.history[-5:]:
+    for ev in episode.history[-5:]:
         what = ev.get("text") or ev.get("action", "")
         lines.append(f"  event {ev['type']} at {ev['time']:.1f} s: {ev.get('actor', '')} {what}".rstrip())
     return "\n".join(lines)

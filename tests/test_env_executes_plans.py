@@ -68,7 +68,7 @@ def test_every_scenario_builds_an_env(household: str) -> None:
     for s in h.scenarios:
         env = dataplan_env.make(dataplan_env.env_id_for(household), scenario=s["id"])
         env.reset(seed=0)
-        interrupts = env.unwrapped.engine.config.interrupts
+        interrupts = env.unwrapped.episode.config.interrupts
         if s["kind"] == "preference-change":
             assert len(interrupts) == 1 and interrupts[0].time_s > 0
             assert interrupts[0].utterance == s["utterance"]

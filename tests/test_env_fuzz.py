@@ -43,7 +43,7 @@ def check_invariants(raw, info: dict, items: list[str]) -> None:
     for actor in ("robot", "human"):
         assert at[actor] == 1
         assert held[actor] <= 1 and ((actor in free) == (held[actor] == 0))
-    engine = raw.engine
+    engine = raw.episode
     robot_locks, human_locks = set(engine.locked_objects("robot")), set(engine.locked_objects("human"))
     assert not robot_locks & human_locks
     for actor in ("robot", "human"):
@@ -59,10 +59,10 @@ def test_random_masked_episodes_keep_the_invariants(seed: int, setting: str, pro
                                                     wait_bias: float) -> None:
     env = make(setting, prob, interrupt)
     raw = env.unwrapped
-    items = list(raw.engine.household.item_names)
+    items = list(raw.episode.household.item_names)
     rng = np.random.default_rng(seed)
     env.reset(seed=seed)
-    actions = raw.engine.compiled.grounding.actions
+    actions = raw.episode.compiled.grounding.actions
     by_agent = {a: [x for x in actions if x.actor == a] for a in ("robot", "human")}
     last_time = -1.0
     for n, agent in enumerate(env.agent_iter(max_iter=4000)):
@@ -78,14 +78,14 @@ def test_random_masked_episodes_keep_the_invariants(seed: int, setting: str, pro
         mask = observation["action_mask"]
         legal = np.flatnonzero(mask)
         if n % 50 == 0 and mask.sum() > 1:  # masked actions really are applicable (spot check)
-            state = frozenset(np.flatnonzero(raw.engine.truth).tolist())
-            locked = set(raw.engine.locked_objects("human" if agent == "robot" else "robot"))
+            state = frozenset(np.flatnonzero(raw.episode.truth).tolist())
+            locked = set(raw.episode.locked_objects("human" if agent == "robot" else "robot"))
             for k in legal[1:]:
                 action = by_agent[agent][k - 1]
                 assert applicable(action, state) and not locked & set(action.args[1:])
         action = 0 if rng.random() < wait_bias else int(legal[rng.integers(len(legal))])
         env.step(action)
-    engine = raw.engine
+    engine = raw.episode
     assert engine.t <= raw.config.max_time
     if not env.agents:  # the episode ended: everything released, each actor's actions in sequence
         assert engine.locked_objects("robot") == engine.locked_objects("human") == ()

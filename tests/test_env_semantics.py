@@ -36,7 +36,7 @@ def cycle(env, robot: str = "wait", human: str = "wait") -> None:
 
 
 def legal(env, agent: str, action: str) -> bool:
-    return bool(env.unwrapped.engine.mask(agent)[env.unwrapped.action_index(agent, action)])
+    return bool(env.unwrapped.episode.mask(agent)[env.unwrapped.action_index(agent, action)])
 
 
 # ------------------------------------------------------------------------------------------- make()
@@ -88,7 +88,7 @@ def test_scenario_sets_situation_tasks_and_interrupt() -> None:
     assert raw.config.tasks == ("throw_leftovers", "wash_dishes", "store_remaining_food", "charge_devices")
     (interrupt,) = raw.config.interrupts
     assert interrupt.time_s == 1800.0 and "Guests" in interrupt.utterance
-    assert "(leftover pasta)" in raw.engine.compiled.grounding.statics  # the h2-evening situation
+    assert "(leftover pasta)" in raw.episode.compiled.grounding.statics  # the h2-evening situation
     with pytest.raises(ValueError, match="not both"):
         dataplan_env.make("household-2-v0", scenario="h2-guests", tasks=["decorate"])
 
@@ -103,7 +103,7 @@ def test_import_is_light() -> None:
 def test_action_space_is_wait_plus_the_actors_ground_actions_in_order() -> None:
     env = dataplan_env.make("household-v0")
     raw = env.unwrapped
-    g = raw.engine.compiled.grounding
+    g = raw.episode.compiled.grounding
     for agent in ("robot", "human"):
         mine = [a.name for a in g.actions if a.actor == agent]
         assert env.action_space(agent).n == 1 + len(mine)
@@ -118,7 +118,7 @@ def test_action_space_is_wait_plus_the_actors_ground_actions_in_order() -> None:
 def test_mask_is_exactly_the_applicable_actions() -> None:
     env = dataplan_env.make("household-v0")
     env.reset(seed=0)
-    e = env.unwrapped.engine
+    e = env.unwrapped.episode
     state = frozenset(np.flatnonzero(e.truth).tolist())
     for agent in ("robot", "human"):
         obs = env.unwrapped.observe(agent)
@@ -192,7 +192,7 @@ def test_same_cycle_conflict_the_robot_wins() -> None:
     assert conflict["action"] == "pick human phone sofa" and conflict["with"] == "pick robot phone sofa"
     assert env.infos["robot"]["time"] == seconds("pick robot phone sofa")  # the human's became a wait
     assert "(holding robot phone)" in env.infos["robot"]["facts"]
-    assert env.unwrapped.engine.locked_objects("robot") == ()  # released at completion
+    assert env.unwrapped.episode.locked_objects("robot") == ()  # released at completion
 
 
 def test_objects_locked_by_the_other_actor_are_masked() -> None:
@@ -202,7 +202,7 @@ def test_objects_locked_by_the_other_actor_are_masked() -> None:
     env.reset(seed=0)
     cycle(env, robot="pick robot phone sofa")
     assert env.infos["robot"]["time"] == 1.0
-    assert env.unwrapped.engine.locked_objects("robot") == ("phone",)
+    assert env.unwrapped.episode.locked_objects("robot") == ("phone",)
     assert "(on phone sofa)" in env.infos["human"]["facts"]  # the preconditions hold ...
     assert not legal(env, "human", "pick human phone sofa")  # ... but the phone is locked
     env.step(0)
@@ -230,7 +230,7 @@ def test_reward_termination_and_completed_tasks() -> None:
     assert env.infos["robot"]["time"] == pytest.approx(end)
     assert total == pytest.approx(1.0 - 0.01 * end)
     assert env.infos["robot"]["completed_tasks"] == ("prepare_clothes/casual",)
-    assert env.unwrapped.engine.goal_time == pytest.approx(end)
+    assert env.unwrapped.episode.goal_time == pytest.approx(end)
     env.step(None)
     env.step(None)
     assert env.agents == []
@@ -247,7 +247,7 @@ def test_truncation_at_max_time_and_max_cycles() -> None:
     env.reset(seed=0)
     cycle(env, robot="move robot charging_point fridge")  # 30 s of travel: cut at max_time
     assert env.truncations["robot"] and env.infos["robot"]["time"] == 10.0
-    assert env.unwrapped.engine.timeline[-1].outcome == "cut"
+    assert env.unwrapped.episode.timeline[-1].outcome == "cut"
     env = dataplan_env.make("household-v0", max_cycles=2)
     env.reset(seed=0)
     cycle(env)
@@ -302,7 +302,7 @@ def test_interrupt_emits_its_utterance_at_its_time_and_changes_the_tasks() -> No
     assert all("decorate" not in str(e) for e in info_r["events"])
     slot = env.unwrapped.observation_layout()["utterance"]
     assert env.unwrapped.observe("robot")["observation"][slot].tolist() == [1.0]
-    history = env.unwrapped.engine.history
+    history = env.unwrapped.episode.history
     assert history[-1]["tasks"] == ["decorate"]  # the record (not the robot) keeps the new tasks
 
 
@@ -330,7 +330,7 @@ def test_scheduled_pickup_failures_take_time_without_effect() -> None:
         assert holding == (attempt == 2) and len(failed) == (attempt < 2)
         assert env.infos["human"]["time"] == pytest.approx(seconds("open human closet")
                                                            + seconds(pick) * (attempt + 1))
-    e = env.unwrapped.engine
+    e = env.unwrapped.episode
     assert e.human_pickups == 3 and e.pickup_failures == 2
 
 

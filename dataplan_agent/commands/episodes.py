@@ -23,15 +23,12 @@ def _interrupt(text: str) -> tuple[float, str, list[str]]:
     return when, parts[1].strip(), tasks
 
 
-def _tasks_for_utterance(household_name: str, utterance: str) -> list[str]:
+def _tasks_for_utterance(household: Any, utterance: str) -> list[str]:
     """The human's new tasks after ``utterance`` when ``--interrupt`` names none: those of the
     household's preference-change scenario with the same utterance, else what the offline model
     reads into it (its cue words, e.g. guests -> decorate, serve a drink, vacuum the living room)."""
     from dataplan_agent.anticipation import build_prompt, make_anticipator
     from dataplan_agent.anticipation.prompts import context_from_state
-    from dataplan_env.household import load_household
-
-    household = load_household(household_name)
     said = utterance.strip().rstrip(".!").lower()
     for s in household.scenarios:
         if s.get("kind") == "preference-change" and str(s["utterance"]).strip().rstrip(".!").lower() == said:
@@ -45,10 +42,12 @@ def _tasks_for_utterance(household_name: str, utterance: str) -> list[str]:
 
 def cmd_simulate(args: argparse.Namespace) -> int:
     from dataplan_agent.simulate import format_timeline, simulate
+    from dataplan_env.household import resolve_household
 
+    household = resolve_household(args.household)  # once: the value travels from here
     interrupts = [_interrupt(i) for i in args.interrupt]
-    interrupts = [(t, u, tasks or _tasks_for_utterance(args.household, u)) for t, u, tasks in interrupts]
-    result = simulate(args.household, args.tasks, human=args.human, pickup_failures=args.pickup_failures,
+    interrupts = [(t, u, tasks or _tasks_for_utterance(household, u)) for t, u, tasks in interrupts]
+    result = simulate(household, args.tasks, human=args.human, pickup_failures=args.pickup_failures,
                       interrupts=interrupts, setting=args.setting, seed=args.seed)
     if args.json:
         emit({k: v for k, v in result.items() if k != "timeline"})
@@ -70,10 +69,10 @@ def cmd_demo(args: argparse.Namespace) -> int:
     from dataplan_agent.policy import DaTAPlanRobot
     from dataplan_agent.simulate import format_timeline
     from dataplan_env.env.runner import run_episode
-    from dataplan_env.household import load_household
+    from dataplan_env.household import resolve_household
     from dataplan_env.humans import make_human
 
-    household = load_household(args.household)
+    household = resolve_household(args.household)  # once: the value travels from here
     scenario = args.scenario or next(s["id"] for s in household.scenarios if s["kind"] == "anticipation")
     table = find_scenario(household, scenario)
     # a preference-change scenario runs its "after" scenario first; its utterance comes as an interrupt
@@ -81,7 +80,7 @@ def cmd_demo(args: argparse.Namespace) -> int:
                                else scenario)
     print(f"{household.name}, scenario {scenario} at {context.time_of_day}: {context.description}")
     anticipator = make_anticipator(household, "offline")
-    env = dataplan_env.make("household-v0", household=args.household, scenario=scenario, setting=args.setting)
+    env = dataplan_env.make("household-v0", household=household, scenario=scenario, setting=args.setting)
     if args.policy == "open-loop":
         anticipation = anticipator.anticipate(build_prompt(context, prompting="few-shot", k=4), 4)
         predicted = [t.instance for t in anticipation.tasks]

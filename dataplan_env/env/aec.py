@@ -1,4 +1,4 @@
-"""``household-v0``: the PettingZoo AEC adapter around the event-clock :class:`~dataplan_env.env.core.Engine`.
+"""``household-v0``: the PettingZoo AEC adapter around the event-clock :class:`~dataplan_env.env.episode.Episode`.
 
 Agents ``"robot"`` and ``"human"`` are both external: any policy can drive either.  Every cycle both
 are stepped, robot then human; the engine advances after the human's step, so the state (and every
@@ -23,7 +23,7 @@ from pettingzoo.utils.wrappers import OrderEnforcingWrapper
 
 from dataplan_env.env.compiled import AGENTS, Compiled
 from dataplan_env.env.config import EnvConfig
-from dataplan_env.env.core import OTHER, Engine
+from dataplan_env.env.episode import OTHER, Episode
 from dataplan_env.env.view import EnvView, action_index, action_name
 
 
@@ -38,19 +38,20 @@ class HouseholdAEC(AECEnv):
                 "is_parallelizable": True, "render_fps": 4}
 
     def __init__(self, compiled: Compiled, config: EnvConfig, *, human: Any = None,
-                 render_mode: str | None = None, env_id: str = "household-v0"):
+                 render_mode: str | None = None, env_id: str = "household-v0", executor: Any = None,
+                 base_household: Any = None):
         super().__init__()
         if render_mode is not None and render_mode not in self.metadata["render_modes"]:
             raise ValueError(f"unknown render_mode '{render_mode}'; valid: None, "
                              f"{', '.join(self.metadata['render_modes'])}")
         self.env_id = env_id
         self.config = config
-        self.engine = Engine(compiled, config)
+        self.episode = Episode(compiled, config, executor, base_household)
         self.render_mode = render_mode
         self.human_model = human  # used by the Gymnasium robot env and the runner, never by step()
         self.possible_agents = list(AGENTS)
         self.agents = list(AGENTS)
-        n = self.engine.obs_size
+        n = self.episode.observer.obs_size
         self._obs_spaces = {a: spaces.Dict({
             "observation": spaces.Box(0.0, 1.0, (n,), dtype=np.float32),
             "action_mask": spaces.Box(0, 1, (1 + compiled.count[a],), dtype=np.int8)}) for a in AGENTS}
@@ -76,20 +77,20 @@ class HouseholdAEC(AECEnv):
         else:
             episode_seed = int(self._seeder.integers(2**63 - 1))
         self.np_random_seed = episode_seed
-        self.engine.reset(episode_seed)
+        self.episode.reset(episode_seed)
         self.agents = list(AGENTS)
         self.rewards = dict.fromkeys(AGENTS, 0.0)
         self._cumulative_rewards = dict.fromkeys(AGENTS, 0.0)
         self.terminations = dict.fromkeys(AGENTS, False)
         self.truncations = dict.fromkeys(AGENTS, False)
-        self.infos = {a: self.engine.info(a) for a in AGENTS}
+        self.infos = {a: self.episode.info(a) for a in AGENTS}
         self.agent_selection = "robot"
         self._skip_agent_selection = None
         self._pending = {}
         self._extra_events = []
 
     def observe(self, agent: str) -> dict[str, np.ndarray]:
-        return self.engine.observation(agent)
+        return self.episode.observation(agent)
 
     def step(self, action: Any) -> None:
         agent = self.agent_selection
@@ -99,13 +100,13 @@ class HouseholdAEC(AECEnv):
         self._pending[agent] = self._legal(agent, action)
         self._cumulative_rewards[agent] = 0.0
         if agent == "human":
-            reward, terminated, truncated = self.engine.advance(self._pending, tuple(self._extra_events))
+            reward, terminated, truncated = self.episode.advance(self._pending, tuple(self._extra_events))
             self._extra_events = []
             for a in AGENTS:
                 self.rewards[a] = reward
                 self.terminations[a] = terminated
                 self.truncations[a] = truncated
-                self.infos[a] = self.engine.info(a)
+                self.infos[a] = self.episode.info(a)
             self._pending = {}
             self.agent_selection = "robot"
         else:
@@ -123,18 +124,18 @@ class HouseholdAEC(AECEnv):
         if k != action or not 0 <= k < self._act_spaces[agent].n:
             raise IllegalActionError(f"{agent}: action {action!r} is not in Discrete({self._act_spaces[agent].n}) "
                                      "(0 = wait)")
-        if self.engine.mask(agent)[k]:
+        if self.episode.mask(agent)[k]:
             return k
         if self.config.illegal_action == "wait":
-            self._extra_events.append({"type": "illegal", "time": self.engine.t, "actor": agent,
-                                       "action": action_name(self.engine, agent, k)})
+            self._extra_events.append({"type": "illegal", "time": self.episode.t, "actor": agent,
+                                       "action": action_name(self.episode, agent, k)})
             return 0
         raise IllegalActionError(self.why_illegal(agent, k) + "; pass illegal_action='wait' to make() to treat "
                                  "illegal actions as wait")
 
     def why_illegal(self, agent: str, k: int) -> str:
         """A sentence saying why action ``k`` is masked out for ``agent`` now."""
-        e, c = self.engine, self.engine.compiled
+        e, c = self.episode, self.episode.compiled
         name = action_name(e, agent, k)
         r = e.running[agent]
         if r is not None:
@@ -152,14 +153,14 @@ class HouseholdAEC(AECEnv):
 
     def state(self) -> np.ndarray:
         """Global state: facts, time, and both actors' busy flag, remaining fraction and schema one-hot."""
-        e = self.engine
+        e = self.episode.observer
         robot, human = e._obs["robot"], e._obs["human"]
         return np.concatenate([robot[: e.i_remaining + 1], human[e.i_busy: e.i_remaining + 1],
                                human[e.i_other: e.i_other_remaining], robot[e.i_other: e.i_other_remaining],
                                robot[e.i_utterance:]]).astype(np.float32)
 
     def _state_index(self) -> range:
-        e = self.engine
+        e = self.episode.observer
         n_schemas = e.i_other_remaining - e.i_other
         return range(e.i_remaining + 1 + 2 + 2 * n_schemas + (e.obs_size - e.i_utterance))
 
@@ -170,9 +171,9 @@ class HouseholdAEC(AECEnv):
 
         if self.render_mode == "rgb_array":
             if self._renderer is None:
-                self._renderer = render.TopDownRenderer(self.engine.household)
-            return self._renderer.draw(self.engine)
-        text = render.timeline_text(self.engine)
+                self._renderer = render.TopDownRenderer(self.episode.household)
+            return self._renderer.draw(self.episode)
+        text = render.timeline_text(self.episode)
         if self.render_mode == "human":
             print(text)
             return None
@@ -180,26 +181,27 @@ class HouseholdAEC(AECEnv):
 
     def close(self) -> None:
         self._renderer = None
+        self.episode.executor.close()
 
     # ------------------------------------------------------------------------------ extras
     def action_index(self, agent: str, name: str) -> int:
         """Action index of a ground action name for ``agent`` (``"wait"`` is 0)."""
-        return action_index(self.engine, agent, name)
+        return action_index(self.episode, agent, name)
 
     def action_name(self, agent: str, index: int) -> str:
-        return action_name(self.engine, agent, index)
+        return action_name(self.episode, agent, index)
 
     def view(self, agent: str) -> EnvView:
         """The handle a policy gets at reset: static description, action vocabulary, shared plan."""
-        return EnvView(self.engine, agent)
+        return EnvView(self.episode, agent)
 
     def publish_plan(self, plan: Any) -> None:
         """Publish the robot's joint plan (:class:`~dataplan_env.plan_channel.SharedPlan`) to the human."""
-        self.engine.publish_plan(plan)
+        self.episode.publish_plan(plan)
 
     def observation_layout(self) -> dict[str, Any]:
         """Where each feature sits in ``observation["observation"]`` (slices into the float32 vector)."""
-        e, c = self.engine, self.engine.compiled
+        e, c = self.episode.observer, self.episode.compiled
         return {
             "facts": slice(0, c.n_facts), "fact_names": c.grounding.facts,
             "time": e.i_time, "time_scale_s": self.config.max_time,

@@ -14,15 +14,14 @@ from __future__ import annotations
 
 from collections.abc import Mapping
 from dataclasses import dataclass, field
-from functools import lru_cache
 
 import numpy as np
 
 from dataplan_env.costs import cost_model_for
-from dataplan_env.household import Household, load_household
+from dataplan_env.household import Household
 from dataplan_env.symbolic.domain import load_domain
 from dataplan_env.symbolic.ground import GroundAction, Grounding, grounding_of
-from dataplan_env.symbolic.locks import lockable_objects
+from dataplan_env.symbolic.interference import InterferenceIndex, interferes, lockable_objects
 
 AGENTS = ("robot", "human")
 PICKUP_SCHEMAS = ("pick", "take-out")  # actions that lift an item into the hand (subject to failure)
@@ -53,7 +52,7 @@ class Compiled:
     pickup: np.ndarray  # bool per internal action
     names: Mapping[str, Mapping[str, int]]  # agent -> ground action name -> agent action index (>= 1)
     fact_names: np.ndarray  # the grounding's facts as an object array (fast boolean indexing)
-    writers: tuple[np.ndarray, ...] = ()  # per fact: internal actions adding or deleting it
+    interference_index: InterferenceIndex | None = field(default=None, repr=False)
     _interference: dict[tuple[int, str], np.ndarray] = field(default_factory=dict, repr=False)
 
     @property
@@ -71,36 +70,25 @@ class Compiled:
         return unsat.astype(np.int32)
 
     def interference(self, running: int, agent: str) -> np.ndarray:
-        """``agent``'s actions (0-based local indices) that may not start while ``running`` runs.
-
-        Effects apply at the end, so an action that would change a fact the running one needs or
-        changes, or that needs a fact the running one will change, would make the outcome depend on
-        timing (closing the fridge while the other actor takes the egg out of it).
-        """
+        """``agent``'s actions (0-based local indices) that may not start while ``running`` runs:
+        :func:`~dataplan_env.symbolic.interference.interferes` (shared locks, or one changes what the
+        other needs or changes: closing the fridge while the other actor takes the egg out of it)."""
         key = (running, agent)
         cached = self._interference.get(key)
         if cached is None:
-            r = self.actions[running]
-            reads, writes = set(r.pre_pos) | set(r.pre_neg), set(r.add) | set(r.delete)
-            users: set[int] = set()
-            for f in reads | writes:
-                users.update(self.writers[f].tolist())
-            for f in writes:
-                users.update(self.pos_users[f].tolist())
-                users.update(self.neg_users[f].tolist())
+            index = self.interference_index
+            if index is None:  # built on first use (about 50 ms for household-1)
+                index = InterferenceIndex(self.actions, self.n_facts, self.grounding.is_place)
+                object.__setattr__(self, "interference_index", index)
+            users = index.interfering(running)
             lo, n = self.offset[agent], self.count[agent]
-            cached = np.asarray(sorted(u - lo for u in users if lo <= u < lo + n), dtype=np.intp)
+            cached = users[(users >= lo) & (users < lo + n)] - lo
             self._interference[key] = cached
         return cached
 
     def conflict(self, i: int, j: int) -> bool:
-        """Two actions that may not start together: shared locks, or one changes what the other uses."""
-        a, b = self.actions[i], self.actions[j]
-        if set(self.locks[i]) & set(self.locks[j]):
-            return True
-        writes_a, writes_b = set(a.add) | set(a.delete), set(b.add) | set(b.delete)
-        reads_a, reads_b = set(a.pre_pos) | set(a.pre_neg), set(b.pre_pos) | set(b.pre_neg)
-        return bool(writes_a & (reads_b | writes_b) or writes_b & reads_a)
+        """Two actions that may not start together (the same rule as :meth:`interference`)."""
+        return interferes(self.actions[i], self.actions[j], self.grounding.is_place)
 
 
 def _users(pairs_fact: list[int], pairs_action: list[int], n_facts: int) -> tuple[np.ndarray, ...]:
@@ -127,12 +115,6 @@ def compile_household(household: Household, grounding: Grounding, setting: str) 
             neg_f.append(f)
             neg_a.append(n)
 
-    wr_f, wr_a = [], []
-    for n, a in enumerate(actions):
-        for f in dict.fromkeys(a.add + a.delete):
-            wr_f.append(f)
-            wr_a.append(n)
-
     objects = tuple(sorted({o for a in actions for o in lockable_objects(a, grounding.is_place)}))
     object_id = {o: n for n, o in enumerate(objects)}
     locks = tuple(tuple(sorted(object_id[o] for o in lockable_objects(a, grounding.is_place))) for a in actions)
@@ -157,17 +139,24 @@ def compile_household(household: Household, grounding: Grounding, setting: str) 
         objects=objects, lock_users=lock_users, schemas=schemas,
         schema_id=np.array([schema_index[a.schema] for a in actions], dtype=np.intp),
         pickup=np.array([a.schema in PICKUP_SCHEMAS for a in actions], dtype=bool), names=names,
-        fact_names=np.array(grounding.facts, dtype=object), writers=_users(wr_f, wr_a, n_facts),
+        fact_names=np.array(grounding.facts, dtype=object),
     )
 
 
-@lru_cache(maxsize=16)
-def compiled_for(household_name: str, setting: str,
-                 situation: tuple[tuple[str, tuple[str, ...]], ...] = ()) -> Compiled:
-    """Cached tables for a named household (with a scenario's situation applied, if any)."""
-    from dataplan_env.situation import situated_household
+_COMPILED: dict[tuple[str, str, str], Compiled] = {}
 
-    household = load_household(household_name)
-    if situation:
-        household = situated_household(household, dict(situation))
-    return compile_household(household, grounding_of(household, AGENTS), setting)
+
+def compiled_for(household: Household, setting: str) -> Compiled:
+    """Cached tables for ``household`` (a scenario's situation already applied, if any) and ``setting``.
+
+    Keyed by the household's content fingerprint (and its name, which the tables carry for messages),
+    never re-loaded by name.
+    """
+    key = (household.fingerprint, household.name, setting)
+    found = _COMPILED.get(key)
+    if found is None:
+        found = compile_household(household, grounding_of(household, AGENTS), setting)
+        if len(_COMPILED) >= 16:
+            _COMPILED.pop(next(iter(_COMPILED)))
+        _COMPILED[key] = found
+    return found

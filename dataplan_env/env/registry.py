@@ -9,12 +9,14 @@ from dataplan_env.names import did_you_mean
 
 if TYPE_CHECKING:
     from dataplan_env.env.aec import HouseholdAEC
+    from dataplan_env.household import Household
 
 ENV_IDS: Mapping[str, str] = {"household-v0": "household-1", "household-2-v0": "household-2"}
 """Env id -> household name."""
 
 MAKE_KWARGS: Mapping[str, str] = {
-    "household": "a household name or the path of your own household .toml (default: the id's house)",
+    "household": "a household name, the path of your own household .toml, or a Household value "
+                 "(default: the id's house)",
     "tasks": "goal task instance ids (default: boiled eggs for breakfast and a glass of juice)",
     "scenario": "a scenario id from the household file's [[scenarios]] (instead of tasks)",
     "setting": "speed setting: 'HFAS' (human fast, agent slow; default) or 'AFHS'",
@@ -57,47 +59,53 @@ def default_tasks(household: Any, wanted: tuple[str, ...]) -> tuple[str, ...]:
 
 def make_raw(env_id: str = "household-v0", **kwargs: Any) -> HouseholdAEC:
     """The unwrapped AEC env (see :func:`make` for the keywords)."""
+    from dataplan_env.costs import check_setting
     from dataplan_env.env.aec import HouseholdAEC
     from dataplan_env.env.compiled import compiled_for
-    from dataplan_env.env.config import DEFAULT_TASKS, EnvConfig
-    from dataplan_env.env.scenario import scenario_setup
-    from dataplan_env.household import load_household
+    from dataplan_env.env.config import EnvConfig
+    from dataplan_env.household import resolve_household
     from dataplan_env.humans.base import make_human
+    from dataplan_env.sim import make_executor
 
     unknown = sorted(set(kwargs) - set(MAKE_KWARGS))
     if unknown:
         hint = did_you_mean(unknown[0], MAKE_KWARGS)
         raise TypeError(f"make('{env_id}') got unknown keyword argument(s) {', '.join(unknown)}.{hint}")
-    household = household_for(env_id)
     custom = kwargs.pop("household", None)
-    if custom is not None:  # your own house: validated here, loaded by name or path from then on
-        load_household(str(custom))
-        household = str(custom)
-    sim = kwargs.pop("sim", "symbolic")
-    if sim == "mujoco":
-        raise NotImplementedError("sim='mujoco': the MuJoCo embodiment plugs in next; use sim='symbolic'")
+    # the household is resolved once, here; every later layer receives this value, never a name
+    base = resolve_household(custom if custom is not None else household_for(env_id))
     human = make_human(kwargs.pop("human", "plan-following"))
     render_mode = kwargs.pop("render_mode", None)
-    setting = kwargs.get("setting", "HFAS")
-    from dataplan_env.costs import check_setting
+    check_setting(kwargs.get("setting", "HFAS"))
+    situated = _apply_scenario(base, kwargs)
+    config = EnvConfig(household=base.name, **kwargs)
+    compiled = compiled_for(situated, config.setting)
+    return HouseholdAEC(compiled, config, human=human, render_mode=render_mode, env_id=env_id,
+                        executor=make_executor(compiled, config), base_household=base)
 
-    check_setting(setting)
-    situation: tuple[tuple[str, tuple[str, ...]], ...] = ()
+
+def _apply_scenario(base: Household, kwargs: dict[str, Any]) -> Household:
+    """Fill ``kwargs``' tasks and interrupts from ``scenario=`` (or the default tasks); the household
+    the episode runs in (the scenario's situation applied)."""
+    from dataplan_env.env.config import DEFAULT_TASKS
+    from dataplan_env.env.scenario import scenario_setup
+    from dataplan_env.situation import situated_household
+
+    household = base
     scenario = kwargs.get("scenario")
     if scenario is not None:
         if "tasks" in kwargs:
             raise ValueError("give tasks=... or scenario=..., not both (a scenario sets the tasks)")
-        setup = scenario_setup(load_household(household), scenario)
+        setup = scenario_setup(base, scenario)
         kwargs["tasks"] = setup.tasks
         kwargs["interrupts"] = tuple(setup.interrupts) + tuple(kwargs.get("interrupts", ()))
-        situation = tuple(sorted(setup.situation.items()))
+        if setup.situation:
+            household = situated_household(base, dict(setup.situation))
     if "tasks" not in kwargs:
-        kwargs["tasks"] = default_tasks(load_household(household), DEFAULT_TASKS)
+        kwargs["tasks"] = default_tasks(base, DEFAULT_TASKS)
     if isinstance(kwargs["tasks"], str):
         kwargs["tasks"] = (kwargs["tasks"],)
-    config = EnvConfig(household=household, sim=sim, **kwargs)
-    compiled = compiled_for(household, setting, situation)
-    return HouseholdAEC(compiled, config, human=human, render_mode=render_mode, env_id=env_id)
+    return household
 
 
 def make(env_id: str = "household-v0", **kwargs: Any) -> Any:

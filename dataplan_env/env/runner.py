@@ -9,7 +9,7 @@ from typing import Any
 import numpy as np
 
 from dataplan_env.env.compiled import AGENTS
-from dataplan_env.env.core import Engine, Executed
+from dataplan_env.env.episode import Episode, Executed
 
 
 @dataclass(frozen=True)
@@ -58,15 +58,15 @@ def overlap_s(timeline: Sequence[Executed]) -> float:
     return total
 
 
-def record_of(engine: Engine, episode_return: float = 0.0, seed: int | None = None,
+def record_of(episode: Episode, episode_return: float = 0.0, seed: int | None = None,
               extras: Mapping[str, Any] | None = None) -> EpisodeRecord:
-    timeline = tuple(engine.timeline)
+    timeline = tuple(episode.timeline)
     return EpisodeRecord(
-        success=engine.all_done, makespan=engine.goal_time,
+        success=episode.all_done, makespan=episode.goal_time,
         sum_cost=round(sum(e.end - e.start for e in timeline), 6), both_busy_s=round(overlap_s(timeline), 6),
-        human_pickups=engine.human_pickups, pickup_failures=engine.pickup_failures,
-        events=tuple(engine.history), timeline=timeline, time=engine.t, cycles=engine.cycle,
-        tasks=engine.tasks, completed_tasks=engine.completed, episode_return=episode_return, seed=seed,
+        human_pickups=episode.human_pickups, pickup_failures=episode.pickup_failures,
+        events=tuple(episode.history), timeline=timeline, time=episode.t, cycles=episode.cycle,
+        tasks=episode.tasks, completed_tasks=episode.completed, episode_return=episode_return, seed=seed,
         extras=dict(extras or {}))
 
 
@@ -98,10 +98,10 @@ def run_episode(env: Any, policies: Mapping[str, Any] | None = None, seed: int |
         if terminated or truncated:
             env.step(None)
             continue
-        if max_cycles is not None and raw.engine.cycle >= max_cycles:
+        if max_cycles is not None and raw.episode.cycle >= max_cycles:
             break
         env.step(int(chosen[agent].act(observation, info)))
-    return record_of(raw.engine, total, seed)
+    return record_of(raw.episode, total, seed)
 
 
 def policy_rngs(episode_seed: int | None) -> dict[str, np.random.Generator]:

@@ -3,7 +3,7 @@ the action vocabulary, durations and the shared-plan channel.  Never the human's
 
 from __future__ import annotations
 
-from dataplan_env.env.core import Engine
+from dataplan_env.env.episode import Episode
 from dataplan_env.household import Household
 from dataplan_env.plan_channel import SharedPlan
 
@@ -11,66 +11,71 @@ from dataplan_env.plan_channel import SharedPlan
 class EnvView:
     """A read-only handle for one agent's policy (``env.unwrapped.view(agent)``)."""
 
-    def __init__(self, engine: Engine, agent: str):
-        if agent not in engine.compiled.offset:
+    def __init__(self, episode: Episode, agent: str):
+        if agent not in episode.compiled.offset:
             raise KeyError(f"unknown agent '{agent}'; agents: robot, human")
-        self._engine = engine
+        self._episode = episode
         self.agent = agent
 
     @property
     def household(self) -> Household:
         """The household the episode runs in (with a scenario's situation applied)."""
-        return self._engine.household
+        return self._episode.household
+
+    @property
+    def base_household(self) -> Household:
+        """The household the env was made from (before a scenario's situation was applied)."""
+        return self._episode.base_household
 
     @property
     def household_name(self) -> str:
-        return self._engine.household.name
+        return self._episode.household.name
 
     @property
     def setting(self) -> str:
-        return self._engine.config.setting
+        return self._episode.config.setting
 
     @property
     def max_time(self) -> float:
         """[s]"""
-        return self._engine.config.max_time
+        return self._episode.config.max_time
 
     @property
     def n_actions(self) -> int:
         """Size of this agent's Discrete action space (wait included)."""
-        return 1 + self._engine.compiled.count[self.agent]
+        return 1 + self._episode.compiled.count[self.agent]
 
     def action_index(self, name: str) -> int:
         """The action index of a ground action name (``"pick robot egg fridge"``); ``"wait"`` is 0."""
-        return action_index(self._engine, self.agent, name)
+        return action_index(self._episode, self.agent, name)
 
     def action_name(self, index: int) -> str:
-        return action_name(self._engine, self.agent, index)
+        return action_name(self._episode, self.agent, index)
 
     def duration(self, index: int) -> float:
         """[s] of an action index (0 for wait)."""
         if index == 0:
             return 0.0
-        c = self._engine.compiled
+        c = self._episode.compiled
         return float(c.duration[c.internal(self.agent, index)])
 
     def fluents(self) -> tuple[str, ...]:
         """The true facts now (the same list as ``info["facts"]``)."""
-        return self._engine.fluents()
+        return self._episode.fluents()
 
     @property
     def shared_plan(self) -> SharedPlan | None:
-        return self._engine.shared_plan
+        return self._episode.shared_plan
 
     def publish_plan(self, plan: SharedPlan) -> None:
-        self._engine.publish_plan(plan)
+        self._episode.publish_plan(plan)
 
 
-def action_index(engine: Engine, agent: str, name: str) -> int:
+def action_index(episode: Episode, agent: str, name: str) -> int:
     key = name.strip().strip("()").lower()
     if key == "wait":
         return 0
-    names = engine.compiled.names[agent]
+    names = episode.compiled.names[agent]
     if key not in names:
         actor = key.split(" ")[1] if " " in key else "?"
         hint = f" (it is a {actor} action)" if actor in ("robot", "human") and actor != agent else ""
@@ -79,8 +84,8 @@ def action_index(engine: Engine, agent: str, name: str) -> int:
     return names[key]
 
 
-def action_name(engine: Engine, agent: str, index: int) -> str:
-    n = engine.compiled.count[agent]
+def action_name(episode: Episode, agent: str, index: int) -> str:
+    n = episode.compiled.count[agent]
     if not 0 <= int(index) <= n:
         raise IndexError(f"{agent} action index {index} out of range 0..{n} (0 = wait)")
-    return "wait" if index == 0 else engine.compiled.actions[engine.compiled.internal(agent, int(index))].name
+    return "wait" if index == 0 else episode.compiled.actions[episode.compiled.internal(agent, int(index))].name

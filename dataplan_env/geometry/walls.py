@@ -5,8 +5,12 @@ from __future__ import annotations
 import itertools
 from dataclasses import dataclass
 from functools import lru_cache
+from typing import TYPE_CHECKING
 
-from dataplan_env.geometry.shapes import _TOL, Door, FloorPlan, Rect
+from dataplan_env.geometry.primitives import _TOL, Door, Rect
+
+if TYPE_CHECKING:
+    from dataplan_env.geometry.shapes import FloorPlan
 
 Point = tuple[float, float]
 Segment = tuple[Point, Point]

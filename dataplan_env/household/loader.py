@@ -13,6 +13,8 @@ from pathlib import Path
 from typing import Any
 
 from dataplan_env import paths
+from dataplan_env.geometry import wall_segments
+from dataplan_env.household.floor import floor_plan
 from dataplan_env.household.model import (
     ACTORS,
     FACINGS,
@@ -291,9 +293,6 @@ def parse_household(data: Mapping[str, Any], source: str = "<household>", path: 
 
 def _check_layout(h: Household, r: _Reader) -> None:
     """Furniture inside its room and not overlapping; doors on the wall their two rooms share."""
-    from dataplan_env.geometry import wall_segments
-    from dataplan_env.layout import floor_plan
-
     bounds = {rm.name: rm.bounds for rm in h.rooms}
     boxes = [(p.name, p.room, p.center, p.size) for p in h.places]
     boxes += [(o.name, o.room, o.center, o.size) for o in h.obstacles]

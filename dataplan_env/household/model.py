@@ -126,8 +126,11 @@ class Household:
 
     @cached_property
     def fingerprint(self) -> str:
-        """A digest of the whole description: two households plan alike iff fingerprints match."""
-        return hashlib.sha256(repr(self).encode()).hexdigest()[:16]
+        """A digest of everything that shapes geometry, grounding and costs (not the name, description,
+        routines or scenarios): two households plan and move alike iff their fingerprints match."""
+        content = (self.size, self.rooms, self.doors, self.places, self.obstacles, self.items, self.initial,
+                   sorted(self.actors.items()))
+        return hashlib.sha256(repr(content).encode()).hexdigest()[:16]
 
     def place(self, name: str) -> Place:
         for p in self.places:

@@ -1,6 +1,6 @@
 """The independent human: plans its own current tasks alone and executes the plan, ignoring the robot.
 
-The planner is a callable ``(household_name, fluents, task_ids, actor) -> list[str]`` (ground action
+The planner is a callable ``(household, fluents, task_ids, actor) -> list[str]`` (ground action
 names, empty when it finds nothing).  The default is ``dataplan_agent.planning:plan_single_actor``,
 resolved when the model is constructed (the env itself never imports ``dataplan_agent``).  The human
 replans when its true tasks change (a preference interrupt), when its next action cannot start, or

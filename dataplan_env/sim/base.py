@@ -17,9 +17,8 @@ the MuJoCo embodiment in :mod:`dataplan_env.sim.mujoco`.
 
 from __future__ import annotations
 
-from dataclasses import dataclass
 from enum import StrEnum
-from typing import Any, Protocol, runtime_checkable
+from typing import Any, NamedTuple, Protocol, runtime_checkable
 
 from dataplan_env.symbolic.ground import GroundAction
 
@@ -32,9 +31,10 @@ class Outcome(StrEnum):
     CUT = "cut"  # still running when the episode ended (only in the timeline)
 
 
-@dataclass(frozen=True, slots=True)
-class ActionStart:
-    """One action starting: who, what, when, for how long nominally, and what should come of it."""
+class ActionStart(NamedTuple):
+    """One action starting: who, what, when, for how long nominally, and what should come of it.
+
+    (Named tuples: the episode creates one per action on its hot path.)"""
 
     actor: str  # "robot" or "human"
     action: GroundAction
@@ -43,8 +43,7 @@ class ActionStart:
     intended: Outcome  # what the episode's outcome model decided (DONE, or PICKUP_FAILED when injected)
 
 
-@dataclass(frozen=True, slots=True)
-class ActionEnd:
+class ActionEnd(NamedTuple):
     """One action that ended at ``end`` [s] with ``outcome``; ``yielded`` [s] = end - nominal end."""
 
     actor: str

@@ -23,8 +23,11 @@ class SymbolicExecutor:
         self._running[start.actor] = start
 
     def next_end(self) -> float:
-        ends = [r.nominal_end for r in self._running.values() if r is not None]
-        return min(ends) if ends else math.inf
+        nxt = math.inf
+        for r in self._running.values():
+            if r is not None and r.nominal_end < nxt:
+                nxt = r.nominal_end
+        return nxt
 
     def end_of(self, actor: str) -> float:
         r = self._running[actor]

@@ -1,21 +1,25 @@
-"""The symbolic household on an event clock: a pure engine, free of PettingZoo and Gymnasium.
+"""The symbolic household episode on an event clock: truth, locks, goals, interrupts, reward, termination.
 
 One *cycle* is one event.  At the start of a cycle each actor's mask is computed from the current
-state (preconditions hold now, no object locked by the other actor, nothing that would change what
-the other actor's running action needs or changes; a busy actor may only ``wait``).
-Both actors then choose (robot first), the chosen actions start at the current time ``t`` (if the
-human's conflicts with the robot's new action, the robot's wins and the human's becomes a wait with
-a ``conflict`` event), and the clock jumps to the next completion (or interrupt, or ``max_time``;
-``wait_s`` if nothing runs; straight to the next interrupt when nothing runs and every task is
-done).  Every action ending then applies its effects (delete, then add; robot
-before human on ties) and releases its locks, due interrupts fire, and goal tasks are checked.
+state (preconditions hold now, and nothing that :func:`~dataplan_env.symbolic.interference.interferes`
+with the other actor's running action; a busy actor may only ``wait``).  Both actors then choose (robot
+first), the chosen actions start at the current time ``t`` (if the human's interferes with the robot's
+new action, the robot's wins and the human's becomes a wait with a ``conflict`` event), and the clock
+jumps to the next completion the executor reports (or interrupt, or ``max_time``; ``wait_s`` if nothing
+runs; straight to the next interrupt when nothing runs and every task is done).  Every action ending
+then applies its effects (delete, then add; robot before human on ties) unless the executor reports a
+failed pick-up, releases its locks, due interrupts fire, and goal tasks are checked.
 
-Because the state changes only at the end of a cycle, the parallel API is exact, and plan-following
-actors reproduce :func:`dataplan_agent.schedule.schedule`'s earliest-start schedule to the bit.
+The bodies and the durations belong to the *executor* (:mod:`dataplan_env.sim`): the episode tells
+it what starts, with the cost model's duration and the outcome the human-side outcome model intends,
+and applies what it reports.  The symbolic executor ends every action exactly at its nominal end, so
+plan-following actors reproduce :func:`dataplan_agent.schedule.schedule`'s schedule to the bit.
+Observations and infos are built by :class:`~dataplan_env.env.observer.Observer`.
 """
 
 from __future__ import annotations
 
+import math
 from collections.abc import Mapping
 from dataclasses import dataclass
 from typing import Any
@@ -24,20 +28,31 @@ import numpy as np
 
 from dataplan_env.env.compiled import AGENTS, Compiled
 from dataplan_env.env.config import EnvConfig
+from dataplan_env.env.observer import Observer
+from dataplan_env.household import Household
 from dataplan_env.plan_channel import SharedPlan
+from dataplan_env.sim.base import ActionEnd, ActionStart, Executor, Outcome
+from dataplan_env.sim.outcomes import PickupOutcomes
+from dataplan_env.sim.symbolic import SymbolicExecutor
 from dataplan_env.symbolic.facts import initial_fluents
 from dataplan_env.tasks import goal_for, instance_by_id
 
 OTHER = {"robot": "human", "human": "robot"}
-_PAIRS = (("robot", "human"), ("human", "robot"))
+
+
+class OutcomeMismatchError(RuntimeError):
+    """The executor reported a different outcome than the episode's outcome model intended."""
 
 
 @dataclass(slots=True)
 class Running:
+    """An action in progress; ``end`` is the executor's current expected end (it may be postponed)."""
+
     action: int  # internal action id
     start: float  # [s]
     end: float  # [s]
-    fails: bool  # a human pick-up the outcome model decided to fail
+    nominal_end: float  # [s] start + the cost model's duration
+    intended: Outcome
 
 
 @dataclass(frozen=True, slots=True)
@@ -55,19 +70,27 @@ class Executed:
                 "outcome": self.outcome}
 
 
-class Engine:
-    """State, clock, masks, observations and infos of one household episode."""
+class Episode:
+    """Symbolic truth, clock, masks, goals and interrupts of one household episode.
 
-    def __init__(self, compiled: Compiled, config: EnvConfig):
+    ``compiled.household`` is the household the episode runs in (a scenario's situation applied);
+    ``base_household`` the one it was made from (default: the same).
+    """
+
+    def __init__(self, compiled: Compiled, config: EnvConfig, executor: Executor | None = None,
+                 base_household: Household | None = None):
         self.compiled, self.config = compiled, config
         c = compiled
         h = c.household
         self.household = h
+        self.base_household = base_household or h
+        self.executor: Executor = executor if executor is not None else SymbolicExecutor()
         for place in config.starts.values():
             h.place(place)  # raises with the valid place names
         self._tasks0 = tuple(instance_by_id(h, t).instance for t in config.tasks)
         self._interrupt_tasks = tuple(tuple(instance_by_id(h, t).instance for t in i.tasks)
                                       for i in config.interrupts)
+        self._starts = {a: config.starts.get(a, h.actors[a].start) for a in AGENTS}
         fluents = initial_fluents(h, AGENTS, dict(config.starts))
         index = c.grounding.index
         truth = np.zeros(c.n_facts, dtype=bool)
@@ -77,35 +100,27 @@ class Engine:
             truth[index[f]] = True
         self._truth0, self._goal0 = truth, self._goal_ids(goal)
         self._need0 = c.need_for(truth)
-
-        # observation layout
-        n_facts, n_schemas = c.n_facts, len(c.schemas)
-        self.i_time, self.i_busy, self.i_remaining = n_facts, n_facts + 1, n_facts + 2
-        self.i_other = n_facts + 3
-        self.i_other_remaining = self.i_other + n_schemas
-        self.i_utterance = self.i_other_remaining + 1
-        self.obs_size = self.i_utterance + len(config.interrupts)
-        self._obs = {a: np.zeros(self.obs_size, dtype=np.float32) for a in AGENTS}
-        self._mask_buf = {a: np.zeros(1 + c.count[a], dtype=bool) for a in AGENTS}
         self.truth = truth.copy()
         self.need = self._need0.copy()
-        # per-agent views and tables for _begin_cycle (the hot path)
+        self.outcomes = PickupOutcomes(config.pickup_failures, config.pickup_failure_prob)
+        self._trust_intended = getattr(config, "failure_source", "episode") == "episode"
+        # per-agent mask buffers and views for begin_cycle (the hot path)
+        self._mask_buf = {a: np.zeros(1 + c.count[a], dtype=bool) for a in AGENTS}
         self._need_view = {a: self.need[c.offset[a]: c.offset[a] + c.count[a]] for a in AGENTS}
         self._mask_view = {a: self._mask_buf[a][1:] for a in AGENTS}
-        self._lock_masks = {a: tuple(u + 1 for u in c.lock_users[a]) for a in AGENTS}
-        self._action_names = tuple(a.name for a in c.actions)
-        self._mask: dict[str, np.ndarray] = {}
         self._wait_only = {a: np.zeros(1 + c.count[a], dtype=bool) for a in AGENTS}
         for a in AGENTS:
             self._wait_only[a][0] = True
             self._mask_buf[a][0] = True  # wait is always legal
+        self._mask: dict[str, np.ndarray] = {}
+        self.observer = Observer(self)
         self.shared_plan: SharedPlan | None = None
         self.reset(None)
 
     # ------------------------------------------------------------------------------ episode
     def reset(self, seed: int | None) -> None:
         self.rng = np.random.default_rng(seed)
-        np.copyto(self.truth, self._truth0)  # in place: the per-agent views below stay valid
+        np.copyto(self.truth, self._truth0)  # in place: the per-agent views stay valid
         np.copyto(self.need, self._need0)
         self.t = 0.0
         self.cycle = 0
@@ -116,9 +131,9 @@ class Engine:
         self.completed: tuple[str, ...] = ()
         self.all_done = False
         self.utterance: str | None = None
+        self.utterance_slot: int | None = None
         self._next_interrupt = 0
-        self._failures_left = self.config.pickup_failures
-        self.human_pickups = 0
+        self.outcomes.reset()
         self.pickup_failures = 0
         self.timeline: list[Executed] = []
         self.history: list[dict[str, Any]] = []  # every event except routine starts and ends
@@ -127,16 +142,20 @@ class Engine:
         self.shared_plan = None
         self._facts_cache: tuple[str, ...] | None = None
         self._goal_dirty = True
-        for o in self._obs.values():
-            o[:] = 0.0
-            o[: self.compiled.n_facts] = self.truth
+        self.executor.reset(seed, self.fluents(), dict(self._starts))
         events: list[dict[str, Any]] = []
         self._fire_interrupts(events)
         self._check_tasks()  # tasks that already hold count as done from the start (no reward)
         if self.all_done and self._next_interrupt >= len(self.config.interrupts):
             self.goal_time = 0.0
         self.events = tuple(events)
+        self.observer.reset()
         self._begin_cycle()
+
+    @property
+    def human_pickups(self) -> int:
+        """Pick-up attempts the human started."""
+        return self.outcomes.attempts
 
     def publish_plan(self, plan: SharedPlan) -> None:
         """The robot's joint plan, for a plan-following human (the only channel between the two)."""
@@ -152,42 +171,14 @@ class Engine:
         The caller has checked legality against :meth:`mask`; ``notes`` are events it adds to this
         cycle (illegal actions turned into waits).
         """
-        c, t = self.compiled, self.t
+        t = self.t
         events: list[dict[str, Any]] = list(notes)
         self.history.extend(notes)
-        robot_new = -1
-        for agent in AGENTS:
-            k = choices.get(agent, 0)
-            if not k:
-                continue
-            i = c.offset[agent] + k - 1
-            if agent == "human" and robot_new >= 0 and c.conflict(robot_new, i):
-                ev = {"type": "conflict", "time": t, "actor": "human", "action": c.actions[i].name,
-                      "with": c.actions[robot_new].name}
-                events.append(ev)
-                self.history.append(ev)
-                continue
-            self._start(agent, i, events)
-            if agent == "robot":
-                robot_new = i
-
-        nxt = np.inf
-        for r in self.running.values():
-            if r is not None and r.end < nxt:
-                nxt = r.end
-        pending = self._next_interrupt < len(self.config.interrupts)
-        if nxt == np.inf:
-            # nothing runs: tick, or, when every task is done, jump to the human's next change of mind
-            nxt = self.config.interrupts[self._next_interrupt].time_s if pending and self.all_done \
-                else t + self.config.wait_s
-        if pending:
-            nxt = min(nxt, self.config.interrupts[self._next_interrupt].time_s)
-        nxt = min(nxt, self.config.max_time)
+        self._start_chosen(choices, events)
+        nxt = self._next_time()
         self.t = nxt
-        for agent in AGENTS:
-            r = self.running[agent]
-            if r is not None and r.end <= nxt:
-                self._complete(agent, r, events)
+        for ended in self.executor.advance(nxt):
+            self._complete(ended, events)
         self._fire_interrupts(events)
 
         reward = -self.config.time_cost * (nxt - t)
@@ -212,11 +203,11 @@ class Engine:
         return self._mask[agent]
 
     def observation(self, agent: str) -> dict[str, np.ndarray]:
-        """A fresh copy (never aliases the engine's buffers)."""
-        return {"observation": self._obs[agent].copy(), "action_mask": self._mask[agent].view(np.int8).copy()}
+        """A fresh copy (never aliases the episode's buffers)."""
+        return self.observer.observation(agent)
 
     def info(self, agent: str) -> dict[str, Any]:
-        return self._infos[agent]
+        return self.observer.infos[agent]
 
     def fluents(self) -> tuple[str, ...]:
         """The true facts now, as PDDL atoms, in grounding order."""
@@ -252,61 +243,90 @@ class Engine:
             self.need[pos] += step
         if neg.size:
             self.need[neg] -= step
-        self._obs["robot"][f] = self._obs["human"][f] = value
         self._facts_cache = None
         if f in self._goal_facts:
             self._goal_dirty = True
 
+    def _start_chosen(self, choices: Mapping[str, int], events: list[dict[str, Any]]) -> None:
+        c, t = self.compiled, self.t
+        robot_new = -1
+        for agent in AGENTS:
+            k = choices.get(agent, 0)
+            if not k:
+                continue
+            i = c.offset[agent] + k - 1
+            if agent == "human" and robot_new >= 0 and c.conflict(robot_new, i):
+                ev = {"type": "conflict", "time": t, "actor": "human", "action": c.actions[i].name,
+                      "with": c.actions[robot_new].name}
+                events.append(ev)
+                self.history.append(ev)
+                continue
+            self._start(agent, i, events)
+            if agent == "robot":
+                robot_new = i
+        for agent in AGENTS:  # a start may postpone the other actor's end (yielding)
+            r = self.running[agent]
+            if r is not None:
+                r.end = self.executor.end_of(agent)
+
     def _start(self, agent: str, i: int, events: list[dict[str, Any]]) -> None:
         c = self.compiled
-        fails = False
+        intended = Outcome.DONE
         if agent == "human" and c.pickup[i]:
-            self.human_pickups += 1
-            if self._failures_left > 0:
-                self._failures_left -= 1
-                fails = True
-            elif self.config.pickup_failure_prob > 0.0:
-                fails = bool(self.rng.random() < self.config.pickup_failure_prob)
+            intended = self.outcomes.draw(self.rng)
         end = self.t + float(c.duration[i])
-        self.running[agent] = Running(i, self.t, end, fails)
+        self.running[agent] = Running(i, self.t, end, end, intended)
+        self.executor.start(ActionStart(agent, c.actions[i], self.t, end, intended))
         events.append({"type": "start", "time": self.t, "actor": agent, "action": c.actions[i].name, "end": end})
-        self._obs[OTHER[agent]][self.i_other + c.schema_id[i]] = 1.0
 
-    def _complete(self, agent: str, r: Running, events: list[dict[str, Any]]) -> None:
-        c = self.compiled
-        i = r.action
-        name = c.actions[i].name
-        if r.fails:
+    def _next_time(self) -> float:
+        nxt = self.executor.next_end()
+        interrupts = self.config.interrupts
+        pending = self._next_interrupt < len(interrupts)
+        if nxt == math.inf:
+            # nothing runs: tick, or, when every task is done, jump to the human's next change of mind
+            nxt = interrupts[self._next_interrupt].time_s if pending and self.all_done \
+                else self.t + self.config.wait_s
+        if pending:
+            nxt = min(nxt, interrupts[self._next_interrupt].time_s)
+        return min(nxt, self.config.max_time)
+
+    def _complete(self, ended: ActionEnd, events: list[dict[str, Any]]) -> None:
+        c, agent = self.compiled, ended.actor
+        r = self.running[agent]
+        assert r is not None, f"the executor ended an action of idle {agent}"
+        name = c.actions[r.action].name
+        if ended.outcome is not r.intended and self._trust_intended:
+            raise OutcomeMismatchError(f"{agent} '{name}' ended {ended.outcome.value} in the simulator but the "
+                                       f"episode intended {r.intended.value}; pass failure_source='physics' "
+                                       "to let the simulator decide")
+        if ended.outcome is Outcome.PICKUP_FAILED:
             self.pickup_failures += 1
             ev = {"type": "pickup_failed", "time": self.t, "actor": agent, "action": name}
             events.append(ev)
             self.history.append(ev)
-            outcome = "pickup_failed"
         else:
-            for f in c.deletes[i]:
+            for f in c.deletes[r.action]:
                 self._set(f, False)
-            for f in c.adds[i]:
+            for f in c.adds[r.action]:
                 self._set(f, True)
             events.append({"type": "end", "time": self.t, "actor": agent, "action": name})
-            outcome = "done"
-        self.timeline.append(Executed(agent, name, r.start, r.end, outcome))
+        self.timeline.append(Executed(agent, name, r.start, ended.end, ended.outcome.value))
         self.running[agent] = None
-        self._obs[OTHER[agent]][self.i_other + c.schema_id[i]] = 0.0
 
     def _cut_running(self) -> None:
+        self.executor.cut(self.t)
         for agent in AGENTS:
             r = self.running[agent]
             if r is not None:
                 self.timeline.append(Executed(agent, self.compiled.actions[r.action].name, r.start, self.t, "cut"))
                 self.running[agent] = None  # the episode is over: release its locks
-                self._obs[OTHER[agent]][self.i_other + self.compiled.schema_id[r.action]] = 0.0
 
     def _fire_interrupts(self, events: list[dict[str, Any]]) -> None:
         interrupts = self.config.interrupts
         while self._next_interrupt < len(interrupts) and interrupts[self._next_interrupt].time_s <= self.t:
             n = self._next_interrupt
             self._next_interrupt += 1
-            interrupt = interrupts[n]
             h = self.household
             instances = [instance_by_id(h, t) for t in self._interrupt_tasks[n]]
             goal = goal_for(h, instances, frozenset(self.fluents()))
@@ -316,11 +336,8 @@ class Engine:
             self._goal = self._goal_ids(goal)
             self._goal_facts = _fact_set(self._goal)
             self._goal_dirty = True
-            self.utterance = interrupt.utterance
-            for o in self._obs.values():
-                o[self.i_utterance: self.obs_size] = 0.0
-                o[self.i_utterance + n] = 1.0
-            ev = {"type": "utterance", "time": self.t, "text": interrupt.utterance}
+            self.utterance, self.utterance_slot = interrupts[n].utterance, n
+            ev = {"type": "utterance", "time": self.t, "text": interrupts[n].utterance}
             events.append(ev)
             self.history.append(dict(ev, tasks=list(self.tasks)))  # the record keeps the new tasks
 
@@ -339,36 +356,18 @@ class Engine:
         return newly
 
     def _begin_cycle(self) -> None:
-        t, running, locks = self.t, self.running, self.compiled.locks
-        time_feature = min(t / self.config.max_time, 1.0)
-        current: dict[str, str | None] = {}
-        for agent, other in _PAIRS:
-            o = self._obs[agent]
-            o[self.i_time] = time_feature
-            r, ro = running[agent], running[other]
-            if r is None:
-                current[agent] = None
-                o[self.i_busy] = 0.0
-                o[self.i_remaining] = 0.0
+        running, interference = self.running, self.compiled.interference
+        for agent in AGENTS:
+            if running[agent] is None:
                 m = self._mask_buf[agent]
                 np.equal(self._need_view[agent], 0, out=self._mask_view[agent])
+                ro = running[OTHER[agent]]
                 if ro is not None:
-                    users = self._lock_masks[agent]
-                    for obj in locks[ro.action]:
-                        m[users[obj]] = False
-                    m[self.compiled.interference(ro.action, agent) + 1] = False
+                    m[interference(ro.action, agent) + 1] = False
                 self._mask[agent] = m
             else:
-                current[agent] = self._action_names[r.action]
-                o[self.i_busy] = 1.0
-                o[self.i_remaining] = (r.end - t) / (r.end - r.start)
                 self._mask[agent] = self._wait_only[agent]
-            o[self.i_other_remaining] = 0.0 if ro is None else (ro.end - t) / (ro.end - ro.start)
-        facts = self.fluents()
-        base = {"time": t, "cycle": self.cycle, "facts": facts, "completed_tasks": self.completed,
-                "current_actions": current, "events": self.events, "utterance": self.utterance}
-        self._infos = {"robot": base,
-                       "human": dict(base, current_actions=dict(current), tasks=self.tasks)}
+        self.observer.update()
 
 
 def _fact_set(goal: tuple[tuple[str, np.ndarray | None], ...]) -> frozenset[int]:

@@ -1,0 +1,95 @@
+"""What each agent observes and is told: the observation vector and the info dict of an episode.
+
+The vector is ``[facts | time | busy | remaining | other's schema one-hot | other's remaining |
+utterance slots]`` (see ``HouseholdAEC.observation_layout``).  "Remaining" is the fraction of an action
+still to run, measured against the end the executor currently expects (a yielding robot's action
+lasts longer than its nominal duration).
+"""
+
+from __future__ import annotations
+
+from typing import TYPE_CHECKING, Any
+
+import numpy as np
+
+from dataplan_env.env.compiled import AGENTS
+
+if TYPE_CHECKING:
+    from dataplan_env.env.episode import Episode
+
+_PAIRS = (("robot", "human"), ("human", "robot"))
+
+
+class Observer:
+    """Observation buffers and infos of one :class:`~dataplan_env.env.episode.Episode`."""
+
+    def __init__(self, episode: Episode):
+        self.episode = episode
+        c = episode.compiled
+        n_facts, n_schemas = c.n_facts, len(c.schemas)
+        self.i_time, self.i_busy, self.i_remaining = n_facts, n_facts + 1, n_facts + 2
+        self.i_other = n_facts + 3
+        self.i_other_remaining = self.i_other + n_schemas
+        self.i_utterance = self.i_other_remaining + 1
+        self.obs_size = self.i_utterance + len(episode.config.interrupts)
+        self._obs = {a: np.zeros(self.obs_size, dtype=np.float32) for a in AGENTS}
+        self._action_names = tuple(a.name for a in c.actions)
+        self._schema_id = c.schema_id
+        self._n_facts = n_facts
+        self._shown: dict[str, int | None] = {a: None for a in AGENTS}  # schema shown as the other's action
+        self.infos: dict[str, dict[str, Any]] = {}
+        self._facts_shown: tuple[str, ...] | None = None
+        self._slot_shown: int | None = None
+
+    def reset(self) -> None:
+        for o in self._obs.values():
+            o[:] = 0.0
+        self._shown = {a: None for a in AGENTS}
+        self._facts_shown, self._slot_shown = None, None
+
+    def observation(self, agent: str) -> dict[str, np.ndarray]:
+        """A fresh copy (never aliases the buffers)."""
+        return {"observation": self._obs[agent].copy(),
+                "action_mask": self.episode.mask(agent).view(np.int8).copy()}
+
+    def update(self) -> None:
+        """Refresh both observations and infos after the episode's state changed (once per cycle)."""
+        e = self.episode
+        t, running = e.t, e.running
+        facts = e.fluents()
+        if facts is not self._facts_shown:
+            for o in self._obs.values():
+                o[: self._n_facts] = e.truth
+            self._facts_shown = facts
+        if e.utterance_slot != self._slot_shown:
+            for o in self._obs.values():
+                o[self.i_utterance: self.obs_size] = 0.0
+                if e.utterance_slot is not None:
+                    o[self.i_utterance + e.utterance_slot] = 1.0
+            self._slot_shown = e.utterance_slot
+        time_feature = min(t / e.config.max_time, 1.0)
+        current: dict[str, str | None] = {}
+        for agent, other in _PAIRS:
+            o = self._obs[agent]
+            o[self.i_time] = time_feature
+            r, ro = running[agent], running[other]
+            if r is None:
+                current[agent] = None
+                o[self.i_busy] = 0.0
+                o[self.i_remaining] = 0.0
+            else:
+                current[agent] = self._action_names[r.action]
+                o[self.i_busy] = 1.0
+                o[self.i_remaining] = (r.end - t) / (r.end - r.start)
+            shown = None if ro is None else int(self._schema_id[ro.action])
+            before = self._shown[agent]
+            if shown != before:
+                if before is not None:
+                    o[self.i_other + before] = 0.0
+                if shown is not None:
+                    o[self.i_other + shown] = 1.0
+                self._shown[agent] = shown
+            o[self.i_other_remaining] = 0.0 if ro is None else (ro.end - t) / (ro.end - ro.start)
+        base = {"time": t, "cycle": e.cycle, "facts": facts, "completed_tasks": e.completed,
+                "current_actions": current, "events": e.events, "utterance": e.utterance}
+        self.infos = {"robot": base, "human": dict(base, current_actions=dict(current), tasks=e.tasks)}
