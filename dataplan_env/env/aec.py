@@ -170,6 +170,8 @@ class HouseholdAEC(AECEnv):
         from dataplan_env import render
 
         if self.render_mode == "rgb_array":
+            if hasattr(self.episode.executor, "render"):  # sim="mujoco": offscreen MuJoCo frames
+                return self.episode.executor.render()  # type: ignore[no-any-return]
             if self._renderer is None:
                 self._renderer = render.TopDownRenderer(self.episode.household)
             return self._renderer.draw(self.episode)

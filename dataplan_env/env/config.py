@@ -72,6 +72,11 @@ class EnvConfig:
     starts: Mapping[str, str] = field(default_factory=dict)  # actor -> start place
     wait_s: float = 1.0  # [s] the clock tick when both actors wait and nothing runs
     sim: str = "symbolic"
+    mode: str = "kinematic"  # sim="mujoco": "kinematic" or "hybrid" (checked by the executor)
+    failure_source: str = "episode"  # or "physics": the simulator's outcome decides
+    camera: str = "overview"  # sim="mujoco" rgb_array camera
+    avoidance: bool = False  # the robot yields to a passing human (both sims)
+    clearance: float = 0.8  # [m] avoidance clearance
 
     def __post_init__(self) -> None:
         if isinstance(self.tasks, str) or not self.tasks:

@@ -92,4 +92,10 @@ class Observer:
             o[self.i_other_remaining] = 0.0 if ro is None else (ro.end - t) / (ro.end - ro.start)
         base = {"time": t, "cycle": e.cycle, "facts": facts, "completed_tasks": e.completed,
                 "current_actions": current, "events": e.events, "utterance": e.utterance}
+        sim = e.executor.stats()  # empty for the default symbolic executor: its infos stay as they were
+        if sim:
+            base["sim"] = sim  # e.g. min_separation [m], robot_yield_s [s], pose checks
+            poses = e.executor.poses()
+            if poses:
+                base["poses"] = poses  # robot base/gripper, human root/hand, held items [m]
         self.infos = {"robot": base, "human": dict(base, current_actions=dict(current), tasks=e.tasks)}

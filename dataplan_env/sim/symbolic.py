@@ -1,4 +1,9 @@
-"""Today's behaviour behind the seam: every action ends exactly at its nominal end, as intended."""
+"""Today's behaviour behind the seam: every action ends exactly at its nominal end, as intended.
+
+With an :class:`~dataplan_env.sim.avoidance.Avoidance` (``make(..., avoidance=True)``) the robot's moves
+follow the same path geometry as in the MuJoCo embodiment and end later by the time the robot waits
+for a passing human, exactly as there.  Without one (the default) nothing changes.
+"""
 
 from __future__ import annotations
 
@@ -13,32 +18,60 @@ _ORDER = ("robot", "human")
 class SymbolicExecutor:
     """No bodies: an action lasts its cost-model duration and ends with the outcome the episode intended."""
 
-    def __init__(self) -> None:
+    def __init__(self, avoidance: Any = None, household: Any = None) -> None:
         self._running: dict[str, ActionStart | None] = {a: None for a in _ORDER}
+        self._avoid = avoidance
+        self._household = household
+        self._paths: Any = None
+        self._at: dict[str, str] = {}
 
     def reset(self, seed: int | None, facts: tuple[str, ...], starts: dict[str, str]) -> None:
         self._running = {a: None for a in _ORDER}
+        if self._avoid is not None:
+            from dataplan_env.layout import approach_points
+            from dataplan_env.sim.avoidance import household_paths
+
+            h = self._household
+            self._paths = self._paths or household_paths(h)
+            at = {a: starts.get(a) or h.actors[a].start for a in _ORDER}
+            for f in facts:
+                p = f.strip("()").split()
+                if p[0] == "at" and p[1] in at:
+                    at[p[1]] = p[2]
+            self._at = at
+            self._avoid.reset({a: approach_points(h, h.actors[a].radius)[at[a]] for a in _ORDER})
 
     def start(self, start: ActionStart) -> None:
         self._running[start.actor] = start
+        if self._avoid is not None:
+            from dataplan_env.sim.motion import BasePath
+
+            a = start.action
+            path = None
+            if a.schema == "move":
+                path = BasePath(self._paths[start.actor][(a.args[1], a.args[2])], 0.0, 0.0)
+                self._at[start.actor] = a.args[2]
+            self._avoid.start(start.actor, start.start, path, start.nominal_end - start.start)
 
     def next_end(self) -> float:
-        nxt = math.inf
-        for r in self._running.values():
-            if r is not None and r.nominal_end < nxt:
-                nxt = r.nominal_end
-        return nxt
+        ends = [self.end_of(a) for a in _ORDER]
+        return min(ends)
 
     def end_of(self, actor: str) -> float:
         r = self._running[actor]
-        return math.inf if r is None else r.nominal_end
+        if r is None:
+            return math.inf
+        return r.nominal_end if self._avoid is None else self._avoid.end_of(actor, r.nominal_end)
 
     def advance(self, t: float) -> list[ActionEnd]:
+        if self._avoid is not None:
+            self._avoid.advance(t)
         ended = []
         for actor in _ORDER:
             r = self._running[actor]
-            if r is not None and r.nominal_end <= t:
-                ended.append(ActionEnd(actor, r.nominal_end, r.intended))
+            if r is not None and self.end_of(actor) <= t + (1e-9 if self._avoid is not None else 0.0):
+                yielded = self._avoid.finish(actor) if self._avoid is not None else 0.0
+                ended.append(ActionEnd(actor, r.nominal_end + yielded, r.intended, yielded))
                 self._running[actor] = None
         return ended
 
@@ -49,7 +82,7 @@ class SymbolicExecutor:
         return {}
 
     def stats(self) -> dict[str, float]:
-        return {}
+        return {} if self._avoid is None else self._avoid.stats()
 
     def close(self) -> None:
         pass
