@@ -17,12 +17,14 @@ KEYS = ("success", "makespan", "sum_cost", "both_busy_s", "human_pickups", "pick
 
 def simulate(household: Household | str, tasks: Sequence[str], human: Any = "plan-following", pickup_failures: int = 0,
              interrupts: Sequence[Any] = (), setting: str = "HFAS", seed: int = 0,
-             max_time: float = 3600.0) -> dict[str, Any]:
+             max_time: float = 3600.0, sim: str = "symbolic", video: str | None = None,
+             **make_kw: Any) -> dict[str, Any]:
     """Run one episode: the robot plans jointly for ``tasks`` once and executes open loop.
 
     ``human`` is a registered human model name or an object; ``pickup_failures=K`` makes the human's
     first K pick-up attempts fail; ``interrupts`` are ``(time_s, utterance, [task ids])``.
-    Times in seconds; ``makespan`` is None when the goal was not reached.
+    Times in seconds; ``makespan`` is None when the goal was not reached.  ``sim="mujoco"`` acts the
+    episode out in MuJoCo (``make_kw``: mode, camera, avoidance, ...); ``video`` writes it as mp4/gif.
     """
     import dataplan_env
     from dataplan_agent.planning import resolve_tasks
@@ -32,9 +34,12 @@ def simulate(household: Household | str, tasks: Sequence[str], human: Any = "pla
     household = resolve_household(household)
     tasks = [t.instance for t in resolve_tasks(household, tasks)]  # free text allowed
     env = dataplan_env.make("household-v0", household=household, tasks=list(tasks), setting=setting,
-                            pickup_failures=pickup_failures, interrupts=list(interrupts), max_time=max_time)
+                            pickup_failures=pickup_failures, interrupts=list(interrupts), max_time=max_time,
+                            sim=sim, **make_kw)
+    recorder = start_video(env, video)
     robot = OpenLoopRobot(tasks)
     record = run_episode(env, {"robot": robot, "human": make_human(human)}, seed=seed)
+    finish_video(env, recorder, video)
     out: dict[str, Any] = {
         "success": record.success,
         "makespan": None if record.makespan is None else round(record.makespan, 3),
@@ -45,7 +50,32 @@ def simulate(household: Household | str, tasks: Sequence[str], human: Any = "pla
         "events": [dict(e) for e in record.events],
         "timeline": [e.as_dict() for e in record.timeline],
     }
+    sim_stats = env.unwrapped.episode.info("robot").get("sim")
+    if sim_stats:
+        out["sim"] = sim_stats
+    env.close()
     return out
+
+
+VIDEO_FPS = 2.0  # frames per second of episode time (played back at 30 frames/s)
+
+
+def start_video(env: Any, video: str | None) -> Any:
+    """A frame recorder on ``env``'s MuJoCo executor when ``video`` names a file (else None)."""
+    if video is None:
+        return None
+    executor = env.unwrapped.episode.executor
+    if not hasattr(executor, "record"):
+        raise ValueError("--video needs the MuJoCo embodiment: add --sim mujoco")
+    if not str(video).lower().endswith((".mp4", ".gif")):
+        raise ValueError(f"video file '{video}' must end in .mp4 or .gif")
+    return executor.record(fps=VIDEO_FPS)
+
+
+def finish_video(env: Any, recorder: Any, video: str | None) -> None:
+    if recorder is not None and video is not None:
+        path = recorder.write(video, playback_fps=30.0)
+        print(f"video: {path} ({len(recorder.frames)} frames)")
 
 
 def format_timeline(result: dict[str, Any]) -> str:

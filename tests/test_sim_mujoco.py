@@ -43,7 +43,7 @@ _EXECUTORS: dict[tuple[str, str], MujocoExecutor] = {}
 
 
 def executor_for(env, **options) -> MujocoExecutor:
-    compiled = env.unwrapped.engine.compiled
+    compiled = env.unwrapped.episode.compiled
     key = (compiled.household.name, compiled.setting, tuple(sorted(options.items())))
     if key not in _EXECUTORS:
         _EXECUTORS[key] = MujocoExecutor(compiled, MujocoOptions(**options))
@@ -54,7 +54,7 @@ def joint_plan_episode(household: str, setting: str, tasks: list[str], **make_kw
     env = dataplan_env.make("household-v0", household=household, tasks=tasks, setting=setting, max_time=3600.0,
                             **make_kw)
     env.reset(seed=0)
-    facts0 = env.unwrapped.engine.fluents()
+    facts0 = env.unwrapped.episode.fluents()
     record = run_episode(env, {"robot": OpenLoopRobot(tasks), "human": PlanFollowingHuman()}, seed=0)
     return env, facts0, record
 
@@ -89,16 +89,16 @@ def test_joint_plan_episode_is_acted_out_with_every_pose_check_holding(household
     env, facts0, record = joint_plan_episode(household, setting, tasks)
     assert record.success and len(record.timeline) > 0
     ex = executor_for(env)
-    result = replay(ex, env.unwrapped.engine.compiled, record.timeline, facts0, {})
+    result = replay(ex, env.unwrapped.episode.compiled, record.timeline, facts0, {})
     assert result.mismatches == ()  # same ends (exactly the durations) and outcomes
     assert result.stats["pose_checks"] == len(record.timeline)
     assert result.stats["pose_check_failures"] == 0
-    final = frozenset(env.unwrapped.engine.fluents())
+    final = frozenset(env.unwrapped.episode.fluents())
     located = {f for f in final if f.startswith(("(on ", "(in ", "(holding "))}
     disposed = {f.strip("()").split()[1] for f in final if f.startswith("(disposed ")}
     physical = {f for f in ex.placement_facts() if f.strip("()").split()[1] not in disposed}
     assert physical == located  # the bodies end where the symbolic facts say
-    bins = {p.name for p in env.unwrapped.engine.compiled.household.places_with("dustbin")}
+    bins = {p.name for p in env.unwrapped.episode.compiled.household.places_with("dustbin")}
     for item in disposed:  # thrown away: it lies in a dustbin
         assert any(f == f"(on {item} {b})" for f in ex.placement_facts() for b in bins)
 
@@ -108,12 +108,12 @@ def test_injected_pickup_failure_is_acted_out_and_detected() -> None:
     failed = [e for e in record.timeline if e.outcome == "pickup_failed"]
     assert len(failed) == 1 and failed[0].actor == "human"
     ex = executor_for(env)
-    result = replay(ex, env.unwrapped.engine.compiled, record.timeline, facts0, {})
+    result = replay(ex, env.unwrapped.episode.compiled, record.timeline, facts0, {})
     assert result.mismatches == () and result.stats["pose_check_failures"] == 0
 
 
 def _pick_start(env, ex, facts0):
-    compiled = env.unwrapped.engine.compiled
+    compiled = env.unwrapped.episode.compiled
     ex.reset(0, facts0, {})
     at = ex.at["robot"]
     item = next(i for i, p in ex.placements.where.items() if getattr(p, "place", None) == at
@@ -125,7 +125,7 @@ def _pick_start(env, ex, facts0):
 def test_physics_decides_with_failure_source_physics_and_a_disagreement_raises_otherwise() -> None:
     env = dataplan_env.make("household-v0", tasks=["serve_drink/juice"], starts={"robot": "countertop"})
     env.reset(seed=0)
-    facts0 = env.unwrapped.engine.fluents()
+    facts0 = env.unwrapped.episode.fluents()
     for source in ("physics", "episode"):
         ex = executor_for(env, failure_source=source)
         action, item = _pick_start(env, ex, facts0)
@@ -145,7 +145,7 @@ def test_a_pick_lifts_the_item_into_the_hand() -> None:
     env = dataplan_env.make("household-v0", tasks=["serve_drink/juice"], starts={"robot": "countertop"})
     env.reset(seed=0)
     ex = executor_for(env)
-    action, item = _pick_start(env, ex, env.unwrapped.engine.fluents())
+    action, item = _pick_start(env, ex, env.unwrapped.episode.fluents())
     z0 = float(ex.data.xpos[ex.scene.item_body[item]][2])
     ex.start(ActionStart("robot", action, 0.0, 4.0, Outcome.DONE))
     assert ex.next_end() == 4.0
@@ -172,8 +172,8 @@ def _renderer_or_skip(ex):
 def test_rendered_frames_are_non_trivial_for_both_cameras() -> None:
     env = dataplan_env.make("household-v0", tasks=["serve_drink/juice"])
     env.reset(seed=0)
-    ex = MujocoExecutor(env.unwrapped.engine.compiled, MujocoOptions(width=320, height=240))
-    ex.reset(0, env.unwrapped.engine.fluents(), {})
+    ex = MujocoExecutor(env.unwrapped.episode.compiled, MujocoOptions(width=320, height=240))
+    ex.reset(0, env.unwrapped.episode.fluents(), {})
     try:
         top = _renderer_or_skip(ex)
         follow = ex.render("follow")
@@ -192,14 +192,14 @@ def test_a_short_video_is_written_and_readable(tmp_path) -> None:
     import imageio.v3 as iio
 
     env, facts0, record = joint_plan_episode("household-1", "HFAS", ["serve_drink/juice"])
-    ex = MujocoExecutor(env.unwrapped.engine.compiled, MujocoOptions(width=320, height=240))
+    ex = MujocoExecutor(env.unwrapped.episode.compiled, MujocoOptions(width=320, height=240))
     try:
         ex.reset(0, facts0, {})
         _renderer_or_skip(ex)
         recorder = ex.record(fps=2.0, camera="follow")
         move = next(e for e in record.timeline if e.actor == "robot" and e.action.startswith("move "))
         first = [e for e in record.timeline if e.end <= move.end]
-        replay(ex, env.unwrapped.engine.compiled, first, facts0, {})
+        replay(ex, env.unwrapped.episode.compiled, first, facts0, {})
         n = len(recorder.frames)
         assert n >= 2 * max(e.end for e in first)  # frames between events: interpolated motion
         path = recorder.write(tmp_path / "clip.mp4")

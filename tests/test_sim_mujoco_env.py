@@ -32,7 +32,7 @@ def test_gymnasium_robot_env_runs_on_mujoco() -> None:
     obs, info = env.reset(seed=0)
     for _ in range(5):
         mask = obs["action_mask"]
-        obs, reward, terminated, truncated, info = env.step(int(np.flatnonzero(mask)[-1]))
+        obs, _, terminated, truncated, info = env.step(int(np.flatnonzero(mask)[-1]))
         if terminated or truncated:
             break
     assert "poses" in info and len(info["poses"]["robot"]["base"]) == 3
@@ -51,7 +51,7 @@ def test_datplan_robot_replans_after_a_physically_detected_failure() -> None:
             info = env.unwrapped.episode.info("robot")
             assert info["sim"]["pose_check_failures"] == 0 and info["sim"]["pose_checks"] > 50
         env.close()
-    (sym, sym_log), (mj, mj_log) = records["symbolic"], records["mujoco"]
+    (sym, _), (mj, mj_log) = records["symbolic"], records["mujoco"]
     assert mj.pickup_failures == 1 and mj.success
     assert [p.reason for p in mj_log.replans] == ["pickup_failed"]
     assert mj.timeline == sym.timeline and mj.makespan == sym.makespan

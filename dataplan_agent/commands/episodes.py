@@ -48,7 +48,7 @@ def cmd_simulate(args: argparse.Namespace) -> int:
     interrupts = [_interrupt(i) for i in args.interrupt]
     interrupts = [(t, u, tasks or _tasks_for_utterance(household, u)) for t, u, tasks in interrupts]
     result = simulate(household, args.tasks, human=args.human, pickup_failures=args.pickup_failures,
-                      interrupts=interrupts, setting=args.setting, seed=args.seed)
+                      interrupts=interrupts, setting=args.setting, seed=args.seed, **_sim_kwargs(args))
     if args.json:
         emit({k: v for k, v in result.items() if k != "timeline"})
     else:
@@ -80,7 +80,12 @@ def cmd_demo(args: argparse.Namespace) -> int:
                                else scenario)
     print(f"{household.name}, scenario {scenario} at {context.time_of_day}: {context.description}")
     anticipator = make_anticipator(household, "offline")
-    env = dataplan_env.make("household-v0", household=household, scenario=scenario, setting=args.setting)
+    from dataplan_agent.simulate import finish_video, start_video
+
+    sim_kw = _sim_kwargs(args)
+    video = sim_kw.pop("video")
+    env = dataplan_env.make("household-v0", household=household, scenario=scenario, setting=args.setting, **sim_kw)
+    recorder = start_video(env, video)
     if args.policy == "open-loop":
         anticipation = anticipator.anticipate(build_prompt(context, prompting="few-shot", k=4), 4)
         predicted = [t.instance for t in anticipation.tasks]
@@ -111,6 +116,7 @@ def cmd_demo(args: argparse.Namespace) -> int:
             print(f"re-anticipated at {again.time:.1f} s after \"{again.utterance}\" ({again.status}): "
                   f"{', '.join(again.tasks) or 'none'}")
         solved, final = p0 is not None and p0.status == "solved", list(log.final_tasks)
+    finish_video(env, recorder, video)
     result: dict[str, Any] = record.as_dict()
     print(format_timeline(result))
     true_tasks = set(record.tasks)
@@ -118,6 +124,28 @@ def cmd_demo(args: argparse.Namespace) -> int:
     print(f"completed: {', '.join(record.completed_tasks) or 'none'}; anticipated {len(true_tasks & set(final))}"
           f" of {len(true_tasks)} true tasks")
     return 0 if solved else 1
+
+
+def _sim_kwargs(args: argparse.Namespace) -> dict[str, Any]:
+    """``--sim/--mode/--camera/--avoidance/--video`` as keywords (only the ones given)."""
+    out: dict[str, Any] = {"sim": args.sim, "video": args.video}
+    if args.video and args.sim != "mujoco":
+        raise ValueError("--video needs the MuJoCo embodiment: add --sim mujoco")
+    for name in ("mode", "camera"):
+        if getattr(args, name) is not None:
+            out[name] = getattr(args, name)
+    if args.avoidance:
+        out["avoidance"] = True
+    return out
+
+
+def _add_sim_options(p: Any) -> None:
+    p.add_argument("--sim", choices=("symbolic", "mujoco"), default="symbolic",
+                   help="mujoco: act the episode out with the Fetch robot and the CMU human")
+    p.add_argument("--mode", choices=("kinematic", "hybrid"), help="--sim mujoco: hybrid simulates the items")
+    p.add_argument("--camera", choices=("overview", "follow"), help="--sim mujoco: the video's camera")
+    p.add_argument("--avoidance", action="store_true", help="the robot stops for a passing human")
+    p.add_argument("--video", metavar="FILE.mp4", help="--sim mujoco: write a video of the whole episode")
 
 
 def register(sub: Any) -> None:
@@ -134,6 +162,7 @@ def register(sub: Any) -> None:
     s.add_argument("--setting", choices=("HFAS", "AFHS"), default="HFAS")
     s.add_argument("--seed", type=int, default=0)
     s.add_argument("--json", action="store_true")
+    _add_sim_options(s)
     s.set_defaults(func=cmd_simulate)
 
     d = sub.add_parser("demo", help="one DaTAPlan episode: anticipate (offline), plan jointly, collaborate")
@@ -144,4 +173,5 @@ def register(sub: Any) -> None:
     d.add_argument("--policy", choices=("dataplan", "open-loop"), default="dataplan",
                    help="dataplan: monitor, replan and re-anticipate; open-loop: plan once, execute")
     d.add_argument("--seed", type=int, default=0)
+    _add_sim_options(d)
     d.set_defaults(func=cmd_demo)

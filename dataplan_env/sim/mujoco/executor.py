@@ -224,8 +224,7 @@ class MujocoExecutor:
         """Start collecting frames at ``fps`` [1/s of episode time] while advancing; returns the recorder."""
         self.recorder = Recorder(FrameRenderer(self.model, self.options.height, self.options.width), fps,
                                  camera or self.options.camera)
-        self.recorder.capture(self, self.t)
-        return self.recorder
+        return self.recorder  # the first frame is captured at the next reset (t = 0)
 
     def close(self) -> None:
         if self.recorder is not None:
