@@ -212,3 +212,22 @@ def test_a_short_video_is_written_and_readable(tmp_path) -> None:
             recorder.write(tmp_path / "clip.avi")
     finally:
         ex.close()
+
+
+def test_hybrid_mode_lets_a_raised_item_fall_and_settle_on_its_surface() -> None:
+    from dataplan_env.sim.mujoco.world import OnSlot
+
+    env = dataplan_env.make("household-v0", tasks=["serve_drink/juice"])
+    env.reset(seed=0)
+    ex = executor_for(env, mode="hybrid")
+    ex.reset(0, env.unwrapped.episode.fluents(), {})
+    ex._go_to(2.0)  # the scene settles (then sleeps)
+    item = next(i for i, p in ex.placements.where.items() if isinstance(p, OnSlot) and p.place == "dining_table")
+    q = ex.scene.item_qadr[item]
+    rest = float(ex.data.qpos[q + 2])
+    ex.data.qpos[q + 2] += 0.1  # lift it 10 cm and let go
+    ex._go_to(3.0)
+    assert float(ex.data.qpos[q + 2]) == pytest.approx(rest, abs=0.005)  # it fell back onto the table
+    env2, facts0, record = joint_plan_episode("household-1", "HFAS", ["serve_drink/juice"])
+    result = replay(executor_for(env2, mode="hybrid"), env2.unwrapped.episode.compiled, record.timeline, facts0, {})
+    assert result.mismatches == () and result.stats["pose_check_failures"] == 0

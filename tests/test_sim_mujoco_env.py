@@ -28,7 +28,7 @@ def test_pettingzoo_seed_test_passes_with_mujoco() -> None:
 def test_gymnasium_robot_env_runs_on_mujoco() -> None:
     import gymnasium
 
-    env = gymnasium.make("dataplan_env/HouseholdRobot-v0", sim="mujoco")
+    env = gymnasium.make("dataplan_env.wrappers:dataplan_env/HouseholdRobot-v0", sim="mujoco")
     obs, info = env.reset(seed=0)
     for _ in range(5):
         mask = obs["action_mask"]

@@ -29,7 +29,7 @@ def replay(executor: Executor, compiled: Any, timeline: Any, facts: tuple[str, .
     pending = sorted((e for e in timeline if e.outcome != "cut"), key=lambda e: (e.start, e.actor != "robot"))
     executor.reset(seed, facts, starts)
     mismatches: list[str] = []
-    expected = {}
+    expected: dict[str, Any] = {}
     i = 0
     t = 0.0
     while i < len(pending) or math.isfinite(executor.next_end()):

@@ -90,6 +90,7 @@ class MujocoExecutor:
         self.hybrid = self.options.mode == "hybrid"
         self._dt = float(self.model.opt.timestep)
         m = self.model
+        self._item_tree = {i: int(m.body_treeid[b]) for i, b in self.scene.item_body.items()}
         self._actor_dofs = np.array([m.jnt_dofadr[m.joint(j).id] for a in _ORDER for j in self.scene.actor_joints[a]],
                                     dtype=np.intp)
         self.recorder: Recorder | None = None  # collects frames while advancing (see record())
@@ -301,10 +302,11 @@ class MujocoExecutor:
                 self.placements.put_in(item, where)
             else:
                 self.placements.put_on(item, where, int(act.extra.get("slot", self.placements.free_slot(where))))
-            self._write_item(item, settle=True)
+            if not self.hybrid:  # kinematic: onto its slot; hybrid: let go where the hand is, physics settles it
+                self._write_item(item)
         elif act.kind == "drop":
             self.placements.put_on(item, act.place)
-            self._write_item(item, settle=True)
+            self._write_item(item)
 
     def _weld(self, actor: str, item: str, rel_pos: Any, rel_quat: Any, on: bool) -> None:
         eq = self.scene.welds.get((actor, item))
@@ -373,7 +375,7 @@ class MujocoExecutor:
             return self.placements.slot_pose(item, p.place, p.slot), np.array([1.0, 0.0, 0.0, 0.0])
         return d.xpos[sc.item_body[item]].copy(), d.xquat[sc.item_body[item]].copy()
 
-    def _write_item(self, item: str, settle: bool = False) -> None:
+    def _write_item(self, item: str) -> None:
         a = self.scene.item_qadr[item]
         pos, quat = self._item_pose(item)
         self.data.qpos[a:a + 3] = pos
@@ -396,11 +398,8 @@ class MujocoExecutor:
         self.model.geom_conaffinity[ids] = flags
 
     def _kinematic_items(self) -> list[str]:
-        """Items whose pose follows a hand or container (all moved ones in kinematic mode)."""
-        where = self.placements.where
-        if self.hybrid:
-            return [i for i, p in where.items() if isinstance(p, Inside)]
-        return [i for i, p in where.items() if not isinstance(p, OnSlot)]
+        """Items whose pose follows a hand or a container (in both modes: they ride, rigidly)."""
+        return [i for i, p in self.placements.where.items() if not isinstance(p, OnSlot)]
 
     def _go_to(self, t: float) -> None:
         """Bodies to time ``t`` [s]: poses set (kinematic) or physics stepped on the integer grid (hybrid)."""
@@ -409,7 +408,13 @@ class MujocoExecutor:
             target = round(t / self._dt)
             riding = self._kinematic_items()
             self._collide(riding)
+            mj.mj_forward(self.model, self.data)  # wakes the trees whose pose was set (a released item)
+            lying = np.array([self._item_tree[i] for i, p in self.placements.where.items() if isinstance(p, OnSlot)],
+                             dtype=np.intp)
             while self._tick < target:
+                if not self.data.tree_awake[lying].any():  # everything lying free sleeps: nothing to integrate
+                    self._tick = target
+                    break
                 self._tick += 1
                 self._write_actors(self._tick * self._dt)
                 self.data.qvel[self._actor_dofs] = 0.0
@@ -418,9 +423,7 @@ class MujocoExecutor:
                 mj.mj_step(self.model, self.data)
         self._write_actors(t)
         mj.mj_kinematics(self.model, self.data)
-        if not self.hybrid:
-            for item in self._kinematic_items():
-                self._write_item(item)
+        for item in self._kinematic_items():
+            self._write_item(item)
         mj.mj_kinematics(self.model, self.data)
-        mj.mj_comPos(self.model, self.data)
         self.t = t

@@ -51,7 +51,7 @@ class ArmIK:
         if actor == "robot":
             model, _ = models.robot_only()
             site = models.ROBOT_PREFIX + models.ROBOT_GRIP_SITE
-            moving = ("torso_lift", "shoulder", "upperarm", "elbow", "forearm", "wrist")
+            moving: tuple[str, ...] = ("torso_lift", "shoulder", "upperarm", "elbow", "forearm", "wrist")
             orientation_cost = 0.5
         else:
             model, _ = models.human_only()

@@ -118,8 +118,9 @@ class Placements:
 
     def hold(self, item: str, actor: str, rel_pos: np.ndarray, rel_quat: np.ndarray) -> None:
         self.release_slot(item)
-        self.where[item] = InHand(actor, tuple(float(v) for v in rel_pos),  # type: ignore[arg-type]
-                                  tuple(float(v) for v in rel_quat))
+        px, py, pz = (float(v) for v in rel_pos)
+        qw, qx, qy, qz = (float(v) for v in rel_quat)
+        self.where[item] = InHand(actor, (px, py, pz), (qw, qx, qy, qz))
 
     def release_slot(self, item: str) -> None:
         p = self.where.get(item)
