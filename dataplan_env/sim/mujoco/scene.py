@@ -165,7 +165,7 @@ def _add_env(spec: Any, mj: Any, household: Household, width: int, height: int) 
     spec.visual.quality.shadowsize = 1024
     spec.visual.global_.offwidth = max(640, width)
     spec.visual.global_.offheight = max(480, height)
-    spec.visual.headlight.ambient = [0.45, 0.45, 0.45]
+    spec.visual.headlight.active = 0  # one light only: a CPU rasteriser pays per light and pixel
     spec.option.timestep = 0.002
     spec.option.enableflags |= mj.mjtEnableBit.mjENBL_SLEEP  # resting items sleep (hybrid mode speed)
     w, h = household.size
@@ -174,8 +174,9 @@ def _add_env(spec: Any, mj: Any, household: Household, width: int, height: int) 
     floor.name, floor.type, floor.size = "floor", mj.mjtGeom.mjGEOM_PLANE, [w / 2, h / 2, 0.05]
     floor.pos, floor.rgba = [w / 2, h / 2, 0.0], [0.62, 0.57, 0.5, 1.0]
     light = world.add_light()
-    light.pos, light.dir, light.castshadow = [w / 2, h / 2, 8.0], [0, 0, -1], False
-    light.diffuse = [0.6, 0.6, 0.6]
+    light.pos, light.dir, light.castshadow = [w / 2, h / 2, 8.0], [0.3, 0.2, -1], False
+    light.type = mj.mjtLightType.mjLIGHT_DIRECTIONAL
+    light.ambient, light.diffuse, light.specular = [0.45, 0.45, 0.45], [0.6, 0.6, 0.6], [0.1, 0.1, 0.1]
     cam = world.add_camera()
     fovy = 45.0
     dist = max(h, w * height / max(width, 1)) / 2 / math.tan(math.radians(fovy / 2)) * 1.05
