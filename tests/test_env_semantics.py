@@ -65,7 +65,7 @@ def test_unknown_keyword_lists_the_valid_ones() -> None:
 @pytest.mark.parametrize("kwargs, error, text", [
     ({"setting": "FAST"}, HouseholdError, "HFAS"),
     ({"illegal_action": "ignore"}, ValueError, "raise, wait"),
-    ({"sim": "mujoco"}, NotImplementedError, "plugs in next"),
+    ({"sim": "mujoco", "mode": "fast"}, ValueError, "kinematic, hybrid"),
     ({"sim": "unity"}, ValueError, "symbolic"),
     ({"tasks": ["make_tea"]}, TaskError, "serve_drink/juice"),
     ({"human": "lazy"}, ValueError, "plan-following"),

@@ -24,11 +24,14 @@ if TYPE_CHECKING:
     from dataplan_env.sim.mujoco.acting import Act
     from dataplan_env.sim.mujoco.executor import MujocoExecutor
 
+GRASP_TOLERANCE = 0.03  # [m] hand-to-item distance for a grasp to close and for a held item
+LIFT_MIN = 0.02  # [m] a pick must raise the item at least this much
+PLACE_TOLERANCE = 0.03  # [m] height tolerance of a placed item
+BASE_TOLERANCE = 0.01  # [m] a moved base must end this close to its destination
+
 
 def physical_check(ex: MujocoExecutor, act: Act) -> tuple[bool, Outcome, str]:
     """``(consistent, outcome, explanation)`` for ``act`` at the current time."""
-    from dataplan_env.sim.mujoco.executor import BASE_TOLERANCE, GRASP_TOLERANCE, LIFT_MIN
-
     d, sc = ex.data, ex.scene
     grip = d.site_xpos[sc.grip_site[act.actor]]
     for item in ex.placements.held_by(act.actor):
@@ -58,8 +61,6 @@ def physical_check(ex: MujocoExecutor, act: Act) -> tuple[bool, Outcome, str]:
 
 
 def _resting(ex: MujocoExecutor, act: Act) -> tuple[bool, Outcome, str]:
-    from dataplan_env.sim.mujoco.executor import PLACE_TOLERANCE
-
     assert act.item is not None
     d, sc = ex.data, ex.scene
     pos = d.xpos[sc.item_body[act.item]]

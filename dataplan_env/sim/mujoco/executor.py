@@ -17,55 +17,27 @@ kinematic.  Units: metres [m], seconds [s].
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
 
-from dataplan_env.sim.avoidance import DEFAULT_CLEARANCE, Avoidance, household_paths
+from dataplan_env.sim.avoidance import Avoidance, household_paths
 from dataplan_env.sim.base import ActionEnd, ActionStart, Outcome
 from dataplan_env.sim.motion import BasePath, hold
 from dataplan_env.sim.mujoco import acting
 from dataplan_env.sim.mujoco.acting import Act
+from dataplan_env.sim.mujoco.checks import GRASP_TOLERANCE, physical_check
 from dataplan_env.sim.mujoco.ik import CARRY, ArmIK, qpos_map
+from dataplan_env.sim.mujoco.options import CAMERAS, FAILURE_SOURCES, MODES, MujocoOptions
 from dataplan_env.sim.mujoco.render import FrameRenderer, Recorder
 from dataplan_env.sim.mujoco.scene import Scene, build_scene
 from dataplan_env.sim.mujoco.world import InHand, Inside, OnSlot, Placements, compose, relative
 
-MODES = ("kinematic", "hybrid")
-FAILURE_SOURCES = ("episode", "physics")
-CAMERAS = ("overview", "follow")
-GRASP_TOLERANCE = 0.03  # [m] hand-to-item distance for a grasp to close and for a held item
-LIFT_MIN = 0.02  # [m] a pick must raise the item at least this much
-PLACE_TOLERANCE = 0.03  # [m] height tolerance of a placed item
-BASE_TOLERANCE = 0.01  # [m] a moved base must end this close to its destination
 _ORDER = ("robot", "human")
 
 
 class EmbodimentMismatch(RuntimeError):
     """The physical outcome of an action disagrees with the symbolic episode."""
-
-
-@dataclass(frozen=True)
-class MujocoOptions:
-    """Settings of the embodiment (the ``make(..., sim="mujoco")`` keywords)."""
-
-    mode: str = "kinematic"
-    failure_source: str = "episode"
-    camera: str = "overview"
-    width: int = 640  # [px]
-    height: int = 480  # [px]
-    avoidance: bool = False
-    clearance: float = DEFAULT_CLEARANCE  # [m]
-
-    def __post_init__(self) -> None:
-        for name, value, valid in (("mode", self.mode, MODES), ("failure_source", self.failure_source,
-                                   FAILURE_SOURCES), ("camera", self.camera, CAMERAS)):
-            if value not in valid:
-                raise ValueError(f"{name} must be one of {', '.join(valid)}, got {value!r}")
-        for name, px in (("width", self.width), ("height", self.height)):
-            if not isinstance(px, int) or not 16 <= px <= 4096:
-                raise ValueError(f"render {name} must be an integer number of pixels in [16, 4096], got {px!r}")
 
 
 class MujocoExecutor:
@@ -205,15 +177,7 @@ class MujocoExecutor:
 
     def placement_facts(self) -> frozenset[str]:
         """Where the items are, as PDDL atoms: ``(on i p)``, ``(in i c)``, ``(holding a i)``."""
-        out = set()
-        for item, p in self.placements.where.items():
-            if isinstance(p, OnSlot):
-                out.add(f"(on {item} {p.place})")
-            elif isinstance(p, Inside):
-                out.add(f"(in {item} {p.container})")
-            else:
-                out.add(f"(holding {p.actor} {item})")
-        return frozenset(out)
+        return self.placements.facts()
 
     def render(self, camera: str | None = None) -> np.ndarray:
         """An RGB frame (H, W, 3) uint8 of the current state from ``camera`` (default: the option's)."""
@@ -332,8 +296,6 @@ class MujocoExecutor:
     # ------------------------------------------------------------------ checks
     def _check_end(self, act: Act, intended: Outcome) -> Outcome:
         """Physical outcome of ``act`` at its end; raises on a disagreement the episode cannot accept."""
-        from dataplan_env.sim.mujoco.checks import physical_check
-
         self.checks += 1
         ok, outcome, why = physical_check(self, act)
         if not ok:
@@ -427,3 +389,6 @@ class MujocoExecutor:
             self._write_item(item)
         mj.mj_kinematics(self.model, self.data)
         self.t = t
+
+
+__all__ = ["CAMERAS", "FAILURE_SOURCES", "MODES", "EmbodimentMismatch", "MujocoExecutor", "MujocoOptions"]

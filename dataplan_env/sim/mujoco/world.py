@@ -127,6 +127,18 @@ class Placements:
         if isinstance(p, OnSlot):
             self.used[p.place].discard(p.slot)
 
+    def facts(self) -> frozenset[str]:
+        """Where the items are, as PDDL atoms: ``(on i p)``, ``(in i c)``, ``(holding a i)``."""
+        out = set()
+        for item, p in self.where.items():
+            if isinstance(p, OnSlot):
+                out.add(f"(on {item} {p.place})")
+            elif isinstance(p, Inside):
+                out.add(f"(in {item} {p.container})")
+            else:
+                out.add(f"(holding {p.actor} {item})")
+        return frozenset(out)
+
     def held_by(self, actor: str) -> list[str]:
         return [i for i, p in self.where.items() if isinstance(p, InHand) and p.actor == actor]
 
