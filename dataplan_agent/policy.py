@@ -227,7 +227,7 @@ class DaTAPlanRobot:
 
     # ----------------------------------------------------------------------------------- anticipation
     def _initial_context(self, env_view: Any) -> Any:
-        from dataplan_agent.anticipation import context_from_state, find_scenario, scenario_context
+        from dataplan_agent.anticipation import context_from_state, scenario_context
         from dataplan_env.household import load_household
 
         if self.context is not None:
@@ -235,10 +235,8 @@ class DaTAPlanRobot:
         scenario = self.scenario or getattr(env_view, "scenario", None)
         if scenario:
             base = load_household(env_view.household_name)  # scenario_context applies the situation itself
-            table = find_scenario(base, scenario)
-            if table.get("kind") == "preference-change":  # its utterance comes later, as an interrupt
-                scenario = str(table["after"])
-            return scenario_context(base, scenario)
+            # a preference change starts in its predecessor; its utterance comes later, as an interrupt
+            return scenario_context(base, base.opening_scenario(scenario).id)
         return context_from_state(env_view.household, frozenset(env_view.fluents()), time_of_day=self.time_of_day,
                                   description=self.description)
 

@@ -20,78 +20,14 @@ episode) and :func:`situated_household` to a :class:`~dataplan_env.household.Hou
 from __future__ import annotations
 
 from collections.abc import Iterable, Mapping
-from dataclasses import dataclass, replace
+from dataclasses import replace
 from typing import Any
 
-from dataplan_env.household import Household, HouseholdError
-from dataplan_env.names import did_you_mean
+from dataplan_env.household import Household
+from dataplan_env.household.model import SITUATION_KEYS, Situation
 from dataplan_env.symbolic.facts import fact, split_fact
 
 __all__ = ["SITUATION_KEYS", "Situation", "apply_situation", "situated_household"]
-
-SITUATION_KEYS = ("dirty", "uncharged", "leftover", "dirty_rooms", "unavailable")
-"""The keys a scenario's ``situation`` table may use."""
-
-
-@dataclass(frozen=True)
-class Situation:
-    """Validated situation facts (object and room names of one household)."""
-
-    dirty: tuple[str, ...] = ()
-    uncharged: tuple[str, ...] = ()
-    leftover: tuple[str, ...] = ()
-    dirty_rooms: tuple[str, ...] = ()
-    unavailable: tuple[str, ...] = ()
-
-    @classmethod
-    def from_mapping(
-        cls, data: Mapping[str, Any] | Situation | None, household: Household, where: str = "situation"
-    ) -> Situation:
-        """Read and validate a ``situation`` table; errors name the key or name and list valid choices."""
-        if data is None:
-            return cls()
-        if isinstance(data, Situation):
-            data = {key: getattr(data, key) for key in SITUATION_KEYS}
-        if not isinstance(data, Mapping):
-            raise HouseholdError(f"{household.name}: {where} must be a table, got {data!r}")
-        for key in data:
-            if key not in SITUATION_KEYS:
-                raise HouseholdError(
-                    f"{household.name}: {where}: unknown key '{key}'.{did_you_mean(key, SITUATION_KEYS)}"
-                )
-        cleanables = [i.name for i in household.items if i.type == "clothes" or "tableware" in i.flags]
-        valid = {
-            "dirty": cleanables,
-            "uncharged": [i.name for i in household.items if i.type == "electronics"],
-            "leftover": [i.name for i in household.items if i.type in ("food", "fruit", "vegetable")],
-            "dirty_rooms": list(household.room_names),
-            "unavailable": list(household.item_names),
-        }
-        values: dict[str, tuple[str, ...]] = {}
-        for key in SITUATION_KEYS:
-            raw = data.get(key, ())
-            if isinstance(raw, str) or not isinstance(raw, Iterable):
-                raise HouseholdError(
-                    f"{household.name}: {where}: '{key}' must be a list of names, got {raw!r}"
-                )
-            names = tuple(raw)
-            for name in names:
-                if name not in valid[key]:
-                    raise HouseholdError(
-                        f"{household.name}: {where}: '{key}' names '{name}'.{did_you_mean(str(name), valid[key])}"
-                    )
-            values[key] = names
-        return cls(**values)
-
-    @property
-    def empty(self) -> bool:
-        """True when the situation adds nothing."""
-        return not any(getattr(self, key) for key in SITUATION_KEYS)
-
-    def as_dict(self) -> dict[str, list[str]]:
-        """The non-empty keys as a JSON-friendly dict."""
-        return {key: list(getattr(self, key)) for key in SITUATION_KEYS if getattr(self, key)}
-
 
 def _removed(household: Household, unavailable: Iterable[str]) -> set[str]:
     """The unavailable objects plus everything inside an unavailable container."""

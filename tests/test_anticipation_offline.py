@@ -19,7 +19,7 @@ from dataplan_agent.anticipation.offline import OFFLINE_MODEL, OfflineAnticipato
 from dataplan_agent.anticipation.prompts import build_prompt, context_from_state, scenario_context
 from dataplan_agent.anticipation.scoring import Prediction, score_top4
 from dataplan_env import paths
-from dataplan_env.household import Household, load_household
+from dataplan_env.household import Household, Routine, load_household
 from dataplan_env.symbolic.facts import initial_fluents
 from dataplan_env.tasks.catalogue import instances
 
@@ -37,7 +37,7 @@ def every_answer(households: list[Household] | None = None) -> dict[str, list[st
     out = {}
     for h in households or [load_household(n) for n in HOUSEHOLDS]:
         for s in h.scenarios:
-            out[s["id"]] = answer(h, s["id"])
+            out[s.id] = answer(h, s.id)
     return out
 
 
@@ -57,7 +57,7 @@ def test_implements_the_protocol_and_answers_every_scenario_without_network(no_n
         anticipator = OfflineAnticipator(h)
         assert isinstance(anticipator, Anticipator)
         for s in h.scenarios:
-            context = scenario_context(h, s["id"])
+            context = scenario_context(h, s.id)
             result = anticipator.anticipate(build_prompt(context), 4)
             assert result.status == AnticipationStatus.OK and result.model == OFFLINE_MODEL
             assert len(result.tasks) == 4 and len({t.instance for t in result.tasks}) == 4
@@ -108,11 +108,11 @@ def test_same_answer_for_both_prompting_modes_and_for_a_plain_prompt() -> None:
 def test_never_reads_the_expected_answer() -> None:
     households = [load_household(n) for n in HOUSEHOLDS]
     scrambled = [
-        replace(h, scenarios=tuple({**s, "expected": ["extinguish_fire"] * 4} for s in h.scenarios))
+        replace(h, scenarios=tuple(replace(s, expected=("extinguish_fire",) * 4) for s in h.scenarios))
         for h in households
     ]
     stripped = [
-        replace(h, scenarios=tuple({k: v for k, v in s.items() if k != "expected"} for s in h.scenarios))
+        replace(h, scenarios=tuple(replace(s, expected=()) for s in h.scenarios))
         for h in households
     ]
     assert every_answer(scrambled) == every_answer(households) == every_answer(stripped)
@@ -121,12 +121,12 @@ def test_never_reads_the_expected_answer() -> None:
 def test_reads_the_routines() -> None:
     h = load_household("household-1")
     assert "decorate" not in answer(h, "h1-evening")
-    routine = {
-        "id": "weekday-dinner-party",
-        "time_of_day": "19:00",
-        "description": "Dinner, then decorating.",
-        "tasks": ["prepare_food/dinner/pasta", "decorate", "serve_food/dinner/pasta"],
-    }
+    routine = Routine(
+        id="weekday-dinner-party",
+        time_of_day="19:00",
+        description="Dinner, then decorating.",
+        tasks=("prepare_food/dinner/pasta", "decorate", "serve_food/dinner/pasta"),
+    )
     taught = replace(h, routines=(routine,))
     assert "decorate" in answer(taught, "h1-evening")
     bare = replace(h, routines=())
@@ -218,11 +218,11 @@ def test_documented_h1_figures_of_the_offline_model() -> None:
         h = load_household(name)
         predictions, truth = [], {}
         for s in h.scenarios:
-            if s["kind"] != "anticipation":
+            if s.kind != "anticipation":
                 continue
-            result = OfflineAnticipator(h).anticipate(build_prompt(scenario_context(h, s["id"])), 4)
-            predictions.append(Prediction.from_result(s["id"], 0, result))
-            truth[s["id"]] = [[resolver_for(h)(e) for e in s["expected"]]]
+            result = OfflineAnticipator(h).anticipate(build_prompt(scenario_context(h, s.id)), 4)
+            predictions.append(Prediction.from_result(s.id, 0, result))
+            truth[s.id] = [[resolver_for(h)(e) for e in s.expected]]
         summary = score_top4(predictions, truth).summary
         assert summary.mean_overlap >= floor and summary.overlap_ge_50 >= 0.8, (name, summary)
         assert summary.parse_failures == summary.hallucinations == 0
@@ -232,5 +232,5 @@ def test_initial_fluents_unchanged_by_scenarios() -> None:
     h = load_household("household-1")
     before = initial_fluents(h)
     for s in h.scenarios:
-        answer(h, s["id"])
+        answer(h, s.id)
     assert initial_fluents(h) == before

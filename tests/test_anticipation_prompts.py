@@ -36,7 +36,7 @@ PLACEHOLDERS = {"task_list", "scene_json", "observations", "scenario", "k"}
 
 
 def all_scenarios() -> list[tuple[str, str]]:
-    return [(h, str(s["id"])) for h in HOUSEHOLDS for s in load_household(h).scenarios]
+    return [(h, s.id) for h in HOUSEHOLDS for s in load_household(h).scenarios]
 
 
 def placeholders(template: string.Template) -> set[str]:
@@ -96,8 +96,8 @@ def test_cot_examples_do_not_leak_any_scenario_answer() -> None:
         for example in cot_examples():
             refs = [resolve(t) for t in example]
             for table in household.scenarios:
-                expected = [resolve(e) for e in table["expected"]]
-                assert overlap(refs, expected) <= 2, (table["id"], example)
+                expected = [resolve(e) for e in table.expected]
+                assert overlap(refs, expected) <= 2, (table.id, example)
 
 
 # ----------------------------------------------------------------------------------------------- prompts
@@ -116,24 +116,24 @@ def test_every_scenario_renders_a_complete_prompt(household: str, scenario: str,
     assert observations_text(h) in prompt.user
     for title in ("prepare the office bag", "wash the dishes"):
         assert title in prompt.user
-    table = next(s for s in h.scenarios if s["id"] == scenario)
-    if table["kind"] == "preference-change":
-        assert table["utterance"] in prompt.user
+    table = h.scenario(scenario)
+    if table.kind == "preference-change":
+        assert table.utterance and table.utterance in prompt.user
     else:
-        assert table["description"] in prompt.user
-        for requirement in table.get("requirements", ()):
+        assert table.description in prompt.user
+        for requirement in table.requirements:
             assert requirement in prompt.user
     assert build_prompt(scenario_context(h, scenario), prompting=prompting, k=3) == prompt  # replay keys
 
 
 def test_prompt_does_not_depend_on_the_expected_answer() -> None:
     h = load_household("household-1")
-    scenarios = tuple({**s, "expected": ["decorate"] * 4} for s in h.scenarios)
+    scenarios = tuple(replace(s, expected=("decorate",) * 4) for s in h.scenarios)
     other = replace(h, scenarios=scenarios)
     for s in h.scenarios:
         assert (
-            build_prompt(scenario_context(other, s["id"])).user
-            == build_prompt(scenario_context(h, s["id"])).user
+            build_prompt(scenario_context(other, s.id)).user
+            == build_prompt(scenario_context(h, s.id)).user
         )
 
 
@@ -158,7 +158,7 @@ def test_observations_list_every_routine_in_order() -> None:
     text = observations_text(h)
     assert text.count("Observation ") == len(h.routines) >= 2
     first = h.routines[0]
-    assert first["description"] in text
+    assert first.description in text
     assert "prepare food (breakfast, boiled eggs); serve the food (breakfast, boiled eggs)" in text
 
 

@@ -91,11 +91,11 @@ def test_demo_rejects_an_unknown_policy(capsys) -> None:
 def test_interrupt_without_tasks_takes_the_matching_scenarios_tasks(capsys) -> None:
     from dataplan_env.household import load_household
 
-    guests = next(s for s in load_household("household-1").scenarios if s["id"] == "h1-guests")
+    guests = next(s for s in load_household("household-1").scenarios if s.id == "h1-guests")
     code, out, _ = run(capsys, "simulate", "--tasks", "serve_drink/juice", "--interrupt",
-                       f"30:{guests['utterance']}", "--json")
+                       f"30:{guests.utterance}", "--json")
     said = [e for e in json.loads(out)["events"] if e["type"] == "utterance"]
-    assert said[0]["tasks"] == guests["expected"]  # the human's true tasks changed to the authored ones
+    assert said[0]["tasks"] == list(guests.expected)  # the human's true tasks changed to the authored ones
     assert code == 1  # and the open-loop robot did not follow
 
 

@@ -66,11 +66,11 @@ def test_every_scenario_builds_an_env(household: str) -> None:
     """Each scenario of the household files makes an env; preference changes come after their base."""
     h = load_household(household)
     for s in h.scenarios:
-        env = dataplan_env.make(dataplan_env.env_id_for(household), scenario=s["id"])
+        env = dataplan_env.make(dataplan_env.env_id_for(household), scenario=s.id)
         env.reset(seed=0)
         interrupts = env.unwrapped.engine.config.interrupts
-        if s["kind"] == "preference-change":
+        if s.kind == "preference-change":
             assert len(interrupts) == 1 and interrupts[0].time_s > 0
-            assert interrupts[0].utterance == s["utterance"]
+            assert interrupts[0].utterance == s.utterance
         else:
             assert not interrupts

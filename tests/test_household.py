@@ -22,6 +22,9 @@ from dataplan_env.household import (
     ROOM_NAMES,
     Household,
     HouseholdError,
+    Routine,
+    Scenario,
+    Situation,
     load_household,
     parse_household,
 )
@@ -385,14 +388,7 @@ def test_broken_copy_of_household_2_names_the_entry() -> None:
 
 
 # ----------------------------------------------------------------------------- routines and scenarios
-ROUTINE_KEYS = {"id", "time_of_day", "description", "tasks"}
-ANTICIPATION_KEYS = {"id", "kind", "time_of_day", "just_done", "description", "requirements", "situation",
-                     "expected", "expected_source"}
-CHANGE_KEYS = {"id", "kind", "time_of_day", "after", "utterance", "expected", "expected_source"}
-SITUATION_KEYS = {"dirty", "uncharged", "leftover", "dirty_rooms", "unavailable"}
-
-
-def situated(h: Household, situation: dict[str, list[str]]) -> Household:
+def situated(h: Household, situation: Situation | dict[str, list[str]]) -> Household:
     """The household with a scenario's ``situation`` applied (what the scenario's tasks may assume)."""
     return situated_household(h, situation)
 
@@ -409,64 +405,53 @@ def test_situated_removes_dishes_without_ingredients() -> None:
 
 
 def test_routines(house: Household) -> None:
-    ids = [r["id"] for r in house.routines]
+    ids = [r.id for r in house.routines]
     assert 2 <= len(ids) <= 3 and len(ids) == len(set(ids))
     valid = offered(house)
     for r in house.routines:
-        assert set(r) == ROUTINE_KEYS, r["id"]
-        assert re.fullmatch(r"[0-2]\d:[0-5]\d", r["time_of_day"]), r["id"]
-        assert r["description"].strip()
-        assert len(r["tasks"]) >= 3 and len(set(r["tasks"])) == len(r["tasks"]), r["id"]
-        assert set(r["tasks"]) <= valid, (r["id"], set(r["tasks"]) - valid)
+        assert isinstance(r, Routine), r
+        assert re.fullmatch(r"[0-2]\d:[0-5]\d", r.time_of_day), r.id
+        assert r.description.strip()
+        assert len(r.tasks) >= 3 and len(set(r.tasks)) == len(r.tasks), r.id
+        assert set(r.tasks) <= valid, (r.id, set(r.tasks) - valid)
 
 
 def test_scenarios(house: Household) -> None:
     prefix = {"household-1": "h1-", "household-2": "h2-"}[house.name]
-    scenarios = {s["id"]: s for s in house.scenarios}
+    scenarios = {s.id: s for s in house.scenarios}
     assert len(scenarios) == len(house.scenarios), "scenario ids must be unique"
-    kinds = [s["kind"] for s in house.scenarios]
+    kinds = [s.kind for s in house.scenarios]
     assert kinds.count("anticipation") == 5 and kinds.count("preference-change") == 5
-    item_names, rooms = set(house.item_names), set(house.room_names)
-    valid_names = {
-        "dirty": {i.name for i in house.items if i.type == "clothes" or "tableware" in i.flags},
-        "uncharged": {i.name for i in house.items if i.type == "electronics"},
-        "leftover": {i.name for i in house.items if i.type in ("food", "fruit", "vegetable")},
-        "dirty_rooms": rooms, "unavailable": item_names,
-    }
     for sid, s in scenarios.items():
-        assert sid.startswith(prefix), sid
-        assert re.fullmatch(r"[0-2]\d:[0-5]\d", s["time_of_day"]), sid
-        assert s["expected_source"] == "authored", sid
-        assert len(s["expected"]) == 4 and len(set(s["expected"])) == 4, sid
-        if s["kind"] == "anticipation":
-            assert set(s) == ANTICIPATION_KEYS, (sid, set(s) ^ ANTICIPATION_KEYS)
-            situation = s["situation"]
-            assert set(situation) <= SITUATION_KEYS, (sid, set(situation) - SITUATION_KEYS)
-            for key, names in situation.items():
-                assert set(names) <= valid_names[key], (sid, key, set(names) - valid_names[key])
-            assert s["requirements"] and all(isinstance(t, str) and t for t in s["requirements"]), sid
-            assert s["description"].strip(), sid
-            assert s["just_done"] in offered(house), sid
-            just_done = s["just_done"]
+        assert isinstance(s, Scenario) and sid.startswith(prefix), sid
+        assert re.fullmatch(r"[0-2]\d:[0-5]\d", s.time_of_day), sid
+        assert s.expected_source == "authored", sid
+        assert len(s.expected) == 4 and len(set(s.expected)) == 4, sid
+        base = house.predecessor(sid)
+        if s.kind == "anticipation":
+            assert base is None and s.after is None and s.utterance is None, sid
+            assert s.requirements and all(isinstance(t, str) and t for t in s.requirements), sid
+            assert s.description.strip(), sid
+            assert len(s.just_done) == 1 and s.just_done[0] in offered(house), sid
+            situation, just_done = s.situation, s.just_done[0]
         else:
-            assert set(s) == CHANGE_KEYS, (sid, set(s) ^ CHANGE_KEYS)
-            assert s["after"] in scenarios and scenarios[s["after"]]["kind"] == "anticipation", sid
-            assert s["utterance"].strip(), sid
-            situation = scenarios[s["after"]]["situation"]
-            just_done = scenarios[s["after"]]["just_done"]
+            assert base is not None and base.id == s.after and base.kind == "anticipation", sid
+            assert house.opening_scenario(sid) is base
+            assert s.utterance and s.utterance.strip(), sid
+            situation, just_done = base.situation, base.just_done[0]
         valid = offered(situated(house, situation))
-        assert set(s["expected"]) <= valid, (sid, set(s["expected"]) - valid)
-        assert just_done not in s["expected"], (sid, "expects the task just done")
+        assert set(s.expected) <= valid, (sid, set(s.expected) - valid)
+        assert just_done not in s.expected, (sid, "expects the task just done")
 
 
 def test_every_anticipation_scenario_is_interrupted_once(house: Household) -> None:
-    afters = [s["after"] for s in house.scenarios if s["kind"] == "preference-change"]
-    anticipation = [s["id"] for s in house.scenarios if s["kind"] == "anticipation"]
-    assert sorted(afters) == sorted(anticipation)
+    afters = [s.after for s in house.scenarios_of("preference-change")]
+    anticipation = [s.id for s in house.scenarios_of("anticipation")]
+    assert sorted(afters) == sorted(anticipation)  # type: ignore[type-var]
 
 
 def test_paper_examples_are_included() -> None:
-    text = {name: " ".join(str(v) for s in load_household(name).scenarios for v in s.values()).lower()
+    text = {name: " ".join(str(v) for s in load_household(name).scenarios for v in s.as_dict().values()).lower()
             for name in HOUSEHOLDS}
     both = text["household-1"] + " " + text["household-2"]
     for phrase in ("guests are coming over", "i am working from home today", "the kitchen is very dirty",

@@ -292,16 +292,14 @@ class _Scorer:
         for routine in self.h.routines:
             tasks = routine_tasks(self.h, routine)
             weight = 1.0
-            routine_hours = _hours(str(routine.get("time_of_day", "")))
+            routine_hours = _hours(routine.time_of_day)
             if self.hours is not None and routine_hours is not None:
                 delta = abs(self.hours - routine_hours)
                 weight *= math.exp(-min(delta, 24 - delta) / self.w["routine_time_scale_h"])
-            routine_day = self.day_type(
-                normalise(f"{routine.get('id', '')} {routine.get('description', '')}")
-            )
+            routine_day = self.day_type(normalise(f"{routine.id} {routine.description}"))
             if scenario_day and routine_day and scenario_day != routine_day:
                 weight *= self.w["routine_other_day"]
-            name = f"routine {routine.get('id', '?')}"
+            name = f"routine {routine.id}"
             match = self._match(tasks)
             if match is None:
                 for step, task in enumerate(tasks):

@@ -32,7 +32,7 @@ from functools import lru_cache
 from typing import Any
 
 from dataplan_env import paths
-from dataplan_env.household import Household, HouseholdError
+from dataplan_env.household import Household, HouseholdError, Routine, Scenario
 from dataplan_env.names import did_you_mean
 from dataplan_env.situation import Situation, apply_situation, situated_household
 from dataplan_env.symbolic.facts import fact, initial_fluents, split_fact
@@ -146,18 +146,14 @@ class SituatedPrompt(Prompt):
     k: int = 4
 
 
-def scenarios_of(household: Household, kind: str | None = None) -> tuple[Mapping[str, Any], ...]:
-    """The household's scenario tables, optionally of one ``kind`` (``anticipation``/``preference-change``)."""
-    return tuple(s for s in household.scenarios if kind is None or s.get("kind") == kind)
+def scenarios_of(household: Household, kind: str | None = None) -> tuple[Scenario, ...]:
+    """The household's scenarios, optionally of one ``kind`` (``anticipation``/``preference-change``)."""
+    return household.scenarios_of(kind)
 
 
-def find_scenario(household: Household, scenario_id: str) -> Mapping[str, Any]:
-    """The scenario table with this id; ``ValueError`` lists the valid ids."""
-    for table in household.scenarios:
-        if table.get("id") == scenario_id:
-            return table
-    ids = [str(s.get("id")) for s in household.scenarios]
-    raise ValueError(f"{household.name} has no scenario '{scenario_id}'.{did_you_mean(scenario_id, ids)}")
+def find_scenario(household: Household, scenario_id: str) -> Scenario:
+    """The scenario with this id; :class:`~dataplan_env.household.HouseholdError` lists the valid ids."""
+    return household.scenario(scenario_id)
 
 
 def _instance_of(household: Household, instance_id: str, where: str) -> TaskInstance:
@@ -170,10 +166,10 @@ def _instance_of(household: Household, instance_id: str, where: str) -> TaskInst
     return make_instance(family, tuple(params))
 
 
-def routine_tasks(household: Household, routine: Mapping[str, Any]) -> tuple[TaskInstance, ...]:
-    """The tasks of one routine table, in order."""
-    where = f"routine '{routine.get('id')}'"
-    return tuple(_instance_of(household, str(t), where) for t in routine.get("tasks", ()))
+def routine_tasks(household: Household, routine: Routine) -> tuple[TaskInstance, ...]:
+    """The tasks of one routine, in order."""
+    where = f"routine '{routine.id}'"
+    return tuple(_instance_of(household, t, where) for t in routine.tasks)
 
 
 def scenario_context(
@@ -181,32 +177,26 @@ def scenario_context(
 ) -> AnticipationContext:
     """The context of a scenario of ``household`` (optionally interrupted by an ad-hoc ``utterance``).
 
-    A preference-change scenario gives its ``after`` scenario's context with its own utterance, time of
-    day and id. The scenario's ``expected`` answer is not part of the context.
+    A preference-change scenario gives its predecessor's context (:meth:`Household.predecessor`) with
+    its own utterance, time of day and id. The scenario's ``expected`` answer is not part of the context.
     """
-    table = find_scenario(household, scenario_id)
-    if table.get("kind") == "preference-change":
-        base = scenario_context(household, str(table["after"]))
-        return base.with_utterance(
-            str(table["utterance"]),
-            time_of_day=str(table.get("time_of_day", "")) or None,
-            scenario_id=scenario_id,
+    scenario = household.scenario(scenario_id)
+    base = household.predecessor(scenario_id)
+    if base is not None:
+        return scenario_context(household, base.id).with_utterance(
+            scenario.utterance or "", time_of_day=scenario.time_of_day or None, scenario_id=scenario_id
         )
-    where = f"scenario '{scenario_id}' situation"
-    situation = Situation.from_mapping(table.get("situation"), household, where)
-    situated = situated_household(household, situation)
-    just_done = table.get("just_done", ())
-    just_done = (just_done,) if isinstance(just_done, str) else tuple(just_done)
-    for task in just_done:
+    situated = situated_household(household, scenario.situation)
+    for task in scenario.just_done:
         _instance_of(household, task, f"scenario '{scenario_id}' just_done")
     context = AnticipationContext(
         household=situated,
         fluents=initial_fluents(situated),
-        time_of_day=str(table.get("time_of_day", "")),
-        just_done=tuple(just_done),
-        description=str(table.get("description", "")),
-        requirements=tuple(str(r) for r in table.get("requirements", ())),
-        situation=situation,
+        time_of_day=scenario.time_of_day,
+        just_done=scenario.just_done,
+        description=scenario.description,
+        requirements=scenario.requirements,
+        situation=scenario.situation,
         scenario_id=scenario_id,
     )
     return context.with_utterance(utterance) if utterance is not None else context
@@ -346,8 +336,8 @@ def observations_text(household: Household) -> str:
     blocks = []
     for n, routine in enumerate(household.routines, start=1):
         tasks = "; ".join(t.title for t in routine_tasks(household, routine))
-        head = f"Observation {n} ({routine.get('id', '')}, at {routine.get('time_of_day', '?')}):"
-        blocks.append(f"{head} {routine.get('description', '')}\n  Tasks, in order: {tasks}.")
+        head = f"Observation {n} ({routine.id}, at {routine.time_of_day}):"
+        blocks.append(f"{head} {routine.description}\n  Tasks, in order: {tasks}.")
     return "\n".join(blocks)
 
 

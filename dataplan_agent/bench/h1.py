@@ -22,7 +22,7 @@ from __future__ import annotations
 
 import csv
 import json
-from collections.abc import Mapping, Sequence
+from collections.abc import Sequence
 from dataclasses import asdict, dataclass, field, fields
 from pathlib import Path
 from typing import Any
@@ -43,7 +43,7 @@ from dataplan_agent.anticipation.scoring import (
     write_score_csvs,
 )
 from dataplan_env import paths
-from dataplan_env.household import Household, load_household
+from dataplan_env.household import Household, Scenario, load_household
 from dataplan_env.names import did_you_mean
 
 __all__ = [
@@ -243,16 +243,16 @@ def _write_rows(path: Path, header: Sequence[str], rows: Sequence[Any]) -> Path:
 
 def project_scenarios(
     kind: str = "anticipation", households: Sequence[str] = ()
-) -> list[tuple[Household, Mapping[str, Any]]]:
-    """(household, scenario table) pairs of one kind, households in name order; ids must be unique."""
+) -> list[tuple[Household, Scenario]]:
+    """(household, scenario) pairs of one kind, households in name order; ids must be unique."""
     if kind not in KINDS:
         raise ValueError(f"unknown scenario kind '{kind}'.{did_you_mean(kind, KINDS)}")
-    out: list[tuple[Household, Mapping[str, Any]]] = []
+    out: list[tuple[Household, Scenario]] = []
     seen: dict[str, str] = {}
     for name in households or paths.household_names():
         household = load_household(name)
         for table in scenarios_of(household, kind):
-            sid = str(table["id"])
+            sid = table.id
             if sid in seen:
                 raise ValueError(
                     f"scenario id '{sid}' is used by both {seen[sid]} and {household.name}; "
@@ -265,14 +265,14 @@ def project_scenarios(
     return out
 
 
-def _expected(household: Household, table: Mapping[str, Any]) -> tuple[TaskRef, ...]:
+def _expected(household: Household, table: Scenario) -> tuple[TaskRef, ...]:
     resolve = resolver_for(household)
     refs = []
-    for text in table.get("expected", ()):
-        ref = resolve(str(text))
+    for text in table.expected:
+        ref = resolve(text)
         if ref is None:
             raise ValueError(
-                f"{household.name}: scenario '{table['id']}' expects '{text}', which is not a task "
+                f"{household.name}: scenario '{table.id}' expects '{text}', which is not a task "
                 "of the household (see `dataplan tasks --household ...`)"
             )
         refs.append(ref)
@@ -290,7 +290,7 @@ def run_h1(config: H1Config, out_dir: str | Path) -> H1Run:
     truth: dict[str, list[list[TaskRef]]] = {}
     household_of: dict[str, str] = {}
     for household, table in project_scenarios(config.kind, config.households):
-        sid = str(table["id"])
+        sid = table.id
         expected = _expected(household, table)
         truth[sid] = [list(expected)]
         household_of[sid] = household.name
@@ -440,7 +440,7 @@ def score_responses(
     project: dict[str, Household] = {}
     for name in paths.household_names():
         h = load_household(name)
-        project.update({str(s.get("id")): h for s in h.scenarios})
+        project.update({s.id: h for s in h.scenarios})
     truth: dict[str, list[list[TaskRef]]] = {}
     unresolved: list[tuple[str, str, str]] = []
     predictions: list[Prediction] = []

@@ -115,7 +115,7 @@ def _routine(household: Any, table_: Any, source: str) -> tuple[Any, tuple[str, 
     from dataplan_agent.anticipation.prompts import build_prompt, scenario_context
     from dataplan_agent.bench.h1 import _expected
 
-    context = scenario_context(household, str(table_["id"]))
+    context = scenario_context(household, table_.id)
     if source == "expected":
         return context.household, tuple(t.instance for t in _expected(household, table_))
     result = make_anticipator(context.household, "offline").anticipate(build_prompt(context, k=4), 4)
@@ -186,7 +186,7 @@ def run_h2(config: H2Config, out_dir: str | Path) -> list[H2Summary]:
     log = TrialLog(out / "trials.csv", H2Trial, KEY)
     prov = provenance()
     for household, table_ in project_scenarios("anticipation", config.households):
-        sid = str(table_["id"])
+        sid = table_.id
         if config.scenarios and sid not in config.scenarios:
             continue
         common: dict[str, Any] = {"household": household.name, "scenario": sid, "tasks_source": config.tasks,

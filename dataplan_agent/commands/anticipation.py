@@ -34,19 +34,18 @@ def _report_warnings(caught: list[warnings.WarningMessage]) -> None:
 
 def _scenario_home(scenario: str, household: str | None) -> Any:
     """The household holding ``scenario``: ``household`` if given, else the one whose file defines it."""
-    from dataplan_agent.anticipation.prompts import find_scenario
     from dataplan_env import paths
     from dataplan_env.household import load_household
 
     if household is not None:
         home = load_household(household)
-        find_scenario(home, scenario)  # raises, listing the valid ids
+        home.scenario(scenario)  # raises, listing the valid ids
         return home
     ids = []
     for name in paths.household_names():
         h = load_household(name)
-        ids += [str(s.get("id")) for s in h.scenarios]
-        if any(s.get("id") == scenario for s in h.scenarios):
+        ids += [s.id for s in h.scenarios]
+        if scenario in ids:
             return h
     from dataplan_env.names import did_you_mean
 
@@ -62,17 +61,10 @@ def cmd_scenarios(args: argparse.Namespace) -> int:
     rows = []
     for name in names:
         household = load_household(name)
-        for s in household.scenarios:
-            if args.kind and s.get("kind") != args.kind:
-                continue
-            rows.append(
-                {
-                    "id": s.get("id"),
-                    "kind": s.get("kind"),
-                    "household": household.name,
-                    **{k: v for k, v in s.items() if k not in ("id", "kind")},
-                }
-            )
+        for s in household.scenarios_of(args.kind or None):
+            table = s.as_dict()
+            rows.append({"id": s.id, "kind": s.kind, "household": household.name,
+                         **{k: v for k, v in table.items() if k not in ("id", "kind")}})
     if args.json:
         emit(rows)
         return 0

@@ -33,9 +33,9 @@ def _tasks_for_utterance(household_name: str, utterance: str) -> list[str]:
 
     household = load_household(household_name)
     said = utterance.strip().rstrip(".!").lower()
-    for s in household.scenarios:
-        if s.get("kind") == "preference-change" and str(s["utterance"]).strip().rstrip(".!").lower() == said:
-            return list(s["expected"])
+    for s in household.scenarios_of("preference-change"):
+        if (s.utterance or "").strip().rstrip(".!").lower() == said:
+            return list(s.expected)
     result = make_anticipator(household, "offline").anticipate(
         build_prompt(context_from_state(household, utterance=utterance)), 4)
     if not result.tasks:
@@ -65,7 +65,7 @@ def cmd_demo(args: argparse.Namespace) -> int:
     :class:`~dataplan_agent.open_loop.OpenLoopRobot` for those tasks (no monitoring).
     """
     import dataplan_env
-    from dataplan_agent.anticipation import build_prompt, find_scenario, make_anticipator, scenario_context
+    from dataplan_agent.anticipation import build_prompt, make_anticipator, scenario_context
     from dataplan_agent.open_loop import OpenLoopRobot
     from dataplan_agent.policy import DaTAPlanRobot
     from dataplan_agent.simulate import format_timeline
@@ -74,11 +74,12 @@ def cmd_demo(args: argparse.Namespace) -> int:
     from dataplan_env.humans import make_human
 
     household = load_household(args.household)
-    scenario = args.scenario or next(s["id"] for s in household.scenarios if s["kind"] == "anticipation")
-    table = find_scenario(household, scenario)
-    # a preference-change scenario runs its "after" scenario first; its utterance comes as an interrupt
-    context = scenario_context(household, str(table["after"]) if table.get("kind") == "preference-change"
-                               else scenario)
+    openings = household.scenarios_of("anticipation")
+    if not args.scenario and not openings:
+        raise ValueError(f"{household.name} defines no anticipation [[scenarios]]; name one with --scenario")
+    scenario = args.scenario or openings[0].id
+    # a preference-change scenario runs its predecessor first; its utterance comes as an interrupt
+    context = scenario_context(household, household.opening_scenario(scenario).id)
     print(f"{household.name}, scenario {scenario} at {context.time_of_day}: {context.description}")
     anticipator = make_anticipator(household, "offline")
     env = dataplan_env.make("household-v0", household=args.household, scenario=scenario, setting=args.setting)

@@ -11,11 +11,9 @@ from __future__ import annotations
 
 from collections.abc import Mapping
 from dataclasses import dataclass
-from typing import Any
 
 from dataplan_env.env.config import Interrupt
-from dataplan_env.household import Household, HouseholdError
-from dataplan_env.names import did_you_mean
+from dataplan_env.household import Household, Situation
 
 
 @dataclass(frozen=True)
@@ -26,31 +24,16 @@ class ScenarioSetup:
     interrupts: tuple[Interrupt, ...]
 
 
-def _minutes(clock: str) -> int:
-    hours, minutes = clock.split(":")
-    return int(hours) * 60 + int(minutes)
-
-
 def scenario_setup(household: Household, scenario_id: str) -> ScenarioSetup:
     """The situation, tasks and interrupts of ``scenario_id``; an unknown id lists the valid ones."""
-    scenarios = {s.get("id"): s for s in household.scenarios}
-    if not scenarios:
-        raise HouseholdError(f"{household.name} defines no [[scenarios]]; pass tasks=[...] instead")
-    if scenario_id not in scenarios:
-        raise HouseholdError(f"{household.name} has no scenario '{scenario_id}'."
-                             f"{did_you_mean(scenario_id, [str(k) for k in scenarios])}")
-    s = scenarios[scenario_id]
-    if s.get("kind") == "preference-change":
-        base = scenarios[s["after"]]
-        delay = (_minutes(s["time_of_day"]) - _minutes(base["time_of_day"])) * 60.0
-        if delay < 0:
-            raise HouseholdError(f"{household.name}: preference change '{scenario_id}' at {s['time_of_day']} "
-                                 f"comes before the scenario it interrupts ('{s['after']}' at "
-                                 f"{base['time_of_day']}); fix one of the times")
-        interrupt = Interrupt(delay, s["utterance"], tuple(s["expected"]))
-        return ScenarioSetup(scenario_id, _situation(base), tuple(base["expected"]), (interrupt,))
-    return ScenarioSetup(scenario_id, _situation(s), tuple(s["expected"]), ())
+    s = household.scenario(scenario_id)
+    base = household.predecessor(scenario_id)
+    if base is None:
+        return ScenarioSetup(scenario_id, _situation(s.situation), s.expected, ())
+    delay = (s.minutes - base.minutes) * 60.0  # the loader checked that the change comes after its base
+    interrupt = Interrupt(delay, s.utterance or "", s.expected)
+    return ScenarioSetup(scenario_id, _situation(base.situation), base.expected, (interrupt,))
 
 
-def _situation(s: Mapping[str, Any]) -> dict[str, tuple[str, ...]]:
-    return {k: tuple(v) for k, v in dict(s.get("situation", {})).items()}
+def _situation(situation: Situation) -> dict[str, tuple[str, ...]]:
+    return {key: tuple(names) for key, names in situation.as_dict().items()}

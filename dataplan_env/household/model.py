@@ -8,7 +8,7 @@ where each actor starts.  :mod:`dataplan_env.household.loader` builds one from a
 from __future__ import annotations
 
 import hashlib
-from collections.abc import Mapping
+from collections.abc import Iterable, Mapping
 from dataclasses import dataclass, field
 from functools import cached_property
 from pathlib import Path
@@ -28,6 +28,9 @@ OBJECT_PROPS = (
     "extinguisher", "lighter", "cling-film",
 )
 ROOM_NAMES = ("kitchen", "livingroom", "bathroom", "storeroom")
+SCENARIO_KINDS = ("anticipation", "preference-change")
+SITUATION_KEYS = ("dirty", "uncharged", "leftover", "dirty_rooms", "unavailable")
+"""The keys a scenario's ``situation`` table may use."""
 
 
 class HouseholdError(ValueError):
@@ -109,6 +112,126 @@ class ActorSpec:
 
 
 @dataclass(frozen=True)
+class Situation:
+    """Validated situation facts of a scenario (object and room names of one household).
+
+    See :mod:`dataplan_env.situation` for what each key means and the functions that apply it.
+    """
+
+    dirty: tuple[str, ...] = ()
+    uncharged: tuple[str, ...] = ()
+    leftover: tuple[str, ...] = ()
+    dirty_rooms: tuple[str, ...] = ()
+    unavailable: tuple[str, ...] = ()
+
+    @classmethod
+    def from_mapping(
+        cls, data: Mapping[str, Any] | Situation | None, household: Household, where: str = "situation",
+        source: str | None = None,
+    ) -> Situation:
+        """Read and validate a ``situation`` table; errors name the key or name and list valid choices.
+
+        ``source`` starts every error message (default: the household's name).
+        """
+        prefix = source or household.name
+        if data is None:
+            return cls()
+        if isinstance(data, Situation):
+            data = {key: getattr(data, key) for key in SITUATION_KEYS}
+        if not isinstance(data, Mapping):
+            raise HouseholdError(f"{prefix}: {where} must be a table, got {data!r}")
+        for key in data:
+            if key not in SITUATION_KEYS:
+                raise HouseholdError(
+                    f"{prefix}: {where}: unknown key '{key}'.{did_you_mean(str(key), SITUATION_KEYS)}"
+                )
+        valid = _situation_names(household)
+        values: dict[str, tuple[str, ...]] = {}
+        for key in SITUATION_KEYS:
+            raw = data.get(key, ())
+            if isinstance(raw, str | bytes) or not isinstance(raw, Iterable):
+                raise HouseholdError(f"{prefix}: {where}: '{key}' must be a list of names, got {raw!r}")
+            names = tuple(raw)
+            for name in names:
+                if not isinstance(name, str) or name not in valid[key]:
+                    raise HouseholdError(
+                        f"{prefix}: {where}: '{key}' names {name!r}.{did_you_mean(str(name), valid[key])}"
+                    )
+            values[key] = names
+        return cls(**values)
+
+    @property
+    def empty(self) -> bool:
+        """True when the situation adds nothing."""
+        return not any(getattr(self, key) for key in SITUATION_KEYS)
+
+    def as_dict(self) -> dict[str, list[str]]:
+        """The non-empty keys as a JSON-friendly dict."""
+        return {key: list(getattr(self, key)) for key in SITUATION_KEYS if getattr(self, key)}
+
+
+def _situation_names(household: Household) -> dict[str, list[str]]:
+    """The names each situation key may use in ``household``."""
+    items = household.items
+    return {
+        "dirty": [i.name for i in items if i.type == "clothes" or "tableware" in i.flags],
+        "uncharged": [i.name for i in items if i.type == "electronics"],
+        "leftover": [i.name for i in items if i.type in ("food", "fruit", "vegetable")],
+        "dirty_rooms": list(household.room_names),
+        "unavailable": list(household.item_names),
+    }
+
+
+@dataclass(frozen=True)
+class Routine:
+    """A prior observation of the user's task pattern (few-shot context for anticipation)."""
+
+    id: str
+    time_of_day: str  # "HH:MM"
+    description: str
+    tasks: tuple[str, ...]  # task instance ids, in order
+
+
+@dataclass(frozen=True)
+class Scenario:
+    """One ``[[scenarios]]`` entry, validated by the loader.
+
+    ``kind = "anticipation"``: the user has just done ``just_done`` at ``time_of_day``; ``situation``
+    holds extra facts and ``expected`` the authored next tasks.  ``kind = "preference-change"``: at
+    ``time_of_day`` the user says ``utterance`` during scenario ``after`` (its predecessor, see
+    :meth:`Household.predecessor`) and the true tasks become ``expected``.
+    """
+
+    id: str
+    kind: str  # one of SCENARIO_KINDS
+    time_of_day: str  # "HH:MM"
+    expected: tuple[str, ...] = ()  # task instance ids
+    expected_source: str = ""
+    description: str = ""
+    just_done: tuple[str, ...] = ()
+    requirements: tuple[str, ...] = ()
+    situation: Situation = field(default_factory=Situation)
+    after: str | None = None  # preference changes: the anticipation scenario interrupted
+    utterance: str | None = None  # preference changes: what the user says
+
+    @property
+    def minutes(self) -> int:
+        """``time_of_day`` as minutes after midnight."""
+        hours, minutes = self.time_of_day.split(":")
+        return int(hours) * 60 + int(minutes)
+
+    def as_dict(self) -> dict[str, Any]:
+        """The scenario as a JSON-friendly dict of the fields its kind uses."""
+        out: dict[str, Any] = {"id": self.id, "kind": self.kind, "time_of_day": self.time_of_day}
+        if self.kind == "preference-change":
+            out |= {"after": self.after, "utterance": self.utterance}
+        else:
+            out |= {"just_done": list(self.just_done), "description": self.description,
+                    "requirements": list(self.requirements), "situation": self.situation.as_dict()}
+        return out | {"expected": list(self.expected), "expected_source": self.expected_source}
+
+
+@dataclass(frozen=True)
 class Household:
     name: str
     description: str
@@ -120,8 +243,8 @@ class Household:
     items: tuple[Item, ...]
     initial: Initial
     actors: Mapping[str, ActorSpec]
-    routines: tuple[Mapping[str, Any], ...] = ()
-    scenarios: tuple[Mapping[str, Any], ...] = ()
+    routines: tuple[Routine, ...] = ()
+    scenarios: tuple[Scenario, ...] = ()
     source: Path | None = None
 
     @cached_property
@@ -140,6 +263,33 @@ class Household:
             if i.name == name:
                 return i
         raise HouseholdError(f"{self.name}: unknown object '{name}'.{did_you_mean(name, self.item_names)}")
+
+    def scenario(self, scenario_id: str) -> Scenario:
+        """The scenario with this id; an unknown id lists the valid ones."""
+        for s in self.scenarios:
+            if s.id == scenario_id:
+                return s
+        if not self.scenarios:
+            raise HouseholdError(f"{self.name} defines no [[scenarios]]; pass tasks=[...] instead")
+        ids = [s.id for s in self.scenarios]
+        raise HouseholdError(f"{self.name} has no scenario '{scenario_id}'.{did_you_mean(str(scenario_id), ids)}")
+
+    def scenarios_of(self, kind: str | None = None) -> tuple[Scenario, ...]:
+        """The scenarios of one ``kind`` (``anticipation`` / ``preference-change``), or all."""
+        return tuple(s for s in self.scenarios if kind is None or s.kind == kind)
+
+    def predecessor(self, scenario_id: str) -> Scenario | None:
+        """The anticipation scenario a preference change follows (``None`` for an anticipation scenario).
+
+        The one place that resolves ``after``: an episode or a prompt of a preference change starts in
+        its predecessor's situation, and the change's utterance comes later.
+        """
+        s = self.scenario(scenario_id)
+        return None if s.after is None else self.scenario(s.after)
+
+    def opening_scenario(self, scenario_id: str) -> Scenario:
+        """The anticipation scenario an episode of ``scenario_id`` starts in: its predecessor, or itself."""
+        return self.predecessor(scenario_id) or self.scenario(scenario_id)
 
     @property
     def place_names(self) -> tuple[str, ...]:
