@@ -5,15 +5,23 @@ from __future__ import annotations
 
 import argparse
 import importlib
+import os
 import sys
+import warnings
 from collections.abc import Sequence
+from typing import TextIO
 
 from dataplan_agent.commands import COMMAND_MODULES
+
+MAX_MESSAGE = 600
+"""The longest error or warning line the CLI prints [characters]."""
 
 
 def build_parser() -> argparse.ArgumentParser:
     p = argparse.ArgumentParser(prog="dataplan", description="DaTAPlan household: anticipate, plan jointly, "
                                 "collaborate.  See README.md.")
+    p.add_argument("--debug", action="store_true",
+                   help="show the Python traceback of an error (also accepted after the command)")
     sub = p.add_subparsers(dest="command", required=True)
     for name in COMMAND_MODULES:
         importlib.import_module(f"dataplan_agent.commands.{name}").register(sub)
@@ -21,21 +29,63 @@ def build_parser() -> argparse.ArgumentParser:
 
 
 def main(argv: Sequence[str] | None = None) -> int:
-    args = build_parser().parse_args(argv)
-    from dataplan_env.household import HouseholdError
+    """Run one command; every failure ends in one ``dataplan: ...`` line on stderr and a non-zero code.
 
+    Exit codes: 0 success, 1 a command's own negative outcome (unsolvable goal, unfinished episode),
+    2 bad input (argparse usage errors too), 3 a missing or failing external tool, 4 an internal error
+    (a bug: please report it with the ``--debug`` traceback), 130 interrupted (Ctrl-C).
+    """
+    args_list = list(sys.argv[1:] if argv is None else argv)
+    debug = "--debug" in args_list or os.environ.get("DATAPLAN_DEBUG", "") not in ("", "0")
+    args = build_parser().parse_args([a for a in args_list if a != "--debug"])
+    with warnings.catch_warnings():
+        if not debug:
+            warnings.showwarning = _show_warning
+        try:
+            return _run(args)
+        except BaseException as exc:  # the catch-all: one line, never a traceback (unless --debug)
+            if debug or isinstance(exc, SystemExit):
+                raise
+            return report(exc)
+
+
+def _run(args: argparse.Namespace) -> int:
     try:
         return int(args.func(args))
     except BrokenPipeError:  # `dataplan scenarios | head`: the reader left; not an error of ours
         sys.stderr.close()
         return 0
-    except (HouseholdError, ValueError, KeyError, OSError) as exc:
+
+
+def one_line(message: object, limit: int = MAX_MESSAGE) -> str:
+    """``message`` on one line, at most ``limit`` characters."""
+    text = " ".join(str(message).split())
+    return text if len(text) <= limit else text[: limit - 3] + "..."
+
+
+def report(exc: BaseException) -> int:
+    """Print the one-line message for ``exc`` and return the exit code (see :func:`main`)."""
+    from dataplan_env.household import HouseholdError
+
+    if isinstance(exc, KeyboardInterrupt):
+        print("dataplan: interrupted", file=sys.stderr)
+        return 130
+    if isinstance(exc, HouseholdError | ValueError | KeyError | OSError):
         message = exc.args[0] if isinstance(exc, KeyError) and exc.args else exc
-        print(f"dataplan: error: {message}", file=sys.stderr)
+        print(f"dataplan: error: {one_line(message)}", file=sys.stderr)
         return 2
-    except RuntimeError as exc:  # a missing tool (Fast Downward not installed), with its install hint
-        print(f"dataplan: error: {exc}", file=sys.stderr)
+    if isinstance(exc, RuntimeError):  # a missing tool (Fast Downward not installed), with its install hint
+        print(f"dataplan: error: {one_line(exc)}", file=sys.stderr)
         return 3
+    print(f"dataplan: internal error: {type(exc).__name__}: {one_line(exc)} (run again with --debug for the "
+          "traceback, and please report it)", file=sys.stderr)
+    return 4
+
+
+def _show_warning(message: Warning | str, category: type[Warning], filename: str, lineno: int,
+                  file: TextIO | None = None, line: str | None = None) -> None:
+    """Warnings in the CLI's format: ``dataplan: warning: <message>`` (one line)."""
+    print(f"dataplan: warning: {one_line(message)}", file=sys.stderr)
 
 
 if __name__ == "__main__":

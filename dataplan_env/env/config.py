@@ -7,7 +7,8 @@ model and the render mode are not: they do not change what happens, only who act
 from __future__ import annotations
 
 import math
-from collections.abc import Mapping
+import numbers
+from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
 from typing import Any
 
@@ -19,6 +20,13 @@ SIMS = ("symbolic", "mujoco")
 AGENTS = ("robot", "human")
 
 
+class OptionError(ValueError, TypeError):
+    """A bad option of :func:`dataplan_env.make` (a wrong value or type); one line naming the option.
+
+    Both a ``ValueError`` and a ``TypeError``, so callers catching either see it.
+    """
+
+
 @dataclass(frozen=True)
 class Interrupt:
     """A preference change: at ``time_s`` the human says ``utterance`` and its true tasks become ``tasks``."""
@@ -28,15 +36,14 @@ class Interrupt:
     tasks: tuple[str, ...]
 
     def __post_init__(self) -> None:
-        if not (isinstance(self.time_s, int | float) and math.isfinite(self.time_s) and self.time_s >= 0):
-            raise ValueError(f"interrupt time must be a number of seconds >= 0, got {self.time_s!r}")
+        time_s = _real(self.time_s, "interrupt time_s", "a number of seconds >= 0")
+        if time_s < 0:
+            raise OptionError(f"interrupt time_s must be a number of seconds >= 0, got {self.time_s!r}")
         if not isinstance(self.utterance, str) or not self.utterance.strip():
-            raise ValueError(f"interrupt utterance must be a non-empty string, got {self.utterance!r}")
-        if isinstance(self.tasks, str) or not self.tasks:
-            raise ValueError(f"interrupt at {self.time_s} s: 'tasks' must be a non-empty list of task ids, "
-                             f"got {self.tasks!r}")
-        object.__setattr__(self, "time_s", float(self.time_s))
-        object.__setattr__(self, "tasks", tuple(self.tasks))
+            raise OptionError(f"interrupt utterance must be a non-empty string, got {self.utterance!r}")
+        tasks = _task_ids(self.tasks, f"interrupt at {time_s:g} s: 'tasks'")
+        object.__setattr__(self, "time_s", time_s)
+        object.__setattr__(self, "tasks", tasks)
 
     @classmethod
     def coerce(cls, value: Any) -> Interrupt:
@@ -46,12 +53,12 @@ class Interrupt:
         if isinstance(value, Mapping):
             unknown = set(value) - {"time_s", "time", "utterance", "tasks"}
             if unknown:
-                raise ValueError(f"unknown interrupt keys {sorted(unknown)}; valid: time_s, utterance, tasks")
+                raise OptionError(f"unknown interrupt keys {sorted(unknown)}; valid: time_s, utterance, tasks")
             return cls(value.get("time_s", value.get("time")), value.get("utterance"),  # type: ignore[arg-type]
                        value.get("tasks", ()))
         if isinstance(value, tuple | list) and len(value) == 3:
             return cls(value[0], value[1], value[2])  # a bare string for tasks is rejected, not split
-        raise ValueError(f"an interrupt is (time_s, utterance, [task ids]), got {value!r}")
+        raise OptionError(f"an interrupt is (time_s, utterance, [task ids]), got {_short(value)}")
 
 
 @dataclass(frozen=True)
@@ -74,32 +81,91 @@ class EnvConfig:
     sim: str = "symbolic"
 
     def __post_init__(self) -> None:
-        if isinstance(self.tasks, str) or not self.tasks:
-            raise ValueError(f"tasks must be a non-empty list of task ids, got {self.tasks!r}")
-        object.__setattr__(self, "tasks", tuple(self.tasks))
-        object.__setattr__(self, "interrupts",
-                           tuple(sorted((Interrupt.coerce(i) for i in self.interrupts), key=lambda i: i.time_s)))
-        object.__setattr__(self, "starts", dict(self.starts or {}))
+        for name in ("household", "setting"):
+            if not isinstance(getattr(self, name), str):
+                raise OptionError(f"{name} must be a string, got {_short(getattr(self, name))}")
+        if self.scenario is not None and not isinstance(self.scenario, str):
+            raise OptionError(f"scenario must be a scenario id (a string) or None, got {_short(self.scenario)}")
+        object.__setattr__(self, "tasks", _task_ids(self.tasks, "tasks"))
         if self.illegal_action not in ILLEGAL_ACTION_MODES:
-            raise ValueError(f"illegal_action must be one of {', '.join(ILLEGAL_ACTION_MODES)}, "
-                             f"got {self.illegal_action!r}")
+            raise OptionError(f"illegal_action must be one of {', '.join(ILLEGAL_ACTION_MODES)}, "
+                             f"got {_short(self.illegal_action)}")
         if self.sim not in SIMS:
-            raise ValueError(f"unknown sim '{self.sim}'.{did_you_mean(str(self.sim), SIMS)}")
-        _positive(self.max_time, "max_time")
-        _positive(self.wait_s, "wait_s")
-        if self.max_cycles is not None and (not isinstance(self.max_cycles, int) or self.max_cycles < 1):
-            raise ValueError(f"max_cycles must be a positive integer or None, got {self.max_cycles!r}")
-        if not isinstance(self.pickup_failures, int) or self.pickup_failures < 0:
-            raise ValueError(f"pickup_failures must be an integer >= 0, got {self.pickup_failures!r}")
-        if not (isinstance(self.pickup_failure_prob, int | float) and 0.0 <= self.pickup_failure_prob <= 1.0):
-            raise ValueError(f"pickup_failure_prob must be in [0, 1], got {self.pickup_failure_prob!r}")
-        if not (isinstance(self.time_cost, int | float) and math.isfinite(self.time_cost)):
-            raise ValueError(f"time_cost must be a finite number (reward per second), got {self.time_cost!r}")
-        for actor in self.starts:
-            if actor not in AGENTS:
-                raise ValueError(f"starts: unknown actor '{actor}'.{did_you_mean(actor, AGENTS)}")
+            raise OptionError(f"unknown sim '{self.sim}'.{did_you_mean(self.sim, SIMS)}")
+        object.__setattr__(self, "max_time", _positive(self.max_time, "max_time"))
+        object.__setattr__(self, "wait_s", _positive(self.wait_s, "wait_s"))
+        if self.max_cycles is not None:
+            object.__setattr__(self, "max_cycles", _integer(self.max_cycles, "max_cycles", 1, "or None"))
+        object.__setattr__(self, "pickup_failures", _integer(self.pickup_failures, "pickup_failures", 0))
+        prob = _real(self.pickup_failure_prob, "pickup_failure_prob", "a probability in [0, 1]")
+        if not 0.0 <= prob <= 1.0:
+            raise OptionError(f"pickup_failure_prob must be a probability in [0, 1], got {prob!r}")
+        object.__setattr__(self, "pickup_failure_prob", prob)
+        object.__setattr__(self, "time_cost", _real(self.time_cost, "time_cost", "a finite number (reward "
+                                                                              "per second)"))
+        object.__setattr__(self, "starts", _starts(self.starts))
+        object.__setattr__(self, "interrupts", self._interrupts())
+
+    def _interrupts(self) -> tuple[Interrupt, ...]:
+        """The interrupts, sorted by time; one at or after ``max_time`` could never happen: rejected."""
+        raw = self.interrupts
+        if isinstance(raw, str | bytes | Mapping) or not isinstance(raw, Sequence):
+            raise OptionError(f"interrupts must be a list of (time_s, utterance, [task ids]), got {_short(raw)}")
+        interrupts = tuple(sorted((Interrupt.coerce(i) for i in raw), key=lambda i: i.time_s))
+        for i in interrupts:
+            if i.time_s >= self.max_time:
+                raise OptionError(f"interrupt '{i.utterance}' at {i.time_s:g} s is at or after max_time "
+                                 f"{self.max_time:g} s, so it would never happen; move it before max_time or "
+                                 f"raise max_time")
+        return interrupts
 
 
-def _positive(value: object, name: str) -> None:
-    if not (isinstance(value, int | float) and math.isfinite(value) and value > 0):
-        raise ValueError(f"{name} must be a positive number of seconds, got {value!r}")
+def _short(value: object) -> str:
+    text = repr(value)
+    return text if len(text) <= 80 else text[:77] + "..."
+
+
+def _real(value: object, name: str, what: str) -> float:
+    """A finite real number (Python or NumPy; not a boolean) as a float."""
+    if isinstance(value, bool) or not isinstance(value, numbers.Real) or not math.isfinite(float(value)):
+        raise OptionError(f"{name} must be {what}, got {_short(value)}")
+    return float(value)
+
+
+def _integer(value: object, name: str, minimum: int, alternative: str = "") -> int:
+    """An integer >= ``minimum`` (Python or NumPy; not a boolean, not a float) as an int."""
+    if isinstance(value, bool) or not isinstance(value, numbers.Integral) or int(value) < minimum:
+        tail = f" {alternative}" if alternative else ""
+        raise OptionError(f"{name} must be an integer >= {minimum}{tail}, got {_short(value)}")
+    return int(value)
+
+
+def _positive(value: object, name: str) -> float:
+    number = _real(value, name, "a positive number of seconds")
+    if number <= 0:
+        raise OptionError(f"{name} must be a positive number of seconds, got {_short(value)}")
+    return number
+
+
+def _task_ids(value: object, name: str) -> tuple[str, ...]:
+    """A non-empty list or tuple of non-empty task id strings (a dict, a set or a bare string is rejected)."""
+    if isinstance(value, str | bytes | Mapping) or not isinstance(value, Sequence) or not value:
+        raise OptionError(f"{name} must be a non-empty list of task ids, got {_short(value)}")
+    for task in value:
+        if not isinstance(task, str) or not task.strip():
+            raise OptionError(f"{name} must be a list of task id strings; {_short(task)} is not one "
+                             "(see `dataplan tasks`)")
+    return tuple(str(t) for t in value)
+
+
+def _starts(value: object) -> dict[str, str]:
+    if value is None:
+        return {}
+    if not isinstance(value, Mapping):
+        raise OptionError(f"starts must be a mapping {{actor: place}}, got {_short(value)}")
+    for actor, place in value.items():
+        if actor not in AGENTS:
+            raise OptionError(f"starts: unknown actor '{actor}'.{did_you_mean(actor, AGENTS)}")
+        if not isinstance(place, str):
+            raise OptionError(f"starts: the start of '{actor}' must be a place name (a string), got {_short(place)}")
+    return dict(value)

@@ -16,8 +16,8 @@ from dataplan_env.env.core import Engine, Executed
 class EpisodeRecord:
     """One episode.  Times [s]; ``sum_cost`` is the paper's C(pi), the sum of executed durations."""
 
-    success: bool  # every goal task held at the end
-    makespan: float | None  # [s] when the goal became true (None if it never did)
+    success: bool  # the episode finished: every goal task held and no preference change was still to come
+    makespan: float | None  # [s] when it finished (None exactly when success is False)
     sum_cost: float  # [s] sum of the durations of every action started (cut ones up to the end)
     both_busy_s: float  # [s] time both actors were executing an action at once
     human_pickups: int  # pick-up attempts the human started
@@ -31,6 +31,10 @@ class EpisodeRecord:
     episode_return: float  # the shared reward summed over the episode
     seed: int | None = None
     extras: Mapping[str, Any] = field(default_factory=dict)
+
+    def __post_init__(self) -> None:
+        if self.success != (self.makespan is not None):
+            raise ValueError(f"inconsistent episode record: success={self.success} with makespan={self.makespan}")
 
     def as_dict(self) -> dict[str, Any]:
         return {
@@ -61,8 +65,11 @@ def overlap_s(timeline: Sequence[Executed]) -> float:
 def record_of(engine: Engine, episode_return: float = 0.0, seed: int | None = None,
               extras: Mapping[str, Any] | None = None) -> EpisodeRecord:
     timeline = tuple(engine.timeline)
+    # success and makespan agree by construction: the goal time is set only when the episode finished
+    # (the tasks done with no change of mind pending); all tasks done at a truncation is not a success
+    finished = engine.all_done and engine.goal_time is not None
     return EpisodeRecord(
-        success=engine.all_done, makespan=engine.goal_time,
+        success=finished, makespan=engine.goal_time if finished else None,
         sum_cost=round(sum(e.end - e.start for e in timeline), 6), both_busy_s=round(overlap_s(timeline), 6),
         human_pickups=engine.human_pickups, pickup_failures=engine.pickup_failures,
         events=tuple(engine.history), timeline=timeline, time=engine.t, cycles=engine.cycle,
