@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import argparse
 import importlib
+import logging
 import os
 import sys
 import warnings
@@ -38,6 +39,9 @@ def main(argv: Sequence[str] | None = None) -> int:
     args_list = list(sys.argv[1:] if argv is None else argv)
     debug = "--debug" in args_list or os.environ.get("DATAPLAN_DEBUG", "") not in ("", "0")
     args = build_parser().parse_args([a for a in args_list if a != "--debug"])
+    library_log = logging.getLogger("dataplan_agent")
+    if not library_log.handlers:  # warnings reach the user once, as `dataplan: warning:`, not via logging too
+        library_log.addHandler(logging.NullHandler())
     with warnings.catch_warnings():
         if not debug:
             warnings.showwarning = _show_warning

@@ -195,7 +195,8 @@ def test_server_errors_until_failure_fall_back(caplog: pytest.LogCaptureFixture)
     assert "InternalServerError (HTTP 500" in reason and "internal trouble" in reason
     warning_text = " ".join(str(w.message) for w in caught)
     assert "fell back to StubOffline" in warning_text
-    assert any("fell back" in r.getMessage() and r.levelno == logging.WARNING for r in caplog.records)
+    # the warning is the one user-facing line; the logging record is at INFO (no second line on stderr)
+    assert any("fell back" in r.getMessage() and r.levelno == logging.INFO for r in caplog.records)
     for text in (warning_text, caplog.text, reason, repr(result)):
         assert SECRET not in text
 
@@ -273,22 +274,33 @@ class Raising:
 
 
 class Fixed:
-    def __init__(self, status: AnticipationStatus) -> None:
+    def __init__(self, status: AnticipationStatus, tasks: tuple[TaskRef, ...] = ()) -> None:
         self.status = status
+        self.tasks = tasks
 
     def anticipate(self, prompt: Prompt, k: int) -> AnticipationResult:
         return AnticipationResult(
-            (), (), "", prompt, "fixed", self.status, message=f"fixed {self.status.value}"
+            self.tasks, (), "", prompt, "fixed", self.status, message=f"fixed {self.status.value}"
         )
 
 
-def test_fallback_passes_non_error_results_through() -> None:
+def test_fallback_passes_a_partial_answer_with_tasks_through() -> None:
+    partial = Fixed(AnticipationStatus.PARTIAL, (CATALOGUE[FOUR[0]],))
     with warnings.catch_warnings():
         warnings.simplefilter("error")
-        result = FallbackAnticipator(Fixed(AnticipationStatus.PARSE_FAILURE), StubOffline()).anticipate(
-            PROMPT, 4
-        )
-    assert result.status is AnticipationStatus.PARSE_FAILURE and not result.fallback
+        result = FallbackAnticipator(partial, StubOffline()).anticipate(PROMPT, 4)
+    assert result.status is AnticipationStatus.PARTIAL and not result.fallback and len(result.tasks) == 1
+
+
+@pytest.mark.parametrize("status", [AnticipationStatus.PARSE_FAILURE, AnticipationStatus.PARTIAL,
+                                    AnticipationStatus.ERROR])
+def test_every_answer_without_a_task_falls_back_with_one_warning(status: AnticipationStatus) -> None:
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always")
+        result = FallbackAnticipator(Fixed(status), StubOffline()).anticipate(PROMPT, 4)
+    assert result.fallback and result.status is AnticipationStatus.FALLBACK and len(result.tasks) == 4
+    assert [type(w.message) for w in caught] == [AnticipationFallbackWarning]
+    assert f"fixed {status.value}" in str(caught[0].message)
 
 
 def test_fallback_on_is_configurable_and_exceptions_are_errors() -> None:

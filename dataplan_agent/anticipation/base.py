@@ -11,6 +11,7 @@ This module imports nothing heavy: the CLI imports it at start-up.
 from __future__ import annotations
 
 import os
+import re
 from collections.abc import Callable
 from dataclasses import dataclass, field
 from enum import Enum
@@ -19,6 +20,7 @@ from typing import Protocol, runtime_checkable
 __all__ = [
     "API_KEY_ENV",
     "DEFAULT_MODEL",
+    "MAX_RESPONSE_CHARS",
     "AnticipationResult",
     "AnticipationStatus",
     "Anticipator",
@@ -26,8 +28,10 @@ __all__ = [
     "Resolver",
     "TaskRef",
     "Timings",
+    "bounded_response",
     "check_k",
     "redact_secrets",
+    "redact_url",
 ]
 
 DEFAULT_MODEL = "claude-sonnet-4-5"
@@ -184,8 +188,25 @@ class Anticipator(Protocol):
         ...
 
 
+MAX_RESPONSE_CHARS = 20_001
+"""The longest model answer kept, recorded or replayed [characters]; a longer one is cut to this.
+
+One more than the parser's limit (:data:`~.parse.MAX_CHARS`), so a cut answer is still reported as over
+the limit. A 4-task JSON answer is under 200 characters; the cut keeps a runaway (or hostile)
+endpoint's 8 MB answer out of results, CSV files and recordings, identically live and on replay.
+"""
+
+_URL_USERINFO = re.compile(r"(?i)\b([a-z][a-z0-9+.-]*://)[^/\s@'\"]+@")
+_URL_SECRET_QUERY = re.compile(r"(?i)([?&](?:api[_-]?key|key|token|access[_-]?token|secret|password|sig)=)[^&\s'\"]+")
+
+
+def redact_url(url: str) -> str:
+    """``url`` without credentials: the user/password part and secret-looking query values become ``***``."""
+    return _URL_SECRET_QUERY.sub(r"\1***", _URL_USERINFO.sub(r"\1***@", url))
+
+
 def redact_secrets(text: str, *secrets: str | None) -> str:
-    """Replace every occurrence of the given secrets and of ``$ANTHROPIC_API_KEY`` in ``text`` by ``***``.
+    """``text`` with the given secrets, ``$ANTHROPIC_API_KEY`` and URL credentials replaced by ``***``.
 
     Used on every message that may reach a log, a warning, a CSV file or a recording.
     """
@@ -193,7 +214,12 @@ def redact_secrets(text: str, *secrets: str | None) -> str:
     for secret in candidates:
         if secret and len(secret) >= 4:
             text = text.replace(secret, "***")
-    return text
+    return redact_url(text)
+
+
+def bounded_response(text: str) -> str:
+    """``text`` cut to :data:`MAX_RESPONSE_CHARS` (what is parsed, recorded and replayed)."""
+    return text if len(text) <= MAX_RESPONSE_CHARS else text[:MAX_RESPONSE_CHARS]
 
 
 def check_k(k: int) -> int:

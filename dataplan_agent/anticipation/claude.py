@@ -18,7 +18,7 @@ import logging
 import os
 import time
 import warnings
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from typing import TYPE_CHECKING, Any
 from urllib.parse import urlsplit
 
@@ -29,8 +29,10 @@ from .base import (
     Prompt,
     Resolver,
     Timings,
+    bounded_response,
     check_k,
     redact_secrets,
+    redact_url,
 )
 from .normalize import Assessment, assess, conclude
 from .replay import Recorder, Recording
@@ -71,7 +73,7 @@ class ClaudeConfig:
     temperature: float | None = None
     timeout_s: float = 30.0
     max_retries: int = 2
-    base_url: str | None = None
+    base_url: str | None = field(default=None, repr=False)  # may hold credentials: never in a repr
     reasks: int = 1
 
     def __post_init__(self) -> None:
@@ -92,17 +94,20 @@ class ClaudeConfig:
 
 
 def _check_url(url: str) -> None:
+    if not isinstance(url, str):
+        raise TypeError(f"ClaudeConfig.base_url must be a string URL, got {type(url).__name__}")
+    shown = redact_url(url)  # a URL may carry credentials: messages show it without them
     try:
         parts = urlsplit(url)
         parts.port  # noqa: B018 - raises ValueError for a malformed port
     except ValueError as exc:
-        raise ValueError(f"ClaudeConfig.base_url {url!r} is not a valid URL: {exc}") from exc
+        raise ValueError(f"ClaudeConfig.base_url {shown!r} is not a valid URL: {redact_url(str(exc))}") from None
     if parts.scheme not in ("http", "https") or not parts.hostname:
         raise ValueError(
-            f"ClaudeConfig.base_url must be an http(s) URL such as 'https://api.anthropic.com', got {url!r}"
+            f"ClaudeConfig.base_url must be an http(s) URL such as 'https://api.anthropic.com', got {shown!r}"
         )
     if parts.scheme == "http" and parts.hostname not in ("127.0.0.1", "localhost", "::1"):
-        warnings.warn(f"ClaudeConfig.base_url {url!r} is plain http to another host: the API key would "
+        warnings.warn(f"ClaudeConfig.base_url {shown!r} is plain http to another host: the API key would "
                       "travel unencrypted; use https", stacklevel=3)
 
 
@@ -211,14 +216,14 @@ class ClaudeAnticipator:
             messages=messages,  # type: ignore[arg-type]
             **kwargs,
         )
-        return _text_of(message)
+        return bounded_response(_text_of(message))  # an 8 MB answer is cut before parsing and recording
 
     def _describe(self, exc: BaseException) -> str:
         """A one-line, fix-naming description of a request failure."""
         import anthropic
 
         cfg = self.config
-        base = str(self._client.base_url) if self._client is not None else cfg.base_url
+        base = redact_url(str(self._client.base_url) if self._client is not None else str(cfg.base_url))
         if isinstance(exc, anthropic.APITimeoutError):
             return (
                 f"the Anthropic API request timed out after {cfg.timeout_s} s (max_retries={cfg.max_retries}); "

@@ -1,9 +1,12 @@
 """Fall back from one anticipator to another when the first is unavailable.
 
 Typical use: ``FallbackAnticipator(ClaudeAnticipator(resolve), offline)``, so a missing key, a network
-outage or an API failure degrades to the offline model instead of stopping the robot. Every fallback is
-announced with a :class:`AnticipationFallbackWarning` and a logging warning (both free of secrets), and
-the result says so (``fallback=True``, ``fallback_reason``).
+outage, an API failure or an answer that is still unusable after the re-ask degrades to the offline
+model instead of stopping the robot. This is the one documented ending of every failure mode: the result
+says so (``fallback=True``, ``fallback_reason``, status ``fallback``) and exactly one
+:class:`AnticipationFallbackWarning` is issued (free of secrets; the ``dataplan`` CLI prints it as one
+``dataplan: warning: ...`` line; a logging record at INFO level carries the same text). Benchmarks do
+not fall back: there a failure is a counted ``error``/``parse_failure`` trial.
 """
 
 from __future__ import annotations
@@ -24,11 +27,13 @@ from .base import (
     redact_secrets,
 )
 
-__all__ = ["AnticipationFallbackWarning", "FallbackAnticipator"]
+__all__ = ["DEFAULT_FALLBACK_ON", "AnticipationFallbackWarning", "FallbackAnticipator"]
 
 logger = logging.getLogger(__name__)
 
 _SUCCESS = frozenset({AnticipationStatus.OK, AnticipationStatus.PARTIAL})
+DEFAULT_FALLBACK_ON = (AnticipationStatus.ERROR, AnticipationStatus.PARSE_FAILURE)
+"""Primary statuses that trigger the fallback by default (a result without any task always does)."""
 
 
 class AnticipationFallbackWarning(UserWarning):
@@ -41,8 +46,10 @@ class FallbackAnticipator:
     Args:
         primary: the preferred anticipator (e.g. Claude).
         secondary: the fallback (e.g. the offline anticipator); its exceptions propagate.
-        fallback_on: primary statuses that trigger the fallback. The default, ``error`` only, keeps model
-            failures (``parse_failure``, ``partial``) visible; add them for a robot that must always act.
+        fallback_on: primary statuses that trigger the fallback (default :data:`DEFAULT_FALLBACK_ON`:
+            ``error`` and ``parse_failure``). A primary result without a single task also falls back
+            whatever its status; a ``partial`` answer with some valid tasks is kept (its ``message`` says
+            what was missing).
 
     An exception raised by the primary (other than a ``ValueError`` for a bad ``k``, checked first) is
     treated as an ``error``. The returned result is the secondary's, with ``fallback=True``, the primary's
@@ -55,7 +62,7 @@ class FallbackAnticipator:
         primary: Anticipator,
         secondary: Anticipator,
         *,
-        fallback_on: Iterable[AnticipationStatus] = (AnticipationStatus.ERROR,),
+        fallback_on: Iterable[AnticipationStatus] = DEFAULT_FALLBACK_ON,
     ) -> None:
         self.primary = primary
         self.secondary = secondary
@@ -73,12 +80,14 @@ class FallbackAnticipator:
         except Exception as exc:  # noqa: BLE001 - an unavailable primary must not stop the caller
             reason = f"{type(self.primary).__name__} raised {type(exc).__name__}: {exc}"
         else:
-            if result.status not in self.fallback_on:
+            if result.status not in self.fallback_on and result.tasks:
                 return result
             reason = result.message or f"{type(self.primary).__name__} returned status {result.status.value}"
-        reason = redact_secrets(reason)
+            if not result.tasks and result.status not in self.fallback_on:
+                reason = f"no valid task in the answer ({reason})"
+        reason = redact_secrets(" ".join(reason.split()))
         notice = f"task anticipation fell back to {type(self.secondary).__name__}: {reason}"
-        logger.warning(notice)
+        logger.info(notice)  # the warning below is the one user-facing line
         warnings.warn(notice, AnticipationFallbackWarning, stacklevel=2)
         backup = self.secondary.anticipate(prompt, k)
         return replace(

@@ -21,6 +21,7 @@ from __future__ import annotations
 import hashlib
 import json
 import time
+import warnings
 from collections import defaultdict
 from collections.abc import Sequence
 from dataclasses import asdict, dataclass
@@ -28,7 +29,7 @@ from datetime import UTC, datetime
 from pathlib import Path
 from typing import Protocol
 
-from .base import DEFAULT_MODEL, AnticipationResult, Prompt, Resolver, Timings, check_k
+from .base import DEFAULT_MODEL, AnticipationResult, Prompt, Resolver, Timings, bounded_response, check_k
 from .normalize import Assessment, assess, conclude
 
 __all__ = [
@@ -84,7 +85,7 @@ class Recording:
             system=prompt.system,
             user=prompt.user,
             k=k,
-            responses=tuple(responses),
+            responses=tuple(bounded_response(r) for r in responses),
             attempt_s=tuple(round(s, 4) for s in attempt_s),
             scenario_id=prompt.scenario_id,
             recorded_at=datetime.now(UTC).isoformat(timespec="seconds"),
@@ -97,22 +98,27 @@ class Recording:
     @classmethod
     def from_json(cls, line: str) -> Recording:
         """Parse one line written by :meth:`to_json`; raises ``ValueError`` naming what is wrong."""
-        data = json.loads(line)
+        try:
+            data = json.loads(line)
+        except RecursionError:
+            raise ValueError("JSON nested too deeply") from None
         if not isinstance(data, dict) or data.get("schema") != SCHEMA_VERSION:
             raise ValueError(f"not a schema-{SCHEMA_VERSION} recording")
         try:
+            if not isinstance(data.get("responses"), list) or not isinstance(data.get("attempt_s", []), list):
+                raise TypeError("'responses' and 'attempt_s' must be lists")
             return cls(
                 key=str(data["key"]),
                 model=str(data["model"]),
                 system=str(data["system"]),
                 user=str(data["user"]),
                 k=int(data["k"]),
-                responses=tuple(str(r) for r in data["responses"]),
+                responses=tuple(bounded_response(str(r)) for r in data["responses"]),
                 attempt_s=tuple(float(s) for s in data.get("attempt_s", ())),
-                scenario_id=data.get("scenario_id"),
+                scenario_id=None if data.get("scenario_id") is None else str(data["scenario_id"]),
                 recorded_at=str(data.get("recorded_at", "")),
             )
-        except (KeyError, TypeError) as exc:
+        except (KeyError, TypeError, OverflowError) as exc:
             raise ValueError(f"missing or malformed field {exc}") from exc
 
 
@@ -140,27 +146,43 @@ class RecordingStore:
         return self.root / f"{key}.jsonl"
 
     def record(self, recording: Recording) -> int:
-        """Append ``recording`` to its prompt's file (creating the directory); returns its repetition index."""
+        """Append ``recording`` to its prompt's file (creating the directory); returns its repetition index.
+
+        The line is written with one ``write`` call and flushed; a torn last line left by an earlier crash
+        is cut off first (with a warning), so the new line never glues onto it.
+        """
         path = self.path_for(recording.key)
         self.root.mkdir(parents=True, exist_ok=True)
+        _drop_torn_tail(path)
         index = self.count(recording.key)
         with path.open("a", encoding="utf-8") as handle:
             handle.write(recording.to_json() + "\n")
+            handle.flush()
         return index
 
     def load(self, key: str) -> tuple[Recording, ...]:
-        """All recordings of ``key`` in recording order (empty if there are none)."""
+        """All recordings of ``key`` in recording order (empty if there are none).
+
+        Raises:
+            ValueError: the file cannot be read, is not UTF-8, or has a bad line (the message names the
+                file and the line). A torn last line (no newline at its end) is skipped with a warning.
+        """
         path = self.path_for(key)
         if not path.is_file():
             return ()
+        text = _read_text(path)
+        lines = text.split("\n")
         recordings = []
-        for number, line in enumerate(path.read_text(encoding="utf-8").splitlines(), start=1):
+        for number, line in enumerate(lines, start=1):
             if not line.strip():
                 continue
             try:
                 recording = Recording.from_json(line)
             except ValueError as exc:
-                raise ValueError(f"{path}:{number}: bad recording ({exc}); fix or delete that line") from exc
+                if number == len(lines):  # the last line has no newline: a write that was cut off
+                    warnings.warn(f"{path}:{number}: torn last recording skipped ({exc})", stacklevel=2)
+                    continue
+                raise ValueError(f"{path}:{number}: bad recording ({exc}); fix or delete that line") from None
             if recording.key != key:
                 raise ValueError(
                     f"{path}:{number}: recording key {recording.key} does not match the file name"
@@ -177,6 +199,38 @@ class RecordingStore:
         if not self.root.is_dir():
             return []
         return sorted(p.stem for p in self.root.glob("*.jsonl"))
+
+
+MAX_RECORDING_FILE_BYTES = 64_000_000
+"""The largest recordings file read [bytes] (a recording line is bounded by ``MAX_RESPONSE_CHARS`` per attempt)."""
+
+
+def _read_text(path: Path) -> str:
+    """The UTF-8 text of a recordings file; any failure is a ``ValueError`` naming the file."""
+    try:
+        if path.stat().st_size > MAX_RECORDING_FILE_BYTES:
+            raise ValueError(f"{path}: {path.stat().st_size} bytes, more than the limit of "
+                             f"{MAX_RECORDING_FILE_BYTES} for a recordings file; split or delete it")
+        return path.read_bytes().decode("utf-8")
+    except UnicodeDecodeError as exc:
+        raise ValueError(f"{path}: not UTF-8 text (byte {exc.start}); the recordings file is corrupt, "
+                         "delete it or restore it from version control") from None
+    except OSError as exc:
+        raise ValueError(f"{path}: cannot read the recordings file: {exc.strerror or exc}") from None
+
+
+def _drop_torn_tail(path: Path) -> None:
+    """Cut a last line without its newline (a write cut off by a crash) off ``path``."""
+    if not path.is_file() or path.stat().st_size == 0:
+        return
+    data = path.read_bytes()
+    if data.endswith(b"\n"):
+        return
+    keep = data.rfind(b"\n") + 1
+    warnings.warn(f"{path}: dropped a torn last recording ({len(data) - keep} bytes without a newline)",
+                  stacklevel=3)
+    with path.open("r+b") as handle:
+        handle.truncate(keep)
 
 
 class ReplayAnticipator:

@@ -280,8 +280,20 @@ def _expected(household: Household, table: Scenario) -> tuple[TaskRef, ...]:
 
 
 def run_h1(config: H1Config, out_dir: str | Path) -> H1Run:
-    """Anticipate every scenario ``config.repetitions`` times, score, and write the CSVs to ``out_dir``."""
+    """Anticipate every scenario ``config.repetitions`` times, score, and write the CSVs to ``out_dir``.
+
+    Raises:
+        ValueError: ``llm="claude"`` without ``$ANTHROPIC_API_KEY`` (a clear error before the sweep,
+            rather than a CSV of failed calls); other failures of single calls are counted trials.
+    """
+    import os
+
+    from dataplan_agent.anticipation.base import API_KEY_ENV
     from dataplan_agent.anticipation.claude import ClaudeConfig
+
+    if config.llm == "claude" and not os.environ.get(API_KEY_ENV):
+        raise ValueError(f"bench h1 --llm claude needs {API_KEY_ENV}: export {API_KEY_ENV}=<your key>, or "
+                         "score offline (--llm offline) or recorded answers (--llm replay)")
 
     revision, version = git_revision(), _package_version()
     claude_config = ClaudeConfig(model=config.model, base_url=config.base_url, timeout_s=config.timeout_s)
