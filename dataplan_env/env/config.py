@@ -110,6 +110,9 @@ class EnvConfig:
                                                                               "per second)"))
         object.__setattr__(self, "starts", _starts(self.starts))
         object.__setattr__(self, "interrupts", self._interrupts())
+        if not isinstance(self.avoidance, bool) or _real(self.clearance, "clearance", "a distance [m]") <= 0:
+            raise OptionError(f"avoidance must be True or False and clearance a distance > 0 m, got "
+                              f"avoidance={_short(self.avoidance)}, clearance={_short(self.clearance)}")
 
     def _interrupts(self) -> tuple[Interrupt, ...]:
         """The interrupts, sorted by time; one at or after ``max_time`` could never happen: rejected."""
