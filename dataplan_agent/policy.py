@@ -22,20 +22,29 @@
    cycle when **both actors are idle**, replans jointly from the current state for the same anticipated
    tasks and publishes the plan with the next revision (a plan-following human restarts from its first
    step).  Why wait: effects apply when an action ends and the objects it touches stay locked until then,
-   so only when nothing runs is the observed state the state the next plan starts from; a plan from a
-   mid-action state would count on objects that are locked and on effects that have not happened.
+   so only when nothing runs is the observed state the state the next plan starts from.  The wait is
+   bounded: after ``max_wait_s`` of episode time it replans anyway, from the state the running actions
+   will leave (their effects applied); steps on objects still locked wait for the env's mask.
 
 3. **Preference change** (``adapt=True``).  On an ``utterance`` event it re-anticipates: the same context
    with the utterance (:meth:`~dataplan_agent.anticipation.prompts.AnticipationContext.with_utterance`),
    the current state's facts and the time of day advanced by the episode's clock; the new tasks replace
    the anticipated ones and the robot replans for them at the next both-idle cycle.
 
-4. ``adapt=False`` is the paper's non-adaptive baseline: steps 2 and 3 are off, so the robot keeps
+4. **Wrong anticipation** (``adapt=True``).  The robot's info lists the goal tasks completed so far.
+   When the human completes a task the robot did not anticipate, or one of the robot's tasks is achieved
+   (its goal literals hold) without counting as the human's, the anticipation was wrong
+   (:mod:`dataplan_agent.evidence`): it re-anticipates from the current state (the completed tasks as
+   ``just_done``), skips the tasks already done or shown wrong in this phase, tries the other variant of
+   a missed task first (vacuum instead of mop), and replans (reason ``wrong_anticipation``); at most
+   ``max_reanticipations`` times between two utterances.
+
+5. ``adapt=False`` is the paper's non-adaptive baseline: steps 2 and 3 are off, so the robot keeps
    executing its original plan (open loop, like :class:`~dataplan_agent.open_loop.OpenLoopRobot` with
    anticipated tasks): after a human deviation it keeps waiting for the steps it expects, and it never
    hears an utterance.
 
-5. :attr:`DaTAPlanRobot.record` is a frozen :class:`PolicyRecord` for benchmarks: the anticipated tasks,
+6. :attr:`DaTAPlanRobot.record` is a frozen :class:`PolicyRecord` for benchmarks: the anticipated tasks,
    every anticipation and every (re)plan with its episode time, reason and planning time, and the totals.
 
 A plan that is not found (unsolvable, timeout) leaves the robot waiting; the record keeps its status.
@@ -50,13 +59,15 @@ from typing import Any
 
 import numpy as np
 
+from dataplan_agent import evidence
+from dataplan_agent.evidence import state_after
 from dataplan_agent.planner.fast_downward import Alias
 from dataplan_env.humans.plan_following import PlanFollowingHuman, PlanTracker, is_pickup
 from dataplan_env.plan_channel import SharedPlan
 
-REASONS = ("initial", "pickup_failed", "unexpected_action", "utterance")
+REASONS = ("initial", "pickup_failed", "unexpected_action", "utterance", "wrong_anticipation")
 """Why a plan was made: at reset, a failed human pick-up, the human starting an unplanned action, a
-preference change."""
+preference change, evidence that the anticipated tasks were wrong."""
 
 
 @dataclass(frozen=True)
@@ -147,6 +158,8 @@ class DaTAPlanRobot:
             speed setting is the env's.
         adapt: monitor and replan / re-anticipate (``False``: the non-adaptive baseline).
         planner: replaces ``plan_joint`` (same keywords), e.g. for tests.
+        max_wait_s: the longest a pending replan waits for both actors to be idle [s of episode time].
+        max_reanticipations: re-anticipations on evidence of a wrong anticipation, per utterance phase.
     """
 
     name = "dataplan"
@@ -155,7 +168,8 @@ class DaTAPlanRobot:
                  time_of_day: str = "", description: str = "", prompting: str = "few-shot",
                  actors: Sequence[str] = ("robot", "human"), alias: Alias = "lama-first",
                  time_limit_s: float = 10.0, objective: str = "cost", adapt: bool = True,
-                 planner: Callable[..., Any] | None = None):
+                 planner: Callable[..., Any] | None = None, max_wait_s: float = 300.0,
+                 max_reanticipations: int = 12):
         if not hasattr(anticipator, "anticipate"):
             raise TypeError(f"anticipator must have anticipate(prompt, k), got {anticipator!r}")
         if not isinstance(k, int) or k < 1:
@@ -165,7 +179,11 @@ class DaTAPlanRobot:
         self.time_of_day, self.description, self.prompting = time_of_day, description, prompting
         self.actors = tuple(actors)
         self.alias, self.time_limit_s, self.objective = alias, time_limit_s, objective
-        self.adapt = adapt
+        if not (isinstance(max_wait_s, int | float) and max_wait_s >= 0):
+            raise ValueError(f"max_wait_s must be a number of seconds >= 0, got {max_wait_s!r}")
+        if not isinstance(max_reanticipations, int) or max_reanticipations < 0:
+            raise ValueError(f"max_reanticipations must be an integer >= 0, got {max_reanticipations!r}")
+        self.adapt, self.max_wait_s, self.max_reanticipations = adapt, float(max_wait_s), max_reanticipations
         self._planner = planner
         self.plan: Any = None  # the last JointPlan
         self.tasks: tuple[str, ...] = ()  # the anticipated tasks the robot currently plans for
@@ -180,6 +198,14 @@ class DaTAPlanRobot:
         self._human_running: str | None = None
         self._revision = -1
         self._pending: str | None = None  # the reason of a pending replan
+        self._pending_since = 0.0  # [s] episode time the pending replan was first wanted
+        self._utterance: str | None = None  # the last utterance heard (the current phase)
+        self._excluded: set[str] = set()  # tasks done or shown wrong in this phase
+        self._variants: set[str] = set()  # variants of missed tasks tried in this phase
+        self._reanticipations = 0  # in this phase
+        self._completed: frozenset[str] | None = None  # goal tasks seen completed
+        self._surprises: set[str] = set()  # completed goal tasks that were not anticipated, not yet acted on
+        self._idle_cycles = 0  # consecutive cycles with the plan done and nothing running
         self._cycle = -1
         self._anticipated: tuple[str, ...] = ()
         self._anticipations: list[AnticipationRecord] = []
@@ -201,9 +227,11 @@ class DaTAPlanRobot:
             self._monitor(info)
         if self._pending is not None:
             current = info["current_actions"]
-            if current["robot"] is not None or current.get("human") is not None:
+            busy = current["robot"] is not None or current.get("human") is not None
+            if busy and float(info["time"]) - self._pending_since < self.max_wait_s:
                 return 0  # start nothing new; replan once nothing runs (see the module docstring)
-            self._replan(float(info["time"]), self._pending, info)
+            state = state_after(self._view.household, self._view.fluents(), current.values()) if busy else None
+            self._replan(float(info["time"]), self._pending, info, state)
         return 0 if self._follower is None else int(self._follower.act(observation, info))
 
     # ----------------------------------------------------------------------------------- results
@@ -240,23 +268,29 @@ class DaTAPlanRobot:
         return context_from_state(env_view.household, frozenset(env_view.fluents()), time_of_day=self.time_of_day,
                                   description=self.description)
 
-    def _anticipate(self, now: float, utterance: str | None) -> tuple[str, ...]:
+    def _anticipate(self, now: float, utterance: str | None, *, just_done: Sequence[str] = (),
+                    exclude: Sequence[str] = ()) -> tuple[str, ...]:
+        """Ask for ``k`` tasks (``k`` more than ``exclude``, whose tasks are then dropped)."""
         from dataplan_agent.anticipation import build_prompt
 
         context = self._base_context
         if utterance is not None:  # the re-anticipation path: the context plus what was said, as of now
-            context = replace(context.with_utterance(utterance,
-                                                     time_of_day=_advance_clock(context.time_of_day, now) or None),
-                              fluents=frozenset(self._view.fluents()))
+            context = context.with_utterance(utterance, time_of_day=_advance_clock(context.time_of_day, now) or None)
+        if utterance is not None or just_done:
+            context = replace(context, fluents=frozenset(self._view.fluents()),
+                              just_done=tuple(just_done) or context.just_done)
+        k = self.k + min(len(exclude), 3 * self.k)
         t0 = time.perf_counter()
-        result = self.anticipator.anticipate(build_prompt(context, prompting=self.prompting, k=self.k), self.k)
-        tasks = tuple(t.instance for t in result.tasks) if result.usable else ()
+        result = self.anticipator.anticipate(build_prompt(context, prompting=self.prompting, k=k), k)
+        tasks = tuple(t.instance for t in result.tasks if t.instance not in exclude)[: self.k] \
+            if result.usable else ()
         self._anticipations.append(AnticipationRecord(now, utterance, tasks, result.status.value,
                                                       round(time.perf_counter() - t0, 6)))
         return tasks
 
     # ----------------------------------------------------------------------------------- planning
-    def _replan(self, now: float, reason: str, info: dict[str, Any] | None) -> None:
+    def _replan(self, now: float, reason: str, info: dict[str, Any] | None,
+                state: frozenset[str] | None = None) -> None:
         from dataplan_agent.planning import plan_joint
 
         self._pending = None
@@ -269,7 +303,7 @@ class DaTAPlanRobot:
         planner = self._planner or plan_joint
         view = self._view
         self.plan = planner(view.household, self.tasks, actors=self.actors, setting=view.setting,
-                            state=view.fluents(), alias=self.alias, time_limit_s=self.time_limit_s,
+                            state=view.fluents() if state is None else state, alias=self.alias, time_limit_s=self.time_limit_s,
                             objective=self.objective)
         elapsed = time.perf_counter() - t0
         self._revision += 1
@@ -294,11 +328,14 @@ class DaTAPlanRobot:
 
     # ----------------------------------------------------------------------------------- monitoring
     def _monitor(self, info: dict[str, Any]) -> None:
+        now = float(info["time"])
         for ev in info["events"]:
             kind = ev["type"]
             if kind == "utterance":
-                self.tasks = self._anticipate(float(info["time"]), str(ev["text"]))
-                self._pending = "utterance"
+                self._utterance, self._excluded, self._variants = str(ev["text"]), set(), set()
+                self._reanticipations = 0
+                self.tasks = self._anticipate(now, self._utterance)
+                self._want_replan("utterance", now, replace_reason=True)
                 continue
             if ev.get("actor") != "human" or self._human is None:
                 continue
@@ -306,7 +343,7 @@ class DaTAPlanRobot:
             if kind == "start":
                 expected = tracker.next_step()
                 if self._human_running is None and (expected is None or expected.action != ev["action"]):
-                    self._deviation("unexpected_action")
+                    self._deviation("unexpected_action", now)
                 self._human_running = ev["action"]
             elif kind == "end":
                 tracker.observe((ev,))
@@ -315,9 +352,44 @@ class DaTAPlanRobot:
                 self._human_running = None
                 if is_pickup(ev["action"]) and any(s.action == ev["action"] and s.index not in tracker.ended
                                                     for s in tracker.mine):
-                    self._deviation("pickup_failed")
+                    self._deviation("pickup_failed", now)
+        self._check_anticipation(info, now)
 
-    def _deviation(self, reason: str) -> None:
-        self._deviations += 1
+    def _check_anticipation(self, info: dict[str, Any], now: float) -> None:
+        """Re-anticipate when the completed goal tasks show that the anticipated tasks were wrong."""
+        completed = frozenset(info["completed_tasks"])
+        self._surprises |= set(evidence.surprises(completed, self._completed or completed, self.tasks))
+        self._completed = completed
+        missed = evidence.misses(self.plan, info["facts"], completed)
+        current = info["current_actions"]
+        idle = current["robot"] is None and current.get("human") is None and self._follower is not None \
+            and self._follower.tracker is not None and self._follower.tracker.finished
+        # idle with the plan done for a second cycle: the env neither ended nor jumped to a preference
+        # change, so some of the human's tasks are still to do (the anticipation was incomplete)
+        self._idle_cycles = self._idle_cycles + 1 if idle and (self._human is None or self._human.finished) else 0
+        incomplete = list(self.tasks) if self._idle_cycles >= 2 else []
+        if not (self._surprises or missed or incomplete) or self._pending in ("utterance", "wrong_anticipation") \
+                or self._reanticipations >= self.max_reanticipations:
+            return
+        missed = tuple(dict.fromkeys((*missed, *incomplete)))
+        surprised, self._surprises = sorted(self._surprises), set()
+        self._reanticipations += 1
+        self._excluded |= completed | set(missed)
+        answer = self._anticipate(now, self._utterance, just_done=surprised or sorted(completed),
+                                  exclude=sorted(self._excluded))
+        fresh = [t for t in missed if t not in self._variants]  # no variants of variants
+        variants = evidence.alternatives(self._view.household, fresh, self._excluded)
+        self._variants |= set(variants)
+        unfinished = [t for t in self.tasks if t not in self._excluded]  # not shown wrong yet: keep them
+        self.tasks = tuple(dict.fromkeys((*variants, *unfinished, *answer)))[: self.k]
+        self._want_replan("wrong_anticipation", now, replace_reason=True)
+
+    def _want_replan(self, reason: str, now: float, replace_reason: bool = False) -> None:
         if self._pending is None:
+            self._pending_since = now
+        if self._pending is None or replace_reason:
             self._pending = reason
+
+    def _deviation(self, reason: str, now: float) -> None:
+        self._deviations += 1
+        self._want_replan(reason, now)

@@ -76,11 +76,13 @@ def test_an_utterance_is_re_anticipated_and_replanned_for() -> None:
     interrupts = [(300.0, "Guests are coming over", GUESTS)]
     record, log, _ = episode(True, retry=True, interrupts=interrupts)
     said = [a for a in log.anticipations if a.utterance is not None]
-    assert len(said) == 1 and said[0].utterance == "Guests are coming over" and said[0].time >= 300.0
+    assert said[0].utterance == "Guests are coming over" and said[0].time >= 300.0
     assert {"decorate", "serve_drink/coke", "clean_room/livingroom/vacuum"} <= set(said[0].tasks)
     assert not set(said[0].tasks) & {"prepare_clothes/office", "prepare_office_bag", "do_laundry"}
-    assert log.final_tasks == said[0].tasks
-    assert [p.reason for p in log.replans] == ["utterance"] and log.replans[0].tasks == said[0].tasks
+    reasons = [p.reason for p in log.replans]
+    assert reasons[0] == "utterance" and log.replans[0].tasks == said[0].tasks
+    # later re-anticipations keep the utterance: they correct the guests anticipation, not the morning one
+    assert set(reasons[1:]) <= {"wrong_anticipation"} and all(a.utterance for a in said)
     new_done = set(record.completed_tasks) & set(GUESTS)
     assert len(new_done) >= 2
 
@@ -92,7 +94,8 @@ def test_an_utterance_is_re_anticipated_and_replanned_for() -> None:
 
 def test_a_preference_change_scenario_reaches_its_new_goal_only_with_adaptation() -> None:
     record, log, _ = episode(True, retry=True, scenario="h1-guests")
-    assert [a.utterance for a in log.anticipations][1:] == ["Guests are coming over tonight."]
+    heard = [a.utterance for a in log.anticipations if a.utterance]
+    assert heard and set(heard) == {"Guests are coming over tonight."}
     assert record.success and set(record.tasks) <= set(record.completed_tasks)
     baseline, _, _ = episode(False, retry=True, scenario="h1-guests")
     assert not baseline.success  # the original evening plan never serves coke or decorates

@@ -1,0 +1,71 @@
+"""Evidence that the robot's anticipated tasks were wrong, from what it observes (pure functions).
+
+The robot's info lists the goal tasks completed so far (``info["completed_tasks"]``) and the true facts.
+Two observations show an anticipation was wrong:
+
+* a *surprise*: the human completed a goal task the robot did not anticipate;
+* a *miss*: an anticipated task's goal literals (as the robot's plan posed them) all hold, yet the task
+  is not among the completed goal tasks, so it was not one of the human's.
+
+:func:`alternatives` proposes, for each missed task, the other variants of the same task (the same family
+and first parameter: vacuuming the living room instead of mopping it), which the re-anticipation tries
+first: a miss usually gets the task right and the variant wrong. :func:`state_after` is the state the
+running actions will leave, which a replan that cannot wait for both actors to be idle starts from.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Iterable, Sequence
+from typing import Any
+
+from dataplan_env.household import Household
+
+__all__ = ["alternatives", "misses", "state_after", "surprises"]
+
+
+def surprises(completed: Iterable[str], before: Iterable[str], anticipated: Iterable[str]) -> tuple[str, ...]:
+    """Goal tasks completed since ``before`` that were not anticipated (sorted)."""
+    return tuple(sorted(set(completed) - set(before) - set(anticipated)))
+
+
+def misses(plan: Any, facts: Iterable[str], completed: Iterable[str]) -> tuple[str, ...]:
+    """Anticipated tasks of ``plan`` whose goal literals all hold but that did not count as completed."""
+    if plan is None or not getattr(plan, "solved", False):
+        return ()
+    true, done = set(facts), set(completed)
+    return tuple(task for task, literals in plan.goal.per_task
+                 if task not in done and literals and all(lit in true for lit in literals))
+
+
+def alternatives(household: Household, missed: Sequence[str], excluded: Iterable[str]) -> tuple[str, ...]:
+    """For each missed task, the first other offered variant (same family and first parameter)."""
+    from dataplan_env.tasks.catalogue import instances
+
+    skip = set(excluded) | set(missed)
+    offered = [i for i in instances(household) if i.instance not in skip]
+    out: list[str] = []
+    for task in missed:
+        family, *params = task.split("/")
+        for candidate in offered:
+            if candidate.family == family and candidate.params[:1] == tuple(params[:1]) \
+                    and candidate.instance not in out:
+                out.append(candidate.instance)
+                break
+    return tuple(out)
+
+
+def state_after(household: Household, fluents: Iterable[str], running: Iterable[str | None]) -> frozenset[str]:
+    """``fluents`` with the effects of the ``running`` ground actions applied (delete, then add, as in PDDL).
+
+    A running pick-up may still fail (then it has no effect); the monitor sees that and replans again.
+    """
+    from dataplan_env.symbolic.ground import grounding_of
+
+    grounding = grounding_of(household, ("robot", "human"))
+    state = set(fluents)
+    for name in running:
+        if name:
+            action = grounding.action(name)
+            state -= {grounding.facts[i] for i in action.delete}
+            state |= {grounding.facts[i] for i in action.add}
+    return frozenset(state)
