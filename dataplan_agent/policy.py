@@ -245,9 +245,7 @@ class DaTAPlanRobot:
         """The revision of the last plan computed (-1 before any)."""
         return self._revision
 
-    @property
-    def replans(self) -> int:
-        return self.record.n_replans
+    replans = property(lambda self: self.record.n_replans, doc="How many replans so far.")
 
     @property
     def tracker(self) -> PlanTracker | None:
@@ -269,8 +267,8 @@ class DaTAPlanRobot:
                                   description=self.description)
 
     def _anticipate(self, now: float, utterance: str | None, *, just_done: Sequence[str] = (),
-                    exclude: Sequence[str] = ()) -> tuple[str, ...]:
-        """Ask for ``k`` tasks (``k`` more than ``exclude``, whose tasks are then dropped)."""
+                    exclude: Sequence[str] = (), wanted: int | None = None) -> tuple[str, ...]:
+        """Ask for ``wanted`` (default ``k``) tasks, plus as many as ``exclude`` holds (dropped after)."""
         from dataplan_agent.anticipation import build_prompt
 
         context = self._base_context
@@ -279,10 +277,11 @@ class DaTAPlanRobot:
         if utterance is not None or just_done:
             context = replace(context, fluents=frozenset(self._view.fluents()),
                               just_done=tuple(just_done) or context.just_done)
-        k = self.k + min(len(exclude), 3 * self.k)
+        wanted = wanted or self.k
+        k = wanted + min(len(exclude), 3 * self.k)
         t0 = time.perf_counter()
         result = self.anticipator.anticipate(build_prompt(context, prompting=self.prompting, k=k), k)
-        tasks = tuple(t.instance for t in result.tasks if t.instance not in exclude)[: self.k] \
+        tasks = tuple(t.instance for t in result.tasks if t.instance not in exclude)[:wanted] \
             if result.usable else ()
         self._anticipations.append(AnticipationRecord(now, utterance, tasks, result.status.value,
                                                       round(time.perf_counter() - t0, 6)))
@@ -295,16 +294,21 @@ class DaTAPlanRobot:
 
         self._pending = None
         self._follower, self._human = None, None
-        if not self.tasks:  # nothing anticipated: nothing to plan for, and the old plan is void
-            self.plan = None
-            self._withdraw()
-            return
         t0 = time.perf_counter()
         planner = self._planner or plan_joint
         view = self._view
-        self.plan = planner(view.household, self.tasks, actors=self.actors, setting=view.setting,
-                            state=view.fluents() if state is None else state, alias=self.alias, time_limit_s=self.time_limit_s,
-                            objective=self.objective)
+        while self.tasks:  # a goal the house cannot pose (no free plate for a 4th dish) drops the last task
+            try:
+                self.plan = planner(view.household, self.tasks, actors=self.actors, setting=view.setting,
+                                    state=view.fluents() if state is None else state, alias=self.alias,
+                                    time_limit_s=self.time_limit_s, objective=self.objective)
+                break
+            except ValueError:
+                self.tasks = self.tasks[:-1]
+        if not self.tasks:  # nothing anticipated (or posable): nothing to plan for, the old plan is void
+            self.plan = None
+            self._withdraw()
+            return
         elapsed = time.perf_counter() - t0
         self._revision += 1
         self._plans.append(PlanRecord(now, reason, self._revision, self.tasks, self.plan.status.value,

@@ -119,3 +119,19 @@ def test_bad_policy_arguments() -> None:
         DaTAPlanRobot(anticipator, max_wait_s=-1)
     with pytest.raises(ValueError, match="max_reanticipations"):
         DaTAPlanRobot(anticipator, max_reanticipations=1.5)  # type: ignore[arg-type]
+
+
+def test_a_goal_the_house_cannot_pose_drops_tasks_instead_of_crashing() -> None:
+    def picky(household: Any, tasks: Any, **kwargs: Any) -> Any:
+        if len(tuple(tasks)) > 2:
+            raise ValueError("household-1 has no free plate for dish:omelette")
+        return plan_joint(household, tasks, **kwargs)
+
+    env = dataplan_env.make("household-v0", scenario="h1-evening")
+    robot = DaTAPlanRobot(make_anticipator(load_household("household-1"), "offline"), scenario="h1-evening",
+                          planner=picky)
+    env.reset(seed=0)
+    robot.reset(np.random.default_rng(0), env.unwrapped.view("robot"))
+    (initial,) = robot.record.plans
+    assert len(initial.tasks) == 2 and initial.tasks == robot.record.anticipated[:2]
+    assert initial.status == "solved"
