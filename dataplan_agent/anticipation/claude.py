@@ -15,6 +15,7 @@ from __future__ import annotations
 
 import json
 import logging
+import math
 import os
 import time
 import warnings
@@ -81,10 +82,10 @@ class ClaudeConfig:
             raise ValueError("ClaudeConfig.model must be a model id such as 'claude-sonnet-4-5'")
         if self.max_tokens < 1:
             raise ValueError(f"ClaudeConfig.max_tokens must be >= 1, got {self.max_tokens}")
-        if self.temperature is not None and not 0.0 <= self.temperature <= 1.0:
+        if self.temperature is not None and not 0.0 <= self.temperature <= 1.0:  # nan fails too
             raise ValueError(f"ClaudeConfig.temperature must be in [0, 1], got {self.temperature}")
-        if self.timeout_s <= 0:
-            raise ValueError(f"ClaudeConfig.timeout_s must be > 0 seconds, got {self.timeout_s}")
+        if not (isinstance(self.timeout_s, int | float) and math.isfinite(self.timeout_s) and self.timeout_s > 0):
+            raise ValueError(f"ClaudeConfig.timeout_s must be a finite number of seconds > 0, got {self.timeout_s}")
         if self.base_url is not None:
             _check_url(self.base_url)
         if self.max_retries < 0 or self.reasks < 0:

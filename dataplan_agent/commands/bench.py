@@ -13,7 +13,7 @@ from dataclasses import asdict
 from pathlib import Path
 from typing import Any
 
-from dataplan_agent.commands.common import DEFAULT_HOUSEHOLD, bench_subparsers, emit
+from dataplan_agent.commands.common import DEFAULT_HOUSEHOLD, bench_subparsers, emit, seed_arg
 
 
 def _finish(args: argparse.Namespace, summary: list[Any], text: str, t0: float) -> int:
@@ -98,7 +98,7 @@ def register(sub: Any) -> None:
     _common(p3, 5.0)
     p3.add_argument("--household", default=DEFAULT_HOUSEHOLD, help=f"default {DEFAULT_HOUSEHOLD}")
     p3.add_argument("--trials", type=int, default=5, help="goals per initial condition (default 5; paper 50)")
-    p3.add_argument("--seed", type=int, default=0)
+    p3.add_argument("--seed", type=seed_arg, default=0)
     p3.add_argument("--tasks-per-goal", type=int, default=2)
     p3.add_argument("--settings", nargs="+", choices=("HFAS", "AFHS"), default=["HFAS", "AFHS"])
     p3.add_argument("--robot-rooms", nargs="+", help="robot start rooms (default: all four)")
@@ -115,7 +115,7 @@ def register(sub: Any) -> None:
     p4.add_argument("--errors", type=int, nargs="+", default=[1, 2, 3], help="failed human pick-ups K")
     p4.add_argument("--goal", action="append",
                     help="an explicit goal, comma-separated task ids (repeatable; replaces the seeded draw)")
-    p4.add_argument("--seed", type=int, default=0)
+    p4.add_argument("--seed", type=seed_arg, default=0)
     p4.add_argument("--setting", choices=("HFAS", "AFHS"), default="HFAS")
     p4.add_argument("--max-time", type=float, default=3600.0, help="episode truncation [s] of adaptive runs")
     p4.set_defaults(func=cmd_bench_h4)

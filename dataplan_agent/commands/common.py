@@ -24,3 +24,14 @@ def bench_subparsers(sub: Any) -> Any:
         if isinstance(action, argparse._SubParsersAction):
             return action
     raise RuntimeError("the bench parser has no sub-commands")  # pragma: no cover - internal invariant
+
+
+def seed_arg(text: str) -> int:
+    """An argparse type: a seed, an integer >= 0."""
+    try:
+        value = int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"a seed is an integer >= 0, got '{text}'") from None
+    if value < 0:
+        raise argparse.ArgumentTypeError(f"a seed is an integer >= 0, got {value}")
+    return value

@@ -7,7 +7,7 @@ from __future__ import annotations
 import argparse
 from typing import Any
 
-from dataplan_agent.commands.common import DEFAULT_HOUSEHOLD, emit
+from dataplan_agent.commands.common import DEFAULT_HOUSEHOLD, emit, seed_arg
 
 
 def _interrupt(text: str) -> tuple[float, str, list[str]]:
@@ -134,7 +134,7 @@ def register(sub: Any) -> None:
                    help="a preference change at TIME seconds; TASKS (comma-separated ids) become the human's "
                         "(default: the matching scenario's, else the offline model's reading of the utterance)")
     s.add_argument("--setting", choices=("HFAS", "AFHS"), default="HFAS")
-    s.add_argument("--seed", type=int, default=0)
+    s.add_argument("--seed", type=seed_arg, default=0)
     s.add_argument("--json", action="store_true")
     s.set_defaults(func=cmd_simulate)
 
@@ -145,5 +145,5 @@ def register(sub: Any) -> None:
     d.add_argument("--objective", choices=("cost", "makespan"), default="makespan")
     d.add_argument("--policy", choices=("dataplan", "open-loop"), default="dataplan",
                    help="dataplan: monitor, replan and re-anticipate; open-loop: plan once, execute")
-    d.add_argument("--seed", type=int, default=0)
+    d.add_argument("--seed", type=seed_arg, default=0)
     d.set_defaults(func=cmd_demo)

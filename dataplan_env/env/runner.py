@@ -87,6 +87,8 @@ def run_episode(env: Any, policies: Mapping[str, Any] | None = None, seed: int |
     """
     from dataplan_env.humans.idle import IdleHuman
 
+    if seed is not None and (isinstance(seed, bool) or not isinstance(seed, int | np.integer) or seed < 0):
+        raise ValueError(f"seed must be an integer >= 0 or None, got {seed!r}")
     raw = env.unwrapped
     chosen = dict(policies or {})
     chosen.setdefault("human", raw.human_model)

@@ -58,8 +58,13 @@ _KEYS = {
 
 def load_household(name_or_path: str | Path) -> Household:
     """Load and validate a household by name (``"household-1"``) or by path to a TOML file."""
+    if not isinstance(name_or_path, str | Path):
+        raise HouseholdError(f"a household is a name or the path of a .toml file, got {type(name_or_path).__name__}")
     path = Path(name_or_path)
     if path.suffix != ".toml":
+        if path.exists() and str(name_or_path) not in paths.household_names():
+            raise HouseholdError(f"household path {path} is not a .toml file; give a household file "
+                                 f"(<name>.toml) or one of: {', '.join(paths.household_names())}")
         if str(name_or_path) not in paths.household_names():
             raise HouseholdError(
                 f"unknown household '{name_or_path}'.{did_you_mean(str(name_or_path), paths.household_names())}"
