@@ -189,3 +189,40 @@ def test_the_cli_never_shows_a_traceback(capsys: pytest.CaptureFixture[str], com
     err = capsys.readouterr().err
     assert "Traceback" not in err and "internal error" not in err, (argv, err)
     assert code in (0, 1, 2), (argv, code, err)
+
+
+SAME_KEY = {path: [q for q in PATHS if q[-1] == path[-1] and q != path] for path in PATHS}
+SWAPPABLE = [p for p in PATHS if SAME_KEY[p]]
+
+
+def _get(doc: Any, path: tuple[Any, ...]) -> Any:
+    for key in path:
+        doc = doc[key]
+    return doc
+
+
+@settings(max_examples=25, deadline=30_000, suppress_health_check=[HealthCheck.function_scoped_fixture])
+@given(st.data())
+def test_plausible_edits_of_a_household_file_never_crash_the_cli(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str], data: st.DataObject
+) -> None:
+    """A value swapped for another entry's value of the same field (an object moved to another place,
+    a scenario's task list from another scenario): loaded or rejected, and `dataplan tasks` works."""
+    from toml_text import dumps
+
+    from dataplan_agent.cli import main
+
+    doc = copy.deepcopy(BASE)
+    for _ in range(data.draw(st.integers(1, 2), label="edits")):
+        path = data.draw(st.sampled_from(SWAPPABLE), label="path")
+        source = data.draw(st.sampled_from(SAME_KEY[path]), label="from")
+        try:
+            _get(doc, path[:-1])[path[-1]] = copy.deepcopy(_get(BASE, source))
+        except (KeyError, IndexError, TypeError):
+            continue
+    house = tmp_path / "edited.toml"
+    house.write_text(dumps(doc), encoding="utf-8")
+    code = main(["tasks", "--household", str(house), "--json"])
+    err = capsys.readouterr().err
+    assert "Traceback" not in err and "internal error" not in err, err
+    assert code == 0 or (code == 2 and err.count("\n") == 1 and err.startswith("dataplan: error: ")), (code, err)
