@@ -74,11 +74,11 @@ def report(exc: BaseException) -> int:
     if isinstance(exc, KeyboardInterrupt):
         print("dataplan: interrupted", file=sys.stderr)
         return 130
-    if isinstance(exc, HouseholdError | ValueError | KeyError | OSError):
+    if isinstance(exc, HouseholdError | ValueError | KeyError | OSError | NotImplementedError):
         message = exc.args[0] if isinstance(exc, KeyError) and exc.args else exc
         print(f"dataplan: error: {one_line(message)}", file=sys.stderr)
         return 2
-    if isinstance(exc, RuntimeError):  # a missing tool (Fast Downward not installed), with its install hint
+    if isinstance(exc, RuntimeError) and not isinstance(exc, RecursionError):  # a missing tool (Fast Downward not installed), with its install hint
         print(f"dataplan: error: {one_line(exc)}", file=sys.stderr)
         return 3
     print(f"dataplan: internal error: {type(exc).__name__}: {one_line(exc)} (run again with --debug for the "
