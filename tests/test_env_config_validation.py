@@ -117,3 +117,11 @@ def test_an_episode_is_a_success_exactly_when_it_has_a_makespan() -> None:
         EpisodeRecord(success=True, makespan=None, sum_cost=0.0, both_busy_s=0.0, human_pickups=0,
                       pickup_failures=0, events=(), timeline=(), time=0.0, cycles=0, tasks=(),
                       completed_tasks=(), episode_return=0.0)
+
+
+@pytest.mark.parametrize("options", [{"wait_s": 1e-9}, {"max_time": 1e300}, {"max_time": 2e6, "wait_s": 1.0}])
+def test_a_horizon_of_too_many_clock_ticks_is_rejected(options: dict[str, Any]) -> None:
+    # a waiting episode would take forever (and a huge clock stops advancing in floating point)
+    with pytest.raises(ValueError, match="clock ticks"):
+        EnvConfig(**options)
+    assert EnvConfig(max_time=1e6, wait_s=1.0).max_time == 1e6

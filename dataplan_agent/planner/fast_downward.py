@@ -157,8 +157,8 @@ def _cache_key(*parts: str) -> str:
 def _check_args(alias: str, time_limit_s: float) -> None:
     if alias not in ALIASES:
         raise ValueError(f"unknown alias {alias!r}; use one of {sorted(ALIASES)}")
-    if not (isinstance(time_limit_s, (int, float)) and math.isfinite(time_limit_s) and time_limit_s > 0):
-        raise ValueError(f"time_limit_s must be a positive number of seconds, got {time_limit_s!r}")
+    if not (isinstance(time_limit_s, (int, float)) and math.isfinite(time_limit_s) and 0 < time_limit_s <= 86_400):
+        raise ValueError(f"time_limit_s must be a positive number of seconds up to 86400 (a day), got {time_limit_s!r}")
 
 
 class FastDownward:

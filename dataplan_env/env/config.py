@@ -18,6 +18,8 @@ DEFAULT_TASKS = ("prepare_food/breakfast/boiled_eggs", "serve_drink/juice")
 ILLEGAL_ACTION_MODES = ("raise", "wait")
 SIMS = ("symbolic", "mujoco")
 AGENTS = ("robot", "human")
+MAX_TICKS = 1_000_000
+"""The most ``wait_s`` clock ticks an episode may have (``max_time / wait_s``): bounds a waiting episode."""
 
 
 class OptionError(ValueError, TypeError):
@@ -94,6 +96,9 @@ class EnvConfig:
             raise OptionError(f"unknown sim '{self.sim}'.{did_you_mean(self.sim, SIMS)}")
         object.__setattr__(self, "max_time", _positive(self.max_time, "max_time"))
         object.__setattr__(self, "wait_s", _positive(self.wait_s, "wait_s"))
+        if self.max_time / self.wait_s > MAX_TICKS:  # else waiting out the horizon takes forever
+            raise OptionError(f"max_time / wait_s = {self.max_time / self.wait_s:.3g} clock ticks, more than "
+                              f"{MAX_TICKS:.0e}; raise wait_s or lower max_time")
         if self.max_cycles is not None:
             object.__setattr__(self, "max_cycles", _integer(self.max_cycles, "max_cycles", 1, "or None"))
         object.__setattr__(self, "pickup_failures", _integer(self.pickup_failures, "pickup_failures", 0))
