@@ -360,33 +360,41 @@ class DaTAPlanRobot:
         self._check_anticipation(info, now)
 
     def _check_anticipation(self, info: dict[str, Any], now: float) -> None:
-        """Re-anticipate when the completed goal tasks show that the anticipated tasks were wrong."""
+        """Act on evidence that the anticipated tasks were wrong (see :mod:`dataplan_agent.evidence`).
+
+        A missed task is dropped and its variant tried; only a surprise or an incomplete plan (idle with
+        the plan done for a second cycle: the env neither ended nor jumped to a preference change, so
+        some of the human's tasks are still to do) asks the anticipator again.
+        """
         completed = frozenset(info["completed_tasks"])
         self._surprises |= set(evidence.surprises(completed, self._completed or completed, self.tasks))
         self._completed = completed
-        missed = evidence.misses(self.plan, info["facts"], completed)
+        missed = [t for t in evidence.misses(self.plan, info["facts"], completed) if t not in self._excluded]
         current = info["current_actions"]
         idle = current["robot"] is None and current.get("human") is None and self._follower is not None \
             and self._follower.tracker is not None and self._follower.tracker.finished
-        # idle with the plan done for a second cycle: the env neither ended nor jumped to a preference
-        # change, so some of the human's tasks are still to do (the anticipation was incomplete)
         self._idle_cycles = self._idle_cycles + 1 if idle and (self._human is None or self._human.finished) else 0
-        incomplete = list(self.tasks) if self._idle_cycles >= 2 else []
-        if not (self._surprises or missed or incomplete) or self._pending in ("utterance", "wrong_anticipation") \
-                or self._reanticipations >= self.max_reanticipations:
+        if self._pending in ("utterance", "wrong_anticipation"):
             return
-        missed = tuple(dict.fromkeys((*missed, *incomplete)))
-        surprised, self._surprises = sorted(self._surprises), set()
-        self._reanticipations += 1
-        self._excluded |= completed | set(missed)
-        answer = self._anticipate(now, self._utterance, just_done=surprised or sorted(completed),
-                                  exclude=sorted(self._excluded))
-        fresh = [t for t in missed if t not in self._variants]  # no variants of variants
-        variants = evidence.alternatives(self._view.household, fresh, self._excluded)
+        self._excluded |= set(missed)
+        variants = evidence.alternatives(self._view.household, [t for t in missed if t not in self._variants],
+                                         self._excluded)  # no variants of variants
         self._variants |= set(variants)
-        unfinished = [t for t in self.tasks if t not in self._excluded]  # not shown wrong yet: keep them
-        self.tasks = tuple(dict.fromkeys((*variants, *unfinished, *answer)))[: self.k]
-        self._want_replan("wrong_anticipation", now, replace_reason=True)
+        kept = [t for t in self.tasks if t not in self._excluded]
+        if (self._surprises or self._idle_cycles >= 2) and self._reanticipations < self.max_reanticipations:
+            self._reanticipations += 1
+            self._excluded |= completed
+            surprised, self._surprises = sorted(self._surprises), set()
+            answer = self._anticipate(now, self._utterance, just_done=surprised or sorted(completed),
+                                      exclude=sorted(self._excluded))
+            kept = [t for t in kept if t not in self._excluded]
+            right = sum(t in completed for t in self.tasks)  # ask for as many as the human seems to miss
+            self.tasks = tuple(dict.fromkeys((*variants, *kept, *answer[: max(2, self.k - right)])))[: self.k]
+            self._want_replan("wrong_anticipation", now, replace_reason=True)
+        elif missed:  # drop what was shown wrong; a variant to try means a new plan
+            self.tasks = tuple(dict.fromkeys((*variants, *kept)))[: self.k]
+            if variants:
+                self._want_replan("wrong_anticipation", now, replace_reason=True)
 
     def _want_replan(self, reason: str, now: float, replace_reason: bool = False) -> None:
         if self._pending is None:

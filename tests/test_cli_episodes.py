@@ -78,7 +78,8 @@ def test_demo_preference_change_needs_the_closed_loop(capsys, policy: str, succe
     assert code == 0  # the first plan was solved
     assert "utterance  Guests are coming over tonight." in out
     assert ("re-anticipated at 1200.0 s" in out) is success
-    assert ("replans: 1 (utterance at 1200.0 s)" in out) is success
+    # the closed loop may also correct a wrong evening anticipation before the utterance
+    assert ("utterance at 1200.0 s)" in out) is success
     assert f"success {success}" in out
 
 
