@@ -20,7 +20,7 @@ from typing import Any
 
 from dataplan_env.household import Household
 
-__all__ = ["alternatives", "misses", "state_after", "surprises"]
+__all__ = ["alternatives", "misses", "plan_done", "state_after", "surprises"]
 
 
 def surprises(completed: Iterable[str], before: Iterable[str], anticipated: Iterable[str]) -> tuple[str, ...]:
@@ -35,6 +35,12 @@ def misses(plan: Any, facts: Iterable[str], completed: Iterable[str]) -> tuple[s
     true, done = set(facts), set(completed)
     return tuple(task for task, literals in plan.goal.per_task
                  if task not in done and literals and all(lit in true for lit in literals))
+
+
+def plan_done(current: dict[str, str | None], robot: Any, human: Any) -> bool:
+    """Nothing runs and both actors' parts of the plan (``PlanTracker``s; ``human`` may be ``None``) ended."""
+    return (current.get("robot") is None and current.get("human") is None and robot is not None
+            and robot.finished and (human is None or human.finished))
 
 
 def alternatives(household: Household, missed: Sequence[str], excluded: Iterable[str]) -> tuple[str, ...]:

@@ -31,13 +31,11 @@
    the current state's facts and the time of day advanced by the episode's clock; the new tasks replace
    the anticipated ones and the robot replans for them at the next both-idle cycle.
 
-4. **Wrong anticipation** (``adapt=True``).  The robot's info lists the goal tasks completed so far.
-   When the human completes a task the robot did not anticipate, or one of the robot's tasks is achieved
-   (its goal literals hold) without counting as the human's, the anticipation was wrong
-   (:mod:`dataplan_agent.evidence`): it re-anticipates from the current state (the completed tasks as
-   ``just_done``), skips the tasks already done or shown wrong in this phase, tries the other variant of
-   a missed task first (vacuum instead of mop), and replans (reason ``wrong_anticipation``); at most
-   ``max_reanticipations`` times between two utterances.
+4. **Wrong anticipation** (``adapt=True``; :mod:`dataplan_agent.evidence`).  A task of the robot's that is
+   achieved without counting among the completed goal tasks is dropped and its variant tried (vacuum
+   instead of mop); a completed task it did not anticipate, or an idle, finished plan while the episode
+   goes on, makes it re-anticipate (the completed tasks as ``just_done``, skipping those done or shown
+   wrong) and replan (reason ``wrong_anticipation``), at most ``max_reanticipations`` times per utterance.
 
 5. ``adapt=False`` is the paper's non-adaptive baseline: steps 2 and 3 are off, so the robot keeps
    executing its original plan (open loop, like :class:`~dataplan_agent.open_loop.OpenLoopRobot` with
@@ -360,20 +358,14 @@ class DaTAPlanRobot:
         self._check_anticipation(info, now)
 
     def _check_anticipation(self, info: dict[str, Any], now: float) -> None:
-        """Act on evidence that the anticipated tasks were wrong (see :mod:`dataplan_agent.evidence`).
-
-        A missed task is dropped and its variant tried; only a surprise or an incomplete plan (idle with
-        the plan done for a second cycle: the env neither ended nor jumped to a preference change, so
-        some of the human's tasks are still to do) asks the anticipator again.
-        """
+        """Act on evidence of a wrong anticipation.  Idle with the plan done for a second cycle: the env
+        neither ended nor jumped to a preference change, so some of the human's tasks are still to do."""
         completed = frozenset(info["completed_tasks"])
         self._surprises |= set(evidence.surprises(completed, self._completed or completed, self.tasks))
         self._completed = completed
         missed = [t for t in evidence.misses(self.plan, info["facts"], completed) if t not in self._excluded]
-        current = info["current_actions"]
-        idle = current["robot"] is None and current.get("human") is None and self._follower is not None \
-            and self._follower.tracker is not None and self._follower.tracker.finished
-        self._idle_cycles = self._idle_cycles + 1 if idle and (self._human is None or self._human.finished) else 0
+        idle = evidence.plan_done(info["current_actions"], self.tracker, self._human)
+        self._idle_cycles = self._idle_cycles + 1 if idle else 0
         if self._pending in ("utterance", "wrong_anticipation"):
             return
         self._excluded |= set(missed)
