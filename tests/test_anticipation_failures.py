@@ -175,3 +175,17 @@ def test_bad_recording_line_in_the_middle_names_file_and_line(tmp_path: Path) ->
     with pytest.raises(ValueError, match=r":1: bad recording") as info:
         store.load(path.stem)
     assert str(path) in str(info.value)
+
+
+@pytest.mark.parametrize("content", [b"\xff\xfe{}", b"[" * 100_000])
+def test_bench_h1_ground_truth_that_cannot_be_read_names_the_file(
+    capsys: pytest.CaptureFixture[str], tmp_path: Path, content: bytes
+) -> None:
+    (tmp_path / "resp" / "h1-evening").mkdir(parents=True)
+    (tmp_path / "resp" / "h1-evening" / "0.txt").write_text('{"tasks": ["wash the dishes"]}', encoding="utf-8")
+    truth = tmp_path / "truth.json"
+    truth.write_bytes(content)
+    code = main(["bench", "h1", "--responses", str(tmp_path / "resp"), "--ground-truth", str(truth),
+                 "--out", str(tmp_path / "out")])
+    err = capsys.readouterr().err
+    assert code == 2 and err.count("\n") == 1 and str(truth) in err

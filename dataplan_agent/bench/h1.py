@@ -27,7 +27,14 @@ from dataclasses import asdict, dataclass, field, fields
 from pathlib import Path
 from typing import Any
 
-from dataplan_agent.anticipation.base import DEFAULT_MODEL, Prompt, TaskRef, Timings, check_k
+from dataplan_agent.anticipation.base import (
+    DEFAULT_MODEL,
+    Prompt,
+    TaskRef,
+    Timings,
+    bounded_response,
+    check_k,
+)
 from dataplan_agent.anticipation.catalogue import resolver_for
 from dataplan_agent.anticipation.factory import LLM_CHOICES, make_anticipator
 from dataplan_agent.anticipation.normalize import assess, conclude
@@ -391,6 +398,9 @@ def _load_ground_truth(path: Path) -> dict[str, dict[str, list[str]]]:
         raise ValueError(
             f"{path}: not valid JSON ({exc}); expected {{scenario: {{respondent: [tasks]}}}}"
         ) from exc
+    except (UnicodeDecodeError, RecursionError) as exc:
+        what = f"not UTF-8 text (byte {exc.start})" if isinstance(exc, UnicodeDecodeError) else "nested too deeply"
+        raise ValueError(f"{path}: {what}; expected a JSON object {{scenario: {{respondent: [tasks]}}}}") from None
     if not isinstance(data, dict):
         raise ValueError(  # noqa: TRY004 - bad file content is bad input (exit code 2), not a type error
             f"{path}: expected a JSON object {{scenario: {{respondent: [task strings]}}}}"
@@ -474,7 +484,7 @@ def score_responses(
                         refs.append(ref)
                 truth[scenario].append(refs)
         for repetition, path in files.get(scenario, ()):
-            text = path.read_text(encoding="utf-8", errors="replace")
+            text = bounded_response(path.read_text(encoding="utf-8", errors="replace"))
             assessment = assess(text, answer_resolve, k)
             result = conclude(
                 Prompt("", "", scenario),
