@@ -52,11 +52,14 @@ def _type_name(kind: type | tuple[type, ...]) -> str:
     names = {"str": "a string", "dict": "a table", "list": "a list", "int": "an integer", "float": "a number",
              "bool": "true or false"}
     kinds = kind if isinstance(kind, tuple) else (kind,)
+    if set(kinds) == {int, float}:
+        return "a number"
     return " or ".join(names.get(k.__name__, k.__name__) for k in kinds)
 
 
 def _short(value: Any) -> str:
-    text = repr(value)
+    """The value as the file wrote it (TOML spelling of booleans), cut to 60 characters."""
+    text = ("true" if value else "false") if isinstance(value, bool) else repr(value)
     return text if len(text) <= 60 else text[:57] + "..."
 
 
