@@ -96,6 +96,7 @@ def test_urls_with_credentials_are_redacted_everywhere() -> None:
     url = f"https://user:{URL_PASSWORD}@proxy.example/v1?api_key={SECRET}x&mode=1"
     assert URL_PASSWORD not in redact_url(url) and f"{SECRET}x" not in redact_url(url)
     assert redact_url(url) == "https://***@proxy.example/v1?api_key=***&mode=1"
+    assert redact_url("https://user:p@ss@proxy.example/") == "https://***@proxy.example/"  # '@' in a password
     assert URL_PASSWORD not in redact_secrets(f"could not connect to {url}: refused")
     config = ClaudeConfig(base_url=f"https://user:{URL_PASSWORD}@proxy.example")
     assert URL_PASSWORD not in repr(config)

@@ -196,7 +196,7 @@ the limit. A 4-task JSON answer is under 200 characters; the cut keeps a runaway
 endpoint's 8 MB answer out of results, CSV files and recordings, identically live and on replay.
 """
 
-_URL_USERINFO = re.compile(r"(?i)\b([a-z][a-z0-9+.-]*://)[^/\s@'\"]+@")
+_URL_USERINFO = re.compile(r"(?i)\b([a-z][a-z0-9+.-]*://)[^/\s'\"]*@")
 _URL_SECRET_QUERY = re.compile(r"(?i)([?&](?:api[_-]?key|key|token|access[_-]?token|secret|password|sig)=)[^&\s'\"]+")
 
 
