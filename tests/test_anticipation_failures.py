@@ -190,3 +190,19 @@ def test_bench_h1_ground_truth_that_cannot_be_read_names_the_file(
                  "--out", str(tmp_path / "out")])
     err = capsys.readouterr().err
     assert code == 2 and err.count("\n") == 1 and str(truth) in err
+
+
+def test_an_unwritable_recordings_directory_keeps_the_answer_and_warns_once(tmp_path: Path) -> None:
+    (tmp_path / "rec").write_text("a file, not a directory", encoding="utf-8")
+    household, prompt = prompt_for()
+    config = ClaudeConfig(model="claude-test", timeout_s=5.0, max_retries=0)
+    reply = Reply('{"tasks": ["wash the dishes", "prepare medicines", "charge devices", "serve the food"]}')
+    with fake_anthropic(reply) as server:
+        anticipator = make_anticipator(household, "claude", recordings_dir=tmp_path / "rec",
+                                       config=ClaudeConfig(**{**config.__dict__, "base_url": server.base_url}))
+        with warnings.catch_warnings(record=True) as caught:
+            warnings.simplefilter("always")
+            result = anticipator.anticipate(prompt, 4)
+    assert result.status is AnticipationStatus.OK and not result.fallback
+    (warning,) = caught
+    assert "was not recorded" in str(warning.message) and str(tmp_path / "rec") in str(warning.message)

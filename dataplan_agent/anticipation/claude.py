@@ -185,7 +185,10 @@ class ClaudeAnticipator:
             corrective = CORRECTIVE_TEMPLATE.format(problem=assessment.problem(), k=k)
             messages = _with_corrective_turn(messages, text, corrective)
         if self.recorder is not None and error is None and assessments:
-            self.recorder.record(Recording.of(prompt, model, k, [a.text for a in assessments], per_attempt))
+            try:
+                self.recorder.record(Recording.of(prompt, model, k, [a.text for a in assessments], per_attempt))
+            except ValueError as exc:  # the answer is still good; only the replay copy is lost
+                warnings.warn(f"the Claude answer was not recorded: {redact_secrets(str(exc))}", stacklevel=2)
         timings = Timings(total_s=time.perf_counter() - start, per_attempt_s=tuple(per_attempt))
         return conclude(
             prompt, model, k, assessments, error=error, timings=timings, attempts=len(per_attempt)

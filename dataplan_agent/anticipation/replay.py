@@ -152,12 +152,16 @@ class RecordingStore:
         is cut off first (with a warning), so the new line never glues onto it.
         """
         path = self.path_for(recording.key)
-        self.root.mkdir(parents=True, exist_ok=True)
-        _drop_torn_tail(path)
-        index = self.count(recording.key)
-        with path.open("a", encoding="utf-8") as handle:
-            handle.write(recording.to_json() + "\n")
-            handle.flush()
+        try:
+            self.root.mkdir(parents=True, exist_ok=True)
+            _drop_torn_tail(path)
+            index = self.count(recording.key)
+            with path.open("a", encoding="utf-8") as handle:
+                handle.write(recording.to_json() + "\n")
+                handle.flush()
+        except OSError as exc:
+            raise ValueError(f"recordings directory {self.root} cannot be written ({exc.strerror or exc}); "
+                             "choose another one with --recordings DIR or $DATAPLAN_RECORDINGS") from None
         return index
 
     def load(self, key: str) -> tuple[Recording, ...]:
