@@ -96,6 +96,7 @@ def test_urls_with_credentials_are_redacted_everywhere() -> None:
     url = f"https://user:{URL_PASSWORD}@proxy.example/v1?api_key={SECRET}x&mode=1"
     assert URL_PASSWORD not in redact_url(url) and f"{SECRET}x" not in redact_url(url)
     assert redact_url(url) == "https://***@proxy.example/v1?api_key=***&mode=1"
+    assert redact_url("https://user:p@ss@proxy.example/") == "https://***@proxy.example/"  # '@' in a password
     assert URL_PASSWORD not in redact_secrets(f"could not connect to {url}: refused")
     config = ClaudeConfig(base_url=f"https://user:{URL_PASSWORD}@proxy.example")
     assert URL_PASSWORD not in repr(config)
@@ -175,3 +176,33 @@ def test_bad_recording_line_in_the_middle_names_file_and_line(tmp_path: Path) ->
     with pytest.raises(ValueError, match=r":1: bad recording") as info:
         store.load(path.stem)
     assert str(path) in str(info.value)
+
+
+@pytest.mark.parametrize("content", [b"\xff\xfe{}", b"[" * 100_000])
+def test_bench_h1_ground_truth_that_cannot_be_read_names_the_file(
+    capsys: pytest.CaptureFixture[str], tmp_path: Path, content: bytes
+) -> None:
+    (tmp_path / "resp" / "h1-evening").mkdir(parents=True)
+    (tmp_path / "resp" / "h1-evening" / "0.txt").write_text('{"tasks": ["wash the dishes"]}', encoding="utf-8")
+    truth = tmp_path / "truth.json"
+    truth.write_bytes(content)
+    code = main(["bench", "h1", "--responses", str(tmp_path / "resp"), "--ground-truth", str(truth),
+                 "--out", str(tmp_path / "out")])
+    err = capsys.readouterr().err
+    assert code == 2 and err.count("\n") == 1 and str(truth) in err
+
+
+def test_an_unwritable_recordings_directory_keeps_the_answer_and_warns_once(tmp_path: Path) -> None:
+    (tmp_path / "rec").write_text("a file, not a directory", encoding="utf-8")
+    household, prompt = prompt_for()
+    config = ClaudeConfig(model="claude-test", timeout_s=5.0, max_retries=0)
+    reply = Reply('{"tasks": ["wash the dishes", "prepare medicines", "charge devices", "serve the food"]}')
+    with fake_anthropic(reply) as server:
+        anticipator = make_anticipator(household, "claude", recordings_dir=tmp_path / "rec",
+                                       config=ClaudeConfig(**{**config.__dict__, "base_url": server.base_url}))
+        with warnings.catch_warnings(record=True) as caught:
+            warnings.simplefilter("always")
+            result = anticipator.anticipate(prompt, 4)
+    assert result.status is AnticipationStatus.OK and not result.fallback
+    (warning,) = caught
+    assert "was not recorded" in str(warning.message) and str(tmp_path / "rec") in str(warning.message)
