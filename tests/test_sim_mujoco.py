@@ -231,3 +231,10 @@ def test_hybrid_mode_lets_a_raised_item_fall_and_settle_on_its_surface() -> None
     env2, facts0, record = joint_plan_episode("household-1", "HFAS", ["serve_drink/juice"])
     result = replay(executor_for(env2, mode="hybrid"), env2.unwrapped.episode.compiled, record.timeline, facts0, {})
     assert result.mismatches == () and result.stats["pose_check_failures"] == 0
+
+
+def test_hybrid_mode_acts_out_a_household_2_episode_with_a_tall_vase() -> None:
+    env, facts0, record = joint_plan_episode("household-2", "HFAS", ["decorate", "dust_electronics",
+                                                                     "serve_drink/tea"])
+    result = replay(executor_for(env, mode="hybrid"), env.unwrapped.episode.compiled, record.timeline, facts0, {})
+    assert result.mismatches == () and result.stats["pose_check_failures"] == 0

@@ -268,6 +268,10 @@ class MujocoExecutor:
                 self.placements.put_on(item, where, int(act.extra.get("slot", self.placements.free_slot(where))))
             if not self.hybrid:  # kinematic: onto its slot; hybrid: let go where the hand is, physics settles it
                 self._write_item(item)
+            else:  # set down upright (the human's hand orientation is free), at rest
+                a, v = self.scene.item_qadr[item], self.scene.item_dadr[item]
+                self.data.qpos[a + 3:a + 7] = (1.0, 0.0, 0.0, 0.0)
+                self.data.qvel[v:v + 6] = 0.0
         elif act.kind == "drop":
             self.placements.put_on(item, act.place)
             self._write_item(item)
