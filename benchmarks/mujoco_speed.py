@@ -10,6 +10,7 @@ Figures (medians over ``--repeats``):
   scenario, the DaTAPlan robot, a plan-following human) is run once symbolically; its timeline is then
   replayed into a MuJoCo executor (every action acted out, every end checked physically) and the
   speed is episode time / wall time ("x real time"), unrendered.
+  The whole episode through the env (policy and Fast Downward included) is timed for both sims too.
 - ``render``: frames per second at 480 x 640 for both cameras (shadows and reflections off).
 """
 
@@ -33,7 +34,7 @@ def _fresh_make(sim: str) -> float:
     return float(out.stdout.strip().splitlines()[-1])
 
 
-def demo_episode() -> tuple[object, tuple[str, ...], object]:
+def demo_episode(sim: str = "symbolic") -> tuple[object, tuple[str, ...], object]:
     import dataplan_env
     from dataplan_agent.anticipation import make_anticipator
     from dataplan_agent.policy import DaTAPlanRobot
@@ -42,8 +43,8 @@ def demo_episode() -> tuple[object, tuple[str, ...], object]:
 
     env = dataplan_env.make("household-v0")
     household = env.unwrapped.episode.compiled.household
-    scenario = next(s["id"] for s in household.scenarios if s["kind"] == "anticipation")
-    env = dataplan_env.make("household-v0", scenario=scenario)
+    scenario = household.scenarios_of("anticipation")[0].id  # as `dataplan demo` chooses
+    env = dataplan_env.make("household-v0", scenario=scenario, sim=sim)
     env.reset(seed=0)
     facts0 = env.unwrapped.episode.fluents()
     robot = DaTAPlanRobot(make_anticipator(household, "offline"), k=4, scenario=scenario, objective="makespan")
@@ -73,7 +74,14 @@ def main() -> None:
         warm.append(time.perf_counter() - t0)
     print(f"make, warm process: mujoco {statistics.median(warm):.2f} s")
 
-    env, facts0, record = demo_episode()
+    whole = {}
+    demo_episode("symbolic")  # warm-up: imports, grounding, the first planner call
+    for sim in ("symbolic", "mujoco"):
+        t0 = time.perf_counter()
+        env, facts0, record = demo_episode(sim)
+        whole[sim] = time.perf_counter() - t0
+    print(f"whole demo episode through the env (DaTAPlan robot, planning included): symbolic {whole['symbolic']:.2f} s, "
+          f"mujoco kinematic {whole['mujoco']:.2f} s")
     compiled = env.unwrapped.episode.compiled
     horizon = max(e.end for e in record.timeline)
     print(f"demo episode: {len(record.timeline)} actions, {horizon:.1f} s of episode time, "

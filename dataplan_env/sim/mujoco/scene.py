@@ -163,6 +163,8 @@ def _add_walls(world: Any, mj: Any, plan: geometry.FloorPlan) -> None:
 def _add_env(spec: Any, mj: Any, household: Household, width: int, height: int) -> None:
     spec.visual.quality.offsamples = 0
     spec.visual.quality.shadowsize = 1024
+    spec.visual.quality.numslices = 12  # coarser capsules/cylinders: about 1.5x the frame rate on a CPU renderer
+    spec.visual.quality.numstacks = 6
     spec.visual.global_.offwidth = max(640, width)
     spec.visual.global_.offheight = max(480, height)
     spec.visual.headlight.active = 0  # one light only: a CPU rasteriser pays per light and pixel
