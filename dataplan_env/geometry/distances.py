@@ -238,12 +238,27 @@ def _table(plan: FloorPlan, names: list[str], pts: dict[str, Point], radius: flo
            what: str = "point") -> tuple[list[list[float]], list[list[list[float]]]]:
     key = cache_key(plan, pts, radius, seed, time_limit_s, restarts)
     path = cache_file(FsPath(cache_dir) if cache_dir is not None else default_cache_dir(), key)
+    memo = (str(path), _mtime(path))
+    if use_cache and memo in _READ:  # the same file read before in this process, unchanged since
+        return _READ[memo]
     loaded = _load(path, key, names) if use_cache else None
     if loaded is None:
         loaded = _compute(plan, names, pts, radius, int(seed), time_limit_s, restarts, what)
         if use_cache:
             _store(path, key, names, *loaded, {"radius": radius, "seed": int(seed)})
+    if use_cache:
+        _READ[(str(path), _mtime(path))] = loaded
     return loaded
+
+
+_READ: dict[tuple[str, int], tuple[list[list[float]], list[list[list[float]]]]] = {}
+
+
+def _mtime(path: FsPath) -> int:
+    try:
+        return path.stat().st_mtime_ns
+    except OSError:
+        return -1
 
 
 def _checked(plan: FloorPlan, points: Mapping[str, Point], radius: float, what: str

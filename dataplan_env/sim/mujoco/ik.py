@@ -44,40 +44,49 @@ class ArmIK:
     """IK for one actor.  ``actor`` is "robot" or "human"."""
 
     def __init__(self, actor: str) -> None:
-        import mink
-
         self.actor = actor
-        self._mink = mink
         if actor == "robot":
             model, _ = models.robot_only()
             site = models.ROBOT_PREFIX + models.ROBOT_GRIP_SITE
             moving: tuple[str, ...] = ("torso_lift", "shoulder", "upperarm", "elbow", "forearm", "wrist")
-            orientation_cost = 0.5
+            self._orientation_cost = 0.5
         else:
             model, _ = models.human_only()
             site = models.HUMAN_PREFIX + models.HUMAN_HAND_SITE
-            moving = ("cmu_rclavicle", "cmu_rhumerus", "cmu_rradius", "cmu_rwrist", "cmu_rhand", "cmu_lowerback", "cmu_upperback", "cmu_thorax")
-            orientation_cost = 0.0
+            moving = ("cmu_rclavicle", "cmu_rhumerus", "cmu_rradius", "cmu_rwrist", "cmu_rhand", "cmu_lowerback",
+                      "cmu_upperback", "cmu_thorax")
+            self._orientation_cost = 0.0
         self.model = model
         self.site = site
         self.site_id = model.site(site).id
         self.joint_names = tuple(model.joint(j).name for j in range(model.njnt))
         self.rest = self._rest_pose()
         free = [model.jnt_dofadr[j] for j in range(model.njnt) if any(k in self.joint_names[j] for k in moving)]
-        frozen = [d for d in range(model.nv) if d not in set(free)]
+        self._frozen = [d for d in range(model.nv) if d not in set(free)]
+        self._cache: dict[tuple[int, ...], Reach] = {}
+        self._carry: np.ndarray | None = None
+        self._mink: Any = None
+
+    def _setup(self) -> None:
+        """The mink tasks, built on the first solve (importing mink and qpsolvers takes ~0.7 s)."""
+        import mink
+
+        model = self.model
+        self._mink = mink
         self.cfg = mink.Configuration(model, self.rest.copy())
-        self.task = mink.FrameTask(site, "site", position_cost=1.0, orientation_cost=orientation_cost,
+        self.task = mink.FrameTask(self.site, "site", position_cost=1.0, orientation_cost=self._orientation_cost,
                                    lm_damping=1e-2)
         self.posture = mink.PostureTask(model, cost=1e-2)
         self.posture.set_target(self.rest)
         self.limits = [mink.ConfigurationLimit(model)]
-        self.constraints = [mink.DofFreezingTask(model, dof_indices=frozen)]
-        self._cache: dict[tuple[int, ...], Reach] = {}
-        self._lo = model.jnt_range[:, 0].copy()
-        self._hi = model.jnt_range[:, 1].copy()
-        self._limited = model.jnt_limited.astype(bool)
-        carry = CARRY[actor]
-        self.carry = self.solve((0.0, 0.0, 0.0), np.array(carry)).q
+        self.constraints = [mink.DofFreezingTask(model, dof_indices=self._frozen)]
+
+    @property
+    def carry(self) -> np.ndarray:
+        """Joint values carrying an item in front of the body (the grip at :data:`CARRY`)."""
+        if self._carry is None:
+            self._carry = self.solve((0.0, 0.0, 0.0), np.array(CARRY[self.actor])).q
+        return self._carry
 
     def _rest_pose(self) -> np.ndarray:
         q = self.model.qpos0.copy()
@@ -92,7 +101,7 @@ class ArmIK:
             for key, v in values.items():
                 if n.endswith(key):
                     q[self.model.jnt_qposadr[j]] = v
-        return self._clip(q) if hasattr(self, "_lo") else self._clip_static(q)
+        return self._clip_static(q)
 
     def _clip_static(self, q: np.ndarray) -> np.ndarray:
         m = self.model
@@ -113,6 +122,8 @@ class ArmIK:
         hit = self._cache.get(key)
         if hit is not None:
             return hit
+        if self._mink is None:
+            self._setup()
         mink = self._mink
         q = self._clip((self.rest if seed_q is None else seed_q).copy())
         q[0:3] = 0.0  # solve in the base frame
