@@ -49,6 +49,7 @@ try:
 except ImportError:  # Windows: no rlimits, the wall-clock deadline still applies
     resource = None  # type: ignore[assignment]
 
+from dataplan_agent.planner.anytime import first_solution_s, run_anytime
 from dataplan_agent.planner.install import (
     PIP_INSTALL_HINT,
     ROOT_ENV_VAR,
@@ -244,31 +245,45 @@ class FastDownward:
         self._cache_put(key, result)
         return result
 
-    def plan_sas(self, sas_text: str, alias: Alias = "lama-first", time_limit_s: float = 5.0) -> PlanResult:
+    def plan_sas(self, sas_text: str, alias: Alias = "lama-first", time_limit_s: float = 5.0,
+                 budget_s: float | None = None) -> PlanResult:
         """Run the ``downward`` search binary on SAS text (format version 3) in a temp directory.
 
         Args:
             sas_text: the task, e.g. from :func:`~dataplan_agent.planner.sas.write_sas`.
             alias: ``"lama-first"`` (first plan, fast) or ``"lama"`` (anytime: best plan found in time).
             time_limit_s: wall-clock limit for the search, seconds (see module docstring).
+            budget_s: anytime ``lama`` only: stop improving once this many wall seconds have passed and
+                a plan exists (it still searches up to ``time_limit_s`` for a first plan); ``None``
+                runs until ``time_limit_s``.  See :mod:`dataplan_agent.planner.anytime`.
         """
         _check_args(alias, time_limit_s)
+        if budget_s is not None and not (math.isfinite(budget_s) and budget_s > 0):
+            raise ValueError(f"budget_s must be a positive number of seconds or None, got {budget_s!r}")
         t0 = time.perf_counter()
-        key = _cache_key("sas", sas_text, alias, repr(float(time_limit_s)))
+        key = _cache_key("sas", sas_text, alias, repr(float(time_limit_s)), repr(budget_s))
         cached = self._cache_get(key)
         if cached is not None:
             return cached
-        result = replace(self._search(sas_text, alias, time_limit_s), total_s=time.perf_counter() - t0)
+        result = replace(self._search(sas_text, alias, time_limit_s, budget_s), total_s=time.perf_counter() - t0)
         self._cache_put(key, result)
         return result
 
-    def _search(self, sas_text: str, alias: str, time_limit_s: float) -> PlanResult:
+    def _search(self, sas_text: str, alias: str, time_limit_s: float, budget_s: float | None = None) -> PlanResult:
         t0 = time.perf_counter()
         work = Path(tempfile.mkdtemp(prefix="dataplan-fd-"))
+        budget_stop = False
         try:
             cmd = [str(self.install.search_binary), *ALIASES[alias], "--internal-plan-file", "sas_plan"]
-            run = self._run(cmd, work, sas_text, time_limit_s, deadline_signal=DEADLINE_SIGNAL,
-                            cpu_limit_s=math.ceil(time_limit_s) + 1)
+            cpu_s = math.ceil(time_limit_s) + 1
+            if budget_s is not None and budget_s < time_limit_s:
+                done = run_anytime(cmd, work, sas_text, time_limit_s, budget_s,
+                                   lambda pid: self._limit_resources(pid, cpu_s))
+                run = _Run(done.returncode, done.stdout, done.stderr, done.seconds, done.hit_deadline)
+                budget_stop = done.stopped_at_budget
+            else:
+                run = self._run(cmd, work, sas_text, time_limit_s, deadline_signal=DEADLINE_SIGNAL,
+                                cpu_limit_s=cpu_s)
             plans = collect_plans(work)
         except OSError as err:
             return PlanResult(PlanStatus.ERROR, (), None, 0.0, 0.0, time.perf_counter() - t0,
@@ -278,9 +293,12 @@ class FastDownward:
             shutil.rmtree(work, ignore_errors=True)
         status, message = classify(run.returncode, run.hit_deadline, plans, run.stdout, run.stderr,
                                     time_limit_s, alias, "wall-clock", _SAS_HINT)
+        if budget_stop and plans:
+            message = ""  # stopping at the budget with a plan is the normal end of an anytime call
         steps, cost = plans[-1] if plans else ((), None)
         return PlanResult(status, steps, cost, 0.0, run.seconds, time.perf_counter() - t0,
-                          _count_operators(sas_text), alias, message, run.returncode)
+                          _count_operators(sas_text), alias, message, run.returncode,
+                          first_solution_s(run.stdout), plans[0][1] if plans else None, len(plans))
 
     # --- PDDL route (official driver) ---------------------------------------------------------------
     def plan_pddl(
@@ -362,7 +380,8 @@ class FastDownward:
         status, message = classify(se.returncode, se.hit_deadline, plans, se.stdout, se.stderr,
                                     time_limit_s, alias, "CPU", _PDDL_HINT)
         steps, cost = plans[-1] if plans else ((), None)
-        return PlanResult(status, steps, cost, tr.seconds, se.seconds, 0.0, n_ops, alias, message, se.returncode)
+        return PlanResult(status, steps, cost, tr.seconds, se.seconds, 0.0, n_ops, alias, message, se.returncode,
+                          first_solution_s(se.stdout), plans[0][1] if plans else None, len(plans))
 
     # --- process handling ---------------------------------------------------------------------------
     def _run(

@@ -45,6 +45,9 @@ class PlanResult:
         message: empty when solved cleanly; otherwise a human-readable reason with a hint how to fix it
             (e.g. raise ``--time-limit``).
         exit_code: the search's (or driver's) exit code, ``None`` if it never ran or was killed.
+        first_plan_s: seconds from the search's start to its first plan (its own log), ``None`` if unknown.
+        first_cost: the first plan's cost (tenths), ``None`` unless solved.
+        plans: how many plans the search wrote (anytime LAMA: one per improvement).
     """
 
     status: PlanStatus
@@ -57,6 +60,9 @@ class PlanResult:
     alias: str
     message: str = ""
     exit_code: int | None = None
+    first_plan_s: float | None = None
+    first_cost: int | None = None
+    plans: int = 0
 
     @property
     def solved(self) -> bool:

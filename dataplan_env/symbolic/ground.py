@@ -1,19 +1,32 @@
 """Ground the joint domain for one household, once.
 
-Objects are fixed per household, so grounding happens once per (household, actors) and is cached;
-static preconditions are checked while parameters are bound (so the join stays small) and then
-compiled away.  The result lists every operator with its fact indices; costs are attached separately
-(they depend on the speed setting): see ``dataplan_agent.planning.costed_operators``.
+Objects are fixed per household, so grounding happens once per (household, actors) and is cached:
+in memory, and on disk as JSON keyed by the domain text, the household fingerprint and the actor set
+(:mod:`dataplan_env.symbolic.ground_cache`), so a fresh process skips both the PDDL parse and the
+grounding.  Static preconditions are checked while parameters are bound (so the join stays small) and
+then compiled away.  The result lists every operator with its fact indices; costs are attached
+separately (they depend on the speed setting): see ``dataplan_agent.planning.costed_operators``.
+
+Grounding is bounded: more than ``max_operators`` operators, or past ``deadline_s`` seconds, raises
+:class:`GroundingLimitError` (a household with 20,000 objects fails in seconds, not gigabytes).
 """
 
 from __future__ import annotations
 
+import time
 from collections.abc import Iterable
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 from dataplan_env.household import Household, load_household
 from dataplan_env.symbolic import facts as F
 from dataplan_env.symbolic.domain import Domain, Schema, load_domain
+
+MAX_OPERATORS = 200_000
+"""Default cap on ground operators (household-1 with both actors has about 7,000)."""
+
+
+class GroundingLimitError(ValueError):
+    """Grounding would exceed its operator cap or its time limit; the message names the fix."""
 
 
 @dataclass(frozen=True)
@@ -43,6 +56,7 @@ class Grounding:
     actions: tuple[GroundAction, ...]
     statics: frozenset[str]
     objects: dict[str, str]
+    domain_text: str = field(default="", repr=False, compare=False)
 
     def is_place(self, name: str) -> bool:
         """Places and rooms are shared: two actors can be at the fridge at once; items are locked."""
@@ -112,8 +126,17 @@ def _ground_schema(schema: Schema, domain: Domain, by_type: dict[str, list[str]]
     yield from rec(0)
 
 
+def _limit_error(household: Household, what: str) -> GroundingLimitError:
+    return GroundingLimitError(
+        f"grounding {household.name} {what}; the household has {len(household.objects)} objects. Fix: use "
+        "fewer objects or places in the household file, or raise the planner's time limit (--time-limit)")
+
+
 def ground(household: Household, actors: tuple[str, ...] = ("robot", "human"),
-           domain: Domain | None = None) -> Grounding:
+           domain: Domain | None = None, *, deadline_s: float | None = None,
+           max_operators: int = MAX_OPERATORS) -> Grounding:
+    """Ground the domain for ``household`` and ``actors``; ``deadline_s`` is a wall-clock limit [s]."""
+    t0 = time.perf_counter()
     domain = domain or load_domain()
     objects = F.objects(household, actors)
     by_type: dict[str, list[str]] = {}
@@ -135,9 +158,13 @@ def ground(household: Household, actors: tuple[str, ...] = ("robot", "human"),
     # Every initial fluent gets an index even if no action mentions it (the env reports them).
     for f in sorted(F.initial_fluents(household, actors)):
         fid(f)
-    actions = []
+    actions: list[GroundAction] = []
     for schema in domain.schemas:
         for env in _ground_schema(schema, domain, by_type, statics, static_preds):
+            if len(actions) >= max_operators:
+                raise _limit_error(household, f"needs more than {max_operators:,} operators")
+            if deadline_s is not None and len(actions) % 512 == 0 and time.perf_counter() - t0 > deadline_s:
+                raise _limit_error(household, f"took more than {deadline_s:g} s")
             args = tuple(env[v] for v, _ in schema.params)
 
             def dyn(atoms: tuple, binding: dict[str, str] = env) -> tuple[int, ...]:
@@ -149,19 +176,28 @@ def ground(household: Household, actors: tuple[str, ...] = ("robot", "human"),
                 pre_pos=dyn(schema.pre_pos), pre_neg=dyn(schema.pre_neg), add=dyn(schema.add),
                 delete=dyn(schema.delete),
                 cost_term=(schema.cost[0], tuple(env.get(v, v) for v in schema.cost[1]))))
-    return Grounding(household.name, actors, tuple(facts), index, tuple(actions), statics, objects)
+    return Grounding(household.name, actors, tuple(facts), index, tuple(actions), statics, objects, domain.text)
 
 
 _CACHE: dict[tuple[str, tuple[str, ...]], Grounding] = {}
 
 
-def grounding_of(household: Household, actors: tuple[str, ...] = ("robot", "human")) -> Grounding:
-    """The household grounded for ``actors``, once per process (keyed by the household's fingerprint,
-    so a scenario's situated household gets its own grounding)."""
+def grounding_of(household: Household, actors: tuple[str, ...] = ("robot", "human"), *,
+                 deadline_s: float | None = None) -> Grounding:
+    """The household grounded for ``actors``: from memory, else the disk cache, else grounded now (and
+    stored).  Keyed by the household's fingerprint, so a scenario's situated household gets its own
+    grounding; ``deadline_s`` bounds a fresh grounding (see :func:`ground`)."""
+    from dataplan_env.symbolic import ground_cache
+
     key = (household.fingerprint, tuple(actors))
     if key not in _CACHE:
-        _CACHE[key] = ground(household, tuple(actors))
+        found = ground_cache.load(household, tuple(actors))
+        if found is None:
+            found = ground(household, tuple(actors), deadline_s=deadline_s)
+            ground_cache.store(household, found)
+        _CACHE[key] = found
     return _CACHE[key]
+
 
 
 def grounding_for(household_name: str, actors: tuple[str, ...] = ("robot", "human")) -> Grounding:

@@ -1,0 +1,90 @@
+"""One search for a ground task: the multi-valued SAS encoding, Fast Downward, a replayed plan.
+
+The mutex groups come from Fast Downward's translator, run once per (domain, household, actors) as a
+separate process and cached on disk (:mod:`dataplan_agent.planner.invariants`); each call only writes
+the SAS text (a few ms) and runs the search binary.  If the translator cannot run, or a plan found on
+the multi-valued encoding does not replay on the project's own semantics, the plain binary encoding
+(:func:`~dataplan_agent.planner.sas.write_sas`) is used instead.
+"""
+
+from __future__ import annotations
+
+import logging
+from dataclasses import replace
+
+from dataplan_agent.planner.encoding import usable_groups, write_sas_mv
+from dataplan_agent.planner.fast_downward import Alias, FastDownward
+from dataplan_agent.planner.invariants import InvariantError, mutex_groups
+from dataplan_agent.planner.result import PlanResult
+from dataplan_agent.planner.sas import write_sas
+from dataplan_agent.problem import write_problem
+from dataplan_env.costs import CostModel
+from dataplan_env.household import Household
+from dataplan_env.symbolic.facts import initial_fluents
+from dataplan_env.symbolic.ground import GroundAction, Grounding
+from dataplan_env.symbolic.ground_cache import cache_dir
+from dataplan_env.symbolic.replay import replay
+from dataplan_env.symbolic.task import GroundOperator, GroundTask
+
+__all__ = ["ENCODINGS", "Invariants", "invariants", "search"]
+
+log = logging.getLogger(__name__)
+
+ENCODINGS = ("multi-valued", "binary")
+Invariants = tuple[tuple[tuple[int, ...], ...], tuple[tuple[int, ...], ...]]  # (groups, mutexes) as fact ids
+
+_INVARIANTS: dict[tuple[str, tuple[str, ...]], Invariants] = {}
+
+
+def invariants(household: Household, g: Grounding, ops: tuple[GroundOperator, ...], model: CostModel) -> Invariants:
+    """Usable mutex groups and all mutexes of this household and actor set, as fact ids (cached)."""
+    key = (household.fingerprint, g.actors)
+    if key in _INVARIANTS:
+        return _INVARIANTS[key]
+    init = initial_fluents(household, g.actors)
+
+    def representative() -> str:
+        state = g.state_of(init)
+        target = next((g.facts[f] for a in g.actions for f in a.add if f not in state), None)
+        return write_problem(g, init, [target] if target else [], model)
+
+    try:
+        found = mutex_groups(g.domain_text, representative, household.fingerprint, g.actors, cache_dir())
+    except InvariantError as err:
+        log.warning("%s; planning with binary variables only", err)
+        _INVARIANTS[key] = ((), ())
+        return _INVARIANTS[key]
+    ids = [tuple(g.index[a] for a in group if a in g.index) for group in found.groups]
+    mutexes = tuple(m for m in (tuple(g.index[a] for a in mx if a in g.index) for mx in found.mutexes)
+                    if len(m) >= 2)
+    _INVARIANTS[key] = (usable_groups(len(g.facts), ops, tuple(ids)), mutexes)
+    return _INVARIANTS[key]
+
+
+def search(household: Household, g: Grounding, task: GroundTask, model: CostModel, planner: FastDownward, *,
+           alias: Alias, time_limit_s: float, budget_s: float | None, encoding: str = "multi-valued"
+           ) -> tuple[PlanResult, tuple[GroundAction, ...], float]:
+    """Search ``task``; (result, its steps as ground actions, SAS writing seconds).
+
+    ``budget_s`` applies to ``alias="lama"`` only (see :meth:`FastDownward.plan_sas`).
+    """
+    import time
+
+    if encoding not in ENCODINGS:
+        raise ValueError(f"unknown encoding '{encoding}'; valid: {', '.join(ENCODINGS)}")
+    budget = budget_s if alias == "lama" else None
+    t0 = time.perf_counter()
+    if encoding == "multi-valued":
+        groups, mutexes = invariants(household, g, task.operators, model)
+        text = write_sas_mv(task, groups, mutexes).text
+    else:
+        text = write_sas(task)
+    write_s = time.perf_counter() - t0
+    result = planner.plan_sas(text, alias=alias, time_limit_s=time_limit_s, budget_s=budget)
+    steps = tuple(g.action(n) for n in result.steps) if result.solved else ()
+    if result.solved and encoding == "multi-valued" and not replay(g, task.init, steps, task.goal_pos).valid:
+        log.warning("a plan on the multi-valued encoding does not replay; replanning with binary variables")
+        binary, steps, more = search(household, g, task, model, planner, alias=alias,
+                                     time_limit_s=time_limit_s, budget_s=budget_s, encoding="binary")
+        return replace(binary, message=binary.message), steps, write_s + more
+    return result, steps, write_s

@@ -1,0 +1,97 @@
+"""The grounding on disk: JSON keyed by the domain text, the household fingerprint and the actor set.
+
+A fresh process that finds its grounding here skips the PDDL parse and the grounding (about 0.5 s for
+household-1).  The file stores its own key and is checked on read; a file that cannot be read, does not
+parse, or was computed from other content is reported (with its path) and recomputed.  JSON, not
+pickle: a cache file is data, never code.
+"""
+
+from __future__ import annotations
+
+import hashlib
+import json
+import logging
+import os
+from pathlib import Path
+from typing import Any
+
+from dataplan_env import paths
+from dataplan_env.household import Household
+
+log = logging.getLogger(__name__)
+
+FORMAT = 1
+"""Bumped when the file layout or the grounding code changes what it produces."""
+
+
+def cache_dir() -> Path:
+    """``$DATAPLAN_CACHE_DIR``, else ``$XDG_CACHE_HOME/dataplan``, else ``~/.cache/dataplan``."""
+    env = os.environ.get("DATAPLAN_CACHE_DIR")
+    if env:
+        return Path(env).expanduser()
+    xdg = os.environ.get("XDG_CACHE_HOME")
+    return (Path(xdg).expanduser() if xdg else Path.home() / ".cache") / "dataplan"
+
+
+def _key(domain_text: str, fingerprint: str, actors: tuple[str, ...]) -> str:
+    h = hashlib.sha256()
+    for part in (f"grounding format {FORMAT}", domain_text, fingerprint, " ".join(actors)):
+        h.update(part.encode())
+        h.update(b"\0")
+    return h.hexdigest()
+
+
+def _path(key: str) -> Path:
+    return cache_dir() / f"grounding-{key[:32]}.json"
+
+
+def _decode(data: Any, key: str, household: Household, actors: tuple[str, ...], domain_text: str) -> Any:
+    from dataplan_env.symbolic.ground import GroundAction, Grounding
+
+    if not isinstance(data, dict) or data.get("key") != key:
+        raise ValueError("computed from other content (key mismatch)")
+    facts = tuple(str(f) for f in data["facts"])
+    n = len(facts)
+    actions = []
+    for schema, args, pp, pn, ad, de, fn, fargs in data["actions"]:
+        for ids in (pp, pn, ad, de):
+            if not all(type(i) is int and 0 <= i < n for i in ids):
+                raise ValueError(f"fact index out of range in action {schema}")
+        args = tuple(args)
+        actions.append(GroundAction(" ".join((schema, *args)), schema, args, tuple(pp), tuple(pn), tuple(ad),
+                                    tuple(de), (fn, tuple(fargs))))
+    objects = {str(k): str(v) for k, v in data["objects"].items()}
+    return Grounding(household.name, actors, facts, {f: i for i, f in enumerate(facts)}, tuple(actions),
+                     frozenset(str(s) for s in data["statics"]), objects, domain_text)
+
+
+def load(household: Household, actors: tuple[str, ...]) -> Any:
+    """The cached :class:`~dataplan_env.symbolic.ground.Grounding`, or ``None`` (absent or unusable)."""
+    domain_text = paths.domain_path().read_text()
+    key = _key(domain_text, household.fingerprint, actors)
+    path = _path(key)
+    if not path.is_file():
+        return None
+    try:
+        return _decode(json.loads(path.read_text(encoding="utf-8")), key, household, actors, domain_text)
+    except (OSError, ValueError, KeyError, TypeError, UnicodeDecodeError) as err:
+        log.warning("ignoring grounding cache %s (%s); recomputing", path, err)
+        return None
+
+
+def store(household: Household, g: Any) -> None:
+    """Write ``g`` (a Grounding of the default domain) atomically; a failure only logs a warning."""
+    if not g.domain_text or g.domain_text != paths.domain_path().read_text():
+        return  # grounded from another domain: not what the key would say
+    key = _key(g.domain_text, household.fingerprint, g.actors)
+    path = _path(key)
+    data = {"key": key, "facts": list(g.facts), "statics": sorted(g.statics), "objects": g.objects,
+            "actions": [[a.schema, list(a.args), list(a.pre_pos), list(a.pre_neg), list(a.add), list(a.delete),
+                         a.cost_term[0], list(a.cost_term[1])] for a in g.actions]}
+    try:
+        path.parent.mkdir(parents=True, exist_ok=True)
+        tmp = path.with_suffix(f".tmp{os.getpid()}")
+        tmp.write_text(json.dumps(data, separators=(",", ":")), encoding="utf-8")
+        tmp.replace(path)
+    except OSError as err:
+        log.warning("cannot write grounding cache %s (%s)", path, err)
