@@ -1,24 +1,26 @@
-"""Joint planning: tasks -> goal -> grounded task -> Fast Downward -> validated plan -> schedule.
+"""Joint planning: tasks -> goal -> grounded task -> Fast Downward -> validated candidates -> schedule.
 
 ``plan_joint`` is the one entry point the CLI, the policy, the scripted humans and the benchmarks
-share.  The household is grounded once per process (see :mod:`dataplan_env.symbolic.ground`); each
-call only builds the initial state and goal, writes the SAS task and runs Fast Downward's search
-binary, so a call takes milliseconds plus the search.  Every returned plan has been replayed on the
-project's own state semantics.
+share.  The household is grounded once (cached on disk, see :mod:`dataplan_env.symbolic.ground`)
+and its mutex groups found once by Fast Downward's translator (:mod:`dataplan_agent.plan_search`);
+each call only builds the initial state and goal, writes the SAS task and runs Fast Downward's
+search binary.  Every returned plan has been replayed on the project's own state semantics, and it
+is the best of the candidates tried (:mod:`dataplan_agent.plan_candidates`) for the objective.
 """
 
 from __future__ import annotations
 
 import time
-from collections.abc import Iterable, Sequence
+from collections.abc import Callable, Iterable, Sequence
 from dataclasses import dataclass, field
 from functools import lru_cache
 from pathlib import Path
 from typing import Any
 
+from dataplan_agent import plan_candidates
+from dataplan_agent.plan_search import search
 from dataplan_agent.planner.fast_downward import Alias, FastDownward
 from dataplan_agent.planner.result import PlanResult, PlanStatus
-from dataplan_agent.planner.sas import write_sas
 from dataplan_agent.problem import write_problem
 from dataplan_agent.schedule import Schedule, ScheduledStep, schedule
 from dataplan_env import paths
@@ -33,8 +35,10 @@ from dataplan_env.tasks import Goal, TaskError, TaskInstance, goal_for, instance
 from dataplan_env.tasks.resolve import resolve
 
 ACTOR_SETS = {"both": ("robot", "human"), "robot": ("robot",), "human": ("human",)}
-ALIASES = ("lama-first", "lama")
+ALIASES = ("lama", "lama-first")
 OBJECTIVES = ("cost", "makespan")
+DEFAULT_BUDGET_S = 1.0
+"""Wall seconds the default anytime search may spend improving its first plan (``budget_s``)."""
 
 
 @dataclass(frozen=True)
@@ -53,6 +57,7 @@ class JointPlan:
     message: str = ""
     validation: ReplayResult | None = None
     planner: PlanResult | None = field(default=None, repr=False)
+    candidates: tuple[tuple[str, float, float], ...] = ()  # (what, C(pi) [s], makespan [s]) of each valid one
 
     @property
     def solved(self) -> bool:
@@ -96,6 +101,7 @@ class JointPlan:
             "timings": {k: round(v, 4) for k, v in self.timings.items()},
             "operators": self.operators,
             "message": self.message,
+            "candidates": [{"what": w, "cost": c, "makespan": m} for w, c, m in self.candidates],
         }
 
 
@@ -105,7 +111,7 @@ _OPERATORS: dict[tuple[str, tuple[str, ...], str], tuple[tuple[GroundOperator, .
 
 
 def grounding(household: Household, actors: tuple[str, ...]) -> Grounding:
-    """The household grounded for ``actors``, once per process (shared with the env)."""
+    """The household grounded for ``actors``, once per process and cached on disk (shared with the env)."""
     return grounding_of(household, actors)
 
 
@@ -170,23 +176,50 @@ def _unreachable(g: Grounding, init: frozenset[int], goal: Sequence[int]) -> lis
     return [g.facts[f] for f in goal if f not in reached]
 
 
+def _weighted_ops(household: Household, actors: tuple[str, ...], setting: str, weights: tuple[float, float]
+                  ) -> tuple[GroundOperator, ...]:
+    """The costed operators with each actor's costs multiplied by its weight (robot, human), cached."""
+    key = (household.fingerprint, actors, f"{setting}:{weights[0]:g}:{weights[1]:g}")
+    if key not in _OPERATORS:
+        ops, model = costed_operators(household, actors, setting)
+        w = {"robot": weights[0], "human": weights[1]}
+        _OPERATORS[key] = (tuple(GroundOperator(o.name, o.pre_pos, o.pre_neg, o.add, o.delete,
+                                                max(1, round(o.cost * w.get(o.name.split(" ", 2)[1], 1.0))))
+                                 for o in ops), model)
+    return _OPERATORS[key][0]
+
+
+def _tenths(steps: Sequence[GroundAction], model: CostModel) -> int:
+    return sum(model.tenths(a.schema, a.args) for a in steps)
+
+
+def _span(steps: Sequence[GroundAction], model: CostModel, g: Grounding) -> float:
+    return schedule(steps, [model.seconds(a.schema, a.args) for a in steps], g.is_place).makespan
+
+
 def plan_joint(household: Household | str, tasks: Iterable[str | TaskInstance], *,
                actors: Sequence[str] = ("robot", "human"), setting: str = "HFAS",
                state: Iterable[str] | None = None, starts: dict[str, str] | None = None,
-               alias: Alias = "lama-first", time_limit_s: float = 10.0,
+               alias: Alias = "lama", time_limit_s: float = 10.0,
                objective: str = "cost", planner: FastDownward | None = None,
-               save_dir: Path | None = None, goal: Goal | None = None) -> JointPlan:
+               save_dir: Path | None = None, goal: Goal | None = None,
+               budget_s: float | None = None, chain: bool = True, encoding: str = "multi-valued") -> JointPlan:
     """Plan for ``tasks`` from ``state`` (fluent atoms; default: the household's initial state).
 
-    ``objective="cost"`` is the paper's: one Fast Downward call minimising the sum of durations
-    C(pi), which never rewards parallel work.  ``objective="makespan"`` also tries every split of the
-    tasks between the two actors (each actor planned alone, the second from the first's end state,
-    both orders) and keeps the validated plan with the shortest schedule; it costs a few planner calls.
-    ``goal`` overrides the goal mapping (e.g. literals computed once for a whole routine and planned
-    for in parts); by default the tasks' goal is computed from ``state``.
+    ``objective="cost"`` minimises the paper's C(pi), the sum of durations, within the budget: the
+    default search is anytime LAMA (``alias="lama"``: a first plan fast, then cheaper plans until
+    ``budget_s`` wall seconds have passed, default :data:`DEFAULT_BUDGET_S`; it keeps searching up to
+    ``time_limit_s`` if it has no plan yet).  With two or more tasks the chained one-task plans (each
+    from the previous end state, ``lama-first``) are a candidate too, so the result is never costlier
+    than planning one task at a time.  ``alias="lama-first"`` is the old single greedy search.
+    ``objective="makespan"`` also tries every split of the tasks between the two actors and joint plans
+    under per-actor cost weights (:data:`~dataplan_agent.plan_candidates.WEIGHTS`), and keeps the
+    validated plan with the shortest schedule.  ``goal`` overrides the goal mapping (e.g. literals
+    computed once for a whole routine and planned for in parts).  ``encoding="binary"`` uses one
+    binary SAS variable per fact instead of the translator's mutex groups.
 
-    Raises :class:`TaskError` / :class:`HouseholdError` for unknown names; planner outcomes
-    (unsolvable, timeout, error) come back as a status with a message, never as an exception.
+    Raises :class:`TaskError` / :class:`HouseholdError` for unknown names, ``ValueError`` for bad
+    options; planner outcomes (unsolvable, timeout, error) come back as a status with a message.
     """
     t0 = time.perf_counter()
     if isinstance(household, str):
@@ -198,133 +231,121 @@ def plan_joint(household: Household | str, tasks: Iterable[str | TaskInstance], 
         raise ValueError(f"unknown planner alias '{alias}'; valid: {', '.join(ALIASES)}")
     if objective not in OBJECTIVES:
         raise ValueError(f"unknown objective '{objective}'; valid: {', '.join(OBJECTIVES)}")
+    budget = min(DEFAULT_BUDGET_S if budget_s is None else budget_s, time_limit_s)
     instances = resolve_tasks(household, tasks)
-    g = grounding(household, actors)
+    g = grounding_of(household, actors, deadline_s=time_limit_s)
     ops, model = costed_operators(household, actors, setting)
+    planner = planner or default_planner()
 
     fluents = _restrict(initial_fluents(household, actors, starts) if state is None else state, actors)
     goal = goal if goal is not None else goal_for(household, instances, fluents)
     fluents = fluents | set(goal.incidents)
+    init = g.state_of(fluents)
+    save = (lambda plan: save_plan(plan, g, fluents, model, Path(save_dir))) if save_dir is not None else None
     impossible = [f for f in goal.facts if f not in g.index]
     if impossible:  # no action of these actors ever makes these facts true
-        empty = GroundTask(g.facts, g.state_of(fluents), (), (), ops)
-        return _unsolvable(household, instances, actors, setting, goal, len(ops), impossible, t0, empty)
-    task = GroundTask(g.facts, g.state_of(fluents), tuple(g.fact_id(f) for f in goal.facts), (), ops)
+        return _unsolvable(household, instances, actors, setting, goal, len(ops), impossible, t0, save)
+    goal_ids = tuple(g.fact_id(f) for f in goal.facts)
 
-    def finish(status: PlanStatus, steps: tuple[GroundAction, ...], message: str, result: PlanResult | None,
-               translate_s: float, search_s: float | None = None) -> JointPlan:
-        if status is PlanStatus.SOLVED and replay(g, task.init, steps, task.goal_pos).valid:
-            steps = eliminate_redundant(task.init, steps, task.goal_pos)
-        durations = [model.seconds(a.schema, a.args) for a in steps]
-        sched = schedule(steps, durations, g.is_place)
-        check = replay(g, task.init, steps, task.goal_pos) if status is PlanStatus.SOLVED else None
-        if check is not None and not check.valid:
-            status, message = PlanStatus.ERROR, f"the planner's plan does not validate: {check.failure}"
-        if search_s is None:
-            search_s = result.search_s if result else 0.0
-        timings = {"translate_s": translate_s, "search_s": search_s, "total_s": time.perf_counter() - t0}
-        return JointPlan(status, household.name, instances, actors, setting, goal, sched.steps, len(ops),
-                         timings, message, check, result)
+    def solve(who: tuple[str, ...], facts: frozenset[str], literals: tuple[str, ...],
+              weights: tuple[float, float] | None) -> tuple[tuple[GroundAction, ...], frozenset[str]] | None:
+        """A lama-first plan for a sub-problem, as joint-grounding actions, and its end fluents."""
+        gw = grounding_of(household, who)
+        if any(f not in gw.index for f in literals) or time.perf_counter() - t0 > time_limit_s:
+            return None
+        sub_ops = costed_operators(household, who, setting)[0] if weights is None else \
+            _weighted_ops(household, who, setting, weights)
+        sub = GroundTask(gw.facts, gw.state_of(_restrict(facts, who)), tuple(gw.index[f] for f in literals), (), sub_ops)
+        if all(f in sub.init for f in sub.goal_pos):
+            return (), facts
+        result, steps, _ = search(household, gw, sub, model, planner, alias="lama-first",
+                                  time_limit_s=max(0.1, time_limit_s - (time.perf_counter() - t0)),
+                                  budget_s=None, encoding=encoding)
+        if not result.solved:
+            return None
+        steps = tuple(g.action(a.name) for a in eliminate_redundant(sub.init, steps, sub.goal_pos))
+        start = g.state_of(facts)
+        check = replay(g, start, steps, tuple(g.index[f] for f in literals))
+        return (steps, frozenset(g.facts[f] for f in check.final_state)) if check.valid else None
 
-    if all(f in task.init for f in task.goal_pos):
-        return finish(PlanStatus.SOLVED, (), "the goal already holds", None, 0.0)
-    sas = write_sas(task)
-    translate_s = time.perf_counter() - t0
-    planner = planner or default_planner()
-    result = planner.plan_sas(sas, alias=alias, time_limit_s=time_limit_s)
+    task = GroundTask(g.facts, init, goal_ids, (), ops)
+    if all(f in init for f in goal_ids):
+        plan = _finish(household, instances, actors, setting, goal, g, model, init, PlanStatus.SOLVED, (),
+                       "the goal already holds", None, {"translate_s": 0.0, "search_s": 0.0}, t0, ())
+        return _saved(plan, save)
+    t_search = time.perf_counter()
+    result, steps, write_s = search(household, g, task, model, planner, alias=alias, time_limit_s=time_limit_s,
+                                    budget_s=budget, encoding=encoding)
+    timings = {"translate_s": write_s, "search_s": result.search_s,
+               "first_plan_s": (t_search - t0 + write_s + result.first_plan_s) if result.first_plan_s else 0.0}
     if result.status is PlanStatus.UNSOLVABLE:  # name what cannot be reached (not on the hot path)
-        missing = _unreachable(g, task.init, task.goal_pos)
+        missing = _unreachable(g, init, goal_ids)
         if missing:
-            return _unsolvable(household, instances, actors, setting, goal, len(ops), missing, t0, task)
-    steps = tuple(g.action(name) for name in result.steps) if result.solved else ()
-    plan = finish(result.status, steps, result.message, result, translate_s)
+            return _unsolvable(household, instances, actors, setting, goal, len(ops), missing, t0, save)
+    candidates: list[tuple[str, tuple[GroundAction, ...]]] = []
+    if result.solved:
+        candidates.append((f"joint search ({alias})", eliminate_redundant(init, steps, goal_ids)))
+    t_cand = time.perf_counter()
+    if chain:
+        chained_plan = plan_candidates.chained(solve, actors, instances, goal, fluents)
+        if chained_plan is not None:
+            candidates.append(chained_plan)
     if objective == "makespan" and len(actors) == 2:
-        deadline = t0 + time_limit_s  # one budget for all the split searches
-        best, split_search_s = _best_split(household, instances, goal, fluents, setting, alias, deadline, planner)
-        search_s = result.search_s + split_search_s
-        if best is not None and (not plan.solved or _makespan(best, model, g) < plan.makespan - 1e-9):
-            steps, label = best
-            plan = finish(PlanStatus.SOLVED, steps, f"objective makespan: {label}", result, translate_s, search_s)
-        else:
-            plan = finish(plan.status, steps, plan.message, result, translate_s, search_s)
-    if save_dir is not None:
-        save_plan(plan, g, fluents, model, Path(save_dir))
+        def in_time() -> bool:
+            return time.perf_counter() - t0 < time_limit_s
+        candidates += plan_candidates.splits(solve, instances, goal, fluents, in_time)
+        candidates += plan_candidates.weighted(solve, goal, fluents, in_time)
+    timings["candidates_s"] = time.perf_counter() - t_cand
+    valid = [(label, s) for label, s in candidates if replay(g, init, s, goal_ids).valid]
+    summary = tuple((label, round(_tenths(s, model) / 10, 1), round(_span(s, model, g), 1)) for label, s in valid)
+    if not valid:
+        status = result.status if not result.solved else PlanStatus.ERROR
+        message = result.message if not result.solved else "the planner's plan does not validate"
+        plan = _finish(household, instances, actors, setting, goal, g, model, init, status, (), message, result,
+                       timings, t0, summary)
+        return _saved(plan, save)
+    if objective == "makespan":
+        best = min(valid, key=lambda c: (_span(c[1], model, g), _tenths(c[1], model)))
+    else:
+        best = min(valid, key=lambda c: (_tenths(c[1], model), _span(c[1], model, g)))
+    label, steps = best
+    message = result.message if label == valid[0][0] and result.solved else f"objective {objective}: {label}"
+    plan = _finish(household, instances, actors, setting, goal, g, model, init, PlanStatus.SOLVED, steps, message,
+                   result, timings, t0, summary)
+    return _saved(plan, save)
+
+
+def _saved(plan: JointPlan, save: Callable[[JointPlan], None] | None) -> JointPlan:
+    if save is not None:
+        save(plan)
     return plan
 
 
-def _makespan(candidate: tuple[tuple[GroundAction, ...], str], model: CostModel, g: Grounding) -> float:
-    steps = candidate[0]
-    return schedule(steps, [model.seconds(a.schema, a.args) for a in steps], g.is_place).makespan
-
-
-def _plan_alone(household: Household, actor: str, fluents: frozenset[str], literals: Sequence[str],
-                setting: str, alias: Alias, deadline: float, planner: FastDownward
-                ) -> tuple[tuple[GroundAction, ...] | None, float]:
-    """One actor's plan for ``literals`` from ``fluents`` (None when it has none), and the search time."""
-    g1 = grounding(household, (actor,))
-    remaining = deadline - time.perf_counter()
-    if any(f not in g1.index for f in literals) or remaining <= 0.05:
-        return None, 0.0
-    ops1, _ = costed_operators(household, (actor,), setting)
-    init = g1.state_of(_restrict(fluents, (actor,)))
-    goal = tuple(g1.index[f] for f in literals)
-    if all(f in init for f in goal):
-        return (), 0.0
-    result = planner.plan_sas(write_sas(GroundTask(g1.facts, init, goal, (), ops1)), alias=alias,
-                              time_limit_s=remaining)
-    return (tuple(g1.action(n) for n in result.steps) if result.solved else None), result.search_s
-
-
-def _best_split(household: Household, instances: tuple[TaskInstance, ...], goal: Goal, fluents: frozenset[str],
-                setting: str, alias: Alias, deadline: float, planner: FastDownward
-                ) -> tuple[tuple[tuple[GroundAction, ...], str] | None, float]:
-    """The shortest-makespan valid plan over task splits between the actors (see ``plan_joint``),
-    and the total search time of the planner calls it made (all within one ``deadline``)."""
-    g = grounding(household, ("robot", "human"))
-    _ops, model = costed_operators(household, ("robot", "human"), setting)
-    per_task = dict(goal.per_task)
-    init = g.state_of(fluents)
+def _finish(household: Household, instances: tuple[TaskInstance, ...], actors: tuple[str, ...], setting: str,
+            goal: Goal, g: Grounding, model: CostModel, init: frozenset[int], status: PlanStatus,
+            steps: tuple[GroundAction, ...], message: str, result: PlanResult | None, timings: dict[str, float],
+            t0: float, candidates: tuple[tuple[str, float, float], ...]) -> JointPlan:
     goal_ids = tuple(g.index[f] for f in goal.facts)
-    best: tuple[float, tuple[GroundAction, ...], str] | None = None
-    searched = 0.0
-    n = len(instances)
-    for mask in range(1, 2 ** n - 1):  # every split with work for both actors
-        share = {"human": [t for i, t in enumerate(instances) if mask >> i & 1],
-                 "robot": [t for i, t in enumerate(instances) if not mask >> i & 1]}
-        for first, second in (("robot", "human"), ("human", "robot")):
-            lits_first = list(dict.fromkeys(f for t in share[first] for f in per_task[t.instance]))
-            steps1, spent = _plan_alone(household, first, fluents, lits_first, setting, alias, deadline, planner)
-            searched += spent
-            if steps1 is None:
-                continue
-            joint1 = tuple(g.action(a.name) for a in steps1)
-            check1 = replay(g, init, joint1)
-            if not check1.valid:
-                continue
-            middle = frozenset(g.facts[f] for f in check1.final_state)
-            steps2, spent = _plan_alone(household, second, middle, goal.facts, setting, alias, deadline, planner)
-            searched += spent
-            if steps2 is None:
-                continue
-            steps = joint1 + tuple(g.action(a.name) for a in steps2)
-            if not replay(g, init, steps, goal_ids).valid:
-                continue
-            span = schedule(steps, [model.seconds(a.schema, a.args) for a in steps], g.is_place).makespan
-            if best is None or span < best[0] - 1e-9:
-                label = "; ".join(f"{a}: {', '.join(t.instance for t in share[a])}" for a in ("robot", "human"))
-                best = (span, steps, f"{label} ({first} planned first)")
-    return (None if best is None else (best[1], best[2])), searched
+    sched = schedule(steps, [model.seconds(a.schema, a.args) for a in steps], g.is_place)
+    check = replay(g, init, steps, goal_ids) if status is PlanStatus.SOLVED else None
+    if check is not None and not check.valid:
+        status, message = PlanStatus.ERROR, f"the planner's plan does not validate: {check.failure}"
+    timings = {**timings, "total_s": time.perf_counter() - t0}
+    return JointPlan(status, household.name, instances, actors, setting, goal, sched.steps,
+                     len(costed_operators(household, actors, setting)[0]), timings, message, check, result,
+                     candidates)
 
 
 def _unsolvable(household: Household, instances: tuple[TaskInstance, ...], actors: tuple[str, ...],
                 setting: str, goal: Goal, operators: int, missing: Sequence[str], t0: float,
-                task: GroundTask) -> JointPlan:
+                save: Callable[[JointPlan], None] | None) -> JointPlan:
     who = " and ".join(actors)
     hint = "" if len(actors) == 2 else "; the other actor may be able to (try --actors both)"
     elapsed = time.perf_counter() - t0
-    return JointPlan(PlanStatus.UNSOLVABLE, household.name, instances, actors, setting, goal, (), operators,
-                     {"translate_s": elapsed, "search_s": 0.0, "total_s": elapsed},
+    plan = JointPlan(PlanStatus.UNSOLVABLE, household.name, instances, actors, setting, goal, (), operators,
+                     {"translate_s": elapsed, "search_s": 0.0, "first_plan_s": 0.0, "total_s": elapsed},
                      f"unsolvable: {who} can never make {', '.join(missing)} true{hint}")
+    return _saved(plan, save)
 
 
 @lru_cache(maxsize=1)
@@ -333,10 +354,18 @@ def default_planner() -> FastDownward:
 
 
 def save_plan(plan: JointPlan, g: Grounding, state: frozenset[str], model: CostModel, out: Path) -> None:
-    """Write the exact domain, problem and plan used, for checking with any PDDL tool."""
+    """Write the exact domain and problem used, and ``plan.txt`` if solved, for checking with any PDDL tool.
+
+    Unsolvable, timed-out and failed calls write the domain and problem too (what one wants to inspect
+    then), plus ``status.txt`` with the status and message; a stale ``plan.txt`` is removed.
+    """
     out.mkdir(parents=True, exist_ok=True)
-    (out / "domain.pddl").write_text(paths.domain_path().read_text())
+    (out / "domain.pddl").write_text(g.domain_text or paths.domain_path().read_text())
     (out / "problem.pddl").write_text(write_problem(g, state, plan.goal.facts, model))
+    (out / "status.txt").write_text(f"{plan.status.value}\n{plan.message}\n")
+    if not plan.solved:
+        (out / "plan.txt").unlink(missing_ok=True)
+        return
     cost = sum(model.tenths(s.action.schema, s.action.args) for s in plan.steps)
     lines = [f"({s.action.name})" for s in plan.steps] + [f"; cost = {cost} (general cost)"]
     (out / "plan.txt").write_text("\n".join(lines) + "\n")
@@ -345,5 +374,5 @@ def save_plan(plan: JointPlan, g: Grounding, state: frozenset[str], model: CostM
 def plan_single_actor(household: Household | str, fluents: Iterable[str], task_ids: Sequence[str], actor: str,
                       setting: str = "HFAS") -> list[str]:
     """For scripted humans: ``actor``'s own plan for its tasks, as ground action names (empty if none)."""
-    plan = plan_joint(household, task_ids, actors=(actor,), setting=setting, state=fluents)
+    plan = plan_joint(household, task_ids, actors=(actor,), setting=setting, state=fluents, alias="lama-first")
     return [s.action.name for s in plan.steps] if plan.solved else []

@@ -53,7 +53,7 @@ def cmd_plan(args: argparse.Namespace) -> int:
     starts = {a: _start_place(household, room) for a, room in starts.items()}
     plan = plan_joint(household, args.tasks, actors=ACTOR_SETS[args.actors], setting=args.setting,
                       starts=starts or None, alias=args.alias, time_limit_s=args.time_limit,
-                      objective=args.objective,
+                      objective=args.objective, budget_s=args.budget,
                       save_dir=Path(args.save) if args.save else None)
     if args.json:
         emit(plan.to_json())
@@ -88,11 +88,16 @@ def register(sub: Any) -> None:
     pl.add_argument("--setting", choices=("HFAS", "AFHS"), default="HFAS")
     pl.add_argument("--robot-room", help="room (or place) where the robot starts")
     pl.add_argument("--human-room", help="room (or place) where the human starts")
-    pl.add_argument("--alias", choices=("lama-first", "lama"), default="lama-first")
-    pl.add_argument("--time-limit", type=float, default=10.0, help="planner time limit [s]")
+    pl.add_argument("--alias", choices=("lama", "lama-first"), default="lama",
+                    help="lama: anytime, cost-aware (first plan fast, cheaper ones until --budget); "
+                         "lama-first: one greedy search that ignores action costs")
+    pl.add_argument("--time-limit", type=float, default=10.0, help="planner time limit for a first plan [s]")
+    pl.add_argument("--budget", type=float, default=None,
+                    help="lama: stop improving after this many seconds once a plan exists (default 1)")
     pl.add_argument("--objective", choices=("cost", "makespan"), default="cost",
-                    help="cost: the paper's sum of durations (one planner call); makespan: also try "
-                         "splitting the tasks between the actors and keep the shortest schedule")
+                    help="cost: the paper's sum of durations, also against the chained one-task plans; "
+                         "makespan: also try task splits between the actors and joint plans under "
+                         "per-actor cost weights, and keep the shortest schedule")
     pl.add_argument("--save", metavar="DIR", help="write domain.pddl, problem.pddl and plan.txt here")
     pl.add_argument("--json", action="store_true")
     pl.set_defaults(func=cmd_plan)

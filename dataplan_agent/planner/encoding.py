@@ -198,9 +198,9 @@ def _relevant_ops(enc: _Encoding, goal_vars: set[int], init: frozenset[int]) -> 
             if i in kept:
                 continue
             o = ops[i]
-            if o.static_pos or o.static_neg:
-                if not all(f in init for f in o.static_pos) or any(f in init for f in o.static_neg):
-                    continue
+            if (o.static_pos or o.static_neg) and (
+                    not all(f in init for f in o.static_pos) or any(f in init for f in o.static_neg)):
+                continue
             kept.add(i)
             for w in o.pre_vars:
                 if w not in relevant:

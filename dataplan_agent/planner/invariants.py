@@ -78,14 +78,14 @@ def parse_groups(sas_text: str) -> Invariants:
     mutexes = []
     for block in sas_text.split("begin_mutex_group\n")[1:]:
         lines = block.split("end_mutex_group", 1)[0].strip().splitlines()[1:]
-        atoms = []
+        members: list[str] = []
         for line in lines:
             var, val = (int(x) for x in line.split())
             atom = values[var][val]
             if atom is not None:
-                atoms.append(atom)
-        if len(atoms) >= 2:
-            mutexes.append(tuple(atoms))
+                members.append(atom)
+        if len(members) >= 2:
+            mutexes.append(tuple(members))
     return Invariants(tuple(groups), tuple(mutexes))
 
 

@@ -128,7 +128,7 @@ def _ground_schema(schema: Schema, domain: Domain, by_type: dict[str, list[str]]
 
 def _limit_error(household: Household, what: str) -> GroundingLimitError:
     return GroundingLimitError(
-        f"grounding {household.name} {what}; the household has {len(household.objects)} objects. Fix: use "
+        f"grounding {household.name} {what}; the household has {len(household.items)} items. Fix: use "
         "fewer objects or places in the household file, or raise the planner's time limit (--time-limit)")
 
 
