@@ -18,7 +18,7 @@ from pathlib import Path
 from typing import Any
 
 from dataplan_agent import plan_candidates
-from dataplan_agent.plan_search import search
+from dataplan_agent.plan_search import invariants, search
 from dataplan_agent.planner.fast_downward import Alias, FastDownward
 from dataplan_agent.planner.result import PlanResult, PlanStatus
 from dataplan_agent.problem import write_problem
@@ -251,7 +251,7 @@ def plan_joint(household: Household | str, tasks: Iterable[str | TaskInstance], 
               weights: tuple[float, float] | None) -> tuple[tuple[GroundAction, ...], frozenset[str]] | None:
         """A lama-first plan for a sub-problem, as joint-grounding actions, and its end fluents."""
         gw = grounding_of(household, who)
-        if any(f not in gw.index for f in literals) or time.perf_counter() - t0 > time_limit_s:
+        if any(f not in gw.index for f in literals) or time.perf_counter() - t_search > time_limit_s:
             return None
         sub_ops = costed_operators(household, who, setting)[0] if weights is None else \
             _weighted_ops(household, who, setting, weights)
@@ -259,7 +259,7 @@ def plan_joint(household: Household | str, tasks: Iterable[str | TaskInstance], 
         if all(f in sub.init for f in sub.goal_pos):
             return (), facts
         result, steps, _ = search(household, gw, sub, model, planner, alias="lama-first",
-                                  time_limit_s=max(0.1, time_limit_s - (time.perf_counter() - t0)),
+                                  time_limit_s=max(0.1, time_limit_s - (time.perf_counter() - t_search)),
                                   budget_s=None, encoding=encoding)
         if not result.solved:
             return None
@@ -273,7 +273,9 @@ def plan_joint(household: Household | str, tasks: Iterable[str | TaskInstance], 
         plan = _finish(household, instances, actors, setting, goal, g, model, init, PlanStatus.SOLVED, (),
                        "the goal already holds", None, {"translate_s": 0.0, "search_s": 0.0}, t0, ())
         return _saved(plan, save)
-    t_search = time.perf_counter()
+    if encoding == "multi-valued":
+        invariants(household, g, ops, model)  # once per household and actors (translator, disk cache)
+    t_search = time.perf_counter()  # the time limit and the budget count from here
     result, steps, write_s = search(household, g, task, model, planner, alias=alias, time_limit_s=time_limit_s,
                                     budget_s=budget, encoding=encoding)
     timings = {"translate_s": write_s, "search_s": result.search_s,
@@ -292,7 +294,7 @@ def plan_joint(household: Household | str, tasks: Iterable[str | TaskInstance], 
             candidates.append(chained_plan)
     if objective == "makespan" and len(actors) == 2:
         def in_time() -> bool:
-            return time.perf_counter() - t0 < time_limit_s
+            return time.perf_counter() - t_search < time_limit_s
         candidates += plan_candidates.splits(solve, instances, goal, fluents, in_time)
         candidates += plan_candidates.weighted(solve, goal, fluents, in_time)
     timings["candidates_s"] = time.perf_counter() - t_cand
