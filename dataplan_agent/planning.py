@@ -27,6 +27,7 @@ from dataplan_env import paths
 from dataplan_env.costs import CostModel, cost_model_for
 from dataplan_env.household import Household, load_household
 from dataplan_env.plan_channel import PlanStep, SharedPlan
+from dataplan_env.symbolic import ground_cache
 from dataplan_env.symbolic.facts import initial_fluents, split_fact
 from dataplan_env.symbolic.ground import GroundAction, Grounding, grounding_of
 from dataplan_env.symbolic.replay import ReplayResult, eliminate_redundant, replay
@@ -121,8 +122,14 @@ def costed_operators(household: Household, actors: tuple[str, ...], setting: str
     key = (household.fingerprint, actors, setting)
     if key not in _OPERATORS:
         model = cost_model_for(household, setting)  # the env uses the same (geometry seed 0)
-        ops = tuple(GroundOperator(a.name, a.pre_pos, a.pre_neg, a.add, a.delete, model.tenths(a.schema, a.args))
-                    for a in grounding(household, actors).actions)
+        actions = grounding(household, actors).actions
+        ckey = ground_cache.costs_key((household.fingerprint, "\n".join(a.name for a in actions)), setting,
+                                      model.distances)
+        costs = ground_cache.load_costs(ckey, len(actions))
+        if costs is None:
+            costs = [model.tenths(a.schema, a.args) for a in actions]
+            ground_cache.store_costs(ckey, costs)
+        ops = tuple(GroundOperator(a.name, a.pre_pos, a.pre_neg, a.add, a.delete, c) for a, c in zip(actions, costs))
         _OPERATORS[key] = (ops, model)
     return _OPERATORS[key]
 

@@ -74,8 +74,14 @@ def usable_groups(facts_n: int, ops: Sequence[GroundOperator], groups: Groups) -
     for op in ops:
         changed.update(op.add)
         changed.update(op.delete)
-    groups = tuple(t for t in (tuple(f for f in g if f in changed and 0 <= f < facts_n) for g in groups)
-                   if len(t) >= 2)
+    seen: set[int] = set()  # a fact in two groups stays in the first (a subset of an invariant is one)
+    kept_groups = []
+    for g in groups:
+        t = tuple(f for f in dict.fromkeys(g) if f in changed and 0 <= f < facts_n and f not in seen)
+        if len(t) >= 2:
+            seen.update(t)
+            kept_groups.append(t)
+    groups = tuple(kept_groups)
     group_of = {f: k for k, g in enumerate(groups) for f in g}
     bad: set[int] = set()
     for op in ops:

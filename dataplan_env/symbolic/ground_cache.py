@@ -95,3 +95,44 @@ def store(household: Household, g: Any) -> None:
         tmp.replace(path)
     except OSError as err:
         log.warning("cannot write grounding cache %s (%s)", path, err)
+
+
+def costs_key(grounding_key_parts: tuple[str, ...], setting: str, distances: Any) -> str:
+    """SHA-256 of what integer costs depend on: the grounding, the setting, the travel distances, the cost
+    factors file and the cost model's source (so editing either recomputes)."""
+    from dataplan_env import costs
+
+    h = hashlib.sha256()
+    table = sorted((a, o, t, round(float(d), 9)) for a, m in distances.items() for (o, t), d in m.items())
+    for part in (f"costs format {FORMAT}", *grounding_key_parts, setting, repr(table),
+                 (paths.assets_dir() / "costs.toml").read_text(), Path(costs.__file__).read_text()):
+        h.update(part.encode())
+        h.update(b"\0")
+    return h.hexdigest()
+
+
+def load_costs(key: str, count: int) -> list[int] | None:
+    """Cached integer costs (one per operator, ``count`` of them), or ``None``."""
+    path = cache_dir() / f"costs-{key[:32]}.json"
+    if not path.is_file():
+        return None
+    try:
+        data = json.loads(path.read_text(encoding="utf-8"))
+        costs = data["costs"] if isinstance(data, dict) and data.get("key") == key else None
+        if not (isinstance(costs, list) and len(costs) == count and all(type(c) is int and c >= 1 for c in costs)):
+            raise ValueError("computed from other content, or not one positive integer per operator")
+        return costs
+    except (OSError, ValueError, KeyError, UnicodeDecodeError) as err:
+        log.warning("ignoring cost cache %s (%s); recomputing", path, err)
+        return None
+
+
+def store_costs(key: str, costs: list[int]) -> None:
+    path = cache_dir() / f"costs-{key[:32]}.json"
+    try:
+        path.parent.mkdir(parents=True, exist_ok=True)
+        tmp = path.with_suffix(f".tmp{os.getpid()}")
+        tmp.write_text(json.dumps({"key": key, "costs": costs}), encoding="utf-8")
+        tmp.replace(path)
+    except OSError as err:
+        log.warning("cannot write cost cache %s (%s)", path, err)
