@@ -278,7 +278,8 @@ def plan_joint(household: Household | str, tasks: Iterable[str | TaskInstance], 
     task = GroundTask(g.facts, init, goal_ids, (), ops)
     if all(f in init for f in goal_ids):
         plan = _finish(household, instances, actors, setting, goal, g, model, init, PlanStatus.SOLVED, (),
-                       "the goal already holds", None, {"translate_s": 0.0, "search_s": 0.0}, t0, ())
+                       "the goal already holds", None,
+                       {"translate_s": 0.0, "search_s": 0.0, "first_plan_s": 0.0, "candidates_s": 0.0}, t0, ())
         return _saved(plan, save)
     if encoding == "multi-valued":
         invariants(household, g, ops, model)  # once per household and actors (translator, disk cache)
@@ -352,7 +353,8 @@ def _unsolvable(household: Household, instances: tuple[TaskInstance, ...], actor
     hint = "" if len(actors) == 2 else "; the other actor may be able to (try --actors both)"
     elapsed = time.perf_counter() - t0
     plan = JointPlan(PlanStatus.UNSOLVABLE, household.name, instances, actors, setting, goal, (), operators,
-                     {"translate_s": elapsed, "search_s": 0.0, "first_plan_s": 0.0, "total_s": elapsed},
+                     {"translate_s": elapsed, "search_s": 0.0, "first_plan_s": 0.0, "candidates_s": 0.0,
+                      "total_s": elapsed},
                      f"unsolvable: {who} can never make {', '.join(missing)} true{hint}")
     return _saved(plan, save)
 

@@ -46,7 +46,8 @@ def test_plan_json_contract(capsys) -> None:
     plan = json.loads(out)
     assert code == 0
     assert set(plan) >= {"status", "cost", "makespan", "length", "plan", "timings", "operators"}
-    assert set(plan["timings"]) == {"translate_s", "search_s", "total_s"}
+    assert set(plan["timings"]) == {"translate_s", "search_s", "first_plan_s", "candidates_s", "total_s"}
+    assert 0 < plan["timings"]["first_plan_s"] <= plan["timings"]["total_s"]
     assert plan["length"] == len(plan["plan"]) > 0
     assert {step["actor"] for step in plan["plan"]} == {"robot", "human"}
     for step in plan["plan"]:
