@@ -8,8 +8,10 @@ multi-task goals (2-4 tasks, seeded), in both speed settings.  For each goal:
 
 * **project**: ``plan_joint`` with the default search (anytime LAMA on the multi-valued encoding,
   ``budget_s=--budget``, chained one-task plans as a candidate), saving domain.pddl and problem.pddl;
-* **driver**: Fast Downward's driver (``--alias lama``, its own translator) on those files with a search
-  limit of ``--budget`` seconds (its limits are CPU seconds rounded up to whole seconds);
+  the budget counts the search's CPU seconds (``--clock cpu``, as the driver's limit does) unless
+  ``--clock wall``;
+* **driver**: Fast Downward's driver (``--alias lama``, its own translator, given 60 s) on those files
+  with a search limit of ``--budget`` seconds (CPU seconds, rounded up to whole seconds);
 * **reference** (first ``--reference-goals`` goals only): the driver with ``--reference-limit`` seconds.
 
 Prints, per household and setting and overall: goals, the share of goals where the project's cost is
@@ -51,13 +53,14 @@ def _ratio(a: int | None, b: int | None) -> float | None:
 
 
 def run_goal(fd: FastDownward, household: str, setting: str, goal: list[str], budget: float,
-             reference_limit: float | None) -> dict[str, object]:
+             reference_limit: float | None, clock: str = "cpu") -> dict[str, object]:
     with tempfile.TemporaryDirectory(prefix="dataplan-quality-") as tmp:
-        plan = plan_joint(household, goal, setting=setting, budget_s=budget, save_dir=Path(tmp))
+        plan = plan_joint(household, goal, setting=setting, budget_s=budget, save_dir=Path(tmp), budget_clock=clock)
         ours = round(plan.cost_s * 10) if plan.solved else None
         domain, problem = (Path(tmp) / "domain.pddl").read_text(), (Path(tmp) / "problem.pddl").read_text()
-    driver = fd.plan_pddl(domain, problem, alias="lama", time_limit_s=budget)
-    reference = fd.plan_pddl(domain, problem, alias="lama", time_limit_s=reference_limit) if reference_limit else None
+    driver = fd.plan_pddl(domain, problem, alias="lama", time_limit_s=budget, translate_limit_s=60)
+    reference = fd.plan_pddl(domain, problem, alias="lama", time_limit_s=reference_limit,
+                             translate_limit_s=60) if reference_limit else None
     return {"household": household, "setting": setting, "tasks": " ".join(goal), "project": ours,
             "project_first_plan_s": round(plan.timings.get("first_plan_s", 0.0), 3),
             "project_total_s": round(plan.timings["total_s"], 3), "driver": driver.cost,
@@ -87,6 +90,7 @@ def main() -> None:
                     "that also get the reference run")
     ap.add_argument("--households", nargs="+", default=["household-1", "household-2"])
     ap.add_argument("--settings", nargs="+", default=["HFAS", "AFHS"])
+    ap.add_argument("--clock", choices=("cpu", "wall"), default="cpu", help="what the project's budget counts")
     ap.add_argument("--out", type=Path, default=None, help="write one CSV row per goal here")
     args = ap.parse_args()
     fd = FastDownward(cache_size=0)
@@ -96,7 +100,7 @@ def main() -> None:
         for setting in args.settings:
             for k, goal in enumerate(goals):
                 ref = args.reference_limit if k >= len(goals) - args.reference_goals else None
-                rows.append(run_goal(fd, name, setting, goal, args.budget, ref))
+                rows.append(run_goal(fd, name, setting, goal, args.budget, ref, args.clock))
                 print(f"  {name} {setting} {' '.join(goal)}: project {rows[-1]['project']} "
                       f"driver {rows[-1]['driver']} reference {rows[-1]['reference']}", flush=True)
     if args.out:
@@ -104,7 +108,7 @@ def main() -> None:
             writer = csv.DictWriter(f, fieldnames=list(rows[0]))
             writer.writeheader()
             writer.writerows(rows)
-    print(f"\nbudget {args.budget:g} s; project = plan_joint default search, driver = fast-downward.py --alias "
+    print(f"\nbudget {args.budget:g} s ({args.clock} clock for the project); project = plan_joint default search, driver = fast-downward.py --alias "
           f"lama on the saved PDDL; costs in tenths of a second")
     print(f"{'':24} {'goals':>5} {'unsolved':>8} {'<= driver':>10} {'median ratio':>13} {'vs reference':>18}")
     for name in args.households:

@@ -31,13 +31,14 @@ __all__ = ["ENCODINGS", "Invariants", "invariants", "search"]
 log = logging.getLogger(__name__)
 
 ENCODINGS = ("multi-valued", "binary")
-Invariants = tuple[tuple[tuple[int, ...], ...], tuple[tuple[int, ...], ...]]  # (groups, mutexes) as fact ids
+Invariants = tuple[tuple[tuple[int, ...], ...], tuple[tuple[int, ...], ...], tuple[int, ...]]
+"""(usable groups, mutexes, variable order) as fact ids."""
 
 _INVARIANTS: dict[tuple[str, tuple[str, ...]], Invariants] = {}
 
 
 def invariants(household: Household, g: Grounding, ops: tuple[GroundOperator, ...], model: CostModel) -> Invariants:
-    """Usable mutex groups and all mutexes of this household and actor set, as fact ids (cached)."""
+    """Usable mutex groups, all mutexes and the variable order of this household and actors, as fact ids."""
     key = (household.fingerprint, g.actors)
     if key in _INVARIANTS:
         return _INVARIANTS[key]
@@ -52,18 +53,19 @@ def invariants(household: Household, g: Grounding, ops: tuple[GroundOperator, ..
         found = mutex_groups(g.domain_text, representative, household.fingerprint, g.actors, cache_dir())
     except InvariantError as err:
         log.warning("%s; planning with binary variables only", err)
-        _INVARIANTS[key] = ((), ())
+        _INVARIANTS[key] = ((), (), ())
         return _INVARIANTS[key]
     ids = [tuple(g.index[a] for a in group if a in g.index) for group in found.groups]
     mutexes = tuple(m for m in (tuple(g.index[a] for a in mx if a in g.index) for mx in found.mutexes)
                     if len(m) >= 2)
-    _INVARIANTS[key] = (usable_groups(len(g.facts), ops, tuple(ids)), mutexes)
+    order = tuple(g.index[a] for a in found.order if a in g.index)
+    _INVARIANTS[key] = (usable_groups(len(g.facts), ops, tuple(ids)), mutexes, order)
     return _INVARIANTS[key]
 
 
 def search(household: Household, g: Grounding, task: GroundTask, model: CostModel, planner: FastDownward, *,
-           alias: Alias, time_limit_s: float, budget_s: float | None, encoding: str = "multi-valued"
-           ) -> tuple[PlanResult, tuple[GroundAction, ...], float]:
+           alias: Alias, time_limit_s: float, budget_s: float | None, encoding: str = "multi-valued",
+           budget_clock: str = "wall") -> tuple[PlanResult, tuple[GroundAction, ...], float]:
     """Search ``task``; (result, its steps as ground actions, SAS writing seconds).
 
     ``budget_s`` applies to ``alias="lama"`` only (see :meth:`FastDownward.plan_sas`).
@@ -75,16 +77,17 @@ def search(household: Household, g: Grounding, task: GroundTask, model: CostMode
     budget = budget_s if alias == "lama" else None
     t0 = time.perf_counter()
     if encoding == "multi-valued":
-        groups, mutexes = invariants(household, g, task.operators, model)
-        text = write_sas_mv(task, groups, mutexes).text
+        groups, mutexes, order = invariants(household, g, task.operators, model)
+        text = write_sas_mv(task, groups, mutexes, order=order).text
     else:
         text = write_sas(task)
     write_s = time.perf_counter() - t0
-    result = planner.plan_sas(text, alias=alias, time_limit_s=time_limit_s, budget_s=budget)
+    result = planner.plan_sas(text, alias=alias, time_limit_s=time_limit_s, budget_s=budget, budget_clock=budget_clock)
     steps = tuple(g.action(n) for n in result.steps) if result.solved else ()
     if result.solved and encoding == "multi-valued" and not replay(g, task.init, steps, task.goal_pos).valid:
         log.warning("a plan on the multi-valued encoding does not replay; replanning with binary variables")
         binary, steps, more = search(household, g, task, model, planner, alias=alias,
-                                     time_limit_s=time_limit_s, budget_s=budget_s, encoding="binary")
+                                     time_limit_s=time_limit_s, budget_s=budget_s, encoding="binary",
+                                     budget_clock=budget_clock)
         return replace(binary, message=binary.message), steps, write_s + more
     return result, steps, write_s

@@ -210,7 +210,8 @@ def plan_joint(household: Household | str, tasks: Iterable[str | TaskInstance], 
                alias: Alias = "lama", time_limit_s: float = 10.0,
                objective: str = "cost", planner: FastDownward | None = None,
                save_dir: Path | None = None, goal: Goal | None = None,
-               budget_s: float | None = None, chain: bool = True, encoding: str = "multi-valued") -> JointPlan:
+               budget_s: float | None = None, chain: bool = True, encoding: str = "multi-valued",
+               budget_clock: str = "wall") -> JointPlan:
     """Plan for ``tasks`` from ``state`` (fluent atoms; default: the household's initial state).
 
     ``objective="cost"`` minimises the paper's C(pi), the sum of durations, within the budget: the
@@ -223,7 +224,8 @@ def plan_joint(household: Household | str, tasks: Iterable[str | TaskInstance], 
     under per-actor cost weights (:data:`~dataplan_agent.plan_candidates.WEIGHTS`), and keeps the
     validated plan with the shortest schedule.  ``goal`` overrides the goal mapping (e.g. literals
     computed once for a whole routine and planned for in parts).  ``encoding="binary"`` uses one
-    binary SAS variable per fact instead of the translator's mutex groups.
+    binary SAS variable per fact instead of the translator's mutex groups; ``budget_clock="cpu"`` counts
+    the budget in the search's CPU seconds (as Fast Downward's own limits do) instead of wall seconds.
 
     Raises :class:`TaskError` / :class:`HouseholdError` for unknown names, ``ValueError`` for bad
     options; planner outcomes (unsolvable, timeout, error) come back as a status with a message.
@@ -285,7 +287,7 @@ def plan_joint(household: Household | str, tasks: Iterable[str | TaskInstance], 
         invariants(household, g, ops, model)  # once per household and actors (translator, disk cache)
     t_search = time.perf_counter()  # the time limit and the budget count from here
     result, steps, write_s = search(household, g, task, model, planner, alias=alias, time_limit_s=time_limit_s,
-                                    budget_s=budget, encoding=encoding)
+                                    budget_s=budget, encoding=encoding, budget_clock=budget_clock)
     timings = {"translate_s": write_s, "search_s": result.search_s,
                "first_plan_s": (t_search - t0 + write_s + result.first_plan_s) if result.first_plan_s else 0.0}
     if result.status is PlanStatus.UNSOLVABLE:  # name what cannot be reached (not on the hot path)

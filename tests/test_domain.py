@@ -47,7 +47,7 @@ COVER = [
     "clean_room/kitchen/sweep", "clean_room/kitchen/wipe", "clean_room/kitchen/air", "throw_leftovers",
     "store_remaining_food", "decorate", "dust_electronics", "extinguish_fire",
 ]
-ALTERNATIVES = {"vacuum", "unplug", "scrape"}  # exercised by test_alternatives_are_planned
+ALTERNATIVES = {"vacuum", "auto-vacuum", "unplug", "scrape"}  # exercised by test_alternatives_are_planned
 
 
 def _schemas(plan) -> set[str]:
@@ -114,9 +114,12 @@ def test_every_schema_is_used_by_a_family_plan() -> None:
 
 
 def test_alternatives_are_planned() -> None:
-    # The robot vacuums with its own suction unit; the human alone needs the vacuum cleaner.
-    joint = plan_joint("household-1", ["clean_room/kitchen/vacuum"])
-    assert "auto-vacuum" in _schemas(joint) and {s.actor for s in joint.steps} == {"robot"}
+    # The robot can vacuum with its own suction unit (fewest actions: what unit-cost lama-first finds),
+    # but fetching the vacuum cleaner is faster, so the cost-aware default search takes the cleaner.
+    fewest = plan_joint("household-1", ["clean_room/kitchen/vacuum"], alias="lama-first")
+    assert "auto-vacuum" in _schemas(fewest) and {s.actor for s in fewest.steps} == {"robot"}
+    cheapest = plan_joint("household-1", ["clean_room/kitchen/vacuum"])
+    assert "vacuum" in _schemas(cheapest) and cheapest.cost_s < fewest.cost_s
     alone = plan_joint("household-1", ["clean_room/kitchen/vacuum"], actors=("human",))
     assert alone.solved and "vacuum" in _schemas(alone)
     # A device on charge is tethered: the laptop charged for the desk must be unplugged to move it.

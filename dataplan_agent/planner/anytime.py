@@ -45,6 +45,19 @@ def first_solution_s(stdout: str) -> float | None:
     return float(m.group(1)) if m else None
 
 
+_TICKS = os.sysconf("SC_CLK_TCK") if hasattr(os, "sysconf") else 100
+
+
+def cpu_seconds(pid: int) -> float | None:
+    """CPU seconds (user + system) a running process has used, from ``/proc`` (Linux); ``None`` elsewhere."""
+    try:
+        with open(f"/proc/{pid}/stat", "rb") as f:
+            fields = f.read().rsplit(b")", 1)[1].split()
+        return (int(fields[11]) + int(fields[12])) / _TICKS  # utime, stime (fields 14 and 15)
+    except (OSError, IndexError, ValueError):
+        return None
+
+
 def _has_plan(work: Path) -> bool:
     for p in work.glob("sas_plan*"):
         try:
@@ -63,11 +76,21 @@ def _signal(proc: subprocess.Popen[bytes], sig: int) -> None:
         pass
 
 
+def _budget_spent(pid: int, started: float, budget_s: float, clock: str) -> bool:
+    if clock == "cpu":
+        used = cpu_seconds(pid)
+        if used is not None:
+            return used >= budget_s
+    return time.perf_counter() - started >= budget_s
+
+
 def run_anytime(cmd: list[str], work: Path, sas_text: str, time_limit_s: float, budget_s: float,
-                limit_resources: object = None) -> AnytimeRun:
+                limit_resources: object = None, budget_clock: str = "wall") -> AnytimeRun:
     """Run ``cmd`` in ``work`` with ``sas_text`` on stdin; stop it as the module docstring says.
 
     ``limit_resources``, if given, is called with the child's pid (rlimits as a backstop).
+    ``budget_clock="cpu"`` counts the budget in the search's CPU seconds (as Fast Downward's own limits
+    do; on a loaded machine a wall-clock budget buys less search), ``"wall"`` in wall seconds.
     """
     t0 = time.perf_counter()
     (work / "input.sas").write_text(sas_text)
@@ -83,7 +106,7 @@ def run_anytime(cmd: list[str], work: Path, sas_text: str, time_limit_s: float, 
             except subprocess.TimeoutExpired:
                 while proc.poll() is None:
                     elapsed = time.perf_counter() - t0
-                    if _has_plan(work):
+                    if _budget_spent(proc.pid, t0, budget_s, budget_clock) and _has_plan(work):
                         stopped_budget = True
                         break
                     if elapsed >= time_limit_s:

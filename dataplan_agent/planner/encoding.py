@@ -24,7 +24,7 @@ this module only produces text for it.
 from __future__ import annotations
 
 import threading
-from collections.abc import Sequence
+from collections.abc import Iterable, Sequence
 from dataclasses import dataclass
 
 from dataplan_agent.planner.sas import SAS_VERSION, atom_name
@@ -53,6 +53,8 @@ class _Op:
     eff_vars: tuple[int, ...]
     static_pos: tuple[int, ...]
     static_neg: tuple[int, ...]
+    pre_facts: tuple[int, ...]  # dynamic positive preconditions (fact ids)
+    add_facts: tuple[int, ...]
 
 
 @dataclass(frozen=True, slots=True)
@@ -65,6 +67,7 @@ class _Encoding:
     variables_text: str
     ops: tuple[_Op, ...]
     changers: tuple[tuple[int, ...], ...]  # variable -> operators that change it
+    users: dict[int, tuple[int, ...]]  # fact -> operators with it as a dynamic positive precondition
     groups: int
 
 
@@ -99,28 +102,31 @@ def usable_groups(facts_n: int, ops: Sequence[GroundOperator], groups: Groups) -
     return tuple(g for k, g in enumerate(groups) if k not in bad)
 
 
-def _variables(n_facts: int, ops: Sequence[GroundOperator], facts: Sequence[str], groups: Groups):
+def _variables(n_facts: int, ops: Sequence[GroundOperator], facts: Sequence[str], groups: Groups,
+               order: tuple[int, ...]):
+    """Variables (groups, then binary facts) sorted by ``order`` (fact ids; the translator's variable
+    order, which follows its causal graph), the rest after them in fact order."""
     changed = sorted({f for op in ops for f in (*op.add, *op.delete)})
+    rank = {f: i for i, f in enumerate(order)}
+    in_group = {f for g in groups for f in g}
+    members = [*groups, *((f,) for f in changed if f not in in_group)]
+    members.sort(key=lambda m: min(rank.get(f, len(rank) + m[0]) for f in m))
     fact_var, fact_val = [-1] * n_facts, [0] * n_facts
     var_facts: list[tuple[int, ...]] = []
     none_val: dict[int, int] = {}
     blocks: list[str] = []
-    for g in groups:
+    for m in members:
         v = len(var_facts)
-        for i, f in enumerate(g):
+        var_facts.append(m)
+        for i, f in enumerate(m):
             fact_var[f], fact_val[f] = v, i
-        none_val[v] = len(g)
-        var_facts.append(g)
-        atoms = "".join(f"Atom {atom_name(facts[f])}\n" for f in g)
-        blocks.append(f"begin_variable\nvar{v}\n-1\n{len(g) + 1}\n{atoms}<none of those>\nend_variable\n")
-    for f in changed:
-        if fact_var[f] >= 0:
-            continue
-        v = len(var_facts)
-        fact_var[f] = v
-        var_facts.append((f,))
-        atom = atom_name(facts[f])
-        blocks.append(f"begin_variable\nvar{v}\n-1\n2\nAtom {atom}\nNegatedAtom {atom}\nend_variable\n")
+        if len(m) >= 2:
+            none_val[v] = len(m)
+            atoms = "".join(f"Atom {atom_name(facts[f])}\n" for f in m)
+            blocks.append(f"begin_variable\nvar{v}\n-1\n{len(m) + 1}\n{atoms}<none of those>\nend_variable\n")
+        else:
+            atom = atom_name(facts[m[0]])
+            blocks.append(f"begin_variable\nvar{v}\n-1\n2\nAtom {atom}\nNegatedAtom {atom}\nend_variable\n")
     return fact_var, fact_val, none_val, var_facts, "".join(blocks)
 
 
@@ -160,53 +166,92 @@ def _operator(op: GroundOperator, fact_var: list[int], fact_val: list[int], none
     prevail = "".join(f"{v} {pre[v]}\n" for v in sorted(pre))
     text = f"begin_operator\n{op.name}\n{len(pre)}\n{prevail}{len(effects)}\n{''.join(effects)}{op.cost}\nend_operator\n"
     pre_vars = tuple(sorted({*pre, *(int(e.split()[1]) for e in effects if e.split()[2] != "-1")}))
-    return _Op(text, pre_vars, tuple(sorted(post)), tuple(static_pos), tuple(static_neg))
+    pre_facts = tuple(f for f in op.pre_pos if fact_var[f] >= 0)
+    return _Op(text, pre_vars, tuple(sorted(post)), tuple(static_pos), tuple(static_neg), pre_facts, op.add)
 
 
-def _encode(task: GroundTask, groups: Groups) -> _Encoding:
+def _encode(task: GroundTask, groups: Groups, order: tuple[int, ...]) -> _Encoding:
     n = len(task.facts)
-    fact_var, fact_val, none_val, var_facts, variables_text = _variables(n, task.operators, task.facts, groups)
-    ops = tuple(o for o in (_operator(op, fact_var, fact_val, none_val) for op in task.operators) if o is not None)
+    fact_var, fact_val, none_val, var_facts, variables_text = _variables(n, task.operators, task.facts, groups,
+                                                                         order)
+    # Operators in name order, as Fast Downward's translator writes them: LAMA's tie-breaking follows the
+    # operator order, and with it the plans an iteration finds (measured: the same costs as the driver's).
+    by_name = sorted(task.operators, key=lambda op: op.name)
+    ops = tuple(o for o in (_operator(op, fact_var, fact_val, none_val) for op in by_name) if o is not None)
     changers: list[list[int]] = [[] for _ in var_facts]
+    users: dict[int, list[int]] = {}
     for i, o in enumerate(ops):
         for v in o.eff_vars:
             changers[v].append(i)
+        for f in set(o.pre_facts):
+            users.setdefault(f, []).append(i)
     return _Encoding(len(var_facts), tuple(fact_var), tuple(fact_val), none_val, tuple(var_facts),
-                     variables_text, ops, tuple(tuple(c) for c in changers), len(groups))
+                     variables_text, ops, tuple(tuple(c) for c in changers),
+                     {f: tuple(u) for f, u in users.items()}, len(groups))
 
 
 _CACHE_SIZE = 16
-_entries: list[tuple[tuple[str, ...], tuple[GroundOperator, ...], Groups, _Encoding]] = []
+_entries: list[tuple[tuple[str, ...], tuple[GroundOperator, ...], Groups, tuple[int, ...], _Encoding]] = []
 _lock = threading.Lock()
 
 
-def _encoding(task: GroundTask, groups: Groups) -> _Encoding:
+def _encoding(task: GroundTask, groups: Groups, order: tuple[int, ...]) -> _Encoding:
     with _lock:
-        for facts, ops, grp, enc in reversed(_entries):
-            if facts is task.facts and ops is task.operators and (grp is groups or grp == groups):
+        for facts, ops, grp, ordr, enc in reversed(_entries):
+            if facts is task.facts and ops is task.operators and (grp is groups or grp == groups) and (
+                    ordr is order or ordr == order):
                 return enc
-    enc = _encode(task, groups)
+    enc = _encode(task, groups, order)
     with _lock:
-        _entries.append((task.facts, task.operators, groups, enc))
+        _entries.append((task.facts, task.operators, groups, order, enc))
         del _entries[:-_CACHE_SIZE]
     return enc
 
 
-def _relevant_ops(enc: _Encoding, goal_vars: set[int], init: frozenset[int]) -> list[int]:
-    """Operators (indices, in order) whose static preconditions hold and that change a relevant variable."""
+def _reachable_ops(enc: _Encoding, init: frozenset[int]) -> set[int]:
+    """Operators whose static preconditions hold and whose positive preconditions are reachable from
+    ``init`` ignoring deletes and negative preconditions (an over-approximation: never drops a usable one)."""
     ops = enc.ops
+    missing = [len(set(o.pre_facts)) for o in ops]
+    usable = [not (o.static_pos or o.static_neg) or (all(f in init for f in o.static_pos)
+                                                     and not any(f in init for f in o.static_neg)) for o in ops]
+    reached: set[int] = set()
+    todo: list[int] = []
+
+    def reach(facts: Iterable[int]) -> None:
+        for f in facts:
+            if f not in reached:
+                reached.add(f)
+                todo.append(f)
+
+    reach(init)
+    out = set()
+    for i, o in enumerate(ops):
+        if missing[i] == 0 and usable[i]:
+            out.add(i)
+            reach(o.add_facts)
+    while todo:
+        for i in enc.users.get(todo.pop(), ()):
+            missing[i] -= 1
+            if missing[i] == 0 and usable[i]:
+                out.add(i)
+                reach(ops[i].add_facts)
+    return out
+
+
+def _relevant_ops(enc: _Encoding, goal_vars: set[int], init: frozenset[int]) -> list[int]:
+    """Relaxed-reachable operators (indices, in order) that change a relevant variable."""
+    ops = enc.ops
+    reachable = _reachable_ops(enc, init)
     relevant = set(goal_vars)
     todo = list(goal_vars)
     kept: set[int] = set()
     while todo:
         v = todo.pop()
         for i in enc.changers[v]:
-            if i in kept:
+            if i in kept or i not in reachable:
                 continue
             o = ops[i]
-            if (o.static_pos or o.static_neg) and (
-                    not all(f in init for f in o.static_pos) or any(f in init for f in o.static_neg)):
-                continue
             kept.add(i)
             for w in o.pre_vars:
                 if w not in relevant:
@@ -228,9 +273,11 @@ def _mutex_section(enc: _Encoding, mutexes: Groups, init: frozenset[int]) -> tup
     return "".join(blocks), len(blocks)
 
 
-def write_sas_mv(task: GroundTask, groups: Groups, mutexes: Groups = (), *, prune: bool = True) -> SasTask:
+def write_sas_mv(task: GroundTask, groups: Groups, mutexes: Groups = (), *, prune: bool = True,
+                 order: tuple[int, ...] = ()) -> SasTask:
     """``task`` as multi-valued SAS text (version 3); ``groups`` as from :func:`usable_groups`, ``mutexes``
-    as fact-id sets of which at most one holds in any reachable state (written when the initial state agrees).
+    as fact-id sets of which at most one holds in any reachable state (written when the initial state agrees),
+    ``order`` as fact ids in the order the variables should take (the translator's).
 
     Groups that the initial state or the negative goals violate fall back to binary variables.  A goal
     asking for two atoms of one group is unsolvable; it is written with a never-true goal variable.
@@ -239,7 +286,7 @@ def write_sas_mv(task: GroundTask, groups: Groups, mutexes: Groups = (), *, prun
     bad = {k for k, g in enumerate(groups)
            if sum(f in init for f in g) > 1 or any(f in task.goal_neg for f in g)}
     use = groups if not bad else tuple(g for k, g in enumerate(groups) if k not in bad)
-    enc = _encoding(task, use)
+    enc = _encoding(task, use, order)
     fv, fval = enc.fact_var, enc.fact_val
     n_vars = enc.n_vars
     extra: list[tuple[str, str]] = []  # goal atoms that no operator changes: (atom, initial value)

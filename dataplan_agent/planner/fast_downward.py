@@ -246,7 +246,7 @@ class FastDownward:
         return result
 
     def plan_sas(self, sas_text: str, alias: Alias = "lama-first", time_limit_s: float = 5.0,
-                 budget_s: float | None = None) -> PlanResult:
+                 budget_s: float | None = None, budget_clock: str = "wall") -> PlanResult:
         """Run the ``downward`` search binary on SAS text (format version 3) in a temp directory.
 
         Args:
@@ -256,20 +256,25 @@ class FastDownward:
             budget_s: anytime ``lama`` only: stop improving once this many wall seconds have passed and
                 a plan exists (it still searches up to ``time_limit_s`` for a first plan); ``None``
                 runs until ``time_limit_s``.  See :mod:`dataplan_agent.planner.anytime`.
+            budget_clock: ``"wall"`` (default) or ``"cpu"`` (the search's CPU seconds, like the driver's limits).
         """
         _check_args(alias, time_limit_s)
         if budget_s is not None and not (math.isfinite(budget_s) and budget_s > 0):
             raise ValueError(f"budget_s must be a positive number of seconds or None, got {budget_s!r}")
+        if budget_clock not in ("wall", "cpu"):
+            raise ValueError(f"unknown budget_clock {budget_clock!r}; valid: wall, cpu")
         t0 = time.perf_counter()
-        key = _cache_key("sas", sas_text, alias, repr(float(time_limit_s)), repr(budget_s))
+        key = _cache_key("sas", sas_text, alias, repr(float(time_limit_s)), repr(budget_s), budget_clock)
         cached = self._cache_get(key)
         if cached is not None:
             return cached
-        result = replace(self._search(sas_text, alias, time_limit_s, budget_s), total_s=time.perf_counter() - t0)
+        result = replace(self._search(sas_text, alias, time_limit_s, budget_s, budget_clock),
+                         total_s=time.perf_counter() - t0)
         self._cache_put(key, result)
         return result
 
-    def _search(self, sas_text: str, alias: str, time_limit_s: float, budget_s: float | None = None) -> PlanResult:
+    def _search(self, sas_text: str, alias: str, time_limit_s: float, budget_s: float | None = None,
+                budget_clock: str = "wall") -> PlanResult:
         t0 = time.perf_counter()
         work = Path(tempfile.mkdtemp(prefix="dataplan-fd-"))
         budget_stop = False
@@ -278,7 +283,7 @@ class FastDownward:
             cpu_s = math.ceil(time_limit_s) + 1
             if budget_s is not None and budget_s < time_limit_s:
                 done = run_anytime(cmd, work, sas_text, time_limit_s, budget_s,
-                                   lambda pid: self._limit_resources(pid, cpu_s))
+                                   lambda pid: self._limit_resources(pid, cpu_s), budget_clock)
                 run = _Run(done.returncode, done.stdout, done.stderr, done.seconds, done.hit_deadline)
                 budget_stop = done.stopped_at_budget
             else:
@@ -308,12 +313,14 @@ class FastDownward:
         alias: Alias = "lama-first",
         time_limit_s: float = 5.0,
         save_dir: str | os.PathLike[str] | None = None,
+        translate_limit_s: float | None = None,
     ) -> PlanResult:
         """Plan for PDDL text through the official driver: ``--translate``, then ``--search``.
 
         ``translate_s`` and ``search_s`` are the wall-clock times of the two driver calls (each includes
         the driver's Python start-up).  ``time_limit_s`` is the driver's CPU-time limit for *each*
-        component, rounded up to whole seconds.
+        component, rounded up to whole seconds; ``translate_limit_s`` overrides it for the translator
+        (e.g. to give the search a short limit while the translator needs its ~1 s).
 
         Args:
             save_dir: if given, keep ``domain.pddl``, ``problem.pddl``, ``output.sas``, the plan files
@@ -322,14 +329,15 @@ class FastDownward:
         """
         _check_args(alias, time_limit_s)
         t0 = time.perf_counter()
-        key = _cache_key("pddl", domain_text, problem_text, alias, repr(float(time_limit_s)))
+        key = _cache_key("pddl", domain_text, problem_text, alias, repr(float(time_limit_s)), repr(translate_limit_s))
         if save_dir is None:
             cached = self._cache_get(key)
             if cached is not None:
                 return cached
         work = Path(save_dir) if save_dir is not None else Path(tempfile.mkdtemp(prefix="dataplan-fd-"))
         try:
-            result = self._plan_pddl_in(work, domain_text, problem_text, alias, time_limit_s, save_dir is not None)
+            result = self._plan_pddl_in(work, domain_text, problem_text, alias, time_limit_s, save_dir is not None,
+                                        time_limit_s if translate_limit_s is None else translate_limit_s)
         except OSError as err:
             result = PlanResult(PlanStatus.ERROR, (), None, 0.0, 0.0, 0.0, 0, alias,
                                 f"could not run the Fast Downward driver {self.install.driver} in {work}: {err}. "
@@ -343,7 +351,8 @@ class FastDownward:
         return result
 
     def _plan_pddl_in(
-        self, work: Path, domain_text: str, problem_text: str, alias: str, time_limit_s: float, keep_logs: bool
+        self, work: Path, domain_text: str, problem_text: str, alias: str, time_limit_s: float, keep_logs: bool,
+        translate_limit_s: float,
     ) -> PlanResult:
         work.mkdir(parents=True, exist_ok=True)
         for stale in [*work.glob("sas_plan*"), work / "output.sas"]:
@@ -355,10 +364,11 @@ class FastDownward:
         driver = [sys.executable, str(self.install.driver)]
         backstop = max(1, math.ceil(time_limit_s)) + _PDDL_BACKSTOP_S
 
-        translate_cmd = [*driver, "--translate-time-limit", limit,
+        tr_limit = max(1, math.ceil(translate_limit_s))
+        translate_cmd = [*driver, "--translate-time-limit", f"{tr_limit}s",
                          *(["--translate-memory-limit", *mem] if mem else []),
                          "--sas-file", "output.sas", "--translate", "domain.pddl", "problem.pddl"]
-        tr = self._run(translate_cmd, work, None, backstop, deadline_signal=None, cpu_limit_s=None)
+        tr = self._run(translate_cmd, work, None, tr_limit + _PDDL_BACKSTOP_S, deadline_signal=None, cpu_limit_s=None)
         if keep_logs:
             (work / "translate.log").write_text(tr.stdout + tr.stderr)
         sas_path = work / "output.sas"

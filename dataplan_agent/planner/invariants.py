@@ -34,7 +34,7 @@ __all__ = ["CACHE_FORMAT", "InvariantError", "Invariants", "mutex_groups", "pars
 
 log = logging.getLogger(__name__)
 
-CACHE_FORMAT = 1
+CACHE_FORMAT = 2
 """Bumped when the cached JSON changes shape (old files are then recomputed)."""
 
 _TRANSLATE_LIMIT_S = 120.0  # wall seconds for the one translator run per household and actor set
@@ -58,6 +58,7 @@ class Invariants:
 
     groups: tuple[tuple[str, ...], ...]
     mutexes: tuple[tuple[str, ...], ...]
+    order: tuple[str, ...] = ()  # each translator variable's first atom, in its (causal graph) order
 
 
 def parse_groups(sas_text: str) -> Invariants:
@@ -68,11 +69,14 @@ def parse_groups(sas_text: str) -> Invariants:
     """
     values: list[list[str | None]] = []
     groups = []
+    order = []
     for block in sas_text.split("begin_variable\n")[1:]:
         lines = block.split("end_variable", 1)[0].strip().splitlines()
         vals = [_atom_to_pddl(line[5:]) if line.startswith("Atom ") else None for line in lines[3:]]
         values.append(vals)
         atoms = tuple(a for a in vals if a is not None)
+        if atoms:
+            order.append(atoms[0])
         if len(atoms) >= 2:
             groups.append(atoms)
     mutexes = []
@@ -86,7 +90,7 @@ def parse_groups(sas_text: str) -> Invariants:
                 members.append(atom)
         if len(members) >= 2:
             mutexes.append(tuple(members))
-    return Invariants(tuple(groups), tuple(mutexes))
+    return Invariants(tuple(groups), tuple(mutexes), tuple(order))
 
 
 def translate_groups(domain_text: str, problem_text: str, timeout_s: float = _TRANSLATE_LIMIT_S
@@ -137,7 +141,11 @@ def _read(path: Path, key: str) -> Invariants | None:
         data = json.loads(path.read_text(encoding="utf-8"))
         if not isinstance(data, dict) or data.get("key") != key:
             raise ValueError("computed from other content (key mismatch)")
-        return Invariants(_atom_lists(data["groups"], "groups"), _atom_lists(data["mutexes"], "mutexes"))
+        order = data["order"]
+        if not (isinstance(order, list) and all(isinstance(a, str) for a in order)):
+            raise ValueError("'order' is not a list of atoms")
+        return Invariants(_atom_lists(data["groups"], "groups"), _atom_lists(data["mutexes"], "mutexes"),
+                          tuple(order))
     except (OSError, ValueError, KeyError, UnicodeDecodeError) as err:
         log.warning("ignoring mutex-group cache %s (%s); recomputing", path, err)
         return None
@@ -149,7 +157,8 @@ def _write(path: Path, key: str, found: Invariants, seconds: float) -> None:
         tmp = path.with_suffix(f".tmp{os.getpid()}")
         tmp.write_text(json.dumps({"key": key, "translate_s": round(seconds, 3),
                                    "groups": [list(g) for g in found.groups],
-                                   "mutexes": [list(m) for m in found.mutexes]}), encoding="utf-8")
+                                   "mutexes": [list(m) for m in found.mutexes],
+                                   "order": list(found.order)}), encoding="utf-8")
         tmp.replace(path)  # atomic: a concurrent reader sees the old file or the new one
     except OSError as err:
         log.warning("cannot write mutex-group cache %s (%s); it will be recomputed next time", path, err)
