@@ -297,6 +297,10 @@ def plan_joint(household: Household | str, tasks: Iterable[str | TaskInstance], 
     candidates: list[tuple[str, tuple[GroundAction, ...]]] = []
     if result.solved:
         candidates.append((f"joint search ({alias})", eliminate_redundant(init, steps, goal_ids)))
+        for k, (names, _cost) in enumerate(result.earlier):  # anytime: an earlier plan may clean up better
+            earlier = tuple(g.action(n) for n in names)
+            candidates.append((f"joint search ({alias}), plan {k + 1} of {result.plans}",
+                               eliminate_redundant(init, earlier, goal_ids)))
     t_cand = time.perf_counter()
     if chain:
         chained_plan = plan_candidates.chained(solve, actors, instances, goal, fluents)

@@ -128,9 +128,12 @@ def test_alternatives_are_planned() -> None:
     names = [s.action.name for s in sorted(desk.steps, key=lambda s: s.index)]
     unplug = next(i for i, n in enumerate(names) if n.startswith("unplug") and "laptop" in n)
     assert any(n.startswith("pick") and " laptop charging_point" in n for n in names[unplug:])
-    # Scraping the curry off the dirty bowl saves taking it out by hand before washing the bowl.
-    dishes = plan_joint("household-2", ["throw_leftovers", "wash_dishes"], actors=("human",))
+    # Scraping the curry off the dirty bowl saves an action (taking it out by hand before washing the
+    # bowl): the fewest-actions search scrapes; the cost-aware default is never costlier than it.
+    dishes = plan_joint("household-2", ["throw_leftovers", "wash_dishes"], actors=("human",), alias="lama-first")
     assert dishes.solved and "scrape" in _schemas(dishes)
+    cheapest = plan_joint("household-2", ["throw_leftovers", "wash_dishes"], actors=("human",))
+    assert cheapest.cost_s <= dishes.cost_s
 
 
 @pytest.mark.parametrize("household_name", HOUSEHOLDS)

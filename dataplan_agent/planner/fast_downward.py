@@ -303,7 +303,8 @@ class FastDownward:
         steps, cost = plans[-1] if plans else ((), None)
         return PlanResult(status, steps, cost, 0.0, run.seconds, time.perf_counter() - t0,
                           _count_operators(sas_text), alias, message, run.returncode,
-                          first_solution_s(run.stdout), plans[0][1] if plans else None, len(plans))
+                          first_solution_s(run.stdout), plans[0][1] if plans else None, len(plans),
+                          tuple(plans[:-1]))
 
     # --- PDDL route (official driver) ---------------------------------------------------------------
     def plan_pddl(

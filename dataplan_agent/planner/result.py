@@ -48,6 +48,8 @@ class PlanResult:
         first_plan_s: seconds from the search's start to its first plan (its own log), ``None`` if unknown.
         first_cost: the first plan's cost (tenths), ``None`` unless solved.
         plans: how many plans the search wrote (anytime LAMA: one per improvement).
+        earlier: the plans before the last one, as (steps, cost), in the order written (an earlier plan
+            can be the better one once detours are eliminated).
     """
 
     status: PlanStatus
@@ -63,6 +65,7 @@ class PlanResult:
     first_plan_s: float | None = None
     first_cost: int | None = None
     plans: int = 0
+    earlier: tuple[tuple[tuple[str, ...], int], ...] = ()
 
     @property
     def solved(self) -> bool:
