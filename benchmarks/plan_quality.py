@@ -1,7 +1,7 @@
 """Plan quality: the project's plan cost vs Fast Downward's own driver on the saved PDDL, same search, same budget.
 
-    python benchmarks/plan_quality.py [--budget 1] [--multi 20] [--reference-limit 60 --reference-goals 12]
-                                      [--out quality.csv]
+    python benchmarks/plan_quality.py [--budget 1] [--multi 20] [--reference-limit 60 --reference-every 6]
+                                      [--out quality.csv] [--summarise quality.csv]
 
 Goal set per household: the default instance of each of the 16 task families, plus ``--multi``
 multi-task goals (2-4 tasks, seeded), in both speed settings.  For each goal:
@@ -12,7 +12,7 @@ multi-task goals (2-4 tasks, seeded), in both speed settings.  For each goal:
   ``--clock wall``;
 * **driver**: Fast Downward's driver (``--alias lama``, its own translator, given 60 s) on those files
   with a search limit of ``--budget`` seconds (CPU seconds, rounded up to whole seconds);
-* **reference** (first ``--reference-goals`` goals only): the driver with ``--reference-limit`` seconds.
+* **reference** (every ``--reference-every``-th goal only): the driver with ``--reference-limit`` seconds.
 
 Prints, per household and setting and overall: goals, the share of goals where the project's cost is
 <= the driver's, the median cost ratio project/driver, and (if run) the median ratio project/reference.
@@ -80,34 +80,64 @@ def summarise(rows: list[dict[str, object]], label: str) -> str:
             f"{statistics.median(ratios) if ratios else float('nan'):>13.3f} {ref:>18}")
 
 
+FIELDS = ("household", "setting", "tasks", "project", "project_first_plan_s", "project_total_s", "driver",
+          "reference", "winner")
+
+
+def _typed(row: dict[str, str]) -> dict[str, object]:
+    out: dict[str, object] = dict(row)
+    for k in ("project", "driver", "reference"):
+        out[k] = int(row[k]) if row[k] not in ("", "None") else None
+    return out
+
+
+def _run_all(args: argparse.Namespace) -> list[dict[str, object]]:
+    """Every goal, interleaved over (household, setting) cells so a cut-short run still covers all cells;
+    each row is appended to ``--out`` as soon as it is done."""
+    fd = FastDownward(cache_size=0)
+    cells = [(name, setting, goal_set(name, args.multi, args.seed)) for name in args.households
+             for setting in args.settings]
+    rows: list[dict[str, object]] = []
+    writer = None
+    f = args.out.open("w", newline="") if args.out else None
+    for k in range(max(len(goals) for _, _, goals in cells)):
+        for name, setting, goals in cells:
+            if k >= len(goals):
+                continue
+            ref = args.reference_limit if k % args.reference_every == 0 else None
+            rows.append(run_goal(fd, name, setting, goals[k], args.budget, ref, args.clock))
+            print(f"  {name} {setting} {' '.join(goals[k])}: project {rows[-1]['project']} "
+                  f"driver {rows[-1]['driver']} reference {rows[-1]['reference']}", flush=True)
+            if f is not None:
+                if writer is None:
+                    writer = csv.DictWriter(f, fieldnames=FIELDS)
+                    writer.writeheader()
+                writer.writerow(rows[-1])
+                f.flush()
+    if f is not None:
+        f.close()
+    return rows
+
+
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--budget", type=float, default=1.0, help="search budget per goal [s] (default 1)")
     ap.add_argument("--multi", type=int, default=20, help="multi-task goals per household (default 20)")
     ap.add_argument("--seed", type=int, default=0)
     ap.add_argument("--reference-limit", type=float, default=None, help="driver lama limit for the reference [s]")
-    ap.add_argument("--reference-goals", type=int, default=12, help="goals (per household and setting) "
-                    "that also get the reference run")
+    ap.add_argument("--reference-every", type=int, default=6, help="every n-th goal of each household and "
+                    "setting also gets the reference run (default 6)")
     ap.add_argument("--households", nargs="+", default=["household-1", "household-2"])
     ap.add_argument("--settings", nargs="+", default=["HFAS", "AFHS"])
     ap.add_argument("--clock", choices=("cpu", "wall"), default="cpu", help="what the project's budget counts")
-    ap.add_argument("--out", type=Path, default=None, help="write one CSV row per goal here")
+    ap.add_argument("--out", type=Path, default=None, help="write one CSV row per goal here (as it goes)")
+    ap.add_argument("--summarise", type=Path, default=None, help="only print the summary of such a CSV file")
     args = ap.parse_args()
-    fd = FastDownward(cache_size=0)
-    rows: list[dict[str, object]] = []
-    for name in args.households:
-        goals = goal_set(name, args.multi, args.seed)
-        for setting in args.settings:
-            for k, goal in enumerate(goals):
-                ref = args.reference_limit if k >= len(goals) - args.reference_goals else None
-                rows.append(run_goal(fd, name, setting, goal, args.budget, ref, args.clock))
-                print(f"  {name} {setting} {' '.join(goal)}: project {rows[-1]['project']} "
-                      f"driver {rows[-1]['driver']} reference {rows[-1]['reference']}", flush=True)
-    if args.out:
-        with args.out.open("w", newline="") as f:
-            writer = csv.DictWriter(f, fieldnames=list(rows[0]))
-            writer.writeheader()
-            writer.writerows(rows)
+    if args.summarise:
+        with args.summarise.open(newline="") as f:
+            rows = [_typed(r) for r in csv.DictReader(f)]
+    else:
+        rows = _run_all(args)
     print(f"\nbudget {args.budget:g} s ({args.clock} clock for the project); project = plan_joint default search, driver = fast-downward.py --alias "
           f"lama on the saved PDDL; costs in tenths of a second")
     print(f"{'':24} {'goals':>5} {'unsolved':>8} {'<= driver':>10} {'median ratio':>13} {'vs reference':>18}")
