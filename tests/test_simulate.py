@@ -14,7 +14,7 @@ TASKS = ["prepare_food/breakfast/boiled_eggs", "serve_drink/juice"]
 
 @pytest.fixture(scope="module")
 def plan():
-    p = plan_joint("household-1", TASKS)
+    p = plan_joint("household-1", TASKS, alias="lama-first")  # what the open-loop robot plans with
     assert p.solved, p.message
     return p
 
