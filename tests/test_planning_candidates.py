@@ -79,3 +79,11 @@ def test_unsolvable_goal_still_saves_the_pddl(tmp_path: Path) -> None:
     assert not plan.solved  # slicing is the human's job
     assert (tmp_path / "domain.pddl").is_file() and (tmp_path / "problem.pddl").is_file()
     assert (tmp_path / "status.txt").read_text().split()[0] == plan.status.value
+
+
+def test_timed_out_goal_still_saves_the_pddl(tmp_path: Path) -> None:
+    tasks = ["prepare_food/breakfast/boiled_eggs", "serve_drink/coffee", "wash_dishes", "do_laundry"]
+    plan = plan_joint("household-1", tasks, alias="lama-first", time_limit_s=0.01, save_dir=tmp_path)
+    assert plan.status.value == "timeout", plan.message
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["domain.pddl", "problem.pddl", "status.txt"]
+    assert (tmp_path / "status.txt").read_text().startswith("timeout\nno plan found")
