@@ -65,7 +65,7 @@ def main() -> None:
     for name in ("household-1", "household-2"):
         h = load_household(name)
         t0 = time.perf_counter()
-        plan_joint(h, ["serve_drink/juice"], alias="lama-first")  # grounding, costs, mutex groups
+        plan_joint(h, sample_goals(name, 1, 1, 0)[0], alias="lama-first")  # grounding, costs, mutex groups
         setup = time.perf_counter() - t0
         for size in (2, 4):
             goals = sample_goals(name, size, args.goals, args.seed + size)

@@ -197,11 +197,29 @@ def _weighted_ops(household: Household, actors: tuple[str, ...], setting: str, w
 
 
 def _tenths(steps: Sequence[GroundAction], model: CostModel) -> int:
-    return sum(model.tenths(a.schema, a.args) for a in steps)
+    return round(sum(_seconds(steps, model)) * 10)
+
+
+def _seconds(steps: Sequence[GroundAction], model: CostModel) -> list[float]:
+    """Each step's duration [s]: its integer cost / 10, from the costed operators (the model's ``seconds``)."""
+    key = (model.household.fingerprint, model.setting)
+    table = _DURATIONS.get(key)
+    if table is None:
+        table = _DURATIONS[key] = {}
+    out = []
+    for a in steps:
+        d = table.get(a.name)
+        if d is None:
+            d = table[a.name] = model.seconds(a.schema, a.args)
+        out.append(d)
+    return out
+
+
+_DURATIONS: dict[tuple[str, str], dict[str, float]] = {}
 
 
 def _span(steps: Sequence[GroundAction], model: CostModel, g: Grounding) -> float:
-    return schedule(steps, [model.seconds(a.schema, a.args) for a in steps], g.is_place).makespan
+    return schedule(steps, _seconds(steps, model), g.is_place).makespan
 
 
 def plan_joint(household: Household | str, tasks: Iterable[str | TaskInstance], *,
@@ -342,7 +360,7 @@ def _finish(household: Household, instances: tuple[TaskInstance, ...], actors: t
             steps: tuple[GroundAction, ...], message: str, result: PlanResult | None, timings: dict[str, float],
             t0: float, candidates: tuple[tuple[str, float, float], ...]) -> JointPlan:
     goal_ids = tuple(g.index[f] for f in goal.facts)
-    sched = schedule(steps, [model.seconds(a.schema, a.args) for a in steps], g.is_place)
+    sched = schedule(steps, _seconds(steps, model), g.is_place)
     check = replay(g, init, steps, goal_ids) if status is PlanStatus.SOLVED else None
     if check is not None and not check.valid:
         status, message = PlanStatus.ERROR, f"the planner's plan does not validate: {check.failure}"

@@ -68,6 +68,8 @@ class _Encoding:
     ops: tuple[_Op, ...]
     changers: tuple[tuple[int, ...], ...]  # variable -> operators that change it
     users: dict[int, tuple[int, ...]]  # fact -> operators with it as a dynamic positive precondition
+    need: tuple[int, ...]  # operator -> number of distinct dynamic positive preconditions
+    conditional: tuple[int, ...]  # operators with static preconditions (checked against each init)
     groups: int
 
 
@@ -187,7 +189,9 @@ def _encode(task: GroundTask, groups: Groups, order: tuple[int, ...]) -> _Encodi
             users.setdefault(f, []).append(i)
     return _Encoding(len(var_facts), tuple(fact_var), tuple(fact_val), none_val, tuple(var_facts),
                      variables_text, ops, tuple(tuple(c) for c in changers),
-                     {f: tuple(u) for f, u in users.items()}, len(groups))
+                     {f: tuple(u) for f, u in users.items()},
+                     tuple(len(set(o.pre_facts)) for o in ops),
+                     tuple(i for i, o in enumerate(ops) if o.static_pos or o.static_neg), len(groups))
 
 
 _CACHE_SIZE = 16
@@ -212,11 +216,12 @@ def _reachable_ops(enc: _Encoding, init: frozenset[int]) -> set[int]:
     """Operators whose static preconditions hold and whose positive preconditions are reachable from
     ``init`` ignoring deletes and negative preconditions (an over-approximation: never drops a usable one)."""
     ops = enc.ops
-    missing = [len(set(o.pre_facts)) for o in ops]
-    usable = [not (o.static_pos or o.static_neg) or (all(f in init for f in o.static_pos)
-                                                     and not any(f in init for f in o.static_neg)) for o in ops]
+    missing = list(enc.need)
+    blocked = {i for i in enc.conditional
+               if not all(f in init for f in ops[i].static_pos) or any(f in init for f in ops[i].static_neg)}
     reached: set[int] = set()
     todo: list[int] = []
+    out: set[int] = set()
 
     def reach(facts: Iterable[int]) -> None:
         for f in facts:
@@ -225,15 +230,15 @@ def _reachable_ops(enc: _Encoding, init: frozenset[int]) -> set[int]:
                 todo.append(f)
 
     reach(init)
-    out = set()
-    for i, o in enumerate(ops):
-        if missing[i] == 0 and usable[i]:
+    for i, n in enumerate(missing):
+        if n == 0 and i not in blocked:
             out.add(i)
-            reach(o.add_facts)
+            reach(ops[i].add_facts)
+    users = enc.users
     while todo:
-        for i in enc.users.get(todo.pop(), ()):
+        for i in users.get(todo.pop(), ()):
             missing[i] -= 1
-            if missing[i] == 0 and usable[i]:
+            if missing[i] == 0 and i not in blocked:
                 out.add(i)
                 reach(ops[i].add_facts)
     return out
