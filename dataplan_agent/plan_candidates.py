@@ -19,10 +19,12 @@ from __future__ import annotations
 
 from collections.abc import Callable, Sequence
 
-from dataplan_env.symbolic.ground import GroundAction
+from dataplan_agent.schedule import schedule
+from dataplan_env.costs import CostModel
+from dataplan_env.symbolic.ground import GroundAction, Grounding
 from dataplan_env.tasks import Goal, TaskInstance
 
-__all__ = ["WEIGHTS", "Solve", "chained", "splits", "weighted"]
+__all__ = ["WEIGHTS", "Solve", "chained", "seconds_of", "span", "splits", "tenths", "weighted"]
 
 Solve = Callable[[tuple[str, ...], frozenset[str], tuple[str, ...], tuple[float, float] | None],
                  tuple[tuple[GroundAction, ...], frozenset[str]] | None]
@@ -89,3 +91,29 @@ def weighted(solve: Solve, goal: Goal, fluents: frozenset[str], in_time: Callabl
         if found is not None:
             out.append((f"joint plan with costs weighted robot x{w[0]:g}, human x{w[1]:g}", found[0]))
     return out
+
+
+def seconds_of(steps: Sequence[GroundAction], model: CostModel) -> list[float]:
+    """Each step's duration [s]: its integer cost / 10, from the costed operators (the model's ``seconds``)."""
+    key = (model.household.fingerprint, model.setting)
+    table = _DURATIONS.get(key)
+    if table is None:
+        table = _DURATIONS[key] = {}
+    out = []
+    for a in steps:
+        d = table.get(a.name)
+        if d is None:
+            d = table[a.name] = model.seconds(a.schema, a.args)
+        out.append(d)
+    return out
+
+
+_DURATIONS: dict[tuple[str, str], dict[str, float]] = {}
+
+
+def span(steps: Sequence[GroundAction], model: CostModel, g: Grounding) -> float:
+    return schedule(steps, seconds_of(steps, model), g.is_place).makespan
+
+
+def tenths(steps: Sequence[GroundAction], model: CostModel) -> int:
+    return round(sum(seconds_of(steps, model)) * 10)

@@ -10,6 +10,7 @@ the multi-valued encoding does not replay on the project's own semantics, the pl
 from __future__ import annotations
 
 import logging
+from collections.abc import Sequence
 from dataclasses import replace
 
 from dataplan_agent.planner.encoding import usable_groups, write_sas_mv
@@ -26,7 +27,7 @@ from dataplan_env.symbolic.ground_cache import cache_dir
 from dataplan_env.symbolic.replay import replay
 from dataplan_env.symbolic.task import GroundOperator, GroundTask
 
-__all__ = ["ENCODINGS", "Invariants", "invariants", "search"]
+__all__ = ["ENCODINGS", "Invariants", "invariants", "search", "unreachable_facts"]
 
 log = logging.getLogger(__name__)
 
@@ -91,3 +92,23 @@ def search(household: Household, g: Grounding, task: GroundTask, model: CostMode
                                      budget_clock=budget_clock)
         return replace(binary, message=binary.message), steps, write_s + more
     return result, steps, write_s
+
+
+def unreachable_facts(g: Grounding, init: frozenset[int], goal: Sequence[int]) -> list[str]:
+    """Goal facts not reachable even ignoring deletes: why a goal is unsolvable for these actors."""
+    reached = set(init)
+    pending = list(g.actions)
+    changed = True
+    while changed:
+        changed = False
+        rest = []
+        for a in pending:
+            if all(f in reached for f in a.pre_pos):
+                new = [f for f in a.add if f not in reached]
+                if new:
+                    reached.update(new)
+                    changed = True
+            else:
+                rest.append(a)
+        pending = rest
+    return [g.facts[f] for f in goal if f not in reached]

@@ -18,7 +18,11 @@ from pathlib import Path
 from typing import Any
 
 from dataplan_agent import plan_candidates
+from dataplan_agent.plan_candidates import seconds_of as _seconds
+from dataplan_agent.plan_candidates import span as _span
+from dataplan_agent.plan_candidates import tenths as _tenths
 from dataplan_agent.plan_search import invariants, search
+from dataplan_agent.plan_search import unreachable_facts as _unreachable
 from dataplan_agent.planner.fast_downward import Alias, FastDownward
 from dataplan_agent.planner.result import PlanResult, PlanStatus
 from dataplan_agent.problem import write_problem
@@ -163,26 +167,6 @@ def _restrict(state: Iterable[str], actors: tuple[str, ...]) -> frozenset[str]:
     return frozenset(f for f in state if not absent & set(split_fact(f)[1:]))
 
 
-def _unreachable(g: Grounding, init: frozenset[int], goal: Sequence[int]) -> list[str]:
-    """Goal facts not reachable even ignoring deletes: why a goal is unsolvable for these actors."""
-    reached = set(init)
-    pending = list(g.actions)
-    changed = True
-    while changed:
-        changed = False
-        rest = []
-        for a in pending:
-            if all(f in reached for f in a.pre_pos):
-                new = [f for f in a.add if f not in reached]
-                if new:
-                    reached.update(new)
-                    changed = True
-            else:
-                rest.append(a)
-        pending = rest
-    return [g.facts[f] for f in goal if f not in reached]
-
-
 def _weighted_ops(household: Household, actors: tuple[str, ...], setting: str, weights: tuple[float, float]
                   ) -> tuple[GroundOperator, ...]:
     """The costed operators with each actor's costs multiplied by its weight (robot, human), cached."""
@@ -194,32 +178,6 @@ def _weighted_ops(household: Household, actors: tuple[str, ...], setting: str, w
                                                 max(1, round(o.cost * w.get(o.name.split(" ", 2)[1], 1.0))))
                                  for o in ops), model)
     return _OPERATORS[key][0]
-
-
-def _tenths(steps: Sequence[GroundAction], model: CostModel) -> int:
-    return round(sum(_seconds(steps, model)) * 10)
-
-
-def _seconds(steps: Sequence[GroundAction], model: CostModel) -> list[float]:
-    """Each step's duration [s]: its integer cost / 10, from the costed operators (the model's ``seconds``)."""
-    key = (model.household.fingerprint, model.setting)
-    table = _DURATIONS.get(key)
-    if table is None:
-        table = _DURATIONS[key] = {}
-    out = []
-    for a in steps:
-        d = table.get(a.name)
-        if d is None:
-            d = table[a.name] = model.seconds(a.schema, a.args)
-        out.append(d)
-    return out
-
-
-_DURATIONS: dict[tuple[str, str], dict[str, float]] = {}
-
-
-def _span(steps: Sequence[GroundAction], model: CostModel, g: Grounding) -> float:
-    return schedule(steps, _seconds(steps, model), g.is_place).makespan
 
 
 def plan_joint(household: Household | str, tasks: Iterable[str | TaskInstance], *,
