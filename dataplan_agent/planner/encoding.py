@@ -157,6 +157,7 @@ def _operator(op: GroundOperator, fact_var: list[int], fact_val: list[int], none
     for f in op.add:  # add wins over delete, as in PDDL
         post[fact_var[f]] = fact_val[f]
     effects = []
+    conditioned = list(pre)  # every variable with a precondition (prevail or pre_post)
     for v in sorted(post):
         p = pre.pop(v, -1)
         if p == post[v]:
@@ -167,7 +168,7 @@ def _operator(op: GroundOperator, fact_var: list[int], fact_val: list[int], none
         return None  # changes nothing
     prevail = "".join(f"{v} {pre[v]}\n" for v in sorted(pre))
     text = f"begin_operator\n{op.name}\n{len(pre)}\n{prevail}{len(effects)}\n{''.join(effects)}{op.cost}\nend_operator\n"
-    pre_vars = tuple(sorted({*pre, *(int(e.split()[1]) for e in effects if e.split()[2] != "-1")}))
+    pre_vars = tuple(sorted(conditioned))
     pre_facts = tuple(f for f in op.pre_pos if fact_var[f] >= 0)
     return _Op(text, pre_vars, tuple(sorted(post)), tuple(static_pos), tuple(static_neg), pre_facts, op.add)
 

@@ -52,14 +52,12 @@ def _decode(data: Any, key: str, household: Household, actors: tuple[str, ...], 
         raise ValueError("computed from other content (key mismatch)")
     facts = tuple(str(f) for f in data["facts"])
     n = len(facts)
-    actions = []
-    for schema, args, pp, pn, ad, de, fn, fargs in data["actions"]:
-        for ids in (pp, pn, ad, de):
-            if not all(type(i) is int and 0 <= i < n for i in ids):
-                raise ValueError(f"fact index out of range in action {schema}")
-        args = tuple(args)
-        actions.append(GroundAction(" ".join((schema, *args)), schema, args, tuple(pp), tuple(pn), tuple(ad),
-                                    tuple(de), (fn, tuple(fargs))))
+    rows = data["actions"]
+    ids = [i for row in rows for part in row[2:6] for i in part]
+    if ids and not (all(type(i) is int for i in ids) and min(ids) >= 0 and max(ids) < n):
+        raise ValueError("a fact index is out of range or not an integer")
+    actions = [GroundAction(" ".join((schema, *args)), schema, tuple(args), tuple(pp), tuple(pn), tuple(ad),
+                            tuple(de), (fn, tuple(fargs))) for schema, args, pp, pn, ad, de, fn, fargs in rows]
     objects = {str(k): str(v) for k, v in data["objects"].items()}
     return Grounding(household.name, actors, facts, {f: i for i, f in enumerate(facts)}, tuple(actions),
                      frozenset(str(s) for s in data["statics"]), objects, domain_text)
