@@ -36,7 +36,7 @@ def _timeline(plan: Any) -> str:
         lines.append(f"  {s.start:7.1f}s  +{s.duration:6.1f}s  {s.actor:5}  {s.action.schema} {args}")
     lines.append(f"status {plan.status.value}: {plan.length} actions, makespan {plan.makespan:.1f} s, "
                  f"sum of costs {plan.cost_s:.1f} s, planned in {plan.timings['total_s']:.3f} s "
-                 f"({plan.operators} operators)")
+                 f"(first plan after {plan.timings.get('first_plan_s', 0.0):.3f} s; {plan.operators} operators)")
     if plan.message:
         lines.append(plan.message)
     return "\n".join(lines)
