@@ -47,7 +47,7 @@ COVER = [
     "clean_room/kitchen/sweep", "clean_room/kitchen/wipe", "clean_room/kitchen/air", "throw_leftovers",
     "store_remaining_food", "decorate", "dust_electronics", "extinguish_fire",
 ]
-ALTERNATIVES = {"vacuum", "unplug", "scrape"}  # exercised by test_alternatives_are_planned
+ALTERNATIVES = {"vacuum", "auto-vacuum", "unplug", "scrape"}  # exercised by test_alternatives_are_planned
 
 
 def _schemas(plan) -> set[str]:
@@ -114,9 +114,12 @@ def test_every_schema_is_used_by_a_family_plan() -> None:
 
 
 def test_alternatives_are_planned() -> None:
-    # The robot vacuums with its own suction unit; the human alone needs the vacuum cleaner.
-    joint = plan_joint("household-1", ["clean_room/kitchen/vacuum"])
-    assert "auto-vacuum" in _schemas(joint) and {s.actor for s in joint.steps} == {"robot"}
+    # The robot can vacuum with its own suction unit (fewest actions: what unit-cost lama-first finds),
+    # but fetching the vacuum cleaner is faster, so the cost-aware default search takes the cleaner.
+    fewest = plan_joint("household-1", ["clean_room/kitchen/vacuum"], alias="lama-first")
+    assert "auto-vacuum" in _schemas(fewest) and {s.actor for s in fewest.steps} == {"robot"}
+    cheapest = plan_joint("household-1", ["clean_room/kitchen/vacuum"])
+    assert "vacuum" in _schemas(cheapest) and cheapest.cost_s < fewest.cost_s
     alone = plan_joint("household-1", ["clean_room/kitchen/vacuum"], actors=("human",))
     assert alone.solved and "vacuum" in _schemas(alone)
     # A device on charge is tethered: the laptop charged for the desk must be unplugged to move it.
@@ -125,9 +128,12 @@ def test_alternatives_are_planned() -> None:
     names = [s.action.name for s in sorted(desk.steps, key=lambda s: s.index)]
     unplug = next(i for i, n in enumerate(names) if n.startswith("unplug") and "laptop" in n)
     assert any(n.startswith("pick") and " laptop charging_point" in n for n in names[unplug:])
-    # Scraping the curry off the dirty bowl saves taking it out by hand before washing the bowl.
-    dishes = plan_joint("household-2", ["throw_leftovers", "wash_dishes"], actors=("human",))
+    # Scraping the curry off the dirty bowl saves an action (taking it out by hand before washing the
+    # bowl): the fewest-actions search scrapes; the cost-aware default is never costlier than it.
+    dishes = plan_joint("household-2", ["throw_leftovers", "wash_dishes"], actors=("human",), alias="lama-first")
     assert dishes.solved and "scrape" in _schemas(dishes)
+    cheapest = plan_joint("household-2", ["throw_leftovers", "wash_dishes"], actors=("human",))
+    assert cheapest.cost_s <= dishes.cost_s
 
 
 @pytest.mark.parametrize("household_name", HOUSEHOLDS)

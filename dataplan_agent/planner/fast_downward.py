@@ -49,6 +49,8 @@ try:
 except ImportError:  # Windows: no rlimits, the wall-clock deadline still applies
     resource = None  # type: ignore[assignment]
 
+from dataplan_agent.planner.aliases import ALIASES, LAMA_FIRST_OPTIONS, LAMA_OPTIONS
+from dataplan_agent.planner.anytime import first_solution_s, run_anytime
 from dataplan_agent.planner.install import (
     PIP_INSTALL_HINT,
     ROOT_ENV_VAR,
@@ -77,47 +79,6 @@ __all__ = [
 
 Alias = Literal["lama-first", "lama"]
 
-
-# --- Search options -------------------------------------------------------------------------------
-# Copied from Fast Downward 26.6's driver/aliases.py (the up-fast-downward 1.0.0 wheel) with spaces and
-# newlines removed, exactly as the driver's set_options_for_alias() passes them to the search binary.
-# They are command-line arguments for a separate process, not imported code.
-
-LAMA_FIRST_OPTIONS: tuple[str, ...] = (
-    "--search",
-    ("let(hlm,eval_modify_costs(landmark_sum(lm_factory=lm_reasonable_orders_hps(lm_rhw()),pref=false),"
-    "cost_type=one),let(hff,eval_modify_costs(ff(),cost_type=one),"
-    "lazy_greedy([hff,hlm],preferred=[hff,hlm],cost_type=one,reopen_closed=false)))"),
-)
-"""``--alias lama-first``: greedy search with FF + landmark-sum, unit costs; stops at the first plan."""
-
-LAMA_OPTIONS: tuple[str, ...] = (
-    "--search",
-    "--if-unit-cost",
-    ("let(hlm,landmark_sum(lm_reasonable_orders_hps(lm_rhw()),pref=false),let(hff,ff(),"
-    "iterated([lazy_greedy([hff,hlm],preferred=[hff,hlm]),"
-    "lazy_wastar([hff,hlm],preferred=[hff,hlm],w=5),"
-    "lazy_wastar([hff,hlm],preferred=[hff,hlm],w=3),"
-    "lazy_wastar([hff,hlm],preferred=[hff,hlm],w=2),"
-    "lazy_wastar([hff,hlm],preferred=[hff,hlm],w=1)],repeat_last=true)))"),
-    "--if-non-unit-cost",
-    ("let(hlm1,eval_modify_costs(landmark_sum(lm_reasonable_orders_hps(lm_rhw()),pref=false),cost_type=one),"
-    "let(hff1,eval_modify_costs(ff(),cost_type=one),"
-    "let(hlm2,eval_modify_costs(landmark_sum(lm_reasonable_orders_hps(lm_rhw()),pref=false),"
-    "cost_type=plusone),"
-    "let(hff2,eval_modify_costs(ff(),cost_type=plusone),"
-    "iterated([lazy_greedy([hff1,hlm1],preferred=[hff1,hlm1],cost_type=one,reopen_closed=false),"
-    "lazy_greedy([hff2,hlm2],preferred=[hff2,hlm2],reopen_closed=false),"
-    "lazy_wastar([hff2,hlm2],preferred=[hff2,hlm2],w=5),"
-    "lazy_wastar([hff2,hlm2],preferred=[hff2,hlm2],w=3),"
-    "lazy_wastar([hff2,hlm2],preferred=[hff2,hlm2],w=2),"
-    "lazy_wastar([hff2,hlm2],preferred=[hff2,hlm2],w=1)],repeat_last=true)))))"),
-    "--always",
-)
-"""``--alias lama``: anytime LAMA-2011 without preferred landmarks; writes ``sas_plan.1``, ``.2``, ...
-each cheaper than the last, and runs until it proves the last one optimal or the time limit hits."""
-
-ALIASES: dict[str, tuple[str, ...]] = {"lama-first": LAMA_FIRST_OPTIONS, "lama": LAMA_OPTIONS}
 
 _GRACE_S = 1.0  # after SIGXCPU at the deadline, wait this long before SIGKILL (seconds)
 _PDDL_BACKSTOP_S = 5.0  # wall-clock slack over the driver's own CPU limit (seconds)
@@ -244,31 +205,50 @@ class FastDownward:
         self._cache_put(key, result)
         return result
 
-    def plan_sas(self, sas_text: str, alias: Alias = "lama-first", time_limit_s: float = 5.0) -> PlanResult:
+    def plan_sas(self, sas_text: str, alias: Alias = "lama-first", time_limit_s: float = 5.0,
+                 budget_s: float | None = None, budget_clock: str = "wall") -> PlanResult:
         """Run the ``downward`` search binary on SAS text (format version 3) in a temp directory.
 
         Args:
             sas_text: the task, e.g. from :func:`~dataplan_agent.planner.sas.write_sas`.
             alias: ``"lama-first"`` (first plan, fast) or ``"lama"`` (anytime: best plan found in time).
             time_limit_s: wall-clock limit for the search, seconds (see module docstring).
+            budget_s: anytime ``lama`` only: stop improving once this many wall seconds have passed and
+                a plan exists (it still searches up to ``time_limit_s`` for a first plan); ``None``
+                runs until ``time_limit_s``.  See :mod:`dataplan_agent.planner.anytime`.
+            budget_clock: ``"wall"`` (default) or ``"cpu"`` (the search's CPU seconds, like the driver's limits).
         """
         _check_args(alias, time_limit_s)
+        if budget_s is not None and not (math.isfinite(budget_s) and budget_s > 0):
+            raise ValueError(f"budget_s must be a positive number of seconds or None, got {budget_s!r}")
+        if budget_clock not in ("wall", "cpu"):
+            raise ValueError(f"unknown budget_clock {budget_clock!r}; valid: wall, cpu")
         t0 = time.perf_counter()
-        key = _cache_key("sas", sas_text, alias, repr(float(time_limit_s)))
+        key = _cache_key("sas", sas_text, alias, repr(float(time_limit_s)), repr(budget_s), budget_clock)
         cached = self._cache_get(key)
         if cached is not None:
             return cached
-        result = replace(self._search(sas_text, alias, time_limit_s), total_s=time.perf_counter() - t0)
+        result = replace(self._search(sas_text, alias, time_limit_s, budget_s, budget_clock),
+                         total_s=time.perf_counter() - t0)
         self._cache_put(key, result)
         return result
 
-    def _search(self, sas_text: str, alias: str, time_limit_s: float) -> PlanResult:
+    def _search(self, sas_text: str, alias: str, time_limit_s: float, budget_s: float | None = None,
+                budget_clock: str = "wall") -> PlanResult:
         t0 = time.perf_counter()
         work = Path(tempfile.mkdtemp(prefix="dataplan-fd-"))
+        budget_stop = False
         try:
             cmd = [str(self.install.search_binary), *ALIASES[alias], "--internal-plan-file", "sas_plan"]
-            run = self._run(cmd, work, sas_text, time_limit_s, deadline_signal=DEADLINE_SIGNAL,
-                            cpu_limit_s=math.ceil(time_limit_s) + 1)
+            cpu_s = math.ceil(time_limit_s) + 1
+            if budget_s is not None and budget_s < time_limit_s:
+                done = run_anytime(cmd, work, sas_text, time_limit_s, budget_s,
+                                   lambda pid: self._limit_resources(pid, cpu_s), budget_clock)
+                run = _Run(done.returncode, done.stdout, done.stderr, done.seconds, done.hit_deadline)
+                budget_stop = done.stopped_at_budget
+            else:
+                run = self._run(cmd, work, sas_text, time_limit_s, deadline_signal=DEADLINE_SIGNAL,
+                                cpu_limit_s=cpu_s)
             plans = collect_plans(work)
         except OSError as err:
             return PlanResult(PlanStatus.ERROR, (), None, 0.0, 0.0, time.perf_counter() - t0,
@@ -278,9 +258,13 @@ class FastDownward:
             shutil.rmtree(work, ignore_errors=True)
         status, message = classify(run.returncode, run.hit_deadline, plans, run.stdout, run.stderr,
                                     time_limit_s, alias, "wall-clock", _SAS_HINT)
+        if budget_stop and plans:
+            message = ""  # stopping at the budget with a plan is the normal end of an anytime call
         steps, cost = plans[-1] if plans else ((), None)
         return PlanResult(status, steps, cost, 0.0, run.seconds, time.perf_counter() - t0,
-                          _count_operators(sas_text), alias, message, run.returncode)
+                          _count_operators(sas_text), alias, message, run.returncode,
+                          first_solution_s(run.stdout), plans[0][1] if plans else None, len(plans),
+                          tuple(plans[:-1]))
 
     # --- PDDL route (official driver) ---------------------------------------------------------------
     def plan_pddl(
@@ -290,12 +274,14 @@ class FastDownward:
         alias: Alias = "lama-first",
         time_limit_s: float = 5.0,
         save_dir: str | os.PathLike[str] | None = None,
+        translate_limit_s: float | None = None,
     ) -> PlanResult:
         """Plan for PDDL text through the official driver: ``--translate``, then ``--search``.
 
         ``translate_s`` and ``search_s`` are the wall-clock times of the two driver calls (each includes
         the driver's Python start-up).  ``time_limit_s`` is the driver's CPU-time limit for *each*
-        component, rounded up to whole seconds.
+        component, rounded up to whole seconds; ``translate_limit_s`` overrides it for the translator
+        (e.g. to give the search a short limit while the translator needs its ~1 s).
 
         Args:
             save_dir: if given, keep ``domain.pddl``, ``problem.pddl``, ``output.sas``, the plan files
@@ -304,14 +290,15 @@ class FastDownward:
         """
         _check_args(alias, time_limit_s)
         t0 = time.perf_counter()
-        key = _cache_key("pddl", domain_text, problem_text, alias, repr(float(time_limit_s)))
+        key = _cache_key("pddl", domain_text, problem_text, alias, repr(float(time_limit_s)), repr(translate_limit_s))
         if save_dir is None:
             cached = self._cache_get(key)
             if cached is not None:
                 return cached
         work = Path(save_dir) if save_dir is not None else Path(tempfile.mkdtemp(prefix="dataplan-fd-"))
         try:
-            result = self._plan_pddl_in(work, domain_text, problem_text, alias, time_limit_s, save_dir is not None)
+            result = self._plan_pddl_in(work, domain_text, problem_text, alias, time_limit_s, save_dir is not None,
+                                        time_limit_s if translate_limit_s is None else translate_limit_s)
         except OSError as err:
             result = PlanResult(PlanStatus.ERROR, (), None, 0.0, 0.0, 0.0, 0, alias,
                                 f"could not run the Fast Downward driver {self.install.driver} in {work}: {err}. "
@@ -325,7 +312,8 @@ class FastDownward:
         return result
 
     def _plan_pddl_in(
-        self, work: Path, domain_text: str, problem_text: str, alias: str, time_limit_s: float, keep_logs: bool
+        self, work: Path, domain_text: str, problem_text: str, alias: str, time_limit_s: float, keep_logs: bool,
+        translate_limit_s: float,
     ) -> PlanResult:
         work.mkdir(parents=True, exist_ok=True)
         for stale in [*work.glob("sas_plan*"), work / "output.sas"]:
@@ -337,10 +325,11 @@ class FastDownward:
         driver = [sys.executable, str(self.install.driver)]
         backstop = max(1, math.ceil(time_limit_s)) + _PDDL_BACKSTOP_S
 
-        translate_cmd = [*driver, "--translate-time-limit", limit,
+        tr_limit = max(1, math.ceil(translate_limit_s))
+        translate_cmd = [*driver, "--translate-time-limit", f"{tr_limit}s",
                          *(["--translate-memory-limit", *mem] if mem else []),
                          "--sas-file", "output.sas", "--translate", "domain.pddl", "problem.pddl"]
-        tr = self._run(translate_cmd, work, None, backstop, deadline_signal=None, cpu_limit_s=None)
+        tr = self._run(translate_cmd, work, None, tr_limit + _PDDL_BACKSTOP_S, deadline_signal=None, cpu_limit_s=None)
         if keep_logs:
             (work / "translate.log").write_text(tr.stdout + tr.stderr)
         sas_path = work / "output.sas"
@@ -362,7 +351,8 @@ class FastDownward:
         status, message = classify(se.returncode, se.hit_deadline, plans, se.stdout, se.stderr,
                                     time_limit_s, alias, "CPU", _PDDL_HINT)
         steps, cost = plans[-1] if plans else ((), None)
-        return PlanResult(status, steps, cost, tr.seconds, se.seconds, 0.0, n_ops, alias, message, se.returncode)
+        return PlanResult(status, steps, cost, tr.seconds, se.seconds, 0.0, n_ops, alias, message, se.returncode,
+                          first_solution_s(se.stdout), plans[0][1] if plans else None, len(plans))
 
     # --- process handling ---------------------------------------------------------------------------
     def _run(
