@@ -47,7 +47,7 @@ def test_every_command_runs_on_a_renamed_copy(my_house: Path, capsys: pytest.Cap
     assert main(["tasks", "--household", path, "--json"]) == 0
     listed = json.loads(capsys.readouterr().out)
     assert any(t["instance"] == "serve_drink/juice" for t in listed)
-    assert main(["plan", "--household", path, "--tasks", *TASKS, "--json"]) == 0
+    assert main(["plan", "--household", path, "--tasks", *TASKS, "--alias", "lama-first", "--json"]) == 0
     plan = json.loads(capsys.readouterr().out)
     assert plan["status"] == "solved" and plan["household"] == "my-house"
     assert main(["simulate", "--household", path, "--tasks", *TASKS, "--json"]) == 0

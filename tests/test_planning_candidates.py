@@ -19,7 +19,7 @@ BUDGET_S = 0.3
 
 
 def _routines() -> list[tuple[str, str]]:
-    return [(name, str(t["id"])) for name in ("household-1", "household-2")
+    return [(name, t.id) for name in ("household-1", "household-2")
             for t in scenarios_of(load_household(name), "anticipation")]
 
 
@@ -43,7 +43,7 @@ def _chained_cost(household, tasks) -> float:
 @pytest.mark.parametrize(("household_name", "scenario"), _routines())
 def test_joint_never_costlier_than_chained(household_name: str, scenario: str) -> None:
     h = load_household(household_name)
-    table = next(t for t in scenarios_of(h, "anticipation") if str(t["id"]) == scenario)
+    table = next(t for t in scenarios_of(h, "anticipation") if t.id == scenario)
     situated, tasks = _routine(h, table, "anticipated")
     joint = plan_joint(situated, tasks, budget_s=BUDGET_S)
     assert joint.solved, joint.message

@@ -15,11 +15,12 @@ from __future__ import annotations
 
 import time
 from collections.abc import Iterable
-from dataclasses import dataclass, field
 
 from dataplan_env.household import Household, load_household
 from dataplan_env.symbolic import facts as F
+from dataplan_env.symbolic import ground_cache
 from dataplan_env.symbolic.domain import Domain, Schema, load_domain
+from dataplan_env.symbolic.grounding import GroundAction, Grounding
 
 MAX_OPERATORS = 200_000
 """Default cap on ground operators (household-1 with both actors has about 7,000)."""
@@ -27,66 +28,6 @@ MAX_OPERATORS = 200_000
 
 class GroundingLimitError(ValueError):
     """Grounding would exceed its operator cap or its time limit; the message names the fix."""
-
-
-@dataclass(frozen=True)
-class GroundAction:
-    """An operator without its cost: the schema, its arguments and its cost-function term."""
-
-    name: str
-    schema: str
-    args: tuple[str, ...]
-    pre_pos: tuple[int, ...]
-    pre_neg: tuple[int, ...]
-    add: tuple[int, ...]
-    delete: tuple[int, ...]
-    cost_term: tuple[str, tuple[str, ...]]
-
-    @property
-    def actor(self) -> str:
-        return self.args[0]
-
-
-@dataclass(frozen=True)
-class Grounding:
-    household: str
-    actors: tuple[str, ...]
-    facts: tuple[str, ...]
-    index: dict[str, int]
-    actions: tuple[GroundAction, ...]
-    statics: frozenset[str]
-    objects: dict[str, str]
-    domain_text: str = field(default="", repr=False, compare=False)
-
-    def is_place(self, name: str) -> bool:
-        """Places and rooms are shared: two actors can be at the fridge at once; items are locked."""
-        return self.objects.get(name) in ("place", "appliance", "room")
-
-    def action(self, name: str) -> GroundAction:
-        """The ground action called ``name`` (``"pick robot egg fridge"``, parentheses optional)."""
-        key = name.strip().strip("()").lower()
-        found = self._by_name.get(key)
-        if found is None:
-            raise KeyError(f"'{name}' is not a ground action of {self.household} for actors "
-                           f"{', '.join(self.actors)}")
-        return found
-
-    @property
-    def _by_name(self) -> dict[str, GroundAction]:
-        cached = self.__dict__.get("_names")
-        if cached is None:
-            cached = {a.name: a for a in self.actions}
-            object.__setattr__(self, "_names", cached)
-        return cached
-
-    def fact_id(self, f: str) -> int:
-        try:
-            return self.index[f]
-        except KeyError:
-            raise KeyError(f"{f} is not a fluent of {self.household}") from None
-
-    def state_of(self, fluents: Iterable[str]) -> frozenset[int]:
-        return frozenset(self.index[f] for f in fluents if f in self.index)
 
 
 def _bind(atom: tuple[str, tuple[str, ...]], env: dict[str, str]) -> str:
@@ -187,7 +128,6 @@ def grounding_of(household: Household, actors: tuple[str, ...] = ("robot", "huma
     """The household grounded for ``actors``: from memory, else the disk cache, else grounded now (and
     stored).  Keyed by the household's fingerprint, so a scenario's situated household gets its own
     grounding; ``deadline_s`` bounds a fresh grounding (see :func:`ground`)."""
-    from dataplan_env.symbolic import ground_cache
 
     key = (household.fingerprint, tuple(actors))
     if key not in _CACHE:

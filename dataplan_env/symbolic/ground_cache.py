@@ -17,6 +17,7 @@ from typing import Any
 
 from dataplan_env import paths
 from dataplan_env.household import Household
+from dataplan_env.symbolic.grounding import GroundAction, Grounding
 
 log = logging.getLogger(__name__)
 
@@ -46,8 +47,6 @@ def _path(key: str) -> Path:
 
 
 def _decode(data: Any, key: str, household: Household, actors: tuple[str, ...], domain_text: str) -> Any:
-    from dataplan_env.symbolic.ground import GroundAction, Grounding
-
     if not isinstance(data, dict) or data.get("key") != key:
         raise ValueError("computed from other content (key mismatch)")
     facts = tuple(str(f) for f in data["facts"])

@@ -16,6 +16,8 @@ Phases are fractions of the action's nominal duration (:mod:`dataplan_env.sim.mo
 
 from __future__ import annotations
 
+import math
+
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -47,6 +49,7 @@ class Act:
     start_z: float = 0.0  # [m] the item's height at the start (a pick must lift it)
     ik_error: float = 0.0  # [m] worst IK error of the reach
     extra: dict[str, float] = field(default_factory=dict)
+    nominal_end: float = math.nan  # [s] exactly the episode's (start + duration may differ in the last bit)
 
     @property
     def event_time(self) -> float | None:

@@ -108,7 +108,7 @@ class MujocoExecutor:
         kind, item, dest = acting.classify(a.schema, adds, dels)
         base = self.base[actor]
         act = Act(actor, a.name, kind, start.start, duration, self.at[actor], base, hold(self.q[actor]), item=item,
-                  dest=dest, fail=start.intended == Outcome.PICKUP_FAILED)
+                  dest=dest, fail=start.intended == Outcome.PICKUP_FAILED, nominal_end=start.nominal_end)
         if kind == "move":
             target = a.args[2]
             pts = self.paths[actor][(a.args[1], target)]
@@ -128,7 +128,7 @@ class MujocoExecutor:
         act = self.acts[actor]
         if act is None:
             return math.inf
-        return self.avoidance.end_of(actor, act.start + act.duration)
+        return self.avoidance.end_of(actor, act.nominal_end)
 
     def advance(self, t: float) -> list[ActionEnd]:
         times = sorted({e for act in self.acts.values() if act is not None and not act.fired
@@ -146,8 +146,8 @@ class MujocoExecutor:
         ended = []
         for actor in _ORDER:
             act = self.acts[actor]
-            if act is not None and self.end_of(actor) <= t + 1e-9:
-                nominal = act.start + act.duration
+            if act is not None and self.end_of(actor) <= t:  # exactly as the symbolic executor
+                nominal = act.nominal_end
                 outcome = self._check_end(act, Outcome.PICKUP_FAILED if act.fail else Outcome.DONE)
                 yielded = self.avoidance.finish(actor)
                 ended.append(ActionEnd(actor, nominal + yielded, outcome, yielded))
