@@ -8,7 +8,7 @@ from pathlib import Path
 
 import pytest
 
-from dataplan_agent.bench.h1 import git_revision
+from dataplan_agent.bench.provenance import git_revision
 
 ROOT = Path(__file__).resolve().parent.parent
 

@@ -32,6 +32,7 @@ from dataplan_agent.anticipation.catalogue import resolver_for
 from dataplan_agent.anticipation.factory import LLM_CHOICES, make_anticipator
 from dataplan_agent.anticipation.normalize import assess, conclude
 from dataplan_agent.anticipation.prompts import PROMPTING_MODES, build_prompt, scenario_context, scenarios_of
+from dataplan_agent.bench.provenance import git_revision, package_version
 from dataplan_agent.anticipation.scoring import (
     SUMMARY_HEADER,
     OverlapSummary,
@@ -63,47 +64,6 @@ __all__ = [
 KINDS = ("anticipation", "preference-change")
 """Scenario kinds: H1 anticipation, and re-anticipation after a preference change (H4)."""
 GROUND_TRUTH_SOURCE = "authored"
-
-
-# ----------------------------------------------------------------------------------------------- provenance
-
-
-def git_revision(root: Path | None = None) -> str:
-    """The checkout's commit (read from ``.git`` without running git), or ``"unknown"``."""
-    if root is None:  # the checkout this file lives in (none for an installed wheel)
-        here = Path(__file__).resolve()
-        root = next((p for p in here.parents if (p / ".git").exists()), here.parent)
-    git = root / ".git"
-    try:
-        if git.is_file():  # a worktree: "gitdir: <path>"
-            git = (root / git.read_text(encoding="utf-8").split(":", 1)[1].strip()).resolve()
-        head = (git / "HEAD").read_text(encoding="utf-8").strip()
-        if not head.startswith("ref:"):
-            return head
-        ref = head.split(":", 1)[1].strip()
-        bases = [git]
-        if (git / "commondir").is_file():  # a worktree's refs live in the main repository
-            bases.append((git / (git / "commondir").read_text(encoding="utf-8").strip()).resolve())
-        for base in bases:
-            if (base / ref).is_file():
-                return (base / ref).read_text(encoding="utf-8").strip()
-            packed = base / "packed-refs"
-            if packed.is_file():
-                for line in packed.read_text(encoding="utf-8").splitlines():
-                    if line.endswith(" " + ref):
-                        return line.split(" ", 1)[0]
-    except (OSError, IndexError):
-        pass
-    return "unknown"
-
-
-def _package_version() -> str:
-    from importlib.metadata import PackageNotFoundError, version
-
-    try:
-        return version("dataplan")
-    except PackageNotFoundError:
-        return "unknown"
 
 
 # ----------------------------------------------------------------------------------------------- records
@@ -283,7 +243,7 @@ def run_h1(config: H1Config, out_dir: str | Path) -> H1Run:
     """Anticipate every scenario ``config.repetitions`` times, score, and write the CSVs to ``out_dir``."""
     from dataplan_agent.anticipation.claude import ClaudeConfig
 
-    revision, version = git_revision(), _package_version()
+    revision, version = git_revision(), package_version()
     claude_config = ClaudeConfig(model=config.model, base_url=config.base_url, timeout_s=config.timeout_s)
     predictions: list[Prediction] = []
     trials: list[TrialRecord] = []
