@@ -32,7 +32,6 @@ from dataplan_agent.anticipation.catalogue import resolver_for
 from dataplan_agent.anticipation.factory import LLM_CHOICES, make_anticipator
 from dataplan_agent.anticipation.normalize import assess, conclude
 from dataplan_agent.anticipation.prompts import PROMPTING_MODES, build_prompt, scenario_context, scenarios_of
-from dataplan_agent.bench.provenance import git_revision, package_version
 from dataplan_agent.anticipation.scoring import (
     SUMMARY_HEADER,
     OverlapSummary,
@@ -43,6 +42,7 @@ from dataplan_agent.anticipation.scoring import (
     score_top4,
     write_score_csvs,
 )
+from dataplan_agent.bench.provenance import git_revision, package_version
 from dataplan_env import paths
 from dataplan_env.household import Household, load_household
 from dataplan_env.names import did_you_mean

@@ -2,25 +2,32 @@
 
 Goals with 1-4 tasks (``goals_per_count`` each, drawn with ``numpy`` generator ``[seed, n_tasks, j, draw]``
 among the household's task instances, keeping the first draw whose initial joint plan is solved and gives
-the human at least one pick-up, so that an error can happen) x 1-3 human pick-up errors (``make(...,
-pickup_failures=K)``: the human's first K pick-up attempts fail; the human does not retry a failed
-pick-up, ``PlanFollowingHuman(retry_failed_pickups=False)``). Explicit ``goals`` replace the draw.
+the human at least one pick-up, so that an error can happen) x 1-3 human pick-up errors K. Explicit
+``goals`` replace the draw. Which pick-ups fail is drawn at random (seeded, generator
+``[seed, n_tasks, j, K]``): K distinct attempt numbers among the first ``P + K - 1`` human pick-up
+attempts, P being the human's pick-ups in the initial plan (``make(..., pickup_failure_at=...)``); the
+human does not retry a failed pick-up (``PlanFollowingHuman(retry_failed_pickups=False)``).
 
-Paired episodes on the same seed, both with :class:`~dataplan_agent.policy.DaTAPlanRobot` planning for
-the goal's tasks (a fixed "anticipator" returns them, so anticipation plays no part):
+Paired episodes on the same seed and failures, both planning for the goal's tasks with
+:class:`~dataplan_agent.policy.DaTAPlanRobot` (a fixed "anticipator" returns them, so anticipation plays
+no part):
 
-1. ``adapt=True``: monitoring and replanning from the observed state after each deviation;
-   success, makespan, replans and planning time are recorded.
-2. ``adapt=False`` (the non-adaptive baseline): the robot keeps executing its original plan and never
-   replans, the env truncated at the adaptive run's makespan (``max_time``; the full ``max_time`` if the
-   adaptive run failed). The measure is the paper's: the fraction of the goal's tasks completed in that
-   time. Episode time is the env's event clock; planning wall time is not added to it.
+1. **Adaptive** (DaTAPlan): monitoring, replanning from the observed state after each deviation.
+2. **Non-adaptive, the paper's baseline** (:class:`LateReplanningRobot`): it keeps executing its plan "to
+   the extent possible" and "became aware of the unexpected outcome only when the current plan resulted
+   in failure, at which point a new plan could be generated": it replans (from the observed state, for
+   the same goal) only when its plan can no longer proceed or has ended with the goal unmet, i.e. when a
+   whole cycle passes with both actors idle and nothing started. The episode is truncated at the adaptive
+   run's makespan (the full ``max_time`` if the adaptive run failed). The measure is the paper's: the
+   fraction of the goal's tasks completed in that time.
 
-After a replan the planner may give the remaining pick-ups to the robot, so fewer than K errors may
-occur: ``adaptive_failures`` records how many did.
+Episode time is the env's event clock; planning wall time is not added to it. After a replan the planner
+may give the remaining pick-ups to the robot, so fewer than K errors may occur (``*_failures`` record
+how many did).
 
-``trials.csv``: one row per (goal, K); ``summary.csv``: per (n_tasks, K) and per n_tasks over all K
-(``errors = "all"``, the paper's last column): mean and std of the fraction, the adaptive success rate.
+``trials.csv``: one row per (household, goal, K); ``summary.csv``: per (household, n_tasks, K) and per
+n_tasks over all K (``errors = "all"``, the paper's last column): mean and std of the fraction, the
+adaptive success rate.
 """
 
 from __future__ import annotations
@@ -33,12 +40,15 @@ from typing import Any
 import numpy as np
 
 from dataplan_agent.bench.records import SEP, TrialLog, mean_std, provenance, read_rows, table, write_rows
+from dataplan_agent.bench.runner import RunOptions, run_units
 from dataplan_agent.planner.fast_downward import Alias
+from dataplan_agent.policy import DaTAPlanRobot
 
-__all__ = ["GoalAnticipator", "H4Config", "H4Summary", "H4Trial", "format_h4", "goals_h4", "run_h4",
-           "summarise_h4"]
+__all__ = ["GoalAnticipator", "H4Config", "H4Summary", "H4Trial", "LateReplanningRobot", "failure_attempts",
+           "format_h4", "goals_h4", "run_h4", "summarise_h4"]
 
-KEY = ("household", "setting", "n_tasks", "goal", "tasks", "errors", "seed", "alias")
+KEY = ("household", "setting", "n_tasks", "goal", "tasks", "errors", "seed", "alias", "time_limit_s")
+TIMING_COLUMNS = ("adaptive_planning_s", "baseline_planning_s")
 MAX_DRAWS = 40
 
 
@@ -57,9 +67,43 @@ class GoalAnticipator:
         return AnticipationResult(refs, (), "", prompt, self.name, AnticipationStatus.OK)
 
 
+class LateReplanningRobot(DaTAPlanRobot):
+    """The paper's non-adaptive agent: no monitoring; a new plan only once the current one is stuck or over.
+
+    "Stuck or over" is observed, not predicted: a whole cycle in which both actors were idle and nothing
+    started (the robot's plan waits for a human step that will not come, or both plans have ended with the
+    goal unmet; had the goal been met the episode would have ended). It then replans like DaTAPlan, from
+    the observed state, at most ``max_replans`` times.
+    """
+
+    def __init__(self, anticipator: Any, *, max_replans: int = 20, **kwargs: Any) -> None:
+        self.max_replans = max_replans
+        super().__init__(anticipator, adapt=False, **kwargs)
+
+    def _reset_state(self) -> None:
+        super()._reset_state()
+        self._idle_cycle: int | None = None
+        self._late_replans = 0
+
+    def act(self, observation: dict[str, np.ndarray], info: dict[str, Any]) -> int:
+        current = info["current_actions"]
+        idle = current["robot"] is None and current.get("human") is None
+        started = any(e["type"] == "start" for e in info["events"])
+        cycle = int(info["cycle"])
+        if not idle or started:
+            self._idle_cycle = None
+        elif self._idle_cycle is None:
+            self._idle_cycle = cycle
+        elif cycle > self._idle_cycle and self._late_replans < self.max_replans:  # a whole idle cycle
+            self._late_replans += 1
+            self._idle_cycle = None
+            self._pending = "plan_stuck"
+        return super().act(observation, info)
+
+
 @dataclass(frozen=True)
 class H4Config:
-    household: str = "household-1"
+    households: tuple[str, ...] = ("household-1",)
     task_counts: tuple[int, ...] = (1, 2, 3, 4)
     goals_per_count: int = 4
     errors: tuple[int, ...] = (1, 2, 3)
@@ -67,12 +111,14 @@ class H4Config:
     seed: int = 0
     setting: str = "HFAS"
     alias: Alias = "lama-first"
-    time_limit_s: float = 10.0
+    time_limit_s: float = 10.0  # the planner's budget per call [s]
     max_time: float = 3600.0
 
     def __post_init__(self) -> None:
         if any(n < 1 for n in self.task_counts) or self.goals_per_count < 1 or any(k < 0 for k in self.errors):
             raise ValueError("task_counts and goals_per_count must be >= 1, errors >= 0")
+        if not self.households:
+            raise ValueError("households must name at least one household")
 
 
 @dataclass(frozen=True)
@@ -82,9 +128,11 @@ class H4Trial:
     n_tasks: int
     goal: int  # index of the goal among those with n_tasks tasks
     tasks: str
-    errors: int  # K: the human's first K pick-up attempts fail
-    seed: int  # the episode seed (and the base seed of the goal draw)
+    errors: int  # K
+    failure_attempts: str  # which human pick-up attempts fail (1 = the first)
+    seed: int  # the episode seed (and the base seed of the draws)
     alias: str
+    time_limit_s: float
     adaptive_success: bool
     adaptive_makespan_s: float | None
     adaptive_sum_cost_s: float
@@ -96,6 +144,7 @@ class H4Trial:
     baseline_success: bool
     baseline_completed: int
     baseline_failures: int
+    baseline_replans: int  # late replans (its plan stuck or over)
     baseline_planning_s: float
     fraction: float  # baseline_completed / n_tasks: the paper's measure
     env_version: str
@@ -104,6 +153,7 @@ class H4Trial:
 
 @dataclass(frozen=True)
 class H4Summary:
+    household: str
     n_tasks: int
     errors: str  # K, or "all"
     n: int
@@ -111,6 +161,7 @@ class H4Summary:
     fraction_std: float | None
     adaptive_success: float | None
     replans: float | None
+    baseline_replans: float | None
     adaptive_makespan_s: float | None
     adaptive_planning_s: float | None
 
@@ -118,27 +169,38 @@ class H4Summary:
 SUMMARY_HEADER = tuple(f.name for f in fields(H4Summary))
 
 
-def _eligible(household: Any, tasks: Sequence[str], setting: str, alias: Alias, time_limit_s: float) -> bool:
+def _human_pickups(household: Any, tasks: Sequence[str], setting: str, alias: Alias, time_limit_s: float) -> int:
+    """The human's pick-ups in the initial joint plan (0 also when there is no plan)."""
     from dataplan_agent.planning import plan_joint
     from dataplan_env.humans.plan_following import is_pickup
 
     plan = plan_joint(household, tasks, setting=setting, alias=alias, time_limit_s=time_limit_s)
-    return plan.solved and any(s.actor == "human" and is_pickup(s.action.name) for s in plan.steps)
+    return sum(s.actor == "human" and is_pickup(s.action.name) for s in plan.steps) if plan.solved else 0
 
 
-def goals_h4(config: H4Config) -> list[tuple[int, int, tuple[str, ...]]]:
-    """(n_tasks, index, tasks) of every goal: the explicit ones, or the seeded eligible draws."""
+def failure_attempts(seed: int, n_tasks: int, goal: int, errors: int, pickups: int) -> tuple[int, ...]:
+    """K distinct attempt numbers among the first ``pickups + K - 1`` human pick-up attempts (seeded)."""
+    if errors == 0:
+        return ()
+    rng = np.random.default_rng([seed, n_tasks, goal, errors])
+    pool = max(pickups, 1) + errors - 1
+    return tuple(sorted(int(a) + 1 for a in rng.choice(pool, size=errors, replace=False)))
+
+
+def goals_h4(config: H4Config, household_name: str | None = None) -> list[tuple[int, int, tuple[str, ...], int]]:
+    """(n_tasks, index, tasks, human pick-ups of the initial plan) of every goal: explicit or seeded draws."""
     from dataplan_env.household import load_household
     from dataplan_env.tasks.catalogue import instances
 
+    household = load_household(household_name or config.households[0])
+    opts = (config.setting, config.alias, config.time_limit_s)
     if config.goals:
         seen: dict[int, int] = {}
         out = []
         for g in config.goals:
-            out.append((len(g), seen.get(len(g), 0), tuple(g)))
+            out.append((len(g), seen.get(len(g), 0), tuple(g), _human_pickups(household, g, *opts)))
             seen[len(g)] = seen.get(len(g), 0) + 1
         return out
-    household = load_household(config.household)
     ids = [i.instance for i in instances(household)]
     out = []
     for n in config.task_counts:
@@ -146,75 +208,111 @@ def goals_h4(config: H4Config) -> list[tuple[int, int, tuple[str, ...]]]:
             for draw in range(MAX_DRAWS):
                 rng = np.random.default_rng([config.seed, n, j, draw])
                 tasks = tuple(ids[i] for i in rng.choice(len(ids), size=n, replace=False))
-                if _eligible(household, tasks, config.setting, config.alias, config.time_limit_s):
-                    out.append((n, j, tasks))
+                pickups = _human_pickups(household, tasks, *opts)
+                if pickups:
+                    out.append((n, j, tasks, pickups))
                     break
     return out
 
 
-def _episode(config: H4Config, tasks: tuple[str, ...], errors: int, adapt: bool, max_time: float) -> tuple[Any, Any]:
+@dataclass(frozen=True)
+class _Unit:
+    config: H4Config
+    household: str
+    n_tasks: int
+    goal: int
+    tasks: tuple[str, ...]
+    errors: int
+    attempts: tuple[int, ...]
+
+
+def _episode(unit: _Unit, adapt: bool, max_time: float) -> tuple[Any, Any]:
     import dataplan_env
-    from dataplan_agent.policy import DaTAPlanRobot
-    from dataplan_env.env.registry import env_id_for
     from dataplan_env.env.runner import run_episode
     from dataplan_env.humans.plan_following import PlanFollowingHuman
 
-    env = dataplan_env.make(env_id_for(config.household), tasks=tasks, setting=config.setting,
-                            pickup_failures=errors, max_time=max_time)
-    robot = DaTAPlanRobot(GoalAnticipator(tasks), k=len(tasks), alias=config.alias,
-                          time_limit_s=config.time_limit_s, adapt=adapt, description="H4 goal")
+    config = unit.config
+    env = dataplan_env.make("household-v0", household=unit.household, tasks=unit.tasks, setting=config.setting,
+                            pickup_failure_at=unit.attempts, max_time=max_time)
+    opts: dict[str, Any] = {"k": len(unit.tasks), "alias": config.alias, "time_limit_s": config.time_limit_s,
+                            "description": "H4 goal"}
+    anticipator = GoalAnticipator(unit.tasks)
+    robot = DaTAPlanRobot(anticipator, adapt=True, **opts) if adapt else LateReplanningRobot(anticipator, **opts)
     record = run_episode(env, {"robot": robot, "human": PlanFollowingHuman(retry_failed_pickups=False)},
                          seed=config.seed)
     return record, robot.record
 
 
-def run_h4(config: H4Config, out_dir: str | Path) -> list[H4Summary]:
+def _run_unit(unit: _Unit) -> H4Trial:
+    from dataplan_env.household import load_household
+
+    config, tasks = unit.config, unit.tasks
+    adaptive, a_log = _episode(unit, True, config.max_time)
+    limit = adaptive.makespan if adaptive.success and adaptive.makespan else config.max_time
+    baseline, b_log = _episode(unit, False, limit)
+    done = [t for t in baseline.completed_tasks if t in tasks]
+    return H4Trial(
+        household=load_household(unit.household).name, setting=config.setting, n_tasks=unit.n_tasks,
+        goal=unit.goal, tasks=SEP.join(tasks), errors=unit.errors, failure_attempts=SEP.join(map(str, unit.attempts)),
+        seed=config.seed, alias=config.alias, time_limit_s=config.time_limit_s,
+        adaptive_success=adaptive.success,
+        adaptive_makespan_s=round(adaptive.makespan, 1) if adaptive.makespan is not None else None,
+        adaptive_sum_cost_s=round(adaptive.sum_cost, 1), adaptive_replans=a_log.n_replans,
+        adaptive_planning_s=round(a_log.planning_s, 4), adaptive_failures=adaptive.pickup_failures,
+        adaptive_completed=len([t for t in adaptive.completed_tasks if t in tasks]),
+        baseline_time_s=round(limit, 1), baseline_success=len(done) == len(tasks),
+        baseline_completed=len(done), baseline_failures=baseline.pickup_failures,
+        baseline_replans=b_log.n_replans, baseline_planning_s=round(b_log.planning_s, 4),
+        fraction=round(len(done) / len(tasks), 4), **provenance())
+
+
+def run_h4(config: H4Config, out_dir: str | Path, options: RunOptions | None = None) -> list[H4Summary]:
+    """Run the missing trials into ``out_dir/trials.csv``, write ``summary.csv``, return the summary."""
+    from dataplan_env.household import load_household
+
     out = Path(out_dir)
     log = TrialLog(out / "trials.csv", H4Trial, KEY)
-    prov = provenance()
-    for n, j, tasks in goals_h4(config):
-        for errors in config.errors:
-            common: dict[str, Any] = {"household": config.household, "setting": config.setting, "n_tasks": n, "goal": j,
-                      "errors": errors, "seed": config.seed, "alias": config.alias}
-            if log.has(**common, tasks=SEP.join(tasks)):  # the goal's tasks are part of the key
-                continue
-            adaptive, a_log = _episode(config, tasks, errors, True, config.max_time)
-            limit = adaptive.makespan if adaptive.success and adaptive.makespan else config.max_time
-            baseline, b_log = _episode(config, tasks, errors, False, limit)
-            done = [t for t in baseline.completed_tasks if t in tasks]
-            log.append(H4Trial(
-                **common, tasks=SEP.join(tasks), adaptive_success=adaptive.success,
-                adaptive_makespan_s=round(adaptive.makespan, 1) if adaptive.makespan is not None else None,
-                adaptive_sum_cost_s=round(adaptive.sum_cost, 1), adaptive_replans=a_log.n_replans,
-                adaptive_planning_s=round(a_log.planning_s, 4), adaptive_failures=adaptive.pickup_failures,
-                adaptive_completed=len([t for t in adaptive.completed_tasks if t in tasks]),
-                baseline_time_s=round(limit, 1), baseline_success=len(done) == len(tasks),
-                baseline_completed=len(done), baseline_failures=baseline.pickup_failures,
-                baseline_planning_s=round(b_log.planning_s, 4), fraction=round(len(done) / len(tasks), 4),
-                **prov))
+    units = []
+    for name in config.households:
+        hname = load_household(name).name
+        for n, j, tasks, pickups in goals_h4(config, name):
+            for errors in config.errors:
+                if log.has(household=hname, setting=config.setting, n_tasks=n, goal=j, tasks=SEP.join(tasks),
+                           errors=errors, seed=config.seed, alias=config.alias, time_limit_s=config.time_limit_s):
+                    continue
+                units.append(_Unit(config, name, n, j, tasks, errors,
+                                   failure_attempts(config.seed, n, j, errors, pickups)))
+    for row in run_units(_run_unit, units, options or RunOptions(executor="serial"), "H4"):
+        log.append(row)
     summary = summarise_h4(read_rows(out / "trials.csv"))
     write_rows(out / "summary.csv", SUMMARY_HEADER, summary)
     return summary
 
 
-def _summary(n_tasks: int, errors: str, rs: Sequence[dict[str, str]]) -> H4Summary:
+def _summary(household: str, n_tasks: int, errors: str, rs: Sequence[dict[str, str]]) -> H4Summary:
     frac, sd = mean_std([float(r["fraction"]) for r in rs])
     spans = [float(r["adaptive_makespan_s"]) for r in rs if r["adaptive_makespan_s"] != ""]
-    return H4Summary(n_tasks, errors, len(rs), frac, sd,
+    return H4Summary(household, n_tasks, errors, len(rs), frac, sd,
                      mean_std([float(r["adaptive_success"] == "True") for r in rs])[0],
-                     mean_std([float(r["adaptive_replans"]) for r in rs])[0], mean_std(spans)[0],
+                     mean_std([float(r["adaptive_replans"]) for r in rs])[0],
+                     mean_std([float(r["baseline_replans"]) for r in rs])[0], mean_std(spans)[0],
                      mean_std([float(r["adaptive_planning_s"]) for r in rs])[0])
 
 
 def summarise_h4(rows: Sequence[dict[str, str]]) -> list[H4Summary]:
+    """Per household and n_tasks: one row per K, then ``errors="all"``."""
     out = []
-    for n in sorted({int(r["n_tasks"]) for r in rows}):
-        mine = [r for r in rows if int(r["n_tasks"]) == n]
-        for k in sorted({int(r["errors"]) for r in mine}):
-            out.append(_summary(n, str(k), [r for r in mine if int(r["errors"]) == k]))
-        out.append(_summary(n, "all", mine))
+    for household in dict.fromkeys(r["household"] for r in rows):
+        ours = [r for r in rows if r["household"] == household]
+        for n in sorted({int(r["n_tasks"]) for r in ours}):
+            mine = [r for r in ours if int(r["n_tasks"]) == n]
+            for k in sorted({int(r["errors"]) for r in mine}):
+                out.append(_summary(household, n, str(k), [r for r in mine if int(r["errors"]) == k]))
+            out.append(_summary(household, n, "all", mine))
     return out
 
 
 def format_h4(summary: Sequence[H4Summary], title: str = "") -> str:
     return table(SUMMARY_HEADER, summary, title)
+
+

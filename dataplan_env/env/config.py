@@ -66,6 +66,7 @@ class EnvConfig:
     max_cycles: int | None = None  # truncation after this many cycles (both agents stepped once)
     pickup_failures: int = 0  # the human's first K pick-up attempts fail
     pickup_failure_prob: float = 0.0  # each human pick-up attempt fails with this probability (seeded)
+    pickup_failure_at: tuple[int, ...] = ()  # these human pick-up attempts (1 = the first) fail
     interrupts: tuple[Interrupt, ...] = ()
     illegal_action: str = "raise"
     time_cost: float = 0.001  # reward per second elapsed (subtracted)
@@ -91,6 +92,9 @@ class EnvConfig:
             raise ValueError(f"max_cycles must be a positive integer or None, got {self.max_cycles!r}")
         if not isinstance(self.pickup_failures, int) or self.pickup_failures < 0:
             raise ValueError(f"pickup_failures must be an integer >= 0, got {self.pickup_failures!r}")
+        object.__setattr__(self, "pickup_failure_at", tuple(self.pickup_failure_at))
+        if any(isinstance(n, bool) or not isinstance(n, int) or n < 1 for n in self.pickup_failure_at):
+            raise ValueError(f"pickup_failure_at must be attempt numbers >= 1, got {self.pickup_failure_at!r}")
         if not (isinstance(self.pickup_failure_prob, int | float) and 0.0 <= self.pickup_failure_prob <= 1.0):
             raise ValueError(f"pickup_failure_prob must be in [0, 1], got {self.pickup_failure_prob!r}")
         if not (isinstance(self.time_cost, int | float) and math.isfinite(self.time_cost)):

@@ -265,6 +265,8 @@ class Engine:
             if self._failures_left > 0:
                 self._failures_left -= 1
                 fails = True
+            elif self.human_pickups in self.config.pickup_failure_at:
+                fails = True
             elif self.config.pickup_failure_prob > 0.0:
                 fails = bool(self.rng.random() < self.config.pickup_failure_prob)
         end = self.t + float(c.duration[i])

@@ -25,6 +25,7 @@ MAKE_KWARGS: Mapping[str, str] = {
     "max_cycles": "truncation after this many cycles (default None)",
     "pickup_failures": "the human's first K pick-up attempts fail (default 0)",
     "pickup_failure_prob": "each human pick-up attempt fails with this probability (default 0)",
+    "pickup_failure_at": "these human pick-up attempts fail, 1 = the first (default none)",
     "interrupts": "[(time_s, utterance, [task ids]), ...] preference changes",
     "illegal_action": "'raise' (default) or 'wait'",
     "time_cost": "reward per second elapsed, subtracted (default 0.001)",
@@ -104,7 +105,8 @@ def make(env_id: str = "household-v0", **kwargs: Any) -> Any:
     """``dataplan_env.make("household-v0", **kwargs)``: the PettingZoo AEC env, order-enforced.
 
     Keywords (all optional; unknown ones raise ``TypeError`` listing these): household, tasks, scenario, setting,
-    human, sim, render_mode, max_time, max_cycles, pickup_failures, pickup_failure_prob, interrupts,
+    human, sim, render_mode, max_time, max_cycles, pickup_failures, pickup_failure_prob, pickup_failure_at,
+    interrupts,
     illegal_action, time_cost, starts, wait_s.  See :data:`MAKE_KWARGS`.
     """
     from dataplan_env.env.aec import OrderEnforcing

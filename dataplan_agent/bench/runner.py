@@ -1,0 +1,93 @@
+"""Running a benchmark's independent work units serially, in local processes, or on Ray, with a progress bar.
+
+A *unit* is a picklable argument for a module-level function that returns a list of trial records (for
+example one H3 goal in one speed setting: its 16 start-room pairs). :func:`run_units` yields each unit's
+records **in submission order** whatever the executor, so the caller appends them to ``trials.csv`` in
+the same order as a serial run: the files differ only in timing columns.
+
+* ``serial``: in this process.
+* ``processes``: ``jobs`` worker processes on this machine (``concurrent.futures``, spawned, so each
+  worker grounds the household once and keeps its caches).
+* ``ray``: Ray tasks; ``ray_address`` names a running cluster (``ray start --head`` prints it), else a
+  local instance with ``jobs`` CPUs is started (or the one already initialised in this process is used).
+  Ray is an optional dependency: ``pip install "dataplan[ray]"``.
+
+Progress goes to stderr with tqdm (one bar per sweep; ``progress=False`` turns it off).
+"""
+
+from __future__ import annotations
+
+import multiprocessing
+from collections.abc import Callable, Iterator, Sequence
+from concurrent.futures import ProcessPoolExecutor
+from dataclasses import dataclass
+from typing import Any, TypeVar
+
+from tqdm import tqdm
+
+__all__ = ["EXECUTORS", "RunOptions", "run_units"]
+
+EXECUTORS = ("serial", "processes", "ray")
+U = TypeVar("U")
+R = TypeVar("R")
+
+
+@dataclass(frozen=True)
+class RunOptions:
+    """How a sweep runs: executor, parallel jobs (processes or Ray CPUs), Ray cluster address, progress bar."""
+
+    executor: str = "processes"
+    jobs: int = 1
+    ray_address: str | None = None
+    progress: bool = True
+
+    def __post_init__(self) -> None:
+        if self.executor not in EXECUTORS:
+            raise ValueError(f"unknown executor '{self.executor}'; valid: {', '.join(EXECUTORS)}")
+        if not isinstance(self.jobs, int) or self.jobs < 1:
+            raise ValueError(f"jobs must be a positive integer, got {self.jobs!r}")
+        if self.ray_address is not None and self.executor != "ray":
+            raise ValueError("--ray-address needs --executor ray")
+
+
+def _serial(fn: Callable[[U], R], units: Sequence[U]) -> Iterator[R]:
+    for unit in units:
+        yield fn(unit)
+
+
+def _processes(fn: Callable[[U], R], units: Sequence[U], jobs: int) -> Iterator[R]:
+    with ProcessPoolExecutor(max_workers=jobs, mp_context=multiprocessing.get_context("spawn")) as pool:
+        yield from pool.map(fn, units)  # in submission order
+
+
+def _ray(fn: Callable[[U], R], units: Sequence[U], jobs: int, address: str | None) -> Iterator[R]:
+    try:
+        import ray
+    except ImportError:
+        raise ValueError('--executor ray needs Ray: pip install "dataplan[ray]" (or use --executor processes)'
+                         ) from None
+    if not ray.is_initialized():
+        if address:
+            ray.init(address=address, log_to_driver=False)
+        else:
+            ray.init(num_cpus=jobs, include_dashboard=False, log_to_driver=False)
+    remote = ray.remote(num_cpus=1)(fn)
+    refs = [remote.remote(u) for u in units]
+    for ref in refs:  # in submission order
+        yield ray.get(ref)
+
+
+def run_units(fn: Callable[[U], R], units: Sequence[U], options: RunOptions, desc: str = "") -> Iterator[R]:
+    """``fn(unit)`` for every unit, yielded in the order of ``units``, with a progress bar."""
+    if not units:
+        return
+    if options.executor == "serial" or (options.executor == "processes" and (options.jobs == 1 or len(units) == 1)):
+        results: Iterator[Any] = _serial(fn, units)
+    elif options.executor == "processes":
+        results = _processes(fn, units, options.jobs)
+    else:
+        results = _ray(fn, units, options.jobs, options.ray_address)
+    with tqdm(total=len(units), desc=desc, unit="unit", disable=not options.progress, leave=False) as bar:
+        for result in results:
+            bar.update(1)
+            yield result
