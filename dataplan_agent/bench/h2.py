@@ -11,8 +11,15 @@ initial state: paired trials. Measures (the paper's): execution cost C(pi) (sum 
 both actors) and plan length (number of actions), summed over the chunks, and their ratios to level 0.
 The makespan (both actors in parallel) is recorded too.
 
-The planner gets ``time_limit_s`` per call and, on a timeout, ``time_increment_s`` more per retry up to
-``max_time_limit_s`` (the paper's increasing search limit). The run is deterministic (``seed`` is 0).
+Equal planning budgets: every level gets the same total budget ``budget_s`` for all its planner calls
+(level 0 plans 4 chunks, level 4 one). Each chunk may use the budget still unspent divided by the chunks
+still to plan (time a chunk does not use passes on to the next); a chunk that times out is retried with
+``time_increment_s`` more (the paper's increasing search limit) while the level's budget lasts. The run is
+deterministic (``seed`` is 0).
+
+Measures per level, as ratios to level 0 (one task at a time): execution cost C(pi), plan length,
+makespan, planning time. ``cost_le_baseline`` says whether the level's cost is at most the chained
+(level-0) cost.
 
 ``trials.csv``: one row per (household, scenario, level); ``summary.csv``: one row per (household,
 level) with the mean and std of the ratios over the scenarios with a solved plan at that level and 0.
@@ -37,12 +44,14 @@ from dataplan_agent.bench.records import (
     table,
     write_rows,
 )
+from dataplan_agent.bench.runner import RunOptions, run_units
 from dataplan_agent.planner.fast_downward import Alias
 
 __all__ = ["H2Config", "H2Summary", "H2Trial", "format_h2", "run_h2", "summarise_h2"]
 
 TASK_SOURCES = ("anticipated", "expected")
-KEY = ("household", "scenario", "tasks_source", "level", "setting", "alias", "objective")
+KEY = ("household", "scenario", "tasks_source", "level", "setting", "alias", "objective", "budget_s")
+TIMING_COLUMNS = ("planning_s", "baseline_planning_s", "planning_ratio")
 
 
 @dataclass(frozen=True)
@@ -54,15 +63,16 @@ class H2Config:
     setting: str = "HFAS"
     alias: Alias = "lama-first"
     objective: str = "cost"
-    time_limit_s: float = 5.0
+    budget_s: float = 20.0  # total planner budget of every level [s]
     time_increment_s: float = 5.0
-    max_time_limit_s: float = 20.0
 
     def __post_init__(self) -> None:
         if self.tasks not in TASK_SOURCES:
             raise ValueError(f"tasks must be one of {', '.join(TASK_SOURCES)}, got {self.tasks!r}")
         if not self.levels or any(not 0 <= n <= 4 for n in self.levels):
             raise ValueError(f"levels must be anticipation levels in 0..4, got {self.levels!r}")
+        if not self.budget_s > 0:
+            raise ValueError(f"budget_s must be a positive number of seconds, got {self.budget_s!r}")
 
 
 @dataclass(frozen=True)
@@ -78,6 +88,7 @@ class H2Trial:
     setting: str
     alias: str
     objective: str
+    budget_s: float  # the level's total planner budget
     status: str  # solved, or the first failing chunk's status
     cost_s: float | None  # sum of action durations over the chunks [s]
     length: int | None  # number of actions over the chunks
@@ -85,8 +96,13 @@ class H2Trial:
     planning_s: float  # wall time of the planner calls
     baseline_cost_s: float | None  # level 0
     baseline_length: int | None
+    baseline_makespan_s: float | None
+    baseline_planning_s: float
     cost_ratio: float | None  # cost_s / baseline_cost_s
     length_ratio: float | None
+    makespan_ratio: float | None
+    planning_ratio: float | None
+    cost_le_baseline: bool | None  # cost_s <= baseline_cost_s (None: either unsolved)
     seed: int
     env_version: str
     git_revision: str
@@ -101,6 +117,11 @@ class H2Summary:
     cost_ratio_std: float | None
     length_ratio: float | None
     length_ratio_std: float | None
+    makespan_ratio: float | None
+    makespan_ratio_std: float | None
+    planning_ratio: float | None
+    planning_ratio_std: float | None
+    cost_above_baseline: int  # trials whose cost exceeds the chained (level-0) cost
     mean_cost_s: float | None
     mean_length: float | None
 
@@ -123,17 +144,20 @@ def _routine(household: Any, table_: Any, source: str) -> tuple[Any, tuple[str, 
 
 
 def _plan(config: H2Config, household: Any, tasks: Sequence[str], state: frozenset[str] | None,
-          goal: Any) -> Any:
+          goal: Any, allowance: float, deadline: float) -> Any:
+    """One chunk: ``allowance`` seconds, retried with ``time_increment_s`` more after a timeout until the
+    level's ``deadline`` (a ``time.perf_counter`` value)."""
     from dataplan_agent.planner.result import PlanStatus
     from dataplan_agent.planning import plan_joint
 
-    limit = config.time_limit_s
+    limit = allowance
     while True:
         plan = plan_joint(household, tasks, setting=config.setting, state=state, alias=config.alias,
-                          time_limit_s=limit, objective=config.objective, goal=goal)
-        if plan.status is not PlanStatus.TIMEOUT or limit >= config.max_time_limit_s:
+                          time_limit_s=max(limit, 0.1), objective=config.objective, goal=goal)
+        left = deadline - time.perf_counter()
+        if plan.status is not PlanStatus.TIMEOUT or left < 0.1:
             return plan
-        limit = min(limit + config.time_increment_s, config.max_time_limit_s)
+        limit = min(limit + config.time_increment_s, left)
 
 
 def _level(config: H2Config, household: Any, tasks: tuple[str, ...], level: int) -> dict[str, Any]:
@@ -155,13 +179,15 @@ def _level(config: H2Config, household: Any, tasks: tuple[str, ...], level: int)
     cost = makespan = 0.0
     length = 0
     t0 = time.perf_counter()
+    deadline = t0 + config.budget_s
     status = "solved"
     done: list[str] = []
     for number, chunk in enumerate(chunks):
         ids = [t.instance for t in resolve_tasks(household, chunk)]
         wanted = tuple(dict.fromkeys(f for t in [*done, *ids] for f in literals[t]))
         goal = Goal(wanted, full.incidents if number == 0 else (), tuple((t, literals[t]) for t in ids))
-        plan = _plan(config, household, chunk, state, goal)
+        allowance = (deadline - time.perf_counter()) / (len(chunks) - number)
+        plan = _plan(config, household, chunk, state, goal, allowance, deadline)
         done += ids
         if not plan.solved or plan.validation is None:
             status = plan.status.value
@@ -178,31 +204,62 @@ def _level(config: H2Config, household: Any, tasks: tuple[str, ...], level: int)
             "planning_s": round(time.perf_counter() - t0, 4)}
 
 
-def run_h2(config: H2Config, out_dir: str | Path) -> list[H2Summary]:
+@dataclass(frozen=True)
+class _Unit:
+    config: H2Config
+    household: str
+    scenario: str
+    levels: tuple[int, ...]  # still to run
+
+
+def _run_unit(unit: _Unit) -> list[H2Trial]:
+    """Every missing level of one scenario (level 0 is always planned: it is the baseline)."""
+    from dataplan_agent.bench.h1 import project_scenarios
+
+    config = unit.config
+    household, table_ = next((h, t) for h, t in project_scenarios("anticipation", (unit.household,))
+                             if str(t["id"]) == unit.scenario)
+    common: dict[str, Any] = {"household": household.name, "scenario": unit.scenario,
+                              "tasks_source": config.tasks, "setting": config.setting, "alias": config.alias,
+                              "objective": config.objective, "budget_s": config.budget_s}
+    situated, tasks = _routine(household, table_, config.tasks)
+    base = _level(config, situated, tasks, 0)
+    rows = []
+    for n in unit.levels:
+        result = base if n <= 1 else _level(config, situated, tasks, n)
+        cost, base_cost = result["cost_s"], base["cost_s"]
+        rows.append(H2Trial(
+            **common, tasks=SEP.join(tasks), level=n, **result,
+            baseline_cost_s=base_cost, baseline_length=base["length"], baseline_makespan_s=base["makespan_s"],
+            baseline_planning_s=base["planning_s"], cost_ratio=ratio(cost, base_cost),
+            length_ratio=ratio(result["length"], base["length"]),
+            makespan_ratio=ratio(result["makespan_s"], base["makespan_s"]),
+            planning_ratio=ratio(result["planning_s"], base["planning_s"]),
+            cost_le_baseline=None if cost is None or base_cost is None else cost <= base_cost + 1e-9,
+            seed=0, **provenance()))
+    return rows
+
+
+def run_h2(config: H2Config, out_dir: str | Path, options: RunOptions | None = None) -> list[H2Summary]:
     """Run the missing trials into ``out_dir/trials.csv``, write ``summary.csv``, return the summary."""
     from dataplan_agent.bench.h1 import project_scenarios
 
     out = Path(out_dir)
     log = TrialLog(out / "trials.csv", H2Trial, KEY)
-    prov = provenance()
+    units = []
     for household, table_ in project_scenarios("anticipation", config.households):
         sid = str(table_["id"])
         if config.scenarios and sid not in config.scenarios:
             continue
         common: dict[str, Any] = {"household": household.name, "scenario": sid, "tasks_source": config.tasks,
-                  "setting": config.setting, "alias": config.alias, "objective": config.objective}
-        todo = [n for n in config.levels if not log.has(level=n, **common)]
-        if not todo:
-            continue
-        situated, tasks = _routine(household, table_, config.tasks)
-        baseline = _level(config, situated, tasks, 0)
-        for n in todo:
-            result = baseline if n <= 1 else _level(config, situated, tasks, n)
-            log.append(H2Trial(
-                **common, tasks=SEP.join(tasks), level=n, **result,
-                baseline_cost_s=baseline["cost_s"], baseline_length=baseline["length"],
-                cost_ratio=ratio(result["cost_s"], baseline["cost_s"]),
-                length_ratio=ratio(result["length"], baseline["length"]), seed=0, **prov))
+                                  "setting": config.setting, "alias": config.alias,
+                                  "objective": config.objective, "budget_s": config.budget_s}
+        todo = tuple(n for n in config.levels if not log.has(level=n, **common))
+        if todo:
+            units.append(_Unit(config, household.name, sid, todo))
+    for rows in run_units(_run_unit, units, options or RunOptions(executor="serial"), "H2"):
+        for row in rows:
+            log.append(row)
     summary = summarise_h2(read_rows(out / "trials.csv"))
     write_rows(out / "summary.csv", SUMMARY_HEADER, summary)
     return summary
@@ -216,11 +273,13 @@ def summarise_h2(rows: Sequence[dict[str, str]]) -> list[H2Summary]:
     out = []
     for (household, level), rs in sorted(groups.items()):
         ok = [r for r in rs if r["cost_ratio"] != "" and r["length_ratio"] != ""]
-        cost, cost_sd = mean_std([float(r["cost_ratio"]) for r in ok])
-        length, length_sd = mean_std([float(r["length_ratio"]) for r in ok])
+        ratios = [mean_std([float(r[c]) for r in ok if r[c] != ""])
+                  for c in ("cost_ratio", "length_ratio", "makespan_ratio", "planning_ratio")]
+        above = sum(r["cost_le_baseline"] == "False" for r in rs)
         mean_cost, _ = mean_std([fnum(r["cost_s"]) or 0.0 for r in ok])
         mean_len, _ = mean_std([float(r["length"]) for r in ok])
-        out.append(H2Summary(household, level, len(ok), cost, cost_sd, length, length_sd, mean_cost, mean_len))
+        out.append(H2Summary(household, level, len(ok), *(v for pair in ratios for v in pair), above,
+                             mean_cost, mean_len))
     return out
 
 

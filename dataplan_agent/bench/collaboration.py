@@ -1,0 +1,158 @@
+"""Does collaboration pay?  Joint makespan vs the better single actor's over 2-task goals.
+(``dataplan bench collaboration``; was ``benchmarks/collaboration.py``.)
+
+Goals are all pairs of the task families' default instances of each household (120 pairs each), from
+the household's start places. For each goal, speed setting and joint objective, the joint plan (both
+actors) and each actor's own plan (its actions only, for every task) are computed; zeta = joint makespan /
+best single-actor makespan (< 1: collaboration pays). H3 (:mod:`dataplan_agent.bench.h3`) is the
+paper's version of this question; this sweep covers every family pair once, from the default starts.
+
+``trials.csv``: one row per (household, setting, goal, objective), resumable like every benchmark;
+``summary.csv``: per (household, setting, objective) the share of goals with zeta < 1, the median and the
+10th/90th percentiles of zeta.
+"""
+
+from __future__ import annotations
+
+import itertools
+import statistics
+from collections.abc import Sequence
+from dataclasses import dataclass, fields
+from pathlib import Path
+from typing import Any
+
+from dataplan_agent.bench.records import SEP, TrialLog, provenance, ratio, read_rows, table, write_rows
+from dataplan_agent.bench.runner import RunOptions, run_units
+from dataplan_agent.planner.fast_downward import Alias
+
+__all__ = ["CollabConfig", "CollabSummary", "CollabTrial", "format_collaboration", "run_collaboration",
+           "summarise_collaboration"]
+
+KEY = ("household", "setting", "tasks", "alias", "objective", "time_limit_s")
+TIMING_COLUMNS = ("planning_s",)
+
+
+@dataclass(frozen=True)
+class CollabConfig:
+    households: tuple[str, ...] = ("household-1", "household-2")
+    settings: tuple[str, ...] = ("HFAS", "AFHS")
+    objectives: tuple[str, ...] = ("cost", "makespan")
+    alias: Alias = "lama-first"
+    time_limit_s: float = 2.0  # the planner's budget per call [s]
+    limit: int | None = None  # only the first N pairs per household (a quick look)
+
+    def __post_init__(self) -> None:
+        if self.limit is not None and self.limit < 1:
+            raise ValueError(f"limit must be >= 1 (or None for every pair), got {self.limit!r}")
+
+
+@dataclass(frozen=True)
+class CollabTrial:
+    household: str
+    setting: str
+    tasks: str
+    alias: str
+    objective: str
+    time_limit_s: float
+    status: str  # the joint plan's
+    joint_makespan_s: float | None
+    joint_cost_s: float | None
+    robot_makespan_s: float | None  # the robot alone (None: it cannot)
+    human_makespan_s: float | None
+    best_single_makespan_s: float | None
+    zeta: float | None
+    planning_s: float
+    seed: int
+    env_version: str
+    git_revision: str
+
+
+@dataclass(frozen=True)
+class CollabSummary:
+    household: str
+    setting: str
+    objective: str
+    n: int
+    zeta_below_1: float | None
+    zeta_median: float | None
+    zeta_p10: float | None
+    zeta_p90: float | None
+
+
+SUMMARY_HEADER = tuple(f.name for f in fields(CollabSummary))
+
+
+@dataclass(frozen=True)
+class _Unit:
+    config: CollabConfig
+    household: str
+    setting: str
+    objective: str
+    goal: tuple[str, str]
+
+
+def _run_unit(unit: _Unit) -> CollabTrial:
+    import time
+
+    from dataplan_agent.planning import plan_joint
+    from dataplan_env.household import load_household
+
+    h, c = load_household(unit.household), unit.config
+    t0 = time.perf_counter()
+    opts: dict[str, Any] = {"setting": unit.setting, "alias": c.alias, "time_limit_s": c.time_limit_s}
+    joint = plan_joint(h, unit.goal, objective=unit.objective, **opts)
+    single = {a: plan_joint(h, unit.goal, actors=(a,), **opts) for a in ("robot", "human")}
+    spans = [p.makespan for p in single.values() if p.solved]
+    best = min(spans) if spans else None
+    return CollabTrial(h.name, unit.setting, SEP.join(unit.goal), c.alias, unit.objective, c.time_limit_s,
+                       joint.status.value, joint.makespan if joint.solved else None,
+                       joint.cost_s if joint.solved else None,
+                       single["robot"].makespan if single["robot"].solved else None,
+                       single["human"].makespan if single["human"].solved else None, best,
+                       ratio(joint.makespan, best) if joint.solved else None,
+                       round(time.perf_counter() - t0, 4), 0, **provenance())
+
+
+def run_collaboration(config: CollabConfig, out_dir: str | Path, options: RunOptions | None = None
+                      ) -> list[CollabSummary]:
+    """Run the missing goals into ``out_dir/trials.csv``, write ``summary.csv``, return the summary."""
+    from dataplan_env.household import load_household
+    from dataplan_env.tasks import default_instance, family_ids
+
+    out = Path(out_dir)
+    log = TrialLog(out / "trials.csv", CollabTrial, KEY)
+    units = []
+    for name in config.households:
+        h = load_household(name)
+        defaults = [default_instance(h, f).instance for f in family_ids()]
+        pairs = list(itertools.combinations(defaults, 2))[:config.limit]
+        for setting, objective, goal in itertools.product(config.settings, config.objectives, pairs):
+            if not log.has(household=h.name, setting=setting, tasks=SEP.join(goal), alias=config.alias,
+                           objective=objective, time_limit_s=config.time_limit_s):
+                units.append(_Unit(config, name, setting, objective, goal))
+    for row in run_units(_run_unit, units, options or RunOptions(executor="serial"), "collaboration"):
+        log.append(row)
+    summary = summarise_collaboration(read_rows(out / "trials.csv"))
+    write_rows(out / "summary.csv", SUMMARY_HEADER, summary)
+    return summary
+
+
+def summarise_collaboration(rows: Sequence[dict[str, str]]) -> list[CollabSummary]:
+    groups: dict[tuple[str, str, str], list[float]] = {}
+    for r in rows:
+        z = groups.setdefault((r["household"], r["setting"], r["objective"]), [])
+        if r["zeta"] != "":
+            z.append(float(r["zeta"]))
+    out = []
+    for key, z in groups.items():
+        if not z:
+            out.append(CollabSummary(*key, 0, None, None, None, None))
+            continue
+        dec = statistics.quantiles(z, n=10) if len(z) > 1 else [z[0]] * 9
+        out.append(CollabSummary(*key, len(z), sum(v < 1 for v in z) / len(z), statistics.median(z), dec[0],
+                                 dec[-1]))
+    return out
+
+
+def format_collaboration(summary: Sequence[CollabSummary], title: str = "") -> str:
+    return table(SUMMARY_HEADER, summary, title)

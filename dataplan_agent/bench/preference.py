@@ -1,0 +1,153 @@
+"""The preference-change experiment (the paper's H4, first part)  (``dataplan bench all``).
+
+For every ``preference-change`` scenario of the households: the env is made with the scenario
+(``make(..., scenario=S)``: the situation and tasks of the scenario it interrupts, and the utterance as a
+timed interrupt that changes the human's true tasks to the scenario's ``expected``), the DaTAPlan robot
+(adaptive, with the given anticipator) anticipates, plans, and on the utterance re-anticipates and
+replans. Recorded per episode: the re-anticipated tasks, their overlap with the scenario's expected tasks
+(``overlap`` / k, the paper's measure, matched like H1), whether the episode reached the revised goal
+(every revised task done before ``max_time``), its makespan and the robot's replans.
+
+``trials.csv``: one row per (household, scenario, llm, seed); ``summary.csv``: per household the mean
+overlap and the share of episodes that reached the revised goal.
+"""
+
+from __future__ import annotations
+
+import time
+from collections.abc import Sequence
+from dataclasses import dataclass, fields
+from pathlib import Path
+
+from dataplan_agent.bench.records import SEP, TrialLog, mean_std, provenance, read_rows, table, write_rows
+from dataplan_agent.bench.runner import RunOptions, run_units
+from dataplan_agent.planner.fast_downward import Alias
+
+__all__ = ["PrefConfig", "PrefSummary", "PrefTrial", "format_preference", "run_preference", "summarise_preference"]
+
+KEY = ("household", "scenario", "llm", "seed", "alias", "time_limit_s")
+TIMING_COLUMNS = ("planning_s", "wall_s")
+
+
+@dataclass(frozen=True)
+class PrefConfig:
+    households: tuple[str, ...] = ()  # default: every household file
+    llm: str = "offline"
+    seed: int = 0
+    alias: Alias = "lama-first"
+    time_limit_s: float = 10.0
+    max_time: float = 3600.0
+    limit: int | None = None  # only the first N scenarios per household
+
+
+@dataclass(frozen=True)
+class PrefTrial:
+    household: str
+    scenario: str
+    llm: str
+    alias: str
+    time_limit_s: float
+    utterance: str
+    anticipated: str  # at reset
+    reanticipated: str  # after the utterance ("" if it never came)
+    expected: str  # the scenario's revised tasks
+    overlap: float | None  # |re-anticipated ∩ expected| / k
+    revised_goal_reached: bool
+    makespan_s: float | None
+    replans: int
+    planning_s: float
+    wall_s: float
+    seed: int
+    env_version: str
+    git_revision: str
+
+
+@dataclass(frozen=True)
+class PrefSummary:
+    household: str
+    llm: str
+    n: int
+    overlap: float | None
+    overlap_std: float | None
+    revised_goal_reached: float | None
+
+
+SUMMARY_HEADER = tuple(f.name for f in fields(PrefSummary))
+
+
+@dataclass(frozen=True)
+class _Unit:
+    config: PrefConfig
+    household: str
+    scenario: str
+
+
+def _run_unit(unit: _Unit) -> PrefTrial:
+    import dataplan_env
+    from dataplan_agent.anticipation.catalogue import resolver_for
+    from dataplan_agent.anticipation.factory import make_anticipator
+    from dataplan_agent.anticipation.scoring import overlap
+    from dataplan_agent.bench.h1 import _expected, project_scenarios
+    from dataplan_agent.policy import DaTAPlanRobot
+    from dataplan_env.env.runner import run_episode
+
+    config = unit.config
+    household, table_ = next((h, t) for h, t in project_scenarios("preference-change", (unit.household,))
+                             if str(t["id"]) == unit.scenario)
+    t0 = time.perf_counter()
+    env = dataplan_env.make("household-v0", household=unit.household, scenario=unit.scenario,
+                            max_time=config.max_time)
+    robot = DaTAPlanRobot(make_anticipator(household, config.llm), k=4, scenario=unit.scenario,
+                          alias=config.alias, time_limit_s=config.time_limit_s)
+    record = run_episode(env, {"robot": robot}, seed=config.seed)
+    log = robot.record
+    later = [a for a in log.anticipations if a.utterance is not None]
+    new = later[-1].tasks if later else ()
+    expected = _expected(household, table_)
+    resolve = resolver_for(household)
+    refs = [r for r in (resolve(t) for t in new) if r is not None]
+    score = overlap(refs, expected) / len(expected) if later and expected else None
+    revised = tuple(str(t) for t in table_.get("expected", ()))
+    return PrefTrial(household.name, unit.scenario, config.llm, config.alias, config.time_limit_s,
+                     str(table_.get("utterance", "")), SEP.join(log.anticipations[0].tasks) if log.anticipations
+                     else "", SEP.join(new), SEP.join(revised), round(score, 4) if score is not None else None,
+                     bool(record.success), round(record.makespan, 1) if record.makespan is not None else None,
+                     log.n_replans, round(log.planning_s, 4), round(time.perf_counter() - t0, 4), config.seed,
+                     **provenance())
+
+
+def run_preference(config: PrefConfig, out_dir: str | Path, options: RunOptions | None = None) -> list[PrefSummary]:
+    """Run the missing scenarios into ``out_dir/trials.csv``, write ``summary.csv``, return the summary."""
+    from dataplan_agent.bench.h1 import project_scenarios
+    from dataplan_env import paths
+
+    out = Path(out_dir)
+    log = TrialLog(out / "trials.csv", PrefTrial, KEY)
+    units: list[_Unit] = []
+    for name in config.households or paths.household_names():
+        for household, table_ in project_scenarios("preference-change", (name,))[:config.limit]:
+            sid = str(table_["id"])
+            if not log.has(household=household.name, scenario=sid, llm=config.llm, seed=config.seed,
+                           alias=config.alias, time_limit_s=config.time_limit_s):
+                units.append(_Unit(config, name, sid))
+    for row in run_units(_run_unit, units, options or RunOptions(executor="serial"), "preference"):
+        log.append(row)
+    summary = summarise_preference(read_rows(out / "trials.csv"))
+    write_rows(out / "summary.csv", SUMMARY_HEADER, summary)
+    return summary
+
+
+def summarise_preference(rows: Sequence[dict[str, str]]) -> list[PrefSummary]:
+    groups: dict[tuple[str, str], list[dict[str, str]]] = {}
+    for r in rows:
+        groups.setdefault((r["household"], r["llm"]), []).append(r)
+    out = []
+    for (household, llm), rs in groups.items():
+        mean, sd = mean_std([float(r["overlap"]) for r in rs if r["overlap"] != ""])
+        reached = mean_std([float(r["revised_goal_reached"] == "True") for r in rs])[0]
+        out.append(PrefSummary(household, llm, len(rs), mean, sd, reached))
+    return out
+
+
+def format_preference(summary: Sequence[PrefSummary], title: str = "") -> str:
+    return table(SUMMARY_HEADER, summary, title)
