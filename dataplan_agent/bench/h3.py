@@ -21,6 +21,8 @@ zeta = makespan with collaboration / makespan without (< 1: collaboration pays).
   other odd one), the robot the second (and every other even one).
 * **Single actor** (our earlier baseline, kept beside): the better of the two actors doing every task
   alone: ``zeta_single``.
+* The paper measures "execution time" and calls it "equivalently the cost": the same ratios of C(pi), the
+  sum of durations, are ``zeta_cost_best`` (against the cheapest assignment) and ``zeta_cost_fixed``.
 
 Cost: per unit (one goal in one setting, all 16 start pairs) each actor's own plans are computed once per
 start room and task subset; the joint plan once per start pair and objective.
@@ -58,7 +60,7 @@ __all__ = ["H3Config", "H3Summary", "H3Trial", "format_h3", "goals_h3", "run_h3"
 KEY = ("household", "setting", "robot_room", "human_room", "trial", "seed", "tasks_per_goal", "objective",
        "alias", "time_limit_s")
 SETTINGS = ("HFAS", "AFHS")
-ZETAS = ("zeta_best", "zeta_fixed", "zeta_single")
+ZETAS = ("zeta_best", "zeta_fixed", "zeta_single", "zeta_cost_best", "zeta_cost_fixed")
 
 
 @dataclass(frozen=True)
@@ -116,6 +118,9 @@ class H3Trial:
     zeta_fixed: float | None  # joint_makespan_s / fixed_makespan_s
     zeta_single: float | None  # joint_makespan_s / single_makespan_s
     zeta_single_cost: float | None  # joint_cost_s / single_cost_s
+    min_cost_s: float | None  # the cheapest feasible assignment's C(pi)
+    zeta_cost_best: float | None  # joint_cost_s / min_cost_s (the paper: "time (or equivalently the cost)")
+    zeta_cost_fixed: float | None  # joint_cost_s / fixed_cost_s
     planning_s: float  # wall time of this row's planner calls (the shared ones split evenly)
     env_version: str
     git_revision: str
@@ -137,6 +142,10 @@ class H3Summary:
     zeta_fixed_std: float | None
     zeta_single: float | None
     zeta_single_std: float | None
+    zeta_cost_best: float | None
+    zeta_cost_best_std: float | None
+    zeta_cost_fixed: float | None
+    zeta_cost_fixed_std: float | None
 
 
 SUMMARY_HEADER = tuple(f.name for f in fields(H3Summary))
@@ -235,12 +244,13 @@ def _baseline_cells(base: _Baselines, rooms: dict[str, str], goal: tuple[str, ..
     fixed = base.parallel(rooms, fixed_share)
     singles = [(a, r) for s, r in feasible for a in ("robot", "human") if len(s[a]) == len(goal)]
     single = min(singles, key=lambda ar: ar[1][0]) if singles else None
+    cheapest = min((r[1] for _, r in feasible), default=None)
     return {"best_assignment": _label(best[0]) if best else "",
             "best_makespan_s": best[1][0] if best else None, "best_cost_s": best[1][1] if best else None,
             "fixed_assignment": _label(fixed_share), "fixed_makespan_s": fixed[0] if fixed else None,
             "fixed_cost_s": fixed[1] if fixed else None, "single_actor": single[0] if single else "",
             "single_makespan_s": single[1][0] if single else None,
-            "single_cost_s": single[1][1] if single else None}
+            "single_cost_s": single[1][1] if single else None, "min_cost_s": cheapest}
 
 
 def _run_unit(unit: _Unit) -> list[H3Trial]:
@@ -276,6 +286,7 @@ def _run_unit(unit: _Unit) -> list[H3Trial]:
                 zeta_best=ratio(span, cells["best_makespan_s"]), zeta_fixed=ratio(span, cells["fixed_makespan_s"]),
                 zeta_single=ratio(span, cells["single_makespan_s"]),
                 zeta_single_cost=ratio(cost, cells["single_cost_s"]),
+                zeta_cost_best=ratio(cost, cells["min_cost_s"]), zeta_cost_fixed=ratio(cost, cells["fixed_cost_s"]),
                 planning_s=round(shared_s + time.perf_counter() - t0, 4), **prov))
     return rows
 
@@ -327,7 +338,8 @@ def summarise_h3(rows: Sequence[dict[str, str]]) -> list[H3Summary]:
         best, best_sd = mean_std(z["zeta_best"])
         below = sum(v < 1 for v in z["zeta_best"]) / len(z["zeta_best"]) if z["zeta_best"] else None
         out.append(H3Summary(*key, len(z["zeta_best"]), best, best_sd, below, len(z["zeta_fixed"]),
-                             *mean_std(z["zeta_fixed"]), *mean_std(z["zeta_single"])))
+                             *mean_std(z["zeta_fixed"]), *mean_std(z["zeta_single"]),
+                             *mean_std(z["zeta_cost_best"]), *mean_std(z["zeta_cost_fixed"])))
     return out
 
 
