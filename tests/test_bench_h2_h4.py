@@ -49,7 +49,7 @@ def resumes(argv: list[str], out: Path, capsys: pytest.CaptureFixture[str]) -> N
 def test_h2(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
     out = tmp_path / "h2"
     argv = ["bench", "h2", "--out", str(out), "--household", "household-1", "--scenario", "h1-morning-office",
-            "--levels", "0", "1", "4"]
+            "--levels", "0", "1", "4", "--no-progress"]
     text = run(argv, capsys)
     assert "cost_ratio" in text and "household-1" in text
     trials, summary = check_files(out, h2.TRIALS_HEADER, h2.SUMMARY_HEADER)
@@ -60,6 +60,9 @@ def test_h2(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
     assert level[0]["cost_ratio"] == "1" and level[1]["cost_s"] == level[0]["cost_s"]  # 1 at a time, both
     for r in trials:
         close(r["cost_ratio"], float(r["cost_s"]) / float(r["baseline_cost_s"]), 1e-4)
+        close(r["makespan_ratio"], float(r["makespan_s"]) / float(r["baseline_makespan_s"]), 1e-4)
+        assert r["cost_le_baseline"] == str(float(r["cost_s"]) <= float(r["baseline_cost_s"]))
+        assert float(r["budget_s"]) == 20 and float(r["planning_s"]) < 20 + 5  # within the level's budget
     for s in summary:
         mine = [r for r in trials if r["household"] == s["household"] and r["level"] == s["level"]]
         close(s["cost_ratio"], statistics.fmean(float(r["cost_ratio"]) for r in mine))
@@ -71,24 +74,27 @@ def test_h2(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
 def test_h3(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
     out = tmp_path / "h3"
     argv = ["bench", "h3", "--out", str(out), "--trials", "2", "--robot-rooms", "kitchen",
-            "--human-rooms", "storeroom"]
+            "--human-rooms", "storeroom", "--objectives", "cost", "makespan", "--no-progress"]
     text = run(argv, capsys)
-    assert "mean zeta, joint objective cost" in text
+    assert "mean zeta_best (paper's baseline, best assignment), joint objective cost" in text
     trials, summary = check_files(out, tuple(h3.H3Trial.__dataclass_fields__), h3.SUMMARY_HEADER)
     assert len(trials) == 2 * 2 * 2  # trials x settings x objectives
     assert {(r["robot_start"], r["human_start"]) for r in trials} == {("fridge", "storage_shelf")}
     for r in trials:
-        if r["zeta"]:
-            close(r["zeta"], float(r["joint_makespan_s"]) / float(r["baseline_makespan_s"]), 1e-4)
-            alone = [float(r[c]) for c in ("robot_alone_makespan_s", "human_alone_makespan_s") if r[c]]
-            assert float(r["baseline_makespan_s"]) == min(alone)
+        assert r["fixed_assignment"].startswith("robot: " + r["tasks"].split("; ")[1])  # human: the first task
+        if r["zeta_best"]:
+            close(r["zeta_best"], float(r["joint_makespan_s"]) / float(r["best_makespan_s"]), 1e-4)
+            # the best assignment is at least as fast as the fixed one and as one actor doing everything
+            assert float(r["best_makespan_s"]) <= float(r["single_makespan_s"]) + 1e-6
+            if r["fixed_makespan_s"]:
+                assert float(r["best_makespan_s"]) <= float(r["fixed_makespan_s"]) + 1e-6
     assert len(summary) == 4  # objectives x settings x 1 x 1
     for s in summary:
-        z = [float(r["zeta"]) for r in trials if r["zeta"] and (r["objective"], r["setting"]) ==
+        z = [float(r["zeta_best"]) for r in trials if r["zeta_best"] and (r["objective"], r["setting"]) ==
              (s["objective"], s["setting"])]
         assert int(s["n"]) == len(z)
-        close(s["zeta"], statistics.fmean(z))
-        close(s["zeta_below_1"], sum(v < 1 for v in z) / len(z))
+        close(s["zeta_best"], statistics.fmean(z))
+        close(s["zeta_best_below_1"], sum(v < 1 for v in z) / len(z))
     assert len({r["tasks"] for r in trials if r["trial"] == "0"}) == 1  # paired: same goal in every cell
     resumes(argv, out, capsys)
 
@@ -103,15 +109,18 @@ def test_h4_hand_checked(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> 
     assert "fraction" in text
     trials, summary = check_files(out, tuple(h4.H4Trial.__dataclass_fields__), h4.SUMMARY_HEADER)
     by_n = {int(r["n_tasks"]): r for r in trials}
-    # hand-checked: the human's one pick-up fails and is not retried; the adaptive robot replans once and
-    # reaches the goal; without adaptation the laundry alone never gets done (fraction 0), and of the
-    # 3-task goal the toast and the laundry are done in the adaptive run's time, the juice is not (2/3)
-    for n in (1, 3):
-        r = by_n[n]
-        assert r["adaptive_success"] == "True" and r["adaptive_replans"] == "1" and r["adaptive_failures"] == "1"
-        assert r["baseline_time_s"] == r["adaptive_makespan_s"] and r["baseline_success"] == "False"
-    assert by_n[1]["fraction"] == "0"
-    assert by_n[3]["baseline_completed"] == "2" and float(by_n[3]["fraction"]) == pytest.approx(2 / 3, abs=1e-4)
+    # hand-checked: the laundry's plan has 2 human pick-ups and the drawn one (the 2nd) fails; the human
+    # does not retry. The adaptive robot replans at once and reaches the goal. The paper's non-adaptive
+    # robot keeps following the same plan until it is stuck, then replans once: the same remaining work,
+    # started later, cannot end by the adaptive run's makespan, so the laundry is not done (fraction 0).
+    laundry = by_n[1]
+    assert laundry["failure_attempts"] == "2" and laundry["adaptive_failures"] == "1"
+    assert laundry["adaptive_success"] == "True" and laundry["adaptive_replans"] == "1"
+    assert laundry["baseline_replans"] == "1" and laundry["baseline_failures"] == "1"
+    assert laundry["baseline_time_s"] == laundry["adaptive_makespan_s"] and laundry["fraction"] == "0"
+    three = by_n[3]
+    assert three["adaptive_success"] == "True" and int(three["baseline_replans"]) >= 1
+    assert float(three["fraction"]) == pytest.approx(int(three["baseline_completed"]) / 3, abs=1e-4)
     for s in summary:
         mine = [r for r in trials if r["n_tasks"] == s["n_tasks"] and s["errors"] in ("all", r["errors"])]
         close(s["fraction"], statistics.fmean(float(r["fraction"]) for r in mine))
@@ -123,8 +132,24 @@ def test_h4_hand_checked(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> 
 def test_h4_seeded_goals_are_eligible_and_reproducible() -> None:
     config = h4.H4Config(task_counts=(2,), goals_per_count=2)
     goals = h4.goals_h4(config)
-    assert goals == h4.goals_h4(config) and [(n, j) for n, j, _ in goals] == [(2, 0), (2, 1)]
-    assert all(len(set(t)) == 2 for _, _, t in goals)
+    assert goals == h4.goals_h4(config) and [(n, j) for n, j, _, _ in goals] == [(2, 0), (2, 1)]
+    assert all(len(set(t)) == 2 and pickups >= 1 for _, _, t, pickups in goals)
+
+
+def test_failing_attempts_are_random_seeded_and_distinct() -> None:
+    draws = {h4.failure_attempts(seed, 3, 0, 3, pickups=6) for seed in range(20)}
+    assert len(draws) > 5  # random, not always the first K
+    for attempts in draws:
+        assert len(set(attempts)) == 3 and all(1 <= a <= 6 + 3 - 1 for a in attempts)
+    assert h4.failure_attempts(4, 3, 0, 3, 6) == h4.failure_attempts(4, 3, 0, 3, 6)
+    assert h4.failure_attempts(0, 1, 0, 0, 5) == ()
+
+
+def test_the_non_adaptive_robot_never_replans_without_errors(tmp_path: Path) -> None:
+    h4.run_h4(h4.H4Config(goals=(("serve_drink/juice", "do_laundry"),), errors=(0,)), tmp_path)
+    (row,) = rows(tmp_path / "trials.csv")[1]
+    assert row["adaptive_success"] == "True" and row["baseline_success"] == "True"
+    assert row["baseline_replans"] == "0" and row["adaptive_replans"] == "0" and row["fraction"] == "1"
 
 
 def test_a_trials_file_of_another_benchmark_is_refused(tmp_path: Path) -> None:

@@ -115,3 +115,11 @@ def test_rows_are_appended_as_single_whole_lines(tmp_path: Path) -> None:
     data = path.read_bytes()
     assert data.count(b"\r\n") == 2 and data.endswith(b"\r\n")
     assert read_rows(path)[0]["tasks"] == 'quote " and, comma' and read_rows(path)[0]["value"] == ""
+
+
+def test_a_file_of_another_benchmark_is_refused_and_left_untouched(tmp_path: Path) -> None:
+    path = tmp_path / "trials.csv"
+    path.write_bytes(b"a,b\r\n1,2\r\n3")  # even its torn last line is not "repaired"
+    with pytest.raises(ValueError, match="another header"):
+        TrialLog(path, Row, KEY)
+    assert path.read_bytes() == b"a,b\r\n1,2\r\n3"

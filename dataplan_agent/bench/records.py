@@ -160,16 +160,26 @@ class TrialLog:
             raise ValueError(f"key field(s) {', '.join(unknown)} are not columns of {record_type.__name__}")
         self.done: set[tuple[str, ...]] = set()
         if path.is_file():
+            self._check_header(record_type.__name__)
             self._repair()
         if path.is_file():
-            with path.open(newline="", encoding="utf-8") as handle:
-                found = tuple(next(csv.reader(handle), ()))
-            if found != self.header:
-                raise ValueError(
-                    f"{path} has another header than {record_type.__name__}'s; use a new --out directory "
-                    "(or delete the file) instead of mixing benchmarks"
-                )
             self.done = {tuple(row[k] for k in self.key) for row in read_rows(path)}
+
+    def _check_header(self, name: str) -> None:
+        """Refuse (and leave untouched) a file whose complete first line is another header."""
+        with self.path.open("rb") as handle:
+            first = handle.readline()
+        if not first.endswith(b"\n"):
+            return  # empty, or a torn header: repaired next
+        try:
+            found = tuple(next(csv.reader([first.decode("utf-8")]), ()))
+        except (UnicodeDecodeError, csv.Error):
+            found = ()
+        if found != self.header:
+            raise ValueError(
+                f"{self.path} has another header than {name}'s; use a new --out directory "
+                "(or delete the file) instead of mixing benchmarks"
+            )
 
     def _repair(self) -> None:
         """Cut a torn last row off the file (a torn header removes the file: no trial was recorded)."""
