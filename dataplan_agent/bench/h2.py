@@ -278,8 +278,9 @@ def summarise_h2(rows: Sequence[dict[str, str]]) -> list[H2Summary]:
         above = sum(r["cost_le_baseline"] == "False" for r in rs)
         mean_cost, _ = mean_std([fnum(r["cost_s"]) or 0.0 for r in ok])
         mean_len, _ = mean_std([float(r["length"]) for r in ok])
-        out.append(H2Summary(household, level, len(ok), *(v for pair in ratios for v in pair), above,
-                             mean_cost, mean_len))
+        (cost, cost_sd), (length, length_sd), (span, span_sd), (plan, plan_sd) = ratios
+        out.append(H2Summary(household, level, len(ok), cost, cost_sd, length, length_sd, span, span_sd, plan,
+                             plan_sd, above, mean_cost, mean_len))
     return out
 
 

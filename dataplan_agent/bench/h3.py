@@ -211,9 +211,10 @@ class _Baselines:
         from dataplan_env.symbolic.facts import initial_fluents
         from dataplan_env.symbolic.replay import replay
 
-        plans = {a: self.own_plan(a, rooms[a], share[a]) for a in ("robot", "human")}
-        if plans["robot"] is None or plans["human"] is None:
+        robot, human = (self.own_plan(a, rooms[a], share[a]) for a in ("robot", "human"))
+        if robot is None or human is None:
             return None
+        plans = {"robot": robot, "human": human}
         starts = {a: self.household.places_in(rooms[a])[0].name for a in rooms}
         init = self.g.state_of(initial_fluents(self.household, ("robot", "human"), starts)
                                | set(self.goal.incidents))

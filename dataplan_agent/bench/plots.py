@@ -96,9 +96,10 @@ def h3_heatmaps(rows: Rows, path: Path, column: str = "zeta_best") -> Path | Non
     ref = [(f"paper ({s})", s) for s in ("HFAS", "AFHS")]
     n = len(panels) + len(ref)
     fig, axes = plt.subplots(1, n, figsize=(3.6 * n, 3.6), squeeze=False)
-    for k, (ax, (title, grid)) in enumerate(zip(axes[0], [
-            *((f"{h} {s}", _grid(rows, h, s, rooms, column)) for h, s in panels),
-            *((t, [[paper.H3[(hr, rr, s)] for rr in rooms] for hr in rooms]) for t, s in ref)], strict=True)):
+    grids: list[tuple[str, list[list[float | None]]]] = [
+        *((f"{h} {s}", _grid(rows, h, s, rooms, column)) for h, s in panels),
+        *((t, [[_opt(paper.H3[(hr, rr, s)]) for rr in rooms] for hr in rooms]) for t, s in ref)]
+    for k, (ax, (title, grid)) in enumerate(zip(axes[0], grids, strict=True)):
         image = ax.imshow([[v if v is not None else float("nan") for v in line] for line in grid], cmap="RdYlGn_r",
                           vmin=0.5, vmax=1.5)
         for i, line in enumerate(grid):
@@ -113,6 +114,10 @@ def h3_heatmaps(rows: Rows, path: Path, column: str = "zeta_best") -> Path | Non
     fig.colorbar(image, ax=axes[0].tolist(), shrink=0.8, label=f"mean {column}")
     fig.suptitle(f"H3: {column} = makespan with collaboration / without (< 1: collaboration pays)")
     return _save(fig, path)
+
+
+def _opt(value: float) -> float | None:
+    return value
 
 
 def _grid(rows: Rows, household: str, setting: str, rooms: list[str], column: str) -> list[list[float | None]]:

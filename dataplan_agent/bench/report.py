@@ -9,6 +9,7 @@ recompute it; numbers are printed to 3 decimals.
 
 from __future__ import annotations
 
+import itertools
 import json
 from pathlib import Path
 from typing import Any
@@ -136,7 +137,7 @@ def differences(parts: dict[str, Rows]) -> list[str]:
             series = [(int(r["errors"]), float(r["fraction"])) for r in parts["h4"]
                       if r["household"] == household and int(r["n_tasks"]) == n and r["errors"] != "all"]
             values = [f for _, f in sorted(series)]
-            falls = all(a >= b for a, b in zip(values, values[1:], strict=False))
+            falls = all(a >= b for a, b in itertools.pairwise(values))
             out.append(f"H4 {household}, {n} task(s): fraction by errors {', '.join(f'{v:.2f}' for v in values)}: "
                        f"{'does not rise' if falls else 'does NOT fall monotonically'} as errors increase.")
     return out
@@ -161,8 +162,8 @@ def _header(run: dict[str, Any]) -> list[str]:
     machine = run.get("machine", {})
     lines = ["# DaTAPlan benchmark report", "",
              f"- revision: `{run.get('git_revision', 'unknown')}`, dataplan {run.get('env_version', 'unknown')}",
-             f"- machine: {machine.get('cores', '?')} cores, {machine.get('processor', '?')}, "
-             f"{machine.get('os', '?')}, Python {machine.get('python', '?')}",
+             (f"- machine: {machine.get('cores', '?')} cores, {machine.get('processor', '?')}, "
+              f"{machine.get('os', '?')}, Python {machine.get('python', '?')}"),
              f"- versions: {', '.join(f'{k} {v}' for k, v in run.get('versions', {}).items()) or '-'}",
              f"- command: `{run.get('command', '-')}`"]
     lines += [f"- {part}: {secs:.1f} s" for part, secs in run.get("durations_s", {}).items()]
