@@ -122,10 +122,12 @@ def test_h4_hand_checked(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> 
     assert three["adaptive_success"] == "True" and int(three["baseline_replans"]) >= 1
     assert float(three["fraction"]) == pytest.approx(int(three["baseline_completed"]) / 3, abs=1e-4)
     for s in summary:
-        mine = [r for r in trials if r["n_tasks"] == s["n_tasks"] and s["errors"] in ("all", r["errors"])]
+        every = [r for r in trials if r["n_tasks"] == s["n_tasks"] and s["errors"] in ("all", r["errors"])]
+        mine = [r for r in every if r["adaptive_success"] == "True"]
+        assert int(s["n"]) == len(mine) and int(s["adaptive_failed"]) == len(every) - len(mine)
         close(s["fraction"], statistics.fmean(float(r["fraction"]) for r in mine))
         close(s["fraction_std"], statistics.pstdev(float(r["fraction"]) for r in mine))
-        close(s["adaptive_success"], statistics.fmean(r["adaptive_success"] == "True" for r in mine))
+        close(s["adaptive_success"], statistics.fmean(r["adaptive_success"] == "True" for r in every))
     resumes(argv, out, capsys)
 
 

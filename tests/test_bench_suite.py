@@ -73,9 +73,10 @@ def test_h3_table_matches_the_trials(suite: Path) -> None:
 def test_h4_and_h2_tables_match_the_trials(suite: Path) -> None:
     trials = read(suite / "h4" / "trials.csv")
     for r in table(suite / "report.md", "H4"):
-        mine = [t for t in trials if t["n_tasks"] == r["tasks"] and r["errors"] in ("all", t["errors"])]
-        assert int(r["n"]) == len(mine)
-        assert r["fraction (ours)"] == mean_pm([float(t["fraction"]) for t in mine])
+        every = [t for t in trials if t["n_tasks"] == r["tasks"] and r["errors"] in ("all", t["errors"])]
+        mine = [t for t in every if t["adaptive_success"] == "True"]  # the fraction needs the adaptive run's time
+        assert int(r["n"]) == len(mine) and int(r["adaptive failed"]) == len(every) - len(mine)
+        assert r["fraction (ours)"] == (mean_pm([float(t["fraction"]) for t in mine]) if mine else "-")
         for t in mine:
             assert float(t["fraction"]) == pytest.approx(int(t["baseline_completed"]) / int(t["n_tasks"]), abs=1e-4)
             assert len(t["failure_attempts"].split("; ")) == int(t["errors"])

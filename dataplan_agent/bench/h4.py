@@ -26,8 +26,10 @@ may give the remaining pick-ups to the robot, so fewer than K errors may occur (
 how many did).
 
 ``trials.csv``: one row per (household, goal, K); ``summary.csv``: per (household, n_tasks, K) and per
-n_tasks over all K (``errors = "all"``, the paper's last column): mean and std of the fraction, the
-adaptive success rate.
+n_tasks over all K (``errors = "all"``, the paper's last column): mean and std of the fraction over the
+trials whose adaptive run reached the goal (the paper's adaptive runs all did; "the adaptive run's time"
+is undefined otherwise, so those trials are counted in ``adaptive_failed`` instead), and the adaptive
+success rate over all trials.
 """
 
 from __future__ import annotations
@@ -156,7 +158,8 @@ class H4Summary:
     household: str
     n_tasks: int
     errors: str  # K, or "all"
-    n: int
+    n: int  # trials whose adaptive run reached the goal (the fraction is defined only for those)
+    adaptive_failed: int  # trials whose adaptive run did not reach the goal (left out of the fraction)
     fraction: float | None
     fraction_std: float | None
     adaptive_success: float | None
@@ -290,9 +293,10 @@ def run_h4(config: H4Config, out_dir: str | Path, options: RunOptions | None = N
 
 
 def _summary(household: str, n_tasks: int, errors: str, rs: Sequence[dict[str, str]]) -> H4Summary:
-    frac, sd = mean_std([float(r["fraction"]) for r in rs])
+    paired = [r for r in rs if r["adaptive_success"] == "True"]
+    frac, sd = mean_std([float(r["fraction"]) for r in paired])
     spans = [float(r["adaptive_makespan_s"]) for r in rs if r["adaptive_makespan_s"] != ""]
-    return H4Summary(household, n_tasks, errors, len(rs), frac, sd,
+    return H4Summary(household, n_tasks, errors, len(paired), len(rs) - len(paired), frac, sd,
                      mean_std([float(r["adaptive_success"] == "True") for r in rs])[0],
                      mean_std([float(r["adaptive_replans"]) for r in rs])[0],
                      mean_std([float(r["baseline_replans"]) for r in rs])[0], mean_std(spans)[0],

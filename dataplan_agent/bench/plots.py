@@ -128,7 +128,7 @@ def _grid(rows: Rows, household: str, setting: str, rooms: list[str], column: st
 
 def h4_bars(rows: Rows, path: Path) -> Path | None:
     """Bars per (tasks, errors): ours per household and the paper's, with std error bars."""
-    rows = [r for r in rows if r["errors"] != "all"]
+    rows = [r for r in rows if r["errors"] != "all" and r["fraction"] != ""]
     keys = sorted({(int(r["n_tasks"]), int(r["errors"])) for r in rows})
     if not keys:
         return None

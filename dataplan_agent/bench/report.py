@@ -34,12 +34,26 @@ def pm(mean: str | float | None, std: str | float | None) -> str:
     return "-" if mean in ("", None) else f"{num(mean)} ± {num(std)}"
 
 
+def _summary(path: Path, header: tuple[str, ...]) -> Rows:
+    """A summary file's rows, refusing one written by another version (other columns)."""
+    rows = read_rows(path)
+    if rows and tuple(rows[0]) != header:
+        part = path.parent.name
+        raise ValueError(f"{path} has the columns of another version of the benchmark; re-run it "
+                         f"(`dataplan bench {part} --out {path.parent}` summarises the existing trials.csv)")
+    return rows
+
+
 def load(root: Path) -> dict[str, Rows]:
     """Every summary the report uses, by part name (an empty list when a part was not run)."""
+    from dataplan_agent.bench import h2, h3, h4, preference
+
     h1 = [r for d in sorted((root / "h1").glob("*")) if d.is_dir()
           for r in read_rows(d / "summary_by_household.csv")]
-    return {"h1": h1, "h2": read_rows(root / "h2" / "summary.csv"), "h3": read_rows(root / "h3" / "summary.csv"),
-            "h4": read_rows(root / "h4" / "summary.csv"), "pref": read_rows(root / "preference" / "summary.csv"),
+    return {"h1": h1, "h2": _summary(root / "h2" / "summary.csv", h2.SUMMARY_HEADER),
+            "h3": _summary(root / "h3" / "summary.csv", h3.SUMMARY_HEADER),
+            "h4": _summary(root / "h4" / "summary.csv", h4.SUMMARY_HEADER),
+            "pref": _summary(root / "preference" / "summary.csv", preference.SUMMARY_HEADER),
             "pref_anticipation": read_rows(root / "preference" / "anticipation" / "summary_by_household.csv")}
 
 
@@ -92,11 +106,12 @@ def _h4(rows: Rows) -> Table:
         else:
             ref = paper.H4.get((int(r["n_tasks"]), int(r["errors"])))
             paper_cell = "-" if ref is None else f"{ref[0]:.3f} ± {ref[1]:.3f}"
-        out.append([r["household"], r["n_tasks"], r["errors"], r["n"], pm(r["fraction"], r["fraction_std"]),
-                    paper_cell, num(r["adaptive_success"]), num(r["replans"]), num(r["baseline_replans"])])
+        out.append([r["household"], r["n_tasks"], r["errors"], r["n"], r["adaptive_failed"],
+                    pm(r["fraction"], r["fraction_std"]), paper_cell, num(r["adaptive_success"]), num(r["replans"]),
+                    num(r["baseline_replans"])])
     return ("H4: fraction of the goal's tasks done without adaptation, in the adaptive run's time",
-            ["household", "tasks", "errors", "n", "fraction (ours)", "paper", "adaptive success",
-             "adaptive replans", "baseline replans"], out)
+            ["household", "tasks", "errors", "n", "adaptive failed", "fraction (ours)", "paper",
+             "adaptive success", "adaptive replans", "baseline replans"], out)
 
 
 def _pref(rows: Rows, anticipation: Rows) -> Table:
@@ -135,7 +150,8 @@ def differences(parts: dict[str, Rows]) -> list[str]:
     for household in dict.fromkeys(r["household"] for r in parts["h4"]):
         for n in sorted({int(r["n_tasks"]) for r in parts["h4"] if r["household"] == household}):
             series = [(int(r["errors"]), float(r["fraction"])) for r in parts["h4"]
-                      if r["household"] == household and int(r["n_tasks"]) == n and r["errors"] != "all"]
+                      if r["household"] == household and int(r["n_tasks"]) == n and r["errors"] != "all"
+                      and r["fraction"] != ""]
             values = [f for _, f in sorted(series)]
             falls = all(a >= b for a, b in itertools.pairwise(values))
             out.append(f"H4 {household}, {n} task(s): fraction by errors {', '.join(f'{v:.2f}' for v in values)}: "
