@@ -167,3 +167,24 @@ def test_h4_resume_keys_on_the_goal_tasks(tmp_path: Path, capsys: pytest.Capture
         run(["bench", "h4", "--out", str(out), "--errors", "1", "--goal", goal], capsys)
     _, trials = rows(out / "trials.csv")
     assert sorted(r["tasks"] for r in trials) == ["do_laundry", "throw_leftovers"]
+
+
+def test_a_torn_last_row_is_rerun_by_the_benchmark(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    """A crash mid-row: the next run warns once, drops the torn row and runs that trial again."""
+    argv = ["bench", "h4", "--out", str(tmp_path), "--errors", "1", "--goal", "do_laundry", "--goal",
+            "throw_leftovers", "--no-progress"]
+    run(argv, capsys)
+    whole = (tmp_path / "trials.csv").read_bytes()
+    (tmp_path / "trials.csv").write_bytes(whole[:-25])
+    from dataplan_agent.bench.records import TornRowWarning
+
+    with pytest.warns(TornRowWarning, match="dropped an unterminated last line"):
+        run(argv, capsys)
+    _, trials = rows(tmp_path / "trials.csv")
+    assert [r["tasks"] for r in trials] == ["do_laundry", "throw_leftovers"]  # none lost, none twice
+    before = list(csv.DictReader(whole.decode().splitlines()))  # the file as it was before the crash
+
+    def strip(rs: list[dict[str, str]]) -> list[dict[str, str]]:
+        return [{k: v for k, v in r.items() if k not in h4.TIMING_COLUMNS} for r in rs]
+
+    assert strip(trials) == strip(before)  # the re-run trial has the same outcome

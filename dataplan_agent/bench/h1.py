@@ -27,6 +27,8 @@ from dataclasses import asdict, dataclass, field, fields
 from pathlib import Path
 from typing import Any
 
+from tqdm import tqdm
+
 from dataplan_agent.anticipation.base import DEFAULT_MODEL, Prompt, TaskRef, Timings, check_k
 from dataplan_agent.anticipation.catalogue import resolver_for
 from dataplan_agent.anticipation.factory import LLM_CHOICES, make_anticipator
@@ -249,7 +251,10 @@ def run_h1(config: H1Config, out_dir: str | Path) -> H1Run:
     trials: list[TrialRecord] = []
     truth: dict[str, list[list[TaskRef]]] = {}
     household_of: dict[str, str] = {}
-    for household, table in project_scenarios(config.kind, config.households):
+    scenarios = project_scenarios(config.kind, config.households)
+    bar = tqdm(total=len(scenarios) * config.repetitions, desc=f"H1 {config.llm}", unit="call", leave=False,
+               disable=config.llm == "offline")  # offline answers are instant
+    for household, table in scenarios:
         sid = str(table["id"])
         expected = _expected(household, table)
         truth[sid] = [list(expected)]
@@ -266,6 +271,7 @@ def run_h1(config: H1Config, out_dir: str | Path) -> H1Run:
         )
         for repetition in range(config.repetitions):
             result = anticipator.anticipate(prompt, config.k)
+            bar.update(1)
             prediction = Prediction.from_result(sid, repetition, result)
             predictions.append(prediction)
             trials.append(
@@ -318,6 +324,7 @@ def run_h1(config: H1Config, out_dir: str | Path) -> H1Run:
                 git_revision=revision,
             )
         )
+    bar.close()
     out = Path(out_dir)
     written = write_score_csvs(out, *reports)
     extra = (
