@@ -134,11 +134,12 @@ def differences(parts: dict[str, Rows]) -> list[str]:
     out = []
     for r in parts["h2"]:
         if r["level"] == "4" and r["cost_ratio"]:
-            drop = 1 - float(r["cost_ratio"])
+            change = float(r["cost_ratio"]) - 1
             ref = paper.H2_COST_DROP.get(r["household"])
-            out.append(f"H2 {r['household']}: level-4 cost {100 * drop:+.1f} % lower than one task at a time "
-                       f"(paper: {'-' if ref is None else f'{100 * ref:.1f} %'}); {r['cost_above_baseline']} "
-                       "scenario(s) cost more than the chained plans.")
+            out.append(f"H2 {r['household']}: level-4 cost ratio {float(r['cost_ratio']):.3f} "
+                       f"({100 * abs(change):.1f} % {'lower' if change < 0 else 'higher'} than one task at a time; "
+                       f"paper: {'-' if ref is None else f'{100 * ref:.1f} % lower'}); "
+                       f"{r['cost_above_baseline']} of {r['n']} scenario(s) cost more than the chained plans.")
     for household, objective in dict.fromkeys((r["household"], r["objective"]) for r in parts["h3"]):
         mine = [r for r in parts["h3"] if (r["household"], r["objective"]) == (household, objective)]
         below = sum(r["zeta_best"] != "" and float(r["zeta_best"]) < 1 for r in mine)
