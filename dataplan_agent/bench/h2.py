@@ -136,7 +136,7 @@ def _routine(household: Any, table_: Any, source: str) -> tuple[Any, tuple[str, 
     from dataplan_agent.anticipation.prompts import build_prompt, scenario_context
     from dataplan_agent.bench.h1 import _expected
 
-    context = scenario_context(household, str(table_["id"]))
+    context = scenario_context(household, table_.id)
     if source == "expected":
         return context.household, tuple(t.instance for t in _expected(household, table_))
     result = make_anticipator(context.household, "offline").anticipate(build_prompt(context, k=4), 4)
@@ -218,7 +218,7 @@ def _run_unit(unit: _Unit) -> list[H2Trial]:
 
     config = unit.config
     household, table_ = next((h, t) for h, t in project_scenarios("anticipation", (unit.household,))
-                             if str(t["id"]) == unit.scenario)
+                             if t.id == unit.scenario)
     common: dict[str, Any] = {"household": household.name, "scenario": unit.scenario,
                               "tasks_source": config.tasks, "setting": config.setting, "alias": config.alias,
                               "objective": config.objective, "budget_s": config.budget_s}
@@ -248,7 +248,7 @@ def run_h2(config: H2Config, out_dir: str | Path, options: RunOptions | None = N
     log = TrialLog(out / "trials.csv", H2Trial, KEY)
     units = []
     for household, table_ in project_scenarios("anticipation", config.households):
-        sid = str(table_["id"])
+        sid = table_.id
         if config.scenarios and sid not in config.scenarios:
             continue
         common: dict[str, Any] = {"household": household.name, "scenario": sid, "tasks_source": config.tasks,

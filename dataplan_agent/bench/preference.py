@@ -93,7 +93,7 @@ def _run_unit(unit: _Unit) -> PrefTrial:
 
     config = unit.config
     household, table_ = next((h, t) for h, t in project_scenarios("preference-change", (unit.household,))
-                             if str(t["id"]) == unit.scenario)
+                             if t.id == unit.scenario)
     t0 = time.perf_counter()
     env = dataplan_env.make("household-v0", household=unit.household, scenario=unit.scenario,
                             max_time=config.max_time)
@@ -107,9 +107,9 @@ def _run_unit(unit: _Unit) -> PrefTrial:
     resolve = resolver_for(household)
     refs = [r for r in (resolve(t) for t in new) if r is not None]
     score = overlap(refs, expected) / len(expected) if later and expected else None
-    revised = tuple(str(t) for t in table_.get("expected", ()))
+    revised = table_.expected
     return PrefTrial(household.name, unit.scenario, config.llm, config.alias, config.time_limit_s,
-                     str(table_.get("utterance", "")), SEP.join(log.anticipations[0].tasks) if log.anticipations
+                     table_.utterance or "", SEP.join(log.anticipations[0].tasks) if log.anticipations
                      else "", SEP.join(new), SEP.join(revised), round(score, 4) if score is not None else None,
                      bool(record.success), round(record.makespan, 1) if record.makespan is not None else None,
                      log.n_replans, round(log.planning_s, 4), round(time.perf_counter() - t0, 4), config.seed,
@@ -126,7 +126,7 @@ def run_preference(config: PrefConfig, out_dir: str | Path, options: RunOptions 
     units: list[_Unit] = []
     for name in config.households or paths.household_names():
         for household, table_ in project_scenarios("preference-change", (name,))[:config.limit]:
-            sid = str(table_["id"])
+            sid = table_.id
             if not log.has(household=household.name, scenario=sid, llm=config.llm, seed=config.seed,
                            alias=config.alias, time_limit_s=config.time_limit_s):
                 units.append(_Unit(config, name, sid))

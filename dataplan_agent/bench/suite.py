@@ -91,7 +91,7 @@ def _first_scenarios(households: tuple[str, ...]) -> tuple[str, ...]:
 
     out: dict[str, str] = {}
     for household, table_ in project_scenarios("anticipation", households):
-        out.setdefault(household.name, str(table_["id"]))
+        out.setdefault(household.name, table_.id)
     return tuple(out.values())
 
 

@@ -23,19 +23,16 @@ def _interrupt(text: str) -> tuple[float, str, list[str]]:
     return when, parts[1].strip(), tasks
 
 
-def _tasks_for_utterance(household_name: str, utterance: str) -> list[str]:
+def _tasks_for_utterance(household: Any, utterance: str) -> list[str]:
     """The human's new tasks after ``utterance`` when ``--interrupt`` names none: those of the
     household's preference-change scenario with the same utterance, else what the offline model
     reads into it (its cue words, e.g. guests -> decorate, serve a drink, vacuum the living room)."""
     from dataplan_agent.anticipation import build_prompt, make_anticipator
     from dataplan_agent.anticipation.prompts import context_from_state
-    from dataplan_env.household import load_household
-
-    household = load_household(household_name)
     said = utterance.strip().rstrip(".!").lower()
-    for s in household.scenarios:
-        if s.get("kind") == "preference-change" and str(s["utterance"]).strip().rstrip(".!").lower() == said:
-            return list(s["expected"])
+    for s in household.scenarios_of("preference-change"):
+        if (s.utterance or "").strip().rstrip(".!").lower() == said:
+            return list(s.expected)
     result = make_anticipator(household, "offline").anticipate(
         build_prompt(context_from_state(household, utterance=utterance)), 4)
     if not result.tasks:
@@ -45,10 +42,12 @@ def _tasks_for_utterance(household_name: str, utterance: str) -> list[str]:
 
 def cmd_simulate(args: argparse.Namespace) -> int:
     from dataplan_agent.simulate import format_timeline, simulate
+    from dataplan_env.household import resolve_household
 
+    household = resolve_household(args.household)  # once: the value travels from here
     interrupts = [_interrupt(i) for i in args.interrupt]
-    interrupts = [(t, u, tasks or _tasks_for_utterance(args.household, u)) for t, u, tasks in interrupts]
-    result = simulate(args.household, args.tasks, human=args.human, pickup_failures=args.pickup_failures,
+    interrupts = [(t, u, tasks or _tasks_for_utterance(household, u)) for t, u, tasks in interrupts]
+    result = simulate(household, args.tasks, human=args.human, pickup_failures=args.pickup_failures,
                       interrupts=interrupts, setting=args.setting, seed=args.seed)
     if args.json:
         emit({k: v for k, v in result.items() if k != "timeline"})
@@ -65,23 +64,24 @@ def cmd_demo(args: argparse.Namespace) -> int:
     :class:`~dataplan_agent.open_loop.OpenLoopRobot` for those tasks (no monitoring).
     """
     import dataplan_env
-    from dataplan_agent.anticipation import build_prompt, find_scenario, make_anticipator, scenario_context
+    from dataplan_agent.anticipation import build_prompt, make_anticipator, scenario_context
     from dataplan_agent.open_loop import OpenLoopRobot
     from dataplan_agent.policy import DaTAPlanRobot
     from dataplan_agent.simulate import format_timeline
     from dataplan_env.env.runner import run_episode
-    from dataplan_env.household import load_household
+    from dataplan_env.household import resolve_household
     from dataplan_env.humans import make_human
 
-    household = load_household(args.household)
-    scenario = args.scenario or next(s["id"] for s in household.scenarios if s["kind"] == "anticipation")
-    table = find_scenario(household, scenario)
-    # a preference-change scenario runs its "after" scenario first; its utterance comes as an interrupt
-    context = scenario_context(household, str(table["after"]) if table.get("kind") == "preference-change"
-                               else scenario)
+    household = resolve_household(args.household)  # once: the value travels from here
+    openings = household.scenarios_of("anticipation")
+    if not args.scenario and not openings:
+        raise ValueError(f"{household.name} defines no anticipation [[scenarios]]; name one with --scenario")
+    scenario = args.scenario or openings[0].id
+    # a preference-change scenario runs its predecessor first; its utterance comes as an interrupt
+    context = scenario_context(household, household.opening_scenario(scenario).id)
     print(f"{household.name}, scenario {scenario} at {context.time_of_day}: {context.description}")
     anticipator = make_anticipator(household, "offline")
-    env = dataplan_env.make("household-v0", household=args.household, scenario=scenario, setting=args.setting)
+    env = dataplan_env.make("household-v0", household=household, scenario=scenario, setting=args.setting)
     if args.policy == "open-loop":
         anticipation = anticipator.anticipate(build_prompt(context, prompting="few-shot", k=4), 4)
         predicted = [t.instance for t in anticipation.tasks]
