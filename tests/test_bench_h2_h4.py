@@ -176,10 +176,9 @@ def test_a_torn_last_row_is_rerun_by_the_benchmark(tmp_path: Path, capsys: pytes
     run(argv, capsys)
     whole = (tmp_path / "trials.csv").read_bytes()
     (tmp_path / "trials.csv").write_bytes(whole[:-25])
-    from dataplan_agent.bench.records import TornRowWarning
-
-    with pytest.warns(TornRowWarning, match="dropped an unterminated last line"):
-        run(argv, capsys)
+    assert main(argv) == 0
+    err = capsys.readouterr().err  # the CLI prints warnings as one `dataplan: warning:` line
+    assert err.count("dataplan: warning:") == 1 and "dropped an unterminated last line" in err
     _, trials = rows(tmp_path / "trials.csv")
     assert [r["tasks"] for r in trials] == ["do_laundry", "throw_leftovers"]  # none lost, none twice
     before = list(csv.DictReader(whole.decode().splitlines()))  # the file as it was before the crash
