@@ -11,8 +11,11 @@ from dataplan_agent.bench import h3, h4
 from dataplan_agent.bench.runner import RunOptions, run_units
 from dataplan_agent.cli import main
 
+# a generous planner budget: on a loaded machine a 5 s search limit can expire in one run and not in the
+# other, and a timed-out plan is a different (honest) row; lama-first needs about 0.2 s here
 H3_ARGS = ["--households", "household-1", "household-2", "--trials", "2", "--settings", "AFHS",
-           "--robot-rooms", "kitchen", "--human-rooms", "storeroom", "bathroom", "--no-progress"]
+           "--robot-rooms", "kitchen", "--human-rooms", "storeroom", "bathroom", "--no-progress",
+           "--time-limit", "60"]
 
 
 def rows_without_timing(path: Path, timing: tuple[str, ...]) -> list[dict[str, str]]:
@@ -41,9 +44,10 @@ def test_processes_give_the_serial_rows(tmp_path: Path) -> None:
 def test_ray_gives_the_serial_rows(tmp_path: Path) -> None:
     ray = pytest.importorskip("ray")
     config = h4.H4Config(goals=(("do_laundry",), ("serve_drink/juice", "do_laundry")), errors=(1, 2),
-                         time_limit_s=5.0)
+                         time_limit_s=60.0)
     h4.run_h4(config, tmp_path / "serial", RunOptions(executor="serial", progress=False))
-    ray.init(num_cpus=2, include_dashboard=False, log_to_driver=False)  # the local instance the runner uses
+    ray.init(num_cpus=2, include_dashboard=False, log_to_driver=False,  # the local instance the runner uses
+             _node_ip_address="127.0.0.1")
     try:
         h4.run_h4(config, tmp_path / "ray", RunOptions(executor="ray", jobs=2, progress=False))
     finally:
@@ -57,6 +61,7 @@ def test_ray_gives_the_serial_rows(tmp_path: Path) -> None:
     (["--executor", "spark"], "invalid choice: 'spark'"),
     (["--jobs", "0"], "jobs must be a positive integer"),
     (["--ray-address", "127.0.0.1:6379"], "--ray-address needs --executor ray"),
+    (["--executor", "ray", "--ray-address", "127.0.0.1:9"], "cannot reach the Ray cluster at 127.0.0.1:9"),
 ])
 def test_bad_run_options_are_one_line_errors(tmp_path: Path, capsys: pytest.CaptureFixture[str], argv: list[str],
                                              message: str) -> None:

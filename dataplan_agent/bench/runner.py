@@ -68,13 +68,29 @@ def _ray(fn: Callable[[U], R], units: Sequence[U], jobs: int, address: str | Non
                          ) from None
     if not ray.is_initialized():
         if address:
+            _check_reachable(address)
             ray.init(address=address, log_to_driver=False)
-        else:
-            ray.init(num_cpus=jobs, include_dashboard=False, log_to_driver=False)
+        else:  # a local instance on the loopback interface only
+            ray.init(num_cpus=jobs, include_dashboard=False, log_to_driver=False, _node_ip_address="127.0.0.1")
     remote = ray.remote(num_cpus=1)(fn)
     refs = [remote.remote(u) for u in units]
     for ref in refs:  # in submission order
         yield ray.get(ref)
+
+
+def _check_reachable(address: str, timeout_s: float = 3.0) -> None:
+    """Fail fast, with the fix, when ``HOST:PORT`` does not accept connections (Ray itself retries for minutes)."""
+    import socket
+
+    target = address.split("://", 1)[-1]
+    host, _, port = target.rpartition(":")
+    if not host or not port.isdigit():
+        return  # "auto" and other forms Ray resolves itself
+    try:
+        socket.create_connection((host, int(port)), timeout=timeout_s).close()
+    except OSError as error:
+        raise ValueError(f"cannot reach the Ray cluster at {address} ({error.strerror or error}); start it with "
+                         "`ray start --head` there, or leave out --ray-address for a local instance") from None
 
 
 def run_units(fn: Callable[[U], R], units: Sequence[U], options: RunOptions, desc: str = "") -> Iterator[R]:
