@@ -80,6 +80,11 @@ class EnvConfig:
     starts: Mapping[str, str] = field(default_factory=dict)  # actor -> start place
     wait_s: float = 1.0  # [s] the clock tick when both actors wait and nothing runs
     sim: str = "symbolic"
+    mode: str = "kinematic"  # sim="mujoco": "kinematic" or "hybrid" (checked by the executor)
+    failure_source: str = "episode"  # or "physics": the simulator's outcome decides
+    camera: str = "overview"  # sim="mujoco" rgb_array camera
+    avoidance: bool = False  # the robot yields to a passing human (both sims)
+    clearance: float = 0.8  # [m] avoidance clearance
 
     def __post_init__(self) -> None:
         for name in ("household", "setting"):
@@ -110,6 +115,9 @@ class EnvConfig:
                                                                               "per second)"))
         object.__setattr__(self, "starts", _starts(self.starts))
         object.__setattr__(self, "interrupts", self._interrupts())
+        if not isinstance(self.avoidance, bool) or _real(self.clearance, "clearance", "a distance [m]") <= 0:
+            raise OptionError(f"avoidance must be True or False and clearance a distance > 0 m, got "
+                              f"avoidance={_short(self.avoidance)}, clearance={_short(self.clearance)}")
 
     def _interrupts(self) -> tuple[Interrupt, ...]:
         """The interrupts, sorted by time; one at or after ``max_time`` could never happen: rejected."""
