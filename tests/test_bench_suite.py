@@ -42,7 +42,7 @@ def table(report: Path, prefix: str) -> list[dict[str, str]]:
 
 
 def test_every_part_wrote_trials_and_summary(suite: Path) -> None:
-    for part in ("h2", "h3", "h4", "preference"):
+    for part in ("h2", "h3", "h4", "preference", "collision"):
         assert read(suite / part / "trials.csv") and read(suite / part / "summary.csv"), part
     assert read(suite / "h1" / "cot" / "summary_by_household.csv")
     run = json.loads((suite / "run.json").read_text())
@@ -86,6 +86,18 @@ def test_h4_and_h2_tables_match_the_trials(suite: Path) -> None:
         assert r["cost"] == mean_pm([float(t["cost_ratio"]) for t in mine])
         assert int(r["cost > chained"]) == sum(t["cost_le_baseline"] == "False" for t in h2 if t["level"] == r["level"])
     assert {t["budget_s"] for t in h2} == {"20"}  # one total budget for every level
+
+
+def test_collision_table_matches_the_trials(suite: Path) -> None:
+    trials = read(suite / "collision" / "trials.csv")
+    for r in table(suite / "report.md", "Collision"):
+        mine = [t for t in trials if t["setting"] == r["setting"]]
+        potential = [t for t in mine if t["potential_collision"] == "True"]
+        assert int(r["n"]) == len(mine) and int(r["potential collisions"]) == len(potential)
+        assert int(r["of which kept clearance"]) == sum(t["clearance_kept"] == "True" for t in potential)
+        for t in mine:  # a potential collision is exactly a watched separation below the clearance
+            sep = t["watch_min_separation_m"]
+            assert (t["potential_collision"] == "True") == (sep != "" and float(sep) < float(t["clearance_m"]))
 
 
 def test_figures_have_real_content(suite: Path) -> None:

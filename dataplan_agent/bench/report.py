@@ -1,7 +1,8 @@
 """``DIR/report.md`` and ``DIR/figures/*.png`` from the CSV files of ``dataplan bench all`` (and nothing else).
 
 Layout read: ``DIR/h1/<prompting>/summary_by_household.csv``, ``DIR/h2/summary.csv``, ``DIR/h3/summary.csv``,
-``DIR/h4/summary.csv``, ``DIR/preference/summary.csv``, ``DIR/preference/anticipation/summary_by_household.csv``
+``DIR/h4/summary.csv``, ``DIR/preference/summary.csv``, ``DIR/preference/anticipation/summary_by_household.csv``,
+``DIR/collision/summary.csv`` (the paper has no collision figures)
 and ``DIR/run.json`` (machine, versions, revision, timings; written by the suite). A missing part is
 reported as missing. Every table is built by :func:`tables` from the summary rows, so a test can
 recompute it; numbers are printed to 3 decimals.
@@ -46,7 +47,7 @@ def _summary(path: Path, header: tuple[str, ...]) -> Rows:
 
 def load(root: Path) -> dict[str, Rows]:
     """Every summary the report uses, by part name (an empty list when a part was not run)."""
-    from dataplan_agent.bench import h2, h3, h4, preference
+    from dataplan_agent.bench import collision, h2, h3, h4, preference
 
     h1 = [r for d in sorted((root / "h1").glob("*")) if d.is_dir()
           for r in read_rows(d / "summary_by_household.csv")]
@@ -54,7 +55,8 @@ def load(root: Path) -> dict[str, Rows]:
             "h3": _summary(root / "h3" / "summary.csv", h3.SUMMARY_HEADER),
             "h4": _summary(root / "h4" / "summary.csv", h4.SUMMARY_HEADER),
             "pref": _summary(root / "preference" / "summary.csv", preference.SUMMARY_HEADER),
-            "pref_anticipation": read_rows(root / "preference" / "anticipation" / "summary_by_household.csv")}
+            "pref_anticipation": read_rows(root / "preference" / "anticipation" / "summary_by_household.csv"),
+            "collision": _summary(root / "collision" / "summary.csv", collision.SUMMARY_HEADER)}
 
 
 def _h1(rows: Rows) -> Table:
@@ -123,10 +125,21 @@ def _pref(rows: Rows, anticipation: Rows) -> Table:
             ["household", "anticipator", "n", "overlap", "revised goal reached", "paper overlap (Claude)"], out)
 
 
+def _collision(rows: Rows) -> Table:
+    out = [[r["household"], r["setting"], r["n"], r["potential_collisions"], r["kept_clearance"],
+            num(r["watch_min_separation_m"]), num(r["avoid_min_separation_m"]), num(r["robot_yield_s"]),
+            num(r["makespan_ratio"])] for r in rows]
+    return ("Collision avoidance: potential collisions (separation below the clearance) and the robot yielding",
+            ["household", "setting", "n", "potential collisions", "of which kept clearance",
+             "min separation watching [m]", "min separation avoiding [m]", "robot yield [s]",
+             "makespan ratio"], out)
+
+
 def tables(parts: dict[str, Rows]) -> dict[str, Table]:
     """The report's tables from the summaries (see :func:`load`)."""
     return {"h1": _h1(parts["h1"]), "h2": _h2(parts["h2"]), "h3": _h3(parts["h3"]), "h4": _h4(parts["h4"]),
-            "preference": _pref(parts["pref"], parts["pref_anticipation"])}
+            "preference": _pref(parts["pref"], parts["pref_anticipation"]),
+            "collision": _collision(parts.get("collision", []))}
 
 
 def differences(parts: dict[str, Rows]) -> list[str]:

@@ -1,7 +1,8 @@
 """``dataplan bench all --out DIR``: every hypothesis with the paper's trial counts (or ``--quick``), then the report.
 
 Writes ``DIR/h1/<prompting>/`` (H1, both promptings), ``DIR/h2``, ``DIR/h3``, ``DIR/h4``, ``DIR/preference``
-(episodes) and ``DIR/preference/anticipation`` (re-anticipation overlap, H1's preference-change kind), each
+(episodes), ``DIR/preference/anticipation`` (re-anticipation overlap, H1's preference-change kind) and
+``DIR/collision`` (potential collisions and avoidance, :mod:`~dataplan_agent.bench.collision`), each
 with ``trials.csv`` and ``summary.csv``; ``DIR/run.json`` (machine, versions, revision, durations); then
 ``DIR/report.md`` and ``DIR/figures`` (:func:`~dataplan_agent.bench.report.write_report`). Every part
 resumes like its own command, so an interrupted ``all`` continues where it stopped.
@@ -19,7 +20,7 @@ from importlib.metadata import PackageNotFoundError, version
 from pathlib import Path
 from typing import Any
 
-from dataplan_agent.bench import collaboration, h2, h3, h4, preference
+from dataplan_agent.bench import collaboration, collision, h2, h3, h4, preference
 from dataplan_agent.bench.provenance import git_revision, machine, package_version
 from dataplan_agent.bench.runner import RunOptions
 from dataplan_agent.planner.fast_downward import Alias
@@ -78,6 +79,10 @@ def _parts(config: SuiteConfig, out: Path, options: RunOptions) -> dict[str, Any
                                   limit=1 if q else None), out / "preference", options),
         "preference_anticipation": lambda: _h1(config, out / "preference" / "anticipation", "preference-change",
                                                ("cot",)),
+        "collision": lambda: collision.run_collision(
+            collision.CollisionConfig(households=hh, settings=("HFAS",) if q else ("HFAS", "AFHS"),
+                                      trials=2 if q else 20, alias=alias, time_limit_s=2 * limit),
+            out / "collision", options),
     }
     if config.collaboration:
         parts["collaboration"] = lambda: collaboration.run_collaboration(
