@@ -37,7 +37,7 @@ def _fresh_make(sim: str) -> float:
 def demo_episode(sim: str = "symbolic") -> tuple[object, tuple[str, ...], object]:
     import dataplan_env
     from dataplan_agent.anticipation import make_anticipator
-    from dataplan_agent.policy import DaTAPlanRobot
+    from dataplan_agent.policies.dataplan import DaTAPlanRobot
     from dataplan_env.env.runner import run_episode
     from dataplan_env.humans.plan_following import PlanFollowingHuman
 

@@ -9,7 +9,7 @@ from __future__ import annotations
 from collections.abc import Sequence
 from typing import Any
 
-from dataplan_agent.open_loop import OpenLoopRobot
+from dataplan_agent.policies.open_loop import OpenLoopRobot
 from dataplan_env.household import Household, resolve_household
 
 KEYS = ("success", "makespan", "sum_cost", "both_busy_s", "human_pickups", "pickup_failures", "events")

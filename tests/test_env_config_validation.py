@@ -99,7 +99,7 @@ def test_interrupt_coerce_from_mapping_and_tuple() -> None:
 
 
 def test_an_episode_is_a_success_exactly_when_it_has_a_makespan() -> None:
-    from dataplan_agent.open_loop import OpenLoopRobot
+    from dataplan_agent.policies.open_loop import OpenLoopRobot
     from dataplan_env.humans import make_human
 
     def run(**options: Any) -> tuple[EpisodeRecord, bool]:

@@ -7,7 +7,7 @@ from pathlib import Path
 import pytest
 
 import dataplan_env
-from dataplan_agent.open_loop import OpenLoopRobot
+from dataplan_agent.policies.open_loop import OpenLoopRobot
 from dataplan_env.env.runner import run_episode
 from dataplan_env.household import HouseholdError, load_household
 from dataplan_env.humans import make_human

@@ -44,7 +44,7 @@ def _simulate(case: dict[str, Any]) -> dict[str, Any]:
 def _demo(case: dict[str, Any]) -> dict[str, Any]:
     import dataplan_env
     from dataplan_agent.anticipation import make_anticipator
-    from dataplan_agent.policy import DaTAPlanRobot
+    from dataplan_agent.policies.dataplan import DaTAPlanRobot
     from dataplan_env.env.runner import run_episode
     from dataplan_env.household import load_household
     from dataplan_env.humans import make_human

@@ -58,7 +58,7 @@ def test_every_command_runs_on_a_renamed_copy(my_house: Path, capsys: pytest.Cap
 
 
 def test_make_runs_an_episode_on_a_renamed_copy(my_house: Path) -> None:
-    from dataplan_agent.open_loop import OpenLoopRobot
+    from dataplan_agent.policies.open_loop import OpenLoopRobot
 
     env = dataplan_env.make("household-v0", household=str(my_house), tasks=TASKS)
     assert env.unwrapped.episode.household.name == "my-house"

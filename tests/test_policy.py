@@ -9,7 +9,7 @@ import pytest
 
 import dataplan_env
 from dataplan_agent.anticipation import AnticipationResult, make_anticipator
-from dataplan_agent.policy import DaTAPlanRobot, PolicyRecord
+from dataplan_agent.policies.dataplan import DaTAPlanRobot, PolicyRecord
 from dataplan_env.env.runner import EpisodeRecord, run_episode
 from dataplan_env.household import load_household
 from dataplan_env.humans.plan_following import PlanFollowingHuman

@@ -10,7 +10,7 @@ import numpy as np
 import pytest
 
 import dataplan_env
-from dataplan_agent.open_loop import OpenLoopRobot
+from dataplan_agent.policies.open_loop import OpenLoopRobot
 from dataplan_env import geometry
 from dataplan_env.env.runner import run_episode
 from dataplan_env.household import load_household

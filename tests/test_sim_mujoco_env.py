@@ -9,7 +9,7 @@ from pettingzoo.test import api_test, seed_test
 
 import dataplan_env
 from dataplan_agent.anticipation import make_anticipator
-from dataplan_agent.policy import DaTAPlanRobot
+from dataplan_agent.policies.dataplan import DaTAPlanRobot
 from dataplan_env.env.runner import run_episode
 from dataplan_env.household import load_household
 from dataplan_env.humans.plan_following import PlanFollowingHuman

@@ -8,7 +8,7 @@ import math
 import pytest
 
 import dataplan_env
-from dataplan_agent.open_loop import OpenLoopRobot
+from dataplan_agent.policies.open_loop import OpenLoopRobot
 from dataplan_env.env.episode import OutcomeMismatchError
 from dataplan_env.env.runner import run_episode
 from dataplan_env.humans import make_human

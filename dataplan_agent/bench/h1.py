@@ -27,6 +27,8 @@ from dataclasses import asdict, dataclass, field, fields
 from pathlib import Path
 from typing import Any
 
+from tqdm import tqdm
+
 from dataplan_agent.anticipation.base import (
     DEFAULT_MODEL,
     Prompt,
@@ -49,6 +51,7 @@ from dataplan_agent.anticipation.scoring import (
     score_top4,
     write_score_csvs,
 )
+from dataplan_agent.bench.provenance import git_revision, package_version
 from dataplan_env import paths
 from dataplan_env.household import Household, Scenario, load_household
 from dataplan_env.names import did_you_mean
@@ -70,47 +73,6 @@ __all__ = [
 KINDS = ("anticipation", "preference-change")
 """Scenario kinds: H1 anticipation, and re-anticipation after a preference change (H4)."""
 GROUND_TRUTH_SOURCE = "authored"
-
-
-# ----------------------------------------------------------------------------------------------- provenance
-
-
-def git_revision(root: Path | None = None) -> str:
-    """The checkout's commit (read from ``.git`` without running git), or ``"unknown"``."""
-    if root is None:  # the checkout this file lives in (none for an installed wheel)
-        here = Path(__file__).resolve()
-        root = next((p for p in here.parents if (p / ".git").exists()), here.parent)
-    git = root / ".git"
-    try:
-        if git.is_file():  # a worktree: "gitdir: <path>"
-            git = (root / git.read_text(encoding="utf-8").split(":", 1)[1].strip()).resolve()
-        head = (git / "HEAD").read_text(encoding="utf-8").strip()
-        if not head.startswith("ref:"):
-            return head
-        ref = head.split(":", 1)[1].strip()
-        bases = [git]
-        if (git / "commondir").is_file():  # a worktree's refs live in the main repository
-            bases.append((git / (git / "commondir").read_text(encoding="utf-8").strip()).resolve())
-        for base in bases:
-            if (base / ref).is_file():
-                return (base / ref).read_text(encoding="utf-8").strip()
-            packed = base / "packed-refs"
-            if packed.is_file():
-                for line in packed.read_text(encoding="utf-8").splitlines():
-                    if line.endswith(" " + ref):
-                        return line.split(" ", 1)[0]
-    except (OSError, IndexError):
-        pass
-    return "unknown"
-
-
-def _package_version() -> str:
-    from importlib.metadata import PackageNotFoundError, version
-
-    try:
-        return version("dataplan")
-    except PackageNotFoundError:
-        return "unknown"
 
 
 # ----------------------------------------------------------------------------------------------- records
@@ -302,13 +264,16 @@ def run_h1(config: H1Config, out_dir: str | Path) -> H1Run:
         raise ValueError(f"bench h1 --llm claude needs {API_KEY_ENV}: export {API_KEY_ENV}=<your key>, or "
                          "score offline (--llm offline) or recorded answers (--llm replay)")
 
-    revision, version = git_revision(), _package_version()
+    revision, version = git_revision(), package_version()
     claude_config = ClaudeConfig(model=config.model, base_url=config.base_url, timeout_s=config.timeout_s)
     predictions: list[Prediction] = []
     trials: list[TrialRecord] = []
     truth: dict[str, list[list[TaskRef]]] = {}
     household_of: dict[str, str] = {}
-    for household, table in project_scenarios(config.kind, config.households):
+    scenarios = project_scenarios(config.kind, config.households)
+    bar = tqdm(total=len(scenarios) * config.repetitions, desc=f"H1 {config.llm}", unit="call", leave=False,
+               disable=config.llm == "offline")  # offline answers are instant
+    for household, table in scenarios:
         sid = table.id
         expected = _expected(household, table)
         truth[sid] = [list(expected)]
@@ -325,6 +290,7 @@ def run_h1(config: H1Config, out_dir: str | Path) -> H1Run:
         )
         for repetition in range(config.repetitions):
             result = anticipator.anticipate(prompt, config.k)
+            bar.update(1)
             prediction = Prediction.from_result(sid, repetition, result)
             predictions.append(prediction)
             trials.append(
@@ -377,6 +343,7 @@ def run_h1(config: H1Config, out_dir: str | Path) -> H1Run:
                 git_revision=revision,
             )
         )
+    bar.close()
     out = Path(out_dir)
     written = write_score_csvs(out, *reports)
     extra = (

@@ -59,14 +59,14 @@ def cmd_simulate(args: argparse.Namespace) -> int:
 def cmd_demo(args: argparse.Namespace) -> int:
     """Anticipate the human's next tasks (offline), plan jointly for them, run the episode.
 
-    ``--policy dataplan`` (default) runs :class:`~dataplan_agent.policy.DaTAPlanRobot` (it anticipates,
+    ``--policy dataplan`` (default) runs :class:`~dataplan_agent.policies.dataplan.DaTAPlanRobot` (it anticipates,
     plans, monitors and replans itself); ``--policy open-loop`` anticipates once here and runs
-    :class:`~dataplan_agent.open_loop.OpenLoopRobot` for those tasks (no monitoring).
+    :class:`~dataplan_agent.policies.open_loop.OpenLoopRobot` for those tasks (no monitoring).
     """
     import dataplan_env
     from dataplan_agent.anticipation import build_prompt, make_anticipator, scenario_context
-    from dataplan_agent.open_loop import OpenLoopRobot
-    from dataplan_agent.policy import DaTAPlanRobot
+    from dataplan_agent.policies.dataplan import DaTAPlanRobot
+    from dataplan_agent.policies.open_loop import OpenLoopRobot
     from dataplan_agent.simulate import format_timeline
     from dataplan_env.env.runner import run_episode
     from dataplan_env.household import resolve_household

@@ -75,6 +75,7 @@ class EnvConfig:
     max_cycles: int | None = None  # truncation after this many cycles (both agents stepped once)
     pickup_failures: int = 0  # the human's first K pick-up attempts fail
     pickup_failure_prob: float = 0.0  # each human pick-up attempt fails with this probability (seeded)
+    pickup_failure_at: tuple[int, ...] = ()  # these human pick-up attempts (1 = the first) fail
     interrupts: tuple[Interrupt, ...] = ()
     illegal_action: str = "raise"
     time_cost: float = 0.001  # reward per second elapsed (subtracted)
@@ -111,6 +112,10 @@ class EnvConfig:
         if not 0.0 <= prob <= 1.0:
             raise OptionError(f"pickup_failure_prob must be a probability in [0, 1], got {prob!r}")
         object.__setattr__(self, "pickup_failure_prob", prob)
+        at = self.pickup_failure_at
+        if isinstance(at, str | bytes | Mapping) or not isinstance(at, Sequence):
+            raise OptionError(f"pickup_failure_at must be a list of attempt numbers >= 1, got {_short(at)}")
+        object.__setattr__(self, "pickup_failure_at", tuple(_integer(n, "pickup_failure_at", 1) for n in at))
         object.__setattr__(self, "time_cost", _real(self.time_cost, "time_cost", "a finite number (reward "
                                                                               "per second)"))
         object.__setattr__(self, "starts", _starts(self.starts))

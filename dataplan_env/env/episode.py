@@ -102,7 +102,7 @@ class Episode:
         self._need0 = c.need_for(truth)
         self.truth = truth.copy()
         self.need = self._need0.copy()
-        self.outcomes = PickupOutcomes(config.pickup_failures, config.pickup_failure_prob)
+        self.outcomes = PickupOutcomes(config.pickup_failures, config.pickup_failure_prob, config.pickup_failure_at)
         self._trust_intended = getattr(config, "failure_source", "episode") == "episode"
         # per-agent mask buffers and views for begin_cycle (the hot path)
         self._mask_buf = {a: np.zeros(1 + c.count[a], dtype=bool) for a in AGENTS}

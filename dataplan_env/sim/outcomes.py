@@ -8,11 +8,11 @@ from dataplan_env.sim.base import Outcome
 
 
 class PickupOutcomes:
-    """The human's first ``scheduled`` pick-up attempts fail, then each fails with ``probability``
-    (drawn from the episode's generator, so the seed decides)."""
+    """The human's first ``scheduled`` pick-up attempts fail, and those numbered in ``at`` (1 = the first),
+    then each fails with ``probability`` (drawn from the episode's generator, so the seed decides)."""
 
-    def __init__(self, scheduled: int, probability: float):
-        self.scheduled, self.probability = scheduled, probability
+    def __init__(self, scheduled: int, probability: float, at: tuple[int, ...] = ()):
+        self.scheduled, self.probability, self.at = scheduled, probability, frozenset(at)
         self.left = scheduled
         self.attempts = 0
 
@@ -24,6 +24,8 @@ class PickupOutcomes:
         self.attempts += 1
         if self.left > 0:
             self.left -= 1
+            return Outcome.PICKUP_FAILED
+        if self.attempts in self.at:
             return Outcome.PICKUP_FAILED
         if self.probability > 0.0 and rng.random() < self.probability:
             return Outcome.PICKUP_FAILED

@@ -17,7 +17,6 @@ Phases are fractions of the action's nominal duration (:mod:`dataplan_env.sim.mo
 from __future__ import annotations
 
 import math
-
 from dataclasses import dataclass, field
 
 import numpy as np

@@ -6,7 +6,7 @@
 1. **At reset** it asks its anticipator for the human's next ``k`` tasks, plans jointly for them with
    :func:`~dataplan_agent.planning.plan_joint` from the env's current state, publishes the joint plan
    (revision 0) on the shared-plan channel (the expected human actions) and follows its own part, each
-   step once its predecessors have ended, exactly like :class:`~dataplan_agent.open_loop.OpenLoopRobot`.
+   step once its predecessors have ended, exactly like :class:`~dataplan_agent.policies.open_loop.OpenLoopRobot`.
 
    The anticipation prompt: with ``scenario=`` (the id the env was made with, ``make(..., scenario=S)``)
    it is the scenario's context (:func:`~dataplan_agent.anticipation.prompts.scenario_context`; for a
@@ -31,21 +31,20 @@
    the current state's facts and the time of day advanced by the episode's clock; the new tasks replace
    the anticipated ones and the robot replans for them at the next both-idle cycle.
 
-4. **Wrong anticipation** (``adapt=True``; :mod:`dataplan_agent.evidence`).  A task of the robot's that is
+4. **Wrong anticipation** (``adapt=True``; :mod:`dataplan_agent.policies.evidence`).  A task of the robot's that is
    achieved without counting among the completed goal tasks is dropped and its variant tried (vacuum
    instead of mop); a completed task it did not anticipate, or an idle, finished plan while the episode
    goes on, makes it re-anticipate (the completed tasks as ``just_done``, skipping those done or shown
    wrong) and replan (reason ``wrong_anticipation``), at most ``max_reanticipations`` times per utterance.
 
 5. ``adapt=False`` is the paper's non-adaptive baseline: steps 2 and 3 are off, so the robot keeps
-   executing its original plan (open loop, like :class:`~dataplan_agent.open_loop.OpenLoopRobot` with
+   executing its original plan (open loop, like :class:`~dataplan_agent.policies.open_loop.OpenLoopRobot` with
    anticipated tasks): after a human deviation it keeps waiting for the steps it expects, and it never
    hears an utterance.
 
 6. :attr:`DaTAPlanRobot.record` is a frozen :class:`PolicyRecord` for benchmarks: the anticipated tasks,
    every anticipation and every (re)plan with its episode time, reason and planning time, and the totals.
-
-A plan that is not found (unsolvable, timeout) leaves the robot waiting; the record keeps its status.
+   A plan that is not found (unsolvable, timeout) leaves the robot waiting; the record keeps its status.
 """
 
 from __future__ import annotations
@@ -57,9 +56,9 @@ from typing import Any
 
 import numpy as np
 
-from dataplan_agent import evidence
-from dataplan_agent.evidence import state_after
 from dataplan_agent.planner.fast_downward import Alias
+from dataplan_agent.policies import evidence
+from dataplan_agent.policies.evidence import state_after
 from dataplan_env.humans.plan_following import PlanFollowingHuman, PlanTracker, is_pickup
 from dataplan_env.plan_channel import SharedPlan
 
@@ -200,6 +199,7 @@ class DaTAPlanRobot:
         self._utterance: str | None = None  # the last utterance heard (the current phase)
         self._excluded: set[str] = set()  # tasks done or shown wrong in this phase
         self._variants: set[str] = set()  # variants of missed tasks tried in this phase
+        self._literals: dict[str, tuple[str, ...]] = {}  # task -> the goal literals it was planned with
         self._reanticipations = 0  # in this phase
         self._completed: frozenset[str] | None = None  # goal tasks seen completed
         self._surprises: set[str] = set()  # completed goal tasks that were not anticipated, not yet acted on
@@ -298,7 +298,8 @@ class DaTAPlanRobot:
             try:
                 self.plan = planner(view.household, self.tasks, actors=self.actors, setting=view.setting,
                                     state=view.fluents() if state is None else state, alias=self.alias,
-                                    time_limit_s=self.time_limit_s, objective=self.objective)
+                                    time_limit_s=self.time_limit_s, objective=self.objective,
+                                    goal=evidence.kept_goal(self._literals, self.tasks))  # same objects
                 break
             except ValueError:
                 self.tasks = self.tasks[:-1]
@@ -313,6 +314,7 @@ class DaTAPlanRobot:
         if not self.plan.solved:
             self._withdraw(bump=False)  # this revision number is the failed plan's
             return
+        self._literals.update(dict(self.plan.goal.per_task))
         shared: SharedPlan = self.plan.shared_plan(self._revision)
         if "human" in self.actors:
             view.publish_plan(shared)

@@ -15,10 +15,11 @@ running actions will leave, which a replan that cannot wait for both actors to b
 
 from __future__ import annotations
 
-from collections.abc import Iterable, Sequence
+from collections.abc import Iterable, Mapping, Sequence
 from typing import Any
 
 from dataplan_env.household import Household
+from dataplan_env.tasks import Goal
 
 __all__ = ["alternatives", "misses", "plan_done", "state_after", "surprises"]
 
@@ -75,3 +76,13 @@ def state_after(household: Household, fluents: Iterable[str], running: Iterable[
             state -= {grounding.facts[i] for i in action.delete}
             state |= {grounding.facts[i] for i in action.add}
     return frozenset(state)
+
+
+def kept_goal(literals: Mapping[str, tuple[str, ...]], tasks: Sequence[str]) -> Goal | None:
+    """The goal of a replan for tasks already planned: the literals they were first planned with (a goal
+    computed afresh from a later state may pick another glass than the one the task is judged by).
+    ``None`` when a task is new (then the goal is computed from the state)."""
+    if not tasks or any(t not in literals for t in tasks):
+        return None
+    facts = tuple(dict.fromkeys(f for t in tasks for f in literals[t]))
+    return Goal(facts, (), tuple((t, literals[t]) for t in tasks))

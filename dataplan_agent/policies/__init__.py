@@ -1,0 +1,12 @@
+"""Robot policies (each implements :class:`dataplan_env.policy.Policy`).
+
+- :class:`~dataplan_agent.policies.open_loop.OpenLoopRobot`: plans jointly once for given tasks and
+  executes its part (no monitoring);
+- :class:`~dataplan_agent.policies.dataplan.DaTAPlanRobot`: anticipates the human's tasks, plans jointly,
+  monitors the human, replans and re-anticipates (``adapt=False`` is the paper's non-adaptive baseline).
+"""
+
+from dataplan_agent.policies.dataplan import DaTAPlanRobot
+from dataplan_agent.policies.open_loop import OpenLoopRobot
+
+__all__ = ["DaTAPlanRobot", "OpenLoopRobot"]
