@@ -59,18 +59,14 @@ def cmd_simulate(args: argparse.Namespace) -> int:
 def cmd_demo(args: argparse.Namespace) -> int:
     """Anticipate the human's next tasks (offline), plan jointly for them, run the episode.
 
-    ``--policy dataplan`` (default) runs :class:`~dataplan_agent.policies.dataplan.DaTAPlanRobot` (it anticipates,
-    plans, monitors and replans itself); ``--policy open-loop`` anticipates once here and runs
+    ``--policy dataplan`` (default) runs :class:`~dataplan_agent.policies.dataplan.DaTAPlanRobot` (it
+    anticipates, plans, monitors and replans itself); ``--policy open-loop`` anticipates once here and runs
     :class:`~dataplan_agent.policies.open_loop.OpenLoopRobot` for those tasks (no monitoring).
     """
     import dataplan_env
-    from dataplan_agent.anticipation import build_prompt, make_anticipator, scenario_context
-    from dataplan_agent.policies.dataplan import DaTAPlanRobot
-    from dataplan_agent.policies.open_loop import OpenLoopRobot
-    from dataplan_agent.simulate import format_timeline
-    from dataplan_env.env.runner import run_episode
+    from dataplan_agent.anticipation import make_anticipator, scenario_context
+    from dataplan_agent.simulate import finish_video, format_timeline, start_video
     from dataplan_env.household import resolve_household
-    from dataplan_env.humans import make_human
 
     household = resolve_household(args.household)  # once: the value travels from here
     openings = household.scenarios_of("anticipation")
@@ -81,50 +77,65 @@ def cmd_demo(args: argparse.Namespace) -> int:
     context = scenario_context(household, household.opening_scenario(scenario).id)
     print(f"{household.name}, scenario {scenario} at {context.time_of_day}: {context.description}")
     anticipator = make_anticipator(household, "offline")
-    from dataplan_agent.simulate import finish_video, start_video
-
     sim_kw = _sim_kwargs(args)
     video = sim_kw.pop("video")
     env = dataplan_env.make("household-v0", household=household, scenario=scenario, setting=args.setting, **sim_kw)
     recorder = start_video(env, video)
-    if args.policy == "open-loop":
-        anticipation = anticipator.anticipate(build_prompt(context, prompting="few-shot", k=4), 4)
-        predicted = [t.instance for t in anticipation.tasks]
-        print(f"anticipated ({anticipation.model}, {anticipation.status.value}): {', '.join(predicted)}")
-        open_loop = OpenLoopRobot(predicted, objective=args.objective)
-        record = run_episode(env, {"robot": open_loop, "human": make_human("plan-following")}, seed=args.seed)
-        plan = open_loop.plan
-        print(f"joint plan: {plan.status.value}, {plan.length} actions, makespan {plan.makespan:.1f} s, sum of "
-              f"costs {plan.cost_s:.1f} s ({plan.timings['total_s']:.2f} s to plan, objective {args.objective})")
-        solved, final = plan.solved, predicted
-    else:
-        robot = DaTAPlanRobot(anticipator, k=4, scenario=scenario, objective=args.objective)
-        record = run_episode(env, {"robot": robot, "human": make_human("plan-following")}, seed=args.seed)
-        log = robot.record
-        first = log.anticipations[0]
-        predicted = list(log.anticipated)
-        print(f"anticipated ({getattr(anticipator, 'model', 'offline')}, {first.status}): {', '.join(predicted)}")
-        p0 = log.plans[0] if log.plans else None
-        if p0 is None:
-            print("joint plan: none (nothing anticipated)")
-        else:
-            print(f"joint plan: {p0.status}, {p0.length} actions, makespan {p0.makespan:.1f} s, sum of costs "
-                  f"{p0.cost_s:.1f} s ({p0.planning_s:.2f} s to plan, objective {args.objective})")
-        reasons = ", ".join(f"{p.reason} at {p.time:.1f} s" for p in log.replans)
-        print(f"replans: {log.n_replans}{' (' + reasons + ')' if reasons else ''}; planning {log.planning_s:.2f} s "
-              f"in total")
-        for again in log.anticipations[1:]:
-            print(f"re-anticipated at {again.time:.1f} s after \"{again.utterance}\" ({again.status}): "
-                  f"{', '.join(again.tasks) or 'none'}")
-        solved, final = p0 is not None and p0.status == "solved", list(log.final_tasks)
+    run = _demo_open_loop if args.policy == "open-loop" else _demo_dataplan
+    record, solved, final = run(args, env, anticipator, context, scenario)
     finish_video(env, recorder, video)
-    result: dict[str, Any] = record.as_dict()
-    print(format_timeline(result))
+    print(format_timeline(record.as_dict()))
     true_tasks = set(record.tasks)
     print(f"the human's true tasks: {', '.join(record.tasks)}")
     print(f"completed: {', '.join(record.completed_tasks) or 'none'}; anticipated {len(true_tasks & set(final))}"
           f" of {len(true_tasks)} true tasks")
     return 0 if solved else 1
+
+
+def _demo_open_loop(args: argparse.Namespace, env: Any, anticipator: Any, context: Any,
+                    scenario: str) -> tuple[Any, bool, list[str]]:
+    """Anticipate once, plan once, execute open loop; (record, solved, anticipated tasks)."""
+    from dataplan_agent.anticipation import build_prompt
+    from dataplan_agent.policies.open_loop import OpenLoopRobot
+    from dataplan_env.env.runner import run_episode
+    from dataplan_env.humans import make_human
+
+    anticipation = anticipator.anticipate(build_prompt(context, prompting="few-shot", k=4), 4)
+    predicted = [t.instance for t in anticipation.tasks]
+    print(f"anticipated ({anticipation.model}, {anticipation.status.value}): {', '.join(predicted)}")
+    robot = OpenLoopRobot(predicted, objective=args.objective)
+    record = run_episode(env, {"robot": robot, "human": make_human("plan-following")}, seed=args.seed)
+    plan = robot.plan
+    print(f"joint plan: {plan.status.value}, {plan.length} actions, makespan {plan.makespan:.1f} s, sum of "
+          f"costs {plan.cost_s:.1f} s ({plan.timings['total_s']:.2f} s to plan, objective {args.objective})")
+    return record, plan.solved, predicted
+
+
+def _demo_dataplan(args: argparse.Namespace, env: Any, anticipator: Any, context: Any,
+                   scenario: str) -> tuple[Any, bool, list[str]]:
+    """The DaTAPlan robot's episode, and what it anticipated and planned; (record, solved, final tasks)."""
+    from dataplan_agent.policies.dataplan import DaTAPlanRobot
+    from dataplan_env.env.runner import run_episode
+    from dataplan_env.humans import make_human
+
+    robot = DaTAPlanRobot(anticipator, k=4, scenario=scenario, objective=args.objective)
+    record = run_episode(env, {"robot": robot, "human": make_human("plan-following")}, seed=args.seed)
+    log = robot.record
+    print(f"anticipated ({getattr(anticipator, 'model', 'offline')}, {log.anticipations[0].status}): "
+          f"{', '.join(log.anticipated)}")
+    p0 = log.plans[0] if log.plans else None
+    if p0 is None:
+        print("joint plan: none (nothing anticipated)")
+    else:
+        print(f"joint plan: {p0.status}, {p0.length} actions, makespan {p0.makespan:.1f} s, sum of costs "
+              f"{p0.cost_s:.1f} s ({p0.planning_s:.2f} s to plan, objective {args.objective})")
+    reasons = ", ".join(f"{p.reason} at {p.time:.1f} s" for p in log.replans)
+    print(f"replans: {log.n_replans}{' (' + reasons + ')' if reasons else ''}; planning {log.planning_s:.2f} s "
+          f"in total")
+    for again in log.anticipations[1:]:
+        print(f"re-anticipated at {again.time:.1f} s after \"{again.utterance}\" ({again.status}): "
+              f"{', '.join(again.tasks) or 'none'}")
+    return record, p0 is not None and p0.status == "solved", list(log.final_tasks)
 
 
 def _sim_kwargs(args: argparse.Namespace) -> dict[str, Any]:
