@@ -8,9 +8,9 @@ import numpy as np
 import pytest
 
 import dataplan_env
-from dataplan_agent.policies import evidence
 from dataplan_agent.anticipation import make_anticipator
 from dataplan_agent.planning import plan_joint
+from dataplan_agent.policies import evidence
 from dataplan_agent.policies.dataplan import DaTAPlanRobot
 from dataplan_env.env.runner import run_episode
 from dataplan_env.household import load_household
