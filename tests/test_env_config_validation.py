@@ -125,3 +125,10 @@ def test_a_horizon_of_too_many_clock_ticks_is_rejected(options: dict[str, Any]) 
     with pytest.raises(ValueError, match="clock ticks"):
         EnvConfig(**options)
     assert EnvConfig(max_time=1e6, wait_s=1.0).max_time == 1e6
+
+
+def test_interrupts_of_the_wrong_type_beside_a_scenario_are_one_option_error() -> None:
+    from dataplan_env.env.config import OptionError
+
+    with pytest.raises(OptionError, match="interrupts must be a list"):
+        dataplan_env.make("household-v0", scenario="h1-guests", interrupts=5)

@@ -104,7 +104,12 @@ def _apply_scenario(base: Household, kwargs: dict[str, Any]) -> Household:
             raise ValueError("give tasks=... or scenario=..., not both (a scenario sets the tasks)")
         setup = scenario_setup(base, scenario)
         kwargs["tasks"] = setup.tasks
-        kwargs["interrupts"] = tuple(setup.interrupts) + tuple(kwargs.get("interrupts", ()))
+        extra = kwargs.get("interrupts", ())
+        if isinstance(extra, str | bytes) or not isinstance(extra, list | tuple):
+            from dataplan_env.env.config import OptionError
+
+            raise OptionError(f"interrupts must be a list of (time_s, utterance, [task ids]), got {extra!r}")
+        kwargs["interrupts"] = tuple(setup.interrupts) + tuple(extra)
         if setup.situation:
             household = situated_household(base, dict(setup.situation))
     if "tasks" not in kwargs:
