@@ -12,12 +12,14 @@ from __future__ import annotations
 
 import time
 from collections.abc import Callable, Iterable, Sequence
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 from functools import lru_cache
 from pathlib import Path
-from typing import Any
+from typing import NamedTuple
 
 from dataplan_agent import plan_candidates
+from dataplan_agent.joint_plan import JointPlan
+from dataplan_agent.plan_candidates import Candidate
 from dataplan_agent.plan_candidates import seconds_of as _seconds
 from dataplan_agent.plan_candidates import span as _span
 from dataplan_agent.plan_candidates import tenths as _tenths
@@ -26,15 +28,14 @@ from dataplan_agent.plan_search import unreachable_facts as _unreachable
 from dataplan_agent.planner.fast_downward import Alias, FastDownward
 from dataplan_agent.planner.result import PlanResult, PlanStatus
 from dataplan_agent.problem import write_problem
-from dataplan_agent.schedule import Schedule, ScheduledStep, schedule
+from dataplan_agent.schedule import schedule
 from dataplan_env import paths
 from dataplan_env.costs import CostModel, cost_model_for
 from dataplan_env.household import Household, load_household
-from dataplan_env.plan_channel import PlanStep, SharedPlan
 from dataplan_env.symbolic import ground_cache
 from dataplan_env.symbolic.facts import initial_fluents, split_fact
 from dataplan_env.symbolic.ground import GroundAction, Grounding, grounding_of
-from dataplan_env.symbolic.replay import ReplayResult, eliminate_redundant, replay
+from dataplan_env.symbolic.replay import eliminate_redundant, replay
 from dataplan_env.symbolic.task import GroundOperator, GroundTask
 from dataplan_env.tasks import Goal, TaskError, TaskInstance, goal_for, instance_by_id
 from dataplan_env.tasks.resolve import resolve
@@ -44,70 +45,6 @@ ALIASES = ("lama", "lama-first")
 OBJECTIVES = ("cost", "makespan")
 DEFAULT_BUDGET_S = 1.0
 """Wall seconds the default anytime search may spend improving its first plan (``budget_s``)."""
-
-
-@dataclass(frozen=True)
-class JointPlan:
-    """A plan for both actors (or one), validated and scheduled; durations and times in seconds."""
-
-    status: PlanStatus
-    household: str
-    tasks: tuple[TaskInstance, ...]
-    actors: tuple[str, ...]
-    setting: str
-    goal: Goal
-    steps: tuple[ScheduledStep, ...]
-    operators: int
-    timings: dict[str, float]
-    message: str = ""
-    validation: ReplayResult | None = None
-    planner: PlanResult | None = field(default=None, repr=False)
-    candidates: tuple[tuple[str, float, float], ...] = ()  # (what, C(pi) [s], makespan [s]) of each valid one
-
-    @property
-    def solved(self) -> bool:
-        return self.status is PlanStatus.SOLVED
-
-    @property
-    def length(self) -> int:
-        return len(self.steps)
-
-    @property
-    def schedule(self) -> Schedule:
-        return Schedule(self.steps)
-
-    @property
-    def cost_s(self) -> float:
-        """The paper's objective C(pi): the sum of all action durations [s]."""
-        return round(sum(s.duration for s in self.steps), 1)
-
-    @property
-    def makespan(self) -> float:
-        """[s] both actors working at once, each one action at a time."""
-        return round(self.schedule.makespan, 1)
-
-    def shared_plan(self, revision: int = 0) -> SharedPlan:
-        return SharedPlan(tuple(PlanStep(s.index, s.actor, s.action.name, s.predecessors, s.start, s.duration)
-                                for s in self.steps), revision)
-
-    def to_json(self) -> dict[str, Any]:
-        return {
-            "status": self.status.value,
-            "household": self.household,
-            "tasks": [t.instance for t in self.tasks],
-            "actors": list(self.actors),
-            "setting": self.setting,
-            "cost": self.cost_s,
-            "makespan": self.makespan,
-            "length": self.length,
-            "plan": [{"actor": s.actor, "action": s.action.schema, "args": list(s.action.args[1:]),
-                      "start": round(s.start, 1), "duration": s.duration} for s in self.steps],
-            "goal": list(self.goal.facts),
-            "timings": {k: round(v, 4) for k, v in self.timings.items()},
-            "operators": self.operators,
-            "message": self.message,
-            "candidates": [{"what": w, "cost": c, "makespan": m} for w, c, m in self.candidates],
-        }
 
 
 # ------------------------------------------------------------------------------ cached per household
@@ -209,13 +146,7 @@ def plan_joint(household: Household | str, tasks: Iterable[str | TaskInstance], 
     t0 = time.perf_counter()
     if isinstance(household, str):
         household = load_household(household)
-    actors = tuple(a for a in ("robot", "human") if a in actors)
-    if not actors:
-        raise ValueError("actors must include 'robot' and/or 'human'")
-    if alias not in ALIASES:
-        raise ValueError(f"unknown planner alias '{alias}'; valid: {', '.join(ALIASES)}")
-    if objective not in OBJECTIVES:
-        raise ValueError(f"unknown objective '{objective}'; valid: {', '.join(OBJECTIVES)}")
+    actors = _check_options(actors, alias, objective)
     budget = min(DEFAULT_BUDGET_S if budget_s is None else budget_s, time_limit_s)
     instances = resolve_tasks(household, tasks)
     g = grounding_of(household, actors, deadline_s=time_limit_s)
@@ -225,86 +156,144 @@ def plan_joint(household: Household | str, tasks: Iterable[str | TaskInstance], 
     fluents = _restrict(initial_fluents(household, actors, starts) if state is None else state, actors)
     goal = goal if goal is not None else goal_for(household, instances, fluents)
     fluents = fluents | set(goal.incidents)
-    init = g.state_of(fluents)
     save = (lambda plan: save_plan(plan, g, fluents, model, Path(save_dir))) if save_dir is not None else None
     impossible = [f for f in goal.facts if f not in g.index]
     if impossible:  # no action of these actors ever makes these facts true
         return _unsolvable(household, instances, actors, setting, goal, len(ops), impossible, t0, save)
-    goal_ids = tuple(g.fact_id(f) for f in goal.facts)
-
-    def solve(who: tuple[str, ...], facts: frozenset[str], literals: tuple[str, ...],
-              weights: tuple[float, float] | None) -> tuple[tuple[GroundAction, ...], frozenset[str]] | None:
-        """A lama-first plan for a sub-problem, as joint-grounding actions, and its end fluents."""
-        gw = grounding_of(household, who)
-        if any(f not in gw.index for f in literals) or time.perf_counter() - t_search > time_limit_s:
-            return None
-        sub_ops = costed_operators(household, who, setting)[0] if weights is None else \
-            _weighted_ops(household, who, setting, weights)
-        sub = GroundTask(gw.facts, gw.state_of(_restrict(facts, who)), tuple(gw.index[f] for f in literals), (), sub_ops)
-        if all(f in sub.init for f in sub.goal_pos):
-            return (), facts
-        result, steps, _ = search(household, gw, sub, model, planner, alias="lama-first",
-                                  time_limit_s=max(0.1, time_limit_s - (time.perf_counter() - t_search)),
-                                  budget_s=None, encoding=encoding)
-        if not result.solved:
-            return None
-        steps = tuple(g.action(a.name) for a in eliminate_redundant(sub.init, steps, sub.goal_pos))
-        start = g.state_of(facts)
-        check = replay(g, start, steps, tuple(g.index[f] for f in literals))
-        return (steps, frozenset(g.facts[f] for f in check.final_state)) if check.valid else None
-
-    task = GroundTask(g.facts, init, goal_ids, (), ops)
-    if all(f in init for f in goal_ids):
-        plan = _finish(household, instances, actors, setting, goal, g, model, init, PlanStatus.SOLVED, (),
-                       "the goal already holds", None,
-                       {"translate_s": 0.0, "search_s": 0.0, "first_plan_s": 0.0, "candidates_s": 0.0}, t0, ())
-        return _saved(plan, save)
+    p = _Problem(household, instances, actors, setting, goal, g, model, g.state_of(fluents),
+                 tuple(g.fact_id(f) for f in goal.facts), t0)
+    if all(f in p.init for f in p.goal_ids):
+        zero = {"translate_s": 0.0, "search_s": 0.0, "first_plan_s": 0.0, "candidates_s": 0.0}
+        return _saved(_finish(p, PlanStatus.SOLVED, (), "the goal already holds", None, zero, ()), save)
     if encoding == "multi-valued":
         invariants(household, g, ops, model)  # once per household and actors (translator, disk cache)
     t_search = time.perf_counter()  # the time limit and the budget count from here
-    result, steps, write_s = search(household, g, task, model, planner, alias=alias, time_limit_s=time_limit_s,
-                                    budget_s=budget, encoding=encoding, budget_clock=budget_clock)
+    result, steps, write_s = search(household, g, GroundTask(g.facts, p.init, p.goal_ids, (), ops), model, planner,
+                                    alias=alias, time_limit_s=time_limit_s, budget_s=budget, encoding=encoding,
+                                    budget_clock=budget_clock)
     timings = {"translate_s": write_s, "search_s": result.search_s,
                "first_plan_s": (t_search - t0 + write_s + result.first_plan_s) if result.first_plan_s else 0.0}
     if result.status is PlanStatus.UNSOLVABLE:  # name what cannot be reached (not on the hot path)
-        missing = _unreachable(g, init, goal_ids)
+        missing = _unreachable(g, p.init, p.goal_ids)
         if missing:
             return _unsolvable(household, instances, actors, setting, goal, len(ops), missing, t0, save)
-    candidates: list[tuple[str, tuple[GroundAction, ...]]] = []
-    if result.solved:
-        candidates.append((f"joint search ({alias})", eliminate_redundant(init, steps, goal_ids)))
-        for k, (names, _cost) in enumerate(result.earlier):  # anytime: an earlier plan may clean up better
-            earlier = tuple(g.action(n) for n in names)
-            candidates.append((f"joint search ({alias}), plan {k + 1} of {result.plans}",
-                               eliminate_redundant(init, earlier, goal_ids)))
+    candidates = _searched(result, steps, alias, p)
     t_cand = time.perf_counter()
+    solve = _SubSolver(household, g, model, planner, setting, encoding, time_limit_s, t_search)
+    candidates += _more_candidates(solve, chain, objective, actors, instances, goal, fluents)
+    timings["candidates_s"] = time.perf_counter() - t_cand
+    status, steps, message, summary = _choose(p, candidates, result, objective)
+    return _saved(_finish(p, status, steps, message, result, timings, summary), save)
+
+
+class _Problem(NamedTuple):
+    """What one :func:`plan_joint` call plans for, in the joint grounding ``g``."""
+
+    household: Household
+    instances: tuple[TaskInstance, ...]
+    actors: tuple[str, ...]
+    setting: str
+    goal: Goal
+    g: Grounding
+    model: CostModel
+    init: frozenset[int]
+    goal_ids: tuple[int, ...]
+    t0: float
+
+
+def _check_options(actors: Sequence[str], alias: str, objective: str) -> tuple[str, ...]:
+    """The actors in canonical order; ``ValueError`` for no actor, an unknown alias or objective."""
+    actors = tuple(a for a in ("robot", "human") if a in actors)
+    if not actors:
+        raise ValueError("actors must include 'robot' and/or 'human'")
+    if alias not in ALIASES:
+        raise ValueError(f"unknown planner alias '{alias}'; valid: {', '.join(ALIASES)}")
+    if objective not in OBJECTIVES:
+        raise ValueError(f"unknown objective '{objective}'; valid: {', '.join(OBJECTIVES)}")
+    return actors
+
+
+def _searched(result: PlanResult, steps: tuple[GroundAction, ...], alias: str, p: _Problem) -> list[Candidate]:
+    """The joint search's plans as candidates, redundant steps removed (none if it found no plan)."""
+    candidates: list[Candidate] = []
+    if result.solved:
+        candidates.append((f"joint search ({alias})", eliminate_redundant(p.init, steps, p.goal_ids)))
+        for k, (names, _cost) in enumerate(result.earlier):  # anytime: an earlier plan may clean up better
+            earlier = tuple(p.g.action(n) for n in names)
+            candidates.append((f"joint search ({alias}), plan {k + 1} of {result.plans}",
+                               eliminate_redundant(p.init, earlier, p.goal_ids)))
+    return candidates
+
+
+def _more_candidates(solve: _SubSolver, chain: bool, objective: str, actors: tuple[str, ...],
+                     instances: tuple[TaskInstance, ...], goal: Goal, fluents: frozenset[str]) -> list[Candidate]:
+    """The chained one-task plans and, for the makespan, the task splits and weighted joint plans."""
+    out: list[Candidate] = []
     if chain:
         chained_plan = plan_candidates.chained(solve, actors, instances, goal, fluents)
         if chained_plan is not None:
-            candidates.append(chained_plan)
+            out.append(chained_plan)
     if objective == "makespan" and len(actors) == 2:
-        def in_time() -> bool:
-            return time.perf_counter() - t_search < time_limit_s
-        candidates += plan_candidates.splits(solve, instances, goal, fluents, in_time)
-        candidates += plan_candidates.weighted(solve, goal, fluents, in_time)
-    timings["candidates_s"] = time.perf_counter() - t_cand
-    valid = [(label, s) for label, s in candidates if replay(g, init, s, goal_ids).valid]
+        out += plan_candidates.splits(solve, instances, goal, fluents, solve.in_time)
+        out += plan_candidates.weighted(solve, goal, fluents, solve.in_time)
+    return out
+
+
+def _choose(p: _Problem, candidates: Sequence[Candidate], result: PlanResult, objective: str
+            ) -> tuple[PlanStatus, tuple[GroundAction, ...], str, tuple[tuple[str, float, float], ...]]:
+    """Status, steps and message of the best valid candidate for the objective, and each valid one's figures."""
+    g, model = p.g, p.model
+    valid = [(label, s) for label, s in candidates if replay(g, p.init, s, p.goal_ids).valid]
     summary = tuple((label, round(_tenths(s, model) / 10, 1), round(_span(s, model, g), 1)) for label, s in valid)
     if not valid:
         status = result.status if not result.solved else PlanStatus.ERROR
-        message = result.message if not result.solved else "the planner's plan does not validate"
-        plan = _finish(household, instances, actors, setting, goal, g, model, init, status, (), message, result,
-                       timings, t0, summary)
-        return _saved(plan, save)
+        return status, (), result.message if not result.solved else "the planner's plan does not validate", summary
     if objective == "makespan":
         best = min(valid, key=lambda c: (_span(c[1], model, g), _tenths(c[1], model)))
     else:
         best = min(valid, key=lambda c: (_tenths(c[1], model), _span(c[1], model, g)))
     label, steps = best
     message = result.message if label == valid[0][0] and result.solved else f"objective {objective}: {label}"
-    plan = _finish(household, instances, actors, setting, goal, g, model, init, PlanStatus.SOLVED, steps, message,
-                   result, timings, t0, summary)
-    return _saved(plan, save)
+    return PlanStatus.SOLVED, steps, message, summary
+
+
+@dataclass(frozen=True)
+class _SubSolver:
+    """:data:`~dataplan_agent.plan_candidates.Solve` for one :func:`plan_joint` call; times count from ``t_search``."""
+
+    household: Household
+    g: Grounding
+    model: CostModel
+    planner: FastDownward
+    setting: str
+    encoding: str
+    time_limit_s: float
+    t_search: float
+
+    def in_time(self) -> bool:
+        return time.perf_counter() - self.t_search < self.time_limit_s
+
+    def __call__(self, who: tuple[str, ...], facts: frozenset[str], literals: tuple[str, ...],
+                 weights: tuple[float, float] | None) -> tuple[tuple[GroundAction, ...], frozenset[str]] | None:
+        """A lama-first plan for a sub-problem, as joint-grounding actions, and its end fluents."""
+        household, g, setting, time_limit_s = self.household, self.g, self.setting, self.time_limit_s
+        gw = grounding_of(household, who)
+        if any(f not in gw.index for f in literals) or time.perf_counter() - self.t_search > time_limit_s:
+            return None
+        sub_ops = costed_operators(household, who, setting)[0] if weights is None else \
+            _weighted_ops(household, who, setting, weights)
+        sub = GroundTask(gw.facts, gw.state_of(_restrict(facts, who)), tuple(gw.index[f] for f in literals), (), sub_ops)
+        if all(f in sub.init for f in sub.goal_pos):
+            return (), facts
+        result, steps, _ = search(household, gw, sub, self.model, self.planner, alias="lama-first",
+                                  time_limit_s=max(0.1, time_limit_s - (time.perf_counter() - self.t_search)),
+                                  budget_s=None, encoding=self.encoding)
+        if not result.solved:
+            return None
+        steps = tuple(g.action(a.name) for a in eliminate_redundant(sub.init, steps, sub.goal_pos))
+        start = g.state_of(facts)
+        check = replay(g, start, steps, tuple(g.index[f] for f in literals))
+        return (steps, frozenset(g.facts[f] for f in check.final_state)) if check.valid else None
 
 
 def _saved(plan: JointPlan, save: Callable[[JointPlan], None] | None) -> JointPlan:
@@ -313,18 +302,16 @@ def _saved(plan: JointPlan, save: Callable[[JointPlan], None] | None) -> JointPl
     return plan
 
 
-def _finish(household: Household, instances: tuple[TaskInstance, ...], actors: tuple[str, ...], setting: str,
-            goal: Goal, g: Grounding, model: CostModel, init: frozenset[int], status: PlanStatus,
-            steps: tuple[GroundAction, ...], message: str, result: PlanResult | None, timings: dict[str, float],
-            t0: float, candidates: tuple[tuple[str, float, float], ...]) -> JointPlan:
-    goal_ids = tuple(g.index[f] for f in goal.facts)
-    sched = schedule(steps, _seconds(steps, model), g.is_place)
-    check = replay(g, init, steps, goal_ids) if status is PlanStatus.SOLVED else None
+def _finish(p: _Problem, status: PlanStatus, steps: tuple[GroundAction, ...], message: str,
+            result: PlanResult | None, timings: dict[str, float], candidates: tuple[tuple[str, float, float], ...]
+            ) -> JointPlan:
+    sched = schedule(steps, _seconds(steps, p.model), p.g.is_place)
+    check = replay(p.g, p.init, steps, p.goal_ids) if status is PlanStatus.SOLVED else None
     if check is not None and not check.valid:
         status, message = PlanStatus.ERROR, f"the planner's plan does not validate: {check.failure}"
-    timings = {**timings, "total_s": time.perf_counter() - t0}
-    return JointPlan(status, household.name, instances, actors, setting, goal, sched.steps,
-                     len(costed_operators(household, actors, setting)[0]), timings, message, check, result,
+    timings = {**timings, "total_s": time.perf_counter() - p.t0}
+    return JointPlan(status, p.household.name, p.instances, p.actors, p.setting, p.goal, sched.steps,
+                     len(costed_operators(p.household, p.actors, p.setting)[0]), timings, message, check, result,
                      candidates)
 
 

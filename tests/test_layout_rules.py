@@ -11,9 +11,6 @@ import pytest
 ROOT = Path(__file__).resolve().parents[1]
 PACKAGES = ("dataplan_env", "dataplan_agent")
 MAX_MODULE_LINES = 400
-# modules being rewritten on other branches this wave; each is split when its branch lands
-KNOWN_LARGE = {"dataplan_agent.anticipation.offline", "dataplan_agent.anticipation.prompts", "dataplan_agent.bench.h1",
-               "dataplan_agent.planner.fast_downward"}
 
 
 def _modules() -> dict[str, Path]:
@@ -101,6 +98,4 @@ def test_no_import_cycles() -> None:
 @pytest.mark.parametrize("module", sorted(_modules()))
 def test_modules_stay_small(module: str) -> None:
     lines = len(_modules()[module].read_text().splitlines())
-    if module in KNOWN_LARGE:
-        pytest.xfail(f"{module}: {lines} lines, to be split")
     assert lines <= MAX_MODULE_LINES, f"{module} has {lines} lines; split it along a concept"

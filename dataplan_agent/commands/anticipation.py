@@ -146,46 +146,9 @@ def cmd_bench_h1(args: argparse.Namespace) -> int:
     h1 = _load_h1()
     _quiet_library_logging()
     if args.responses or args.ground_truth:
-        if not (args.responses and args.ground_truth):
-            raise ValueError("score recorded responses with both --responses DIR and --ground-truth FILE")
-        run = h1.score_responses(
-            args.responses,
-            args.ground_truth,
-            args.out,
-            household=args.household or DEFAULT_HOUSEHOLD,
-            k=args.k,
-        )
-        for scenario, respondent, text in run.unresolved:
-            print(
-                f"dataplan: warning: ground truth {scenario}/{respondent}: '{text}' is not a task; dropped",
-                file=sys.stderr,
-            )
-        title = f"H1 scores of recorded responses in {args.responses} (ground truth {args.ground_truth})"
-        by_household: tuple[Any, ...] = ()
+        run, title, by_household = _score_recorded(h1, args)
     else:
-        households = (args.household,) if args.household else ()
-        config = h1.H1Config(
-            llm=args.llm,
-            prompting=args.prompting,
-            repetitions=args.repetitions,
-            k=args.k,
-            kind=args.kind,
-            households=households,
-            model=args.model,
-            recordings_dir=Path(args.recordings) if args.recordings else None,
-            base_url=args.base_url,
-            timeout_s=args.timeout,
-        )
-        with warnings.catch_warnings(record=True) as caught:
-            warnings.simplefilter("always")
-            run = h1.run_h1(config, args.out)
-        _report_warnings(caught)
-        models = sorted({t.model for t in run.trials})
-        title = (
-            f"H1 {args.kind} scenarios: llm {args.llm} (model {', '.join(models)}), prompting "
-            f"{args.prompting}, k {args.k}, repetitions {args.repetitions}; ground truth: authored"
-        )
-        by_household = run.by_household
+        run, title, by_household = _sweep_h1(h1, args)
     if args.json:
         emit(
             {
@@ -203,6 +166,53 @@ def cmd_bench_h1(args: argparse.Namespace) -> int:
               "they count as zero overlap", file=sys.stderr)
         return 1
     return 0
+
+
+def _score_recorded(h1: Any, args: argparse.Namespace) -> tuple[Any, str, tuple[Any, ...]]:
+    """``bench h1 --responses DIR --ground-truth FILE``: the run, its title and (no) household rows."""
+    if not (args.responses and args.ground_truth):
+        raise ValueError("score recorded responses with both --responses DIR and --ground-truth FILE")
+    run = h1.score_responses(
+        args.responses,
+        args.ground_truth,
+        args.out,
+        household=args.household or DEFAULT_HOUSEHOLD,
+        k=args.k,
+    )
+    for scenario, respondent, text in run.unresolved:
+        print(
+            f"dataplan: warning: ground truth {scenario}/{respondent}: '{text}' is not a task; dropped",
+            file=sys.stderr,
+        )
+    title = f"H1 scores of recorded responses in {args.responses} (ground truth {args.ground_truth})"
+    return run, title, ()
+
+
+def _sweep_h1(h1: Any, args: argparse.Namespace) -> tuple[Any, str, tuple[Any, ...]]:
+    """``bench h1`` over the project's scenarios: the run, its title and the per-household rows."""
+    households = (args.household,) if args.household else ()
+    config = h1.H1Config(
+        llm=args.llm,
+        prompting=args.prompting,
+        repetitions=args.repetitions,
+        k=args.k,
+        kind=args.kind,
+        households=households,
+        model=args.model,
+        recordings_dir=Path(args.recordings) if args.recordings else None,
+        base_url=args.base_url,
+        timeout_s=args.timeout,
+    )
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always")
+        run = h1.run_h1(config, args.out)
+    _report_warnings(caught)
+    models = sorted({t.model for t in run.trials})
+    title = (
+        f"H1 {args.kind} scenarios: llm {args.llm} (model {', '.join(models)}), prompting "
+        f"{args.prompting}, k {args.k}, repetitions {args.repetitions}; ground truth: authored"
+    )
+    return run, title, run.by_household
 
 
 def _dc(obj: Any) -> dict[str, Any]:

@@ -33,21 +33,14 @@ import hashlib
 import math
 import os
 import shutil
-import signal
-import subprocess
 import sys
 import tempfile
 import threading
 import time
 from collections import OrderedDict
-from dataclasses import dataclass, replace
+from dataclasses import replace
 from pathlib import Path
 from typing import Literal, NamedTuple
-
-try:
-    import resource
-except ImportError:  # Windows: no rlimits, the wall-clock deadline still applies
-    resource = None  # type: ignore[assignment]
 
 from dataplan_agent.planner.aliases import ALIASES, LAMA_FIRST_OPTIONS, LAMA_OPTIONS
 from dataplan_agent.planner.anytime import first_solution_s, run_anytime
@@ -59,6 +52,7 @@ from dataplan_agent.planner.install import (
     locate_fast_downward,
 )
 from dataplan_agent.planner.outcomes import DEADLINE_SIGNAL, SUCCESS, classify, collect_plans
+from dataplan_agent.planner.process import ProcessRun, limit_resources, run_process
 from dataplan_agent.planner.result import PlanResult, PlanStatus
 from dataplan_agent.planner.sas import unreachable_goals, write_sas
 from dataplan_env.symbolic.task import GroundTask
@@ -80,7 +74,6 @@ __all__ = [
 Alias = Literal["lama-first", "lama"]
 
 
-_GRACE_S = 1.0  # after SIGXCPU at the deadline, wait this long before SIGKILL (seconds)
 _PDDL_BACKSTOP_S = 5.0  # wall-clock slack over the driver's own CPU limit (seconds)
 _SAS_HINT = "check the SAS text (for a GroundTask, the grounding that write_sas encoded)"
 _PDDL_HINT = "check the domain and problem PDDL (pass save_dir to keep translate.log and search.log)"
@@ -93,17 +86,6 @@ class CacheInfo(NamedTuple):
     misses: int
     size: int
     maxsize: int
-
-
-@dataclass(frozen=True, slots=True)
-class _Run:
-    """One finished subprocess: exit code (``None`` if we had to SIGKILL it), output, wall seconds."""
-
-    returncode: int | None
-    stdout: str
-    stderr: str
-    seconds: float
-    hit_deadline: bool
 
 
 def _cache_key(*parts: str) -> str:
@@ -243,12 +225,12 @@ class FastDownward:
             cpu_s = math.ceil(time_limit_s) + 1
             if budget_s is not None and budget_s < time_limit_s:
                 done = run_anytime(cmd, work, sas_text, time_limit_s, budget_s,
-                                   lambda pid: self._limit_resources(pid, cpu_s), budget_clock)
-                run = _Run(done.returncode, done.stdout, done.stderr, done.seconds, done.hit_deadline)
+                                   lambda pid: limit_resources(pid, cpu_s, self.memory_limit_mb), budget_clock)
+                run = ProcessRun(done.returncode, done.stdout, done.stderr, done.seconds, done.hit_deadline)
                 budget_stop = done.stopped_at_budget
             else:
-                run = self._run(cmd, work, sas_text, time_limit_s, deadline_signal=DEADLINE_SIGNAL,
-                                cpu_limit_s=cpu_s)
+                run = run_process(cmd, work, sas_text, time_limit_s, deadline_signal=DEADLINE_SIGNAL,
+                                  cpu_limit_s=cpu_s, memory_limit_mb=self.memory_limit_mb)
             plans = collect_plans(work)
         except OSError as err:
             return PlanResult(PlanStatus.ERROR, (), None, 0.0, 0.0, time.perf_counter() - t0,
@@ -329,7 +311,7 @@ class FastDownward:
         translate_cmd = [*driver, "--translate-time-limit", f"{tr_limit}s",
                          *(["--translate-memory-limit", *mem] if mem else []),
                          "--sas-file", "output.sas", "--translate", "domain.pddl", "problem.pddl"]
-        tr = self._run(translate_cmd, work, None, tr_limit + _PDDL_BACKSTOP_S, deadline_signal=None, cpu_limit_s=None)
+        tr = run_process(translate_cmd, work, None, tr_limit + _PDDL_BACKSTOP_S, deadline_signal=None, cpu_limit_s=None)
         if keep_logs:
             (work / "translate.log").write_text(tr.stdout + tr.stderr)
         sas_path = work / "output.sas"
@@ -344,7 +326,7 @@ class FastDownward:
         search_cmd = [*driver, "--search-time-limit", limit,
                       *(["--search-memory-limit", *mem] if mem else []),
                       "--plan-file", "sas_plan", "--alias", alias, "--search", "output.sas"]
-        se = self._run(search_cmd, work, None, backstop, deadline_signal=None, cpu_limit_s=None)
+        se = run_process(search_cmd, work, None, backstop, deadline_signal=None, cpu_limit_s=None)
         if keep_logs:
             (work / "search.log").write_text(se.stdout + se.stderr)
         plans = collect_plans(work)
@@ -353,87 +335,6 @@ class FastDownward:
         steps, cost = plans[-1] if plans else ((), None)
         return PlanResult(status, steps, cost, tr.seconds, se.seconds, 0.0, n_ops, alias, message, se.returncode,
                           first_solution_s(se.stdout), plans[0][1] if plans else None, len(plans))
-
-    # --- process handling ---------------------------------------------------------------------------
-    def _run(
-        self,
-        cmd: list[str],
-        cwd: Path,
-        stdin_text: str | None,
-        deadline_s: float,
-        *,
-        deadline_signal: int | None,
-        cpu_limit_s: int | None,
-    ) -> _Run:
-        """Run ``cmd`` in its own process group; at ``deadline_s`` (wall seconds) send ``deadline_signal``
-        (or SIGKILL the group if ``None``), then SIGKILL the group after a grace period.
-
-        With ``cpu_limit_s`` the child also gets CPU-time (that many seconds) and memory rlimits.
-        """
-        t0 = time.perf_counter()
-        proc = subprocess.Popen(
-            cmd, cwd=cwd, text=True, errors="replace", start_new_session=True,
-            stdin=subprocess.PIPE if stdin_text is not None else subprocess.DEVNULL,
-            stdout=subprocess.PIPE, stderr=subprocess.PIPE,
-        )
-        if cpu_limit_s is not None:
-            self._limit_resources(proc.pid, cpu_limit_s)
-        hit_deadline = False
-        try:
-            try:
-                out, err = proc.communicate(stdin_text, timeout=deadline_s)
-            except subprocess.TimeoutExpired:
-                hit_deadline = True
-                if deadline_signal is not None:
-                    _signal_group(proc, deadline_signal)
-                    try:
-                        out, err = proc.communicate(timeout=_GRACE_S)
-                    except subprocess.TimeoutExpired:
-                        _kill_group(proc)
-                        out, err = proc.communicate()
-                else:
-                    _kill_group(proc)
-                    out, err = proc.communicate()
-        except BaseException:  # e.g. KeyboardInterrupt: never leave a planner running
-            _kill_group(proc)
-            proc.wait()
-            raise
-        seconds = time.perf_counter() - t0
-        rc: int | None = proc.returncode
-        if hit_deadline and rc is not None and rc < 0 and rc != -DEADLINE_SIGNAL:
-            rc = None  # we killed it
-        return _Run(rc, out or "", err or "", seconds, hit_deadline)
-
-    def _limit_resources(self, pid: int, cpu_limit_s: int) -> None:
-        """Best-effort rlimits on a just-started child (Linux ``prlimit``; skipped elsewhere)."""
-        prlimit = getattr(resource, "prlimit", None)
-        if prlimit is None:
-            return
-        try:
-            prlimit(pid, resource.RLIMIT_CPU, (cpu_limit_s, cpu_limit_s + 1))
-            if self.memory_limit_mb is not None:
-                nbytes = self.memory_limit_mb * 1024 * 1024
-                prlimit(pid, resource.RLIMIT_AS, (nbytes, nbytes))
-        except (OSError, ValueError):
-            pass  # the child already exited, or limits are not permitted: the wall-clock deadline remains
-
-
-def _signal_group(proc: subprocess.Popen[str], sig: int) -> None:
-    """Send ``sig`` to the child's process group (POSIX; elsewhere to the child only)."""
-    try:
-        if hasattr(os, "killpg"):
-            os.killpg(proc.pid, sig)
-        else:
-            proc.send_signal(sig)
-    except (ProcessLookupError, PermissionError):
-        pass
-
-
-def _kill_group(proc: subprocess.Popen[str]) -> None:
-    if hasattr(os, "killpg"):
-        _signal_group(proc, signal.SIGKILL)
-    else:
-        proc.kill()
 
 
 def _count_operators(sas_text: str) -> int:
