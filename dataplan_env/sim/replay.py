@@ -41,7 +41,7 @@ def replay(executor: Executor, compiled: Any, timeline: Any, facts: tuple[str, .
             if abs(end.end - e.end) > 1e-6 or end.outcome != Outcome(e.outcome):
                 mismatches.append(f"{e.action}: ended {end.end:.3f} s '{end.outcome}', timeline {e.end:.3f} s "
                                   f"'{e.outcome}'")
-        while i < len(pending) and pending[i].start <= t + 1e-9:
+        while i < len(pending) and pending[i].start <= t:  # exact, as the episode starts them
             e = pending[i]
             action = by_name[e.action]
             duration = compiled.duration[compiled.actions.index(action)]
