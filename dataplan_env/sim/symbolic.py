@@ -23,7 +23,6 @@ class SymbolicExecutor:
         self._avoid = avoidance
         self._household = household
         self._paths: Any = None
-        self._at: dict[str, str] = {}
 
     def reset(self, seed: int | None, facts: tuple[str, ...], starts: dict[str, str]) -> None:
         self._running = {a: None for a in _ORDER}
@@ -38,7 +37,6 @@ class SymbolicExecutor:
                 p = f.strip("()").split()
                 if p[0] == "at" and p[1] in at:
                     at[p[1]] = p[2]
-            self._at = at
             self._avoid.reset({a: approach_points(h, h.actors[a].radius)[at[a]] for a in _ORDER})
 
     def start(self, start: ActionStart) -> None:
@@ -50,12 +48,16 @@ class SymbolicExecutor:
             path = None
             if a.schema == "move":
                 path = BasePath(self._paths[start.actor][(a.args[1], a.args[2])], 0.0, 0.0)
-                self._at[start.actor] = a.args[2]
             self._avoid.start(start.actor, start.start, path, start.nominal_end - start.start)
 
     def next_end(self) -> float:
-        ends = [self.end_of(a) for a in _ORDER]
-        return min(ends)
+        if self._avoid is not None:
+            return min(self.end_of(a) for a in _ORDER)
+        nxt = math.inf  # the hot path of the default env: no method calls, no list
+        for r in self._running.values():
+            if r is not None and r.nominal_end < nxt:
+                nxt = r.nominal_end
+        return nxt
 
     def end_of(self, actor: str) -> float:
         r = self._running[actor]
@@ -69,7 +71,7 @@ class SymbolicExecutor:
         ended = []
         for actor in _ORDER:
             r = self._running[actor]
-            if r is not None and self.end_of(actor) <= t + (1e-9 if self._avoid is not None else 0.0):
+            if r is not None and self.end_of(actor) <= t:  # exact, as in the MuJoCo executor
                 yielded = self._avoid.finish(actor) if self._avoid is not None else 0.0
                 ended.append(ActionEnd(actor, r.nominal_end + yielded, r.intended, yielded))
                 self._running[actor] = None
