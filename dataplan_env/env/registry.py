@@ -105,11 +105,8 @@ def _apply_scenario(base: Household, kwargs: dict[str, Any]) -> Household:
         setup = scenario_setup(base, scenario)
         kwargs["tasks"] = setup.tasks
         extra = kwargs.get("interrupts", ())
-        if isinstance(extra, str | bytes) or not isinstance(extra, list | tuple):
-            from dataplan_env.env.config import OptionError
-
-            raise OptionError(f"interrupts must be a list of (time_s, utterance, [task ids]), got {extra!r}")
-        kwargs["interrupts"] = tuple(setup.interrupts) + tuple(extra)
+        # a value that is not a list is left for EnvConfig to reject with its own message
+        kwargs["interrupts"] = tuple(setup.interrupts) + tuple(extra) if isinstance(extra, list | tuple) else extra
         if setup.situation:
             household = situated_household(base, dict(setup.situation))
     if "tasks" not in kwargs:
