@@ -23,10 +23,10 @@ from dataplan_env.tasks import instance_by_id
 
 HOUSEHOLDS = ("household-1", "household-2")
 TYPES = {"actor", "room", "place", "appliance", "item", "container", "food", "fruit", "vegetable", "drink",
-         "clothes", "electronics", "medicine", "tool", "decoration", "stationery", "plant"}  # and object
-N_PREDICATES = 101
-N_SCHEMAS = 47
-N_ACTIONS = 89  # the paper's way: one action per (schema, actor able to do it)
+         "clothes", "electronics", "medicine", "tool", "decoration", "stationery", "plant", "count"}  # and object
+N_PREDICATES = 104
+N_SCHEMAS = 49
+N_ACTIONS = 93  # the paper's way: one action per (schema, actor able to do it)
 # capability predicate -> (who has it, the schemas it gates)
 CAPABILITY_SCHEMAS = {
     "can-slice": (("human",), ("slice",)),

@@ -186,8 +186,8 @@ def _places(r: Reader, tables: list[Mapping[str, Any]], room_names: list[str]) -
             facing=r.choice(r.text(t, "facing", where), FACINGS, where, "facing"),
             openable=bool(spec.get("openable", False)), appliance=bool(spec.get("appliance", False)),
             flags=tuple(spec.get("flags", ())),
-            accepts=r.choices(t, "accepts", (*ITEM_TYPES, "container"), where, "item type",
-                              default=spec.get("accepts", ())),
+            accepts=r.choices(t, "accepts", (*ITEM_TYPES, "container", *kinds["containers"]), where,
+                              "item type or container kind", default=spec.get("accepts", ())),
         ))
     return places
 
@@ -236,13 +236,13 @@ def _check_item_places(r: Reader, places: list[Place], items: list[Item]) -> Non
         where = f"{'containers' if it.type == 'container' else 'objects'} '{it.name}'"
         if it.on is not None:
             r.choice(it.on, place_by_name, where, "place")
-            if it.type not in place_by_name[it.on].accepts:
+            if not place_by_name[it.on].takes(it):
                 raise r.fail(where, f"'{it.on}' does not accept {it.type} items (it accepts: "
                                     f"{', '.join(place_by_name[it.on].accepts) or 'nothing'})")
         if it.inside is not None:
             r.choice(it.inside, containers, where, "container")
             holder = item_by_name[it.inside]
-            if it.type not in holder.holds:
+            if not it.fits_in(holder):
                 raise r.fail(where, f"container '{holder.name}' cannot hold {it.type} items "
                                     f"(it holds: {', '.join(holder.holds)})")
             if holder.inside is not None:

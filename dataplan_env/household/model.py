@@ -24,7 +24,7 @@ ITEM_TYPES = (
 )
 OBJECT_PROPS = (
     "boilable", "fryable", "toastable", "bakeable", "sliceable", "peelable", "rinsable", "pourable", "brewable",
-    "steepable", "candle", "fragile", "heavy", "fixed", "vacuum-cleaner", "mop-tool", "broom", "cloth", "duster",
+    "steepable", "candle", "fragile", "heavy", "large", "fixed", "vacuum-cleaner", "mop-tool", "broom", "cloth", "duster",
     "extinguisher", "lighter", "cling-film",
 )
 ROOM_NAMES = ("kitchen", "livingroom", "bathroom", "storeroom")
@@ -63,7 +63,11 @@ class Place:
     openable: bool
     appliance: bool
     flags: tuple[str, ...]
-    accepts: tuple[str, ...]
+    accepts: tuple[str, ...]  # item types, "container", or container kinds (laundry_basket)
+
+    def takes(self, item: Item) -> bool:
+        """Whether ``item`` can be put on this place (its type, or a container's kind, is accepted)."""
+        return item.type in self.accepts or (item.kind is not None and item.kind in self.accepts)
 
 
 @dataclass(frozen=True)
@@ -90,6 +94,16 @@ class Item:
     @property
     def pickable(self) -> bool:
         return "fixed" not in self.props
+
+    @property
+    def two_handed(self) -> bool:
+        """Heavy or large things (the pot, the tray, the vacuum cleaner) take both hands."""
+        return "heavy" in self.props or "large" in self.props
+
+    def fits_in(self, container: Item) -> bool:
+        """Whether this item can go into ``container`` (its type, or its container kind, is held)."""
+        return self.name != container.name and (
+            self.type in container.holds or (self.kind is not None and self.kind in container.holds))
 
 
 @dataclass(frozen=True)

@@ -6,12 +6,14 @@ household file, the planner's problem text, the env's state and the infos resear
 
 from __future__ import annotations
 
-from dataplan_env.household import Household
+from dataplan_env.household import Household, Item
 
 # Who can do the actions only one actor can: the knife (slice, peel), the iron and an open flame (light
 # candles) are the human's; the robot's own suction unit (auto-vacuum) is the robot's.
 CAPABILITIES = {"can-slice": ("human",), "can-iron": ("human",), "can-peel": ("human",), "can-light": ("human",),
                 "can-auto-vacuum": ("robot",)}
+HANDS = ("h0", "h1", "h2")
+"""The count objects of ``(hands-free ?a ?n)``: no, one or both of an actor's two hands free."""
 _PROP_PREDICATES = ("boilable", "fryable", "toastable", "bakeable", "sliceable", "peelable", "rinsable", "pourable",
                     "brewable", "steepable", "candle", "vacuum-cleaner", "mop-tool", "broom", "cloth", "duster",
                     "extinguisher", "lighter", "cling-film")
@@ -31,12 +33,20 @@ def objects(household: Household, actors: tuple[str, ...] = ("robot", "human")) 
     out.update({r.name: "room" for r in household.rooms})
     out.update({p.name: ("appliance" if p.appliance else "place") for p in household.places})
     out.update({i.name: i.type for i in household.items})
+    out.update({n: "count" for n in HANDS})
     return out
+
+
+def grip_facts(item: Item) -> tuple[str, ...]:
+    """``(grip i n m)``: holding ``item`` turns ``n`` free hands into ``m`` (both for a two-handed one)."""
+    if item.two_handed:
+        return (fact("grip", item.name, "h2", "h0"),)
+    return fact("grip", item.name, "h2", "h1"), fact("grip", item.name, "h1", "h0")
 
 
 def static_facts(household: Household, actors: tuple[str, ...] = ("robot", "human")) -> frozenset[str]:
     """Facts no action changes: the house layout, object properties and actor capabilities."""
-    out: set[str] = set()
+    out: set[str] = {fact("some", "h1"), fact("some", "h2")}
     for p in household.places:
         out.add(fact("place-in", p.name, p.room))
         if p.openable:
@@ -47,9 +57,9 @@ def static_facts(household: Household, actors: tuple[str, ...] = ("robot", "huma
             out.add(fact("pickable", i.name))
         out.update(fact(prop, i.name) for prop in i.props if prop in _PROP_PREDICATES)
         out.update(fact(flag, i.name) for flag in i.flags)
-        out.update(fact("can-place", i.name, p.name) for p in household.places if i.type in p.accepts)
-        out.update(fact("fits", i.name, c.name) for c in household.containers()
-                   if i.type in c.holds and c.name != i.name)
+        out.update(fact("can-place", i.name, p.name) for p in household.places if p.takes(i))
+        out.update(fact("fits", i.name, c.name) for c in household.containers() if i.fits_in(c))
+        out.update(grip_facts(i))
     out.update(fact("leftover", i) for i in household.initial.leftover)
     for capability, able in CAPABILITIES.items():
         out.update(fact(capability, a) for a in able if a in actors)
@@ -64,7 +74,7 @@ def initial_fluents(household: Household, actors: tuple[str, ...] = ("robot", "h
     out: set[str] = set()
     for a in actors:
         out.add(fact("at", a, starts.get(a, household.actors[a].start)))
-        out.add(fact("hand-free", a))
+        out.add(fact("hands-free", a, "h2"))
     for p in household.places:
         if not p.openable:
             out.add(fact("accessible", p.name))

@@ -6,6 +6,11 @@ or changes, and they touch no common lockable object.  :func:`interferes` is tha
 :func:`dataplan_agent.schedule.partial_order` orders interfering plan steps by it, the env's
 ``conflict`` check uses it as is, and the env's action masks use :class:`InterferenceIndex`, the same
 rule precomputed per fact and object (``tests/test_interference.py`` checks they agree).
+
+Contents move with their container: an item ``(in i c)`` has no place of its own, so an action that
+picks up, fills or carries ``c`` and one that takes ``i`` out (which needs ``(on c p)``) read or write a
+common fact and never overlap.  The hand counts (``h0 h1 h2``) are arguments but not objects anyone
+locks: each actor has its own ``(hands-free a n)`` facts.
 """
 
 from __future__ import annotations
@@ -15,12 +20,14 @@ from typing import NamedTuple
 
 import numpy as np
 
+from dataplan_env.symbolic.facts import HANDS
 from dataplan_env.symbolic.ground import GroundAction
 
 
 def lockable_objects(action: GroundAction, is_place: Callable[[str], bool]) -> frozenset[str]:
-    """Its arguments except the actor, places and rooms: items, containers, tools (locked while it runs)."""
-    return frozenset(a for a in action.args[1:] if not is_place(a))
+    """Its arguments except the actor, places, rooms and hand counts: items, containers, tools (locked while
+    it runs)."""
+    return frozenset(a for a in action.args[1:] if not is_place(a) and a not in HANDS)
 
 
 def reads(action: GroundAction) -> frozenset[int]:

@@ -2,17 +2,39 @@
 ;
 ; Every action is parameterised by the acting actor (?a - actor).  Where only one actor can do an
 ; action, a static capability predicate says so (can-slice, can-iron, can-peel, can-light: the human
-; only; can-auto-vacuum: the robot only).  Census: 18 types (17 + object), 101 predicates, 47 action
-; schemas; counted per actor as the paper counts (one action per actor that can do it) that is 89
-; actions: 42 both actors (84), 4 human-only, 1 robot-only.  Costs are
+; only; can-auto-vacuum: the robot only).  Census: 19 types (18 + object), 104 predicates, 49 action
+; schemas; counted per actor as the paper counts (one action per actor that can do it) that is 93
+; actions: 44 both actors (88), 4 human-only, 1 robot-only.  Costs are
 ; durations in tenths of a second, given per actor by static functions that the problem writer fills
 ; in from the household geometry and cost factors; the planner minimises their sum.
 ; "No collaboration" is this same domain with a single actor object.
+;
+; Sharing work (issue 10): hands, carried containers and the wash cycle, in plain STRIPS (no
+; conditional effects, no forall: the project grounds the domain itself and writes SAS for Fast Downward).
+; - Hands are a count per actor: exactly one (hands-free ?a ?n) holds, over the count objects h0 h1 h2
+;   (no hand objects: two symmetric hands would multiply the search space).  The static (grip ?i ?n ?m)
+;   says "holding item ?i turns ?n free hands into ?m": (grip i h2 h1) and (grip i h1 h0) for a
+;   one-handed item, only (grip i h2 h0) for a two-handed one (heavy or large: the pot, the tray, the
+;   laundry basket, the vacuum cleaner, the extinguisher).  Every action that takes an item into the
+;   hands (pick, take-out, unload-washer) moves the count from ?n to ?m; every action that lets one go
+;   (place, put-in, throw-away, arrange-flowers, load-washer) moves it back.  An action that needs a free
+;   hand without taking one (take-out-trash, auto-vacuum) binds (hands-free ?a ?n) with the static
+;   (some ?n) (n >= 1).  So an actor carries two small things, or one big thing, and the count is one
+;   multi-valued variable per actor (the translator proves the group).
+; - Containers are items: an item (in ?i ?c) has no (on ...) fact, so it travels with ?c when ?c is
+;   picked up (a plate on the tray, the egg on the plate: nesting is allowed by the static fits).  The
+;   carriers are the tray (plates, bowls, glasses, mugs and food; two-handed), the basket (food, fruit,
+;   vegetables, drinks; one-handed), the laundry basket (clothes; two-handed) and the pot.
+; - The wash cycle: clothes go into the washer one by one (load-washer, which deletes (cycle-done ?p)),
+;   one run-washer washes the whole load ((cycle-done ?p)), and a cheap per-item unload-washer takes an
+;   item out clean and wet.  Clothes reach the washer only through load-washer (the washer accepts
+;   nothing for place), so (cycle-done ?p) at unload time means the cycle ran after this item was
+;   loaded: loading a new item invalidates a finished cycle.
 (define (domain dataplan-household)
   (:requirements :strips :typing :negative-preconditions :equality :action-costs)
 
   (:types
-    actor room place item - object
+    actor room place item count - object
     appliance - place
     container food fruit vegetable drink clothes electronics medicine tool decoration stationery plant - item)
 
@@ -22,11 +44,12 @@
     (on ?i - item ?p - place)
     (in ?i - item ?c - container)
     (holding ?a - actor ?i - item)
-    (hand-free ?a - actor)
+    (hands-free ?a - actor ?n - count)
     ; --- places and appliances (fluents)
     (opened ?p - place)
     (accessible ?p - place)
     (switched-on ?p - place)
+    (cycle-done ?p - place)
     (on-fire ?p - place)
     (extinguished ?p - place)
     (curtains-open ?p - place)
@@ -87,6 +110,9 @@
     (worksurface ?p - place)
     (socket ?p - place)
     (window ?p - place)
+    ; --- statics: hands
+    (grip ?i - item ?n ?m - count)
+    (some ?n - count)
     ; --- statics: objects
     (pickable ?i - item)
     (boilable ?i - item)
@@ -158,7 +184,9 @@
     (scrape-time ?a - actor ?i - item) - number
     (take-out-trash-time ?a - actor ?p - place) - number
     (wash-dish-time ?a - actor ?c - container) - number
-    (wash-clothes-time ?a - actor ?i - clothes) - number
+    (load-washer-time ?a - actor ?i - clothes) - number
+    (run-washer-time ?a - actor ?p - appliance) - number
+    (unload-washer-time ?a - actor ?i - clothes) - number
     (hang-dry-time ?a - actor ?i - clothes) - number
     (iron-time ?a - actor ?i - clothes) - number
     (fold-time ?a - actor ?i - clothes) - number
@@ -218,31 +246,33 @@
 
   ; ------------------------------------------------------------------ fetching and placing
   ; A device on charge is tethered to its charger: unplug it before picking it up.  Lit candles stay put.
+  ; ?n free hands before, ?m after: (grip ?i ?n ?m) (a two-handed item needs both).
   (:action pick
-    :parameters (?a - actor ?i - item ?p - place)
-    :precondition (and (at ?a ?p) (on ?i ?p) (hand-free ?a) (accessible ?p) (pickable ?i) (can-place ?i ?p)
-                       (not (plugged ?i)) (not (lit ?i)))
-    :effect (and (not (on ?i ?p)) (not (hand-free ?a)) (holding ?a ?i)
+    :parameters (?a - actor ?i - item ?p - place ?n ?m - count)
+    :precondition (and (at ?a ?p) (on ?i ?p) (hands-free ?a ?n) (grip ?i ?n ?m) (accessible ?p) (pickable ?i)
+                       (can-place ?i ?p) (not (plugged ?i)) (not (lit ?i)))
+    :effect (and (not (on ?i ?p)) (not (hands-free ?a ?n)) (hands-free ?a ?m) (holding ?a ?i)
                  (increase (total-cost) (pick-time ?a ?i))))
 
   (:action place
-    :parameters (?a - actor ?i - item ?p - place)
-    :precondition (and (at ?a ?p) (holding ?a ?i) (accessible ?p) (can-place ?i ?p))
-    :effect (and (on ?i ?p) (hand-free ?a) (not (holding ?a ?i))
+    :parameters (?a - actor ?i - item ?p - place ?n ?m - count)
+    :precondition (and (at ?a ?p) (holding ?a ?i) (hands-free ?a ?m) (grip ?i ?n ?m) (accessible ?p)
+                       (can-place ?i ?p))
+    :effect (and (on ?i ?p) (not (hands-free ?a ?m)) (hands-free ?a ?n) (not (holding ?a ?i))
                  (increase (total-cost) (place-time ?a ?i))))
 
   (:action put-in
-    :parameters (?a - actor ?i - item ?c - container ?p - place)
-    :precondition (and (at ?a ?p) (holding ?a ?i) (on ?c ?p) (accessible ?p) (fits ?i ?c) (can-place ?c ?p)
-                       (can-place ?i ?p) (not (dirty ?c)))
-    :effect (and (in ?i ?c) (hand-free ?a) (not (holding ?a ?i))
+    :parameters (?a - actor ?i - item ?c - container ?p - place ?n ?m - count)
+    :precondition (and (at ?a ?p) (holding ?a ?i) (hands-free ?a ?m) (grip ?i ?n ?m) (on ?c ?p) (accessible ?p)
+                       (fits ?i ?c) (can-place ?c ?p) (can-place ?i ?p) (not (dirty ?c)))
+    :effect (and (in ?i ?c) (not (hands-free ?a ?m)) (hands-free ?a ?n) (not (holding ?a ?i))
                  (increase (total-cost) (put-in-time ?a ?i))))
 
   (:action take-out
-    :parameters (?a - actor ?i - item ?c - container ?p - place)
-    :precondition (and (at ?a ?p) (in ?i ?c) (on ?c ?p) (hand-free ?a) (accessible ?p) (fits ?i ?c)
-                       (can-place ?c ?p) (can-place ?i ?p))
-    :effect (and (not (in ?i ?c)) (not (hand-free ?a)) (holding ?a ?i)
+    :parameters (?a - actor ?i - item ?c - container ?p - place ?n ?m - count)
+    :precondition (and (at ?a ?p) (in ?i ?c) (on ?c ?p) (hands-free ?a ?n) (grip ?i ?n ?m) (accessible ?p)
+                       (fits ?i ?c) (can-place ?c ?p) (can-place ?i ?p))
+    :effect (and (not (in ?i ?c)) (not (hands-free ?a ?n)) (hands-free ?a ?m) (holding ?a ?i)
                  (increase (total-cost) (take-out-time ?a ?i))))
 
   ; ------------------------------------------------------------------ cooking
@@ -361,9 +391,9 @@
                  (increase (total-cost) (wrap-time ?a ?i))))
 
   (:action throw-away
-    :parameters (?a - actor ?i - item ?p - place)
-    :precondition (and (at ?a ?p) (dustbin ?p) (holding ?a ?i) (leftover ?i))
-    :effect (and (disposed ?i) (hand-free ?a) (not (holding ?a ?i)) (bin-full ?p) (not (trash-out ?p))
+    :parameters (?a - actor ?i - item ?p - place ?n ?m - count)
+    :precondition (and (at ?a ?p) (dustbin ?p) (holding ?a ?i) (hands-free ?a ?m) (grip ?i ?n ?m) (leftover ?i))
+    :effect (and (disposed ?i) (not (hands-free ?a ?m)) (hands-free ?a ?n) (not (holding ?a ?i)) (bin-full ?p) (not (trash-out ?p))
                  (increase (total-cost) (throw-away-time ?a ?i))))
 
   (:action scrape
@@ -374,8 +404,8 @@
 
   ; Tie up the full bin bag and take it out to the bins outside.
   (:action take-out-trash
-    :parameters (?a - actor ?p - place)
-    :precondition (and (at ?a ?p) (dustbin ?p) (bin-full ?p) (hand-free ?a))
+    :parameters (?a - actor ?p - place ?n - count)
+    :precondition (and (at ?a ?p) (dustbin ?p) (bin-full ?p) (hands-free ?a ?n) (some ?n))
     :effect (and (not (bin-full ?p)) (trash-out ?p)
                  (increase (total-cost) (take-out-trash-time ?a ?p))))
 
@@ -386,11 +416,26 @@
     :effect (and (not (dirty ?c)) (clean ?c)
                  (increase (total-cost) (wash-dish-time ?a ?c))))
 
-  (:action wash-clothes
-    :parameters (?a - actor ?i - clothes ?p - appliance)
-    :precondition (and (at ?a ?p) (washer ?p) (on ?i ?p) (dirty ?i))
-    :effect (and (not (dirty ?i)) (clean ?i) (wet ?i) (not (dry ?i)) (not (folded ?i))
-                 (increase (total-cost) (wash-clothes-time ?a ?i))))
+  ; The wash cycle: load the clothes one by one, run one cycle, unload each clean and wet.  Loading
+  ; cancels a finished cycle, so (cycle-done ?p) at unload means this item went through the cycle.
+  (:action load-washer
+    :parameters (?a - actor ?i - clothes ?p - appliance ?n ?m - count)
+    :precondition (and (at ?a ?p) (washer ?p) (holding ?a ?i) (hands-free ?a ?m) (grip ?i ?n ?m))
+    :effect (and (on ?i ?p) (not (holding ?a ?i)) (not (hands-free ?a ?m)) (hands-free ?a ?n) (not (cycle-done ?p))
+                 (increase (total-cost) (load-washer-time ?a ?i))))
+
+  (:action run-washer
+    :parameters (?a - actor ?p - appliance)
+    :precondition (and (at ?a ?p) (washer ?p) (not (cycle-done ?p)))
+    :effect (and (cycle-done ?p)
+                 (increase (total-cost) (run-washer-time ?a ?p))))
+
+  (:action unload-washer
+    :parameters (?a - actor ?i - clothes ?p - appliance ?n ?m - count)
+    :precondition (and (at ?a ?p) (washer ?p) (on ?i ?p) (cycle-done ?p) (hands-free ?a ?n) (grip ?i ?n ?m))
+    :effect (and (not (on ?i ?p)) (holding ?a ?i) (not (hands-free ?a ?n)) (hands-free ?a ?m)
+                 (not (dirty ?i)) (clean ?i) (wet ?i) (not (dry ?i)) (not (folded ?i))
+                 (increase (total-cost) (unload-washer-time ?a ?i))))
 
   (:action hang-dry
     :parameters (?a - actor ?i - clothes ?p - place)
@@ -431,9 +476,10 @@
 
   ; ------------------------------------------------------------------ decorating
   (:action arrange-flowers
-    :parameters (?a - actor ?i - plant ?c - container ?p - place)
-    :precondition (and (at ?a ?p) (holding ?a ?i) (on ?c ?p) (vase ?c) (filled ?c) (accessible ?p) (can-place ?c ?p))
-    :effect (and (in ?i ?c) (hand-free ?a) (not (holding ?a ?i))
+    :parameters (?a - actor ?i - plant ?c - container ?p - place ?n ?m - count)
+    :precondition (and (at ?a ?p) (holding ?a ?i) (hands-free ?a ?m) (grip ?i ?n ?m) (on ?c ?p) (vase ?c) (filled ?c)
+                       (accessible ?p) (can-place ?c ?p))
+    :effect (and (in ?i ?c) (not (hands-free ?a ?m)) (hands-free ?a ?n) (not (holding ?a ?i))
                  (increase (total-cost) (arrange-flowers-time ?a ?i))))
 
   ; An open flame: the human's job.
@@ -453,8 +499,8 @@
 
   ; The robot's own suction unit: no vacuum cleaner to fetch, but slower than one.
   (:action auto-vacuum
-    :parameters (?a - actor ?r - room ?p - place)
-    :precondition (and (at ?a ?p) (place-in ?p ?r) (hand-free ?a) (can-auto-vacuum ?a))
+    :parameters (?a - actor ?r - room ?p - place ?n - count)
+    :precondition (and (at ?a ?p) (place-in ?p ?r) (hands-free ?a ?n) (some ?n) (can-auto-vacuum ?a))
     :effect (and (vacuumed ?r)
                  (increase (total-cost) (auto-vacuum-time ?a ?r))))
 
