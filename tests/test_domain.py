@@ -47,7 +47,7 @@ COVER = [
     "clean_room/kitchen/sweep", "clean_room/kitchen/wipe", "clean_room/kitchen/air", "throw_leftovers",
     "store_remaining_food", "decorate", "dust_electronics", "extinguish_fire",
 ]
-ALTERNATIVES = {"vacuum", "auto-vacuum", "unplug", "scrape"}  # exercised by test_alternatives_are_planned
+ALTERNATIVES = {"vacuum", "auto-vacuum", "unplug", "throw-away"}  # exercised by test_alternatives_are_planned
 
 
 def _schemas(plan) -> set[str]:
@@ -99,7 +99,7 @@ def test_each_schema_grounds_for_exactly_the_actors_able_to_do_it(household_name
 
 @pytest.mark.parametrize("household_name", HOUSEHOLDS)
 def test_grounding_stays_small(household_name: str) -> None:
-    assert len(grounding_for(household_name).actions) < 8000
+    assert len(grounding_for(household_name).actions) < 15000  # 7,000 before two hands and carriers
 
 
 # -------------------------------------------------------------------------------------------- usage
@@ -134,6 +134,11 @@ def test_alternatives_are_planned() -> None:
     assert dishes.solved and "scrape" in _schemas(dishes)
     cheapest = plan_joint("household-2", ["throw_leftovers", "wash_dishes"], actors=("human",))
     assert cheapest.cost_s <= dishes.cost_s
+    # With two hands the leftovers are scraped off the plate in hand (the bin bag goes out in the other
+    # hand); for the robot, whose fragile-plate handling is slow, taking the pizza out and throwing it
+    # away is cheaper, and the cost-aware search finds it.
+    robot = plan_joint("household-1", ["throw_leftovers"], actors=("robot",))
+    assert robot.solved and "throw-away" in _schemas(robot)
 
 
 @pytest.mark.parametrize("household_name", HOUSEHOLDS)
