@@ -53,7 +53,8 @@ def test_simulate_runs_on_a_household_file(house_with_casual_clothes_laid_out: P
 
     from dataplan_agent.cli import main
 
+    # two tasks: with two hands one actor serves a juice alone, so give them something to do at once
     code = main(["simulate", "--household", str(house_with_casual_clothes_laid_out), "--tasks",
-                 "serve_drink/juice", "--json"])
+                 "serve_drink/juice", "charge_devices", "--json"])
     result = json.loads(capsys.readouterr().out)
     assert code == 0 and result["success"] and result["both_busy_s"] > 0

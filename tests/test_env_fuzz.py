@@ -1,8 +1,9 @@
 """Fuzz: many episodes of random masked actions never crash and keep the invariants.
 
 Invariants checked every cycle: each item is in exactly one place (on a place, in a container or in
-a hand; a disposed item may be nowhere); each actor is at exactly one place and holds at most one
-item, with ``hand-free`` exactly when it holds nothing; locks are held only by running actions and
+a hand; a disposed item may be nowhere); each actor is at exactly one place, its two hands hold two
+small items or one two-handed item at most, and exactly one ``(hands-free a n)`` holds, with ``n`` the
+hands its held items leave free; locks are held only by running actions and
 never by both actors on one object; time is strictly increasing; masked actions are applicable.
 """
 
@@ -31,6 +32,7 @@ def make(setting: str, prob: float, interrupt: bool):
 
 
 def check_invariants(raw, info: dict, items: list[str]) -> None:
+    household = raw.episode.household
     facts = [f[1:-1].split(" ") for f in info["facts"]]
     where = Counter(p[1] for p in facts if p[0] in ("on", "in") and len(p) == 3)
     where.update(p[2] for p in facts if p[0] == "holding")
@@ -38,11 +40,14 @@ def check_invariants(raw, info: dict, items: list[str]) -> None:
     for item in items:
         assert where[item] == 1 or (item in disposed and where[item] == 0), (item, where[item])
     at = Counter(p[1] for p in facts if p[0] == "at")
-    held = Counter(p[1] for p in facts if p[0] == "holding")
-    free = {p[1] for p in facts if p[0] == "hand-free"}
+    used = Counter()
+    for p in facts:
+        if p[0] == "holding":
+            used[p[1]] += 2 if household.item(p[2]).two_handed else 1
+    free = [(p[1], p[2]) for p in facts if p[0] == "hands-free"]
     for actor in ("robot", "human"):
         assert at[actor] == 1
-        assert held[actor] <= 1 and ((actor in free) == (held[actor] == 0))
+        assert used[actor] <= 2 and [n for a, n in free if a == actor] == [f"h{2 - used[actor]}"], (actor, free)
     engine = raw.episode
     robot_locks, human_locks = set(engine.locked_objects("robot")), set(engine.locked_objects("human"))
     assert not robot_locks & human_locks

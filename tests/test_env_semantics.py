@@ -112,7 +112,7 @@ def test_action_space_is_wait_plus_the_actors_ground_actions_in_order() -> None:
             assert raw.action_name(agent, k) == mine[k - 1]
             assert raw.action_index(agent, mine[k - 1]) == k
     with pytest.raises(KeyError, match="human action"):
-        raw.action_index("robot", "pick human phone sofa")
+        raw.action_index("robot", "pick human phone sofa h2 h1")
 
 
 def test_mask_is_exactly_the_applicable_actions() -> None:
@@ -186,11 +186,11 @@ def test_waiting_with_nothing_running_ticks_wait_s() -> None:
 def test_same_cycle_conflict_the_robot_wins() -> None:
     env = dataplan_env.make("household-v0", starts={"robot": "sofa", "human": "sofa"})
     env.reset(seed=0)
-    assert legal(env, "human", "pick human phone sofa") and legal(env, "robot", "pick robot phone sofa")
-    cycle(env, robot="pick robot phone sofa", human="pick human phone sofa")
+    assert legal(env, "human", "pick human phone sofa h2 h1") and legal(env, "robot", "pick robot phone sofa h2 h1")
+    cycle(env, robot="pick robot phone sofa h2 h1", human="pick human phone sofa h2 h1")
     (conflict,) = [e for e in env.infos["human"]["events"] if e["type"] == "conflict"]
-    assert conflict["action"] == "pick human phone sofa" and conflict["with"] == "pick robot phone sofa"
-    assert env.infos["robot"]["time"] == seconds("pick robot phone sofa")  # the human's became a wait
+    assert conflict["action"] == "pick human phone sofa h2 h1" and conflict["with"] == "pick robot phone sofa h2 h1"
+    assert env.infos["robot"]["time"] == seconds("pick robot phone sofa h2 h1")  # the human's became a wait
     assert "(holding robot phone)" in env.infos["robot"]["facts"]
     assert env.unwrapped.episode.locked_objects("robot") == ()  # released at completion
 
@@ -200,19 +200,19 @@ def test_objects_locked_by_the_other_actor_are_masked() -> None:
     env = dataplan_env.make("household-v0", starts={"robot": "sofa", "human": "sofa"},
                             interrupts=[(1.0, "hello", ["serve_drink/juice"])])
     env.reset(seed=0)
-    cycle(env, robot="pick robot phone sofa")
+    cycle(env, robot="pick robot phone sofa h2 h1")
     assert env.infos["robot"]["time"] == 1.0
     assert env.unwrapped.episode.locked_objects("robot") == ("phone",)
     assert "(on phone sofa)" in env.infos["human"]["facts"]  # the preconditions hold ...
-    assert not legal(env, "human", "pick human phone sofa")  # ... but the phone is locked
+    assert not legal(env, "human", "pick human phone sofa h2 h1")  # ... but the phone is locked
     env.step(0)
     with pytest.raises(IllegalActionError, match="locked by robot: phone"):
-        env.step(env.unwrapped.action_index("human", "pick human phone sofa"))
+        env.step(env.unwrapped.action_index("human", "pick human phone sofa h2 h1"))
 
 
 # --------------------------------------------------------------------------- rewards and episode end
-CASUAL = ["move human sofa closet", "open human closet", "pick human casual_clothes closet",
-          "move human closet ironing_board", "place human casual_clothes ironing_board"]
+CASUAL = ["move human sofa closet", "open human closet", "pick human casual_clothes closet h2 h1",
+          "move human closet ironing_board", "place human casual_clothes ironing_board h2 h1"]
 
 
 def test_reward_termination_and_completed_tasks() -> None:
@@ -261,7 +261,7 @@ def test_illegal_action_raises_a_clear_error() -> None:
     env = dataplan_env.make("household-v0")
     env.reset(seed=0)
     with pytest.raises(IllegalActionError, match=r"missing \(at robot fridge\)"):
-        env.step(env.unwrapped.action_index("robot", "pick robot egg fridge"))
+        env.step(env.unwrapped.action_index("robot", "pick robot egg fridge h2 h1"))
     with pytest.raises(IllegalActionError, match="Discrete"):
         env.step(10**6)
     with pytest.raises(IllegalActionError, match="not None"):
@@ -271,11 +271,11 @@ def test_illegal_action_raises_a_clear_error() -> None:
 def test_illegal_action_option_treats_it_as_wait() -> None:
     env = dataplan_env.make("household-v0", illegal_action="wait")
     env.reset(seed=0)
-    env.step(env.unwrapped.action_index("robot", "pick robot egg fridge"))
+    env.step(env.unwrapped.action_index("robot", "pick robot egg fridge h2 h1"))
     env.step(0)
     assert env.infos["robot"]["time"] == 1.0  # both waited
     (event,) = env.infos["robot"]["events"]
-    assert event == {"type": "illegal", "time": 0.0, "actor": "robot", "action": "pick robot egg fridge"}
+    assert event == {"type": "illegal", "time": 0.0, "actor": "robot", "action": "pick robot egg fridge h2 h1"}
     with pytest.raises(IllegalActionError):
         env.step(10**6)  # out of range is never a wait
 
@@ -322,7 +322,7 @@ def test_scheduled_pickup_failures_take_time_without_effect() -> None:
     env = dataplan_env.make("household-v0", pickup_failures=2, starts={"human": "closet"})
     env.reset(seed=0)
     cycle(env, human="open human closet")
-    pick = "pick human casual_clothes closet"
+    pick = "pick human casual_clothes closet h2 h1"
     for attempt in range(3):
         cycle(env, human=pick)
         holding = "(holding human casual_clothes)" in env.infos["human"]["facts"]
@@ -337,7 +337,7 @@ def test_scheduled_pickup_failures_take_time_without_effect() -> None:
 def test_robot_pickups_never_fail() -> None:
     env = dataplan_env.make("household-v0", pickup_failures=5, starts={"robot": "sofa"})
     env.reset(seed=0)
-    cycle(env, robot="pick robot phone sofa")
+    cycle(env, robot="pick robot phone sofa h2 h1")
     assert "(holding robot phone)" in env.infos["robot"]["facts"]
 
 
@@ -352,9 +352,9 @@ def test_probabilistic_pickup_failures_are_reproducible_for_a_seed() -> None:
             if env.terminations["robot"]:
                 break
             if "(holding human casual_clothes)" in env.infos["human"]["facts"]:
-                cycle(env, human="place human casual_clothes closet")
+                cycle(env, human="place human casual_clothes closet h2 h1")
             else:
-                cycle(env, human="pick human casual_clothes closet")
+                cycle(env, human="pick human casual_clothes closet h2 h1")
             out += [e["time"] for e in env.infos["human"]["events"] if e["type"] == "pickup_failed"]
         return out
 
@@ -368,7 +368,7 @@ def test_plan_following_human_skips_planned_pickups() -> None:
     human = PlanFollowingHuman(skip_pickups=1, plan=plan)
     env = dataplan_env.make("household-v0", tasks=["prepare_clothes/casual"], max_time=120.0)
     record = run_episode(env, {"human": human}, seed=0)
-    assert human.skipped == ["pick human casual_clothes closet"]
+    assert human.skipped == ["pick human casual_clothes closet h2 h1"]
     assert not record.success and record.human_pickups == 0
 
 

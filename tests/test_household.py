@@ -137,11 +137,11 @@ def test_every_reference_is_valid(house: Household) -> None:
         assert (i.on is None) != (i.inside is None), i.name
         if i.on is not None:
             assert i.on in places, (i.name, i.on)
-            assert i.type in places[i.on].accepts, f"{i.on} does not accept {i.name} ({i.type})"
+            assert places[i.on].takes(i), f"{i.on} does not accept {i.name} ({i.type})"
         else:
             holder = items[i.inside]  # type: ignore[index]
             assert holder.type == "container" and holder.on is not None, (i.name, i.inside)
-            assert i.type in holder.holds, (i.name, holder.name)
+            assert i.fits_in(holder), (i.name, holder.name)
         assert i.type in (*ITEM_TYPES, "container"), i.name
     ini = h.initial
     for n in ini.dirty:

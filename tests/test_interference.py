@@ -43,8 +43,8 @@ def test_masks_and_conflicts_use_the_same_rule(compiled) -> None:
 
 def test_the_schedule_orders_exactly_the_interfering_steps(compiled) -> None:
     g = compiled.grounding
-    steps = [g.action(n) for n in ("open robot fridge", "pick robot egg fridge", "move human sofa fridge",
-                                   "pick human juice fridge", "close human fridge")]
+    steps = [g.action(n) for n in ("open robot fridge", "pick robot egg fridge h2 h1", "move human sofa fridge",
+                                   "pick human juice fridge h2 h1", "close human fridge")]
     preds = partial_order(steps, g.is_place)
     for j, b in enumerate(steps):
         for i in range(j):

@@ -104,7 +104,7 @@ def test_joint_plan_episode_is_acted_out_with_every_pose_check_holding(household
 
 
 def test_injected_pickup_failure_is_acted_out_and_detected() -> None:
-    env, facts0, record = joint_plan_episode("household-1", "HFAS", ["serve_drink/juice"], pickup_failures=1)
+    env, facts0, record = joint_plan_episode("household-1", "HFAS", ["serve_drink/coffee"], pickup_failures=1)
     failed = [e for e in record.timeline if e.outcome == "pickup_failed"]
     assert len(failed) == 1 and failed[0].actor == "human"
     ex = executor_for(env)
@@ -117,8 +117,8 @@ def _pick_start(env, ex, facts0):
     ex.reset(0, facts0, {})
     at = ex.at["robot"]
     item = next(i for i, p in ex.placements.where.items() if getattr(p, "place", None) == at
-                and f"pick robot {i} {at}" in compiled.names["robot"])
-    action = next(a for a in compiled.actions if a.name == f"pick robot {item} {at}")
+                and f"pick robot {i} {at} h2 h1" in compiled.names["robot"])
+    action = next(a for a in compiled.actions if a.name == f"pick robot {item} {at} h2 h1")
     return action, item
 
 

@@ -52,13 +52,18 @@ def static_facts(household: Household, actors: tuple[str, ...] = ("robot", "huma
         if p.openable:
             out.add(fact("openable", p.name))
         out.update(fact(flag, p.name) for flag in p.flags)
+    holders: dict[str, list[str]] = {}  # item type or container kind -> containers that hold it
+    for c in household.containers():
+        for what in c.holds:
+            holders.setdefault(what, []).append(c.name)
     for i in household.items:
         if i.pickable:
             out.add(fact("pickable", i.name))
         out.update(fact(prop, i.name) for prop in i.props if prop in _PROP_PREDICATES)
         out.update(fact(flag, i.name) for flag in i.flags)
         out.update(fact("can-place", i.name, p.name) for p in household.places if p.takes(i))
-        out.update(fact("fits", i.name, c.name) for c in household.containers() if i.fits_in(c))
+        kinds = (i.type,) if i.kind is None else (i.type, i.kind)
+        out.update(fact("fits", i.name, c) for k in kinds for c in holders.get(k, ()) if c != i.name)
         out.update(grip_facts(i))
     out.update(fact("leftover", i) for i in household.initial.leftover)
     for capability, able in CAPABILITIES.items():
