@@ -71,37 +71,40 @@ def test_a_third_item_needs_a_free_hand() -> None:
     assert picks and not any(applicable(a, state) for a in picks)
 
 
-def _env_at_the_cabinet_holding_the_pan():
-    env = dataplan_env.make("household-v0", tasks=["prepare_food/dinner/pasta"])
+def _env_at_the_cleaning_cabinet_holding_the_mop():
+    env = dataplan_env.make("household-v0", tasks=["clean_room/kitchen/vacuum"])
     env.reset(seed=0)
     raw = env.unwrapped
-    for action in ("move robot charging_point kitchen_cabinet", "open robot kitchen_cabinet",
-                   "pick robot pan kitchen_cabinet h2 h1"):
+    for action in ("move robot charging_point cleaning_cabinet", "open robot cleaning_cabinet",
+                   "pick robot mop cleaning_cabinet h2 h1"):
         env.step(raw.action_index("robot", action))
         env.step(raw.action_index("human", "wait"))
-    assert "(holding robot pan)" in env.infos["robot"]["facts"]
+    assert "(holding robot mop)" in env.infos["robot"]["facts"]
     return env
 
 
 def test_a_heavy_item_cannot_be_picked_with_one_hand_full() -> None:
-    """The pot is heavy: with the pan in one hand the planner puts the pan down first, and the env's mask
-    offers no pick of the pot (but does offer a one-handed glass)."""
+    """The vacuum cleaner is heavy: with the mop in one hand the env's mask offers no pick of it (but does
+    offer the one-handed broom), and the planner puts the mop down first."""
     g = grounding(H1, ("robot", "human"))
-    assert "pick robot pot kitchen_cabinet h1 h0" not in {a.name for a in g.actions}  # no such grip
-    env = _env_at_the_cabinet_holding_the_pan()
+    names = {a.name for a in g.actions}
+    assert "pick robot vacuum_cleaner cleaning_cabinet h2 h0" in names
+    assert "pick robot vacuum_cleaner cleaning_cabinet h1 h0" not in names  # no such grip
+    env = _env_at_the_cleaning_cabinet_holding_the_mop()
     mask = env.unwrapped.episode.mask("robot")
     index = env.unwrapped.action_index
-    assert not mask[index("robot", "pick robot pot kitchen_cabinet h2 h0")]
-    assert mask[index("robot", "pick robot glass_1 kitchen_cabinet h1 h0")]
-    legal_picks = [n for n in env.unwrapped.episode.compiled.names["robot"] if n.startswith("pick robot pot ")
-                   and mask[index("robot", n)]]
+    assert not mask[index("robot", "pick robot vacuum_cleaner cleaning_cabinet h2 h0")]
+    assert mask[index("robot", "pick robot broom cleaning_cabinet h1 h0")]
+    legal_picks = [n for n in env.unwrapped.episode.compiled.names["robot"]
+                   if n.startswith("pick robot vacuum_cleaner ") and mask[index("robot", n)]]
     assert legal_picks == []
     facts = set(env.infos["robot"]["facts"])
-    plan = plan_joint(H1, [], actors=ROBOT, state=facts, goal=Goal(("(holding robot pot)",)), budget_s=0.3)
+    plan = plan_joint(H1, [], actors=ROBOT, state=facts, goal=Goal(("(holding robot vacuum_cleaner)",)),
+                      budget_s=0.3)
     assert plan.solved, plan.message
-    names = [s.action.name for s in sorted(plan.steps, key=lambda s: s.index)]
-    pick = names.index("pick robot pot kitchen_cabinet h2 h0")
-    assert any(n.startswith(("place robot pan", "put-in robot pan")) for n in names[:pick]), names
+    names_in_order = [s.action.name for s in sorted(plan.steps, key=lambda s: s.index)]
+    assert names_in_order == ["place robot mop cleaning_cabinet h2 h1",
+                              "pick robot vacuum_cleaner cleaning_cabinet h2 h0"]
 
 
 # ------------------------------------------------------------------------------------------ wash cycle

@@ -14,8 +14,9 @@
 ; - Hands are a count per actor: exactly one (hands-free ?a ?n) holds, over the count objects h0 h1 h2
 ;   (no hand objects: two symmetric hands would multiply the search space).  The static (grip ?i ?n ?m)
 ;   says "holding item ?i turns ?n free hands into ?m": (grip i h2 h1) and (grip i h1 h0) for a
-;   one-handed item, only (grip i h2 h0) for a two-handed one (heavy or large: the pot, the tray, the
-;   laundry basket, the vacuum cleaner, the extinguisher).  Every action that takes an item into the
+;   one-handed item, only (grip i h2 h0) for a two-handed one (props heavy or large in the household
+;   file: the tray, the laundry basket, the vacuum cleaner, the extinguisher; the pot is a one-handled
+;   saucepan).  Every action that takes an item into the
 ;   hands (pick, take-out, unload-washer) moves the count from ?n to ?m; every action that lets one go
 ;   (place, put-in, throw-away, arrange-flowers, load-washer) moves it back.  An action that needs a free
 ;   hand without taking one (take-out-trash, auto-vacuum) binds (hands-free ?a ?n) with the static
