@@ -52,3 +52,14 @@ def test_the_schedule_orders_exactly_the_interfering_steps(compiled) -> None:
             assert (i in preds[j]) == expected
     assert 0 in preds[4]  # closing the fridge waits for the robot's opening of it
     assert 1 not in preds[3]  # two different items from an open fridge: no order between the actors
+
+
+def test_contents_move_with_their_container_and_hand_counts_lock_nothing(compiled) -> None:
+    g, is_place = compiled.grounding, compiled.grounding.is_place
+    carry = g.action("pick robot tray countertop h2 h0")
+    # taking a plate off the tray, or putting one on it, while the other actor lifts the tray: never
+    for name in ("take-out human plate_1 tray countertop h2 h1", "put-in human bowl_1 tray countertop h1 h0"):
+        assert interferes(carry, g.action(name), is_place), name
+    # both actors picking different things with the same hand counts run at once
+    assert not interferes(g.action("pick robot juice fridge h2 h1"), g.action("pick human milk fridge h2 h1"),
+                          is_place)
