@@ -177,3 +177,19 @@ def test_two_serving_tasks_share_the_trips() -> None:
     assert sum(n.startswith("move") and n.endswith(" fridge") for n in names) == 1, names
     assert joint.cost_s < first.cost_s + second.cost_s
     assert joint.length < first.length + second.length
+
+
+@pytest.mark.parametrize("setting, actor, round_trip, per_item", [
+    ("HFAS", "human", 6.6, 7.6), ("HFAS", "robot", 13.0, 11.2), ("AFHS", "human", 13.0, 7.6),
+    ("AFHS", "robot", 6.6, 11.2)])
+def test_the_tray_costs_more_per_item_than_half_a_round_trip(setting: str, actor: str, round_trip: float,
+                                                              per_item: float) -> None:
+    """Why the planner carries glasses by hand: a tray saves one countertop-table round trip per two
+    items, but costs a put-in and a take-out per item (fragile glass; costs.toml), so it never pays here."""
+    m = cost_model_for(H1, setting)
+    trip = m.seconds("move", (actor, "countertop", "dining_table")) + m.seconds("move", (actor, "dining_table",
+                                                                                         "countertop"))
+    extra = (m.seconds("put-in", (actor, "glass_1", "tray", "countertop", "h1", "h0"))
+             + m.seconds("take-out", (actor, "glass_1", "tray", "dining_table", "h2", "h1")))
+    assert (trip, extra) == pytest.approx((round_trip, per_item))
+    assert 2 * extra > trip  # two items on the tray cost more than the trip they save
