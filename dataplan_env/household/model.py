@@ -97,7 +97,7 @@ class Item:
 
     @property
     def two_handed(self) -> bool:
-        """Heavy or large things (the pot, the tray, the vacuum cleaner) take both hands."""
+        """Heavy or large things (the tray, the laundry basket, the vacuum cleaner) take both hands."""
         return "heavy" in self.props or "large" in self.props
 
     def fits_in(self, container: Item) -> bool:
