@@ -60,11 +60,11 @@ class LyingExecutor(SymbolicExecutor):
         self.last = {**getattr(self, "last", {}), start.actor: start.action.schema}
 
 
-def _episode(executor: Executor | None = None):
-    env = dataplan_env.make("household-v0", tasks=TASKS, setting="AFHS")
+def _episode(executor: Executor | None = None, tasks: list[str] = TASKS):
+    env = dataplan_env.make("household-v0", tasks=tasks, setting="AFHS")
     if executor is not None:
         env.unwrapped.episode.executor = executor
-    robot = OpenLoopRobot(TASKS)
+    robot = OpenLoopRobot(tasks)
     return env, run_episode(env, {"robot": robot, "human": make_human("plan-following")}, seed=0)
 
 
@@ -73,8 +73,9 @@ def test_the_symbolic_executor_satisfies_the_protocol() -> None:
 
 
 def test_an_executor_that_ends_actions_late_is_followed_by_the_episode() -> None:
-    _, nominal = _episode()
-    env, late = _episode(YieldingExecutor(extra=2.0))
+    # the juice alone: with two hands the robot serves it by itself, so its moves are the critical path
+    _, nominal = _episode(tasks=["serve_drink/juice"])
+    env, late = _episode(YieldingExecutor(extra=2.0), tasks=["serve_drink/juice"])
     assert nominal.success and late.success
     robot_moves = [e for e in late.timeline if e.actor == "robot" and e.action.startswith("move")]
     assert robot_moves
