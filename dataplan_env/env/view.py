@@ -46,7 +46,7 @@ class EnvView:
         return 1 + self._episode.compiled.count[self.agent]
 
     def action_index(self, name: str) -> int:
-        """The action index of a ground action name (``"pick robot egg fridge"``); ``"wait"`` is 0."""
+        """The action index of a ground action name (``"pick robot egg fridge h2 h1"``); ``"wait"`` is 0."""
         return action_index(self._episode, self.agent, name)
 
     def action_name(self, index: int) -> str:

@@ -12,7 +12,7 @@ from dataclasses import dataclass
 
 @dataclass(frozen=True, slots=True)
 class GroundOperator:
-    """One ground action, e.g. ``name="pick robot egg fridge"`` (schema then arguments).
+    """One ground action, e.g. ``name="pick robot egg fridge h2 h1"`` (schema then arguments).
 
     ``pre_pos`` must hold and ``pre_neg`` must be false when the action starts; ``delete`` is applied
     before ``add`` when it ends.  ``cost`` is the duration in tenths of a second (an integer, as Fast
