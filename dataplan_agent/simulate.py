@@ -9,7 +9,8 @@ from __future__ import annotations
 from collections.abc import Sequence
 from typing import Any
 
-from dataplan_agent.policies.open_loop import OpenLoopRobot
+from dataplan_agent.planner.fast_downward import Alias
+from dataplan_agent.policies.open_loop import POLICY_BUDGET_S, OpenLoopRobot
 from dataplan_env.household import Household, resolve_household
 
 KEYS = ("success", "makespan", "sum_cost", "both_busy_s", "human_pickups", "pickup_failures", "events")
@@ -18,6 +19,7 @@ KEYS = ("success", "makespan", "sum_cost", "both_busy_s", "human_pickups", "pick
 def simulate(household: Household | str, tasks: Sequence[str], human: Any = "plan-following", pickup_failures: int = 0,
              interrupts: Sequence[Any] = (), setting: str = "HFAS", seed: int = 0,
              max_time: float = 3600.0, sim: str = "symbolic", video: str | None = None,
+             alias: Alias = "lama", budget_s: float = POLICY_BUDGET_S, objective: str = "cost",
              **make_kw: Any) -> dict[str, Any]:
     """Run one episode: the robot plans jointly for ``tasks`` once and executes open loop.
 
@@ -25,6 +27,8 @@ def simulate(household: Household | str, tasks: Sequence[str], human: Any = "pla
     first K pick-up attempts fail; ``interrupts`` are ``(time_s, utterance, [task ids])``.
     Times in seconds; ``makespan`` is None when the goal was not reached.  ``sim="mujoco"`` acts the
     episode out in MuJoCo (``make_kw``: mode, camera, avoidance, ...); ``video`` writes it as mp4/gif.
+    ``alias``/``budget_s``/``objective``: the robot's joint plan (``"lama-first"``: reproducible bit for
+    bit; ``objective="makespan"``: the shortest schedule, see :func:`~dataplan_agent.planning.plan_joint`).
     """
     import dataplan_env
     from dataplan_agent.planning import resolve_tasks
@@ -37,7 +41,7 @@ def simulate(household: Household | str, tasks: Sequence[str], human: Any = "pla
                             pickup_failures=pickup_failures, interrupts=list(interrupts), max_time=max_time,
                             sim=sim, **make_kw)
     recorder = start_video(env, video)
-    robot = OpenLoopRobot(tasks)
+    robot = OpenLoopRobot(tasks, alias=alias, budget_s=budget_s, objective=objective)
     record = run_episode(env, {"robot": robot, "human": make_human(human)}, seed=seed)
     finish_video(env, recorder, video)
     out: dict[str, Any] = {

@@ -16,8 +16,9 @@ def run(capsys, *argv: str) -> tuple[int, str, str]:
 
 
 def test_simulate_json_keys_and_collaboration(capsys) -> None:
+    # the makespan objective: the cost objective's cheapest plan may leave one actor idle
     code, out, _ = run(capsys, "simulate", "--tasks", "prepare_food/breakfast/boiled_eggs", "serve_drink/juice",
-                       "--json")
+                       "--objective", "makespan", "--json")
     result = json.loads(out)
     assert code == 0
     assert set(result) == {"success", "makespan", "sum_cost", "both_busy_s", "human_pickups", "pickup_failures",
@@ -28,14 +29,15 @@ def test_simulate_json_keys_and_collaboration(capsys) -> None:
 
 @pytest.mark.parametrize("k", [1, 2])
 def test_pickup_failures_flag(capsys, k: int) -> None:
+    # lama-first: one greedy search, so the whole episode is reproducible bit for bit
     code, out, _ = run(capsys, "simulate", "--tasks", "serve_drink/juice", "prepare_office_bag",
-                       "--pickup-failures", str(k), "--seed", "3", "--json")
+                       "--pickup-failures", str(k), "--seed", "3", "--alias", "lama-first", "--json")
     result = json.loads(out)
     assert result["pickup_failures"] == k
     assert sum(e["type"] == "pickup_failed" for e in result["events"]) == k
     assert result["human_pickups"] >= k
     again = json.loads(run(capsys, "simulate", "--tasks", "serve_drink/juice", "prepare_office_bag",
-                           "--pickup-failures", str(k), "--seed", "3", "--json")[1])
+                           "--pickup-failures", str(k), "--seed", "3", "--alias", "lama-first", "--json")[1])
     assert again == result  # reproducible for a seed
     assert code == 0 and result["success"]  # the plan-following human retries a failed pick-up
 

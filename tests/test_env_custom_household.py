@@ -56,4 +56,4 @@ def test_simulate_runs_on_a_household_file(house_with_casual_clothes_laid_out: P
     code = main(["simulate", "--household", str(house_with_casual_clothes_laid_out), "--tasks",
                  "serve_drink/juice", "--json"])
     result = json.loads(capsys.readouterr().out)
-    assert code == 0 and result["success"] and result["both_busy_s"] > 0
+    assert code == 0 and result["success"] and result["makespan"] > 0 and result["sum_cost"] >= result["makespan"]

@@ -38,7 +38,7 @@ def _simulate(case: dict[str, Any]) -> dict[str, Any]:
 
     kwargs = dict(case)
     kwargs["interrupts"] = [tuple(i) for i in kwargs.get("interrupts", [])]
-    return simulate(**kwargs)
+    return simulate(**kwargs, alias="lama-first")  # reproducible bit for bit (see _demo)
 
 
 def _demo(case: dict[str, Any]) -> dict[str, Any]:
@@ -50,8 +50,10 @@ def _demo(case: dict[str, Any]) -> dict[str, Any]:
     from dataplan_env.humans import make_human
 
     env = dataplan_env.make("household-v0", **case)
+    # lama-first: one greedy search, so the recorded episodes are bit-for-bit reproducible (the default
+    # anytime search is stopped by a clock and may return another plan on a slower machine)
     robot = DaTAPlanRobot(make_anticipator(load_household(case["household"]), "offline"),
-                          scenario=case["scenario"])
+                          scenario=case["scenario"], alias="lama-first")
     record = run_episode(env, {"robot": robot, "human": make_human("plan-following")}, seed=0).as_dict()
     record["plans"] = [[p.reason, list(p.tasks)] for p in robot.record.plans]
     return record

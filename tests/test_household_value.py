@@ -50,7 +50,7 @@ def test_every_command_runs_on_a_renamed_copy(my_house: Path, capsys: pytest.Cap
     assert main(["plan", "--household", path, "--tasks", *TASKS, "--alias", "lama-first", "--json"]) == 0
     plan = json.loads(capsys.readouterr().out)
     assert plan["status"] == "solved" and plan["household"] == "my-house"
-    assert main(["simulate", "--household", path, "--tasks", *TASKS, "--json"]) == 0
+    assert main(["simulate", "--household", path, "--tasks", *TASKS, "--alias", "lama-first", "--json"]) == 0
     simulated = json.loads(capsys.readouterr().out)
     assert simulated["success"] and simulated["makespan"] == pytest.approx(plan["makespan"], abs=0.05)
     assert main(["demo", "--household", path, "--scenario", "h1-morning-office"]) in (0, 1)
@@ -62,9 +62,11 @@ def test_make_runs_an_episode_on_a_renamed_copy(my_house: Path) -> None:
 
     env = dataplan_env.make("household-v0", household=str(my_house), tasks=TASKS)
     assert env.unwrapped.episode.household.name == "my-house"
-    record = run_episode(env, {"robot": OpenLoopRobot(TASKS), "human": make_human("plan-following")}, seed=0)
-    bundled = run_episode(dataplan_env.make("household-v0", tasks=TASKS),
-                          {"robot": OpenLoopRobot(TASKS), "human": make_human("plan-following")}, seed=0)
+    def policies() -> dict[str, object]:  # lama-first: the same plan in both runs
+        return {"robot": OpenLoopRobot(TASKS, alias="lama-first"), "human": make_human("plan-following")}
+
+    record = run_episode(env, policies(), seed=0)
+    bundled = run_episode(dataplan_env.make("household-v0", tasks=TASKS), policies(), seed=0)
     assert record.success and record.timeline == bundled.timeline  # same geometry, same episode
 
 

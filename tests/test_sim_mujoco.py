@@ -55,7 +55,8 @@ def joint_plan_episode(household: str, setting: str, tasks: list[str], **make_kw
                             **make_kw)
     env.reset(seed=0)
     facts0 = env.unwrapped.episode.fluents()
-    record = run_episode(env, {"robot": OpenLoopRobot(tasks), "human": PlanFollowingHuman()}, seed=0)
+    robot = OpenLoopRobot(tasks, alias="lama-first")  # one greedy search: the same plan on every machine
+    record = run_episode(env, {"robot": robot, "human": PlanFollowingHuman()}, seed=0)
     return env, facts0, record
 
 

@@ -64,7 +64,7 @@ def _episode(executor: Executor | None = None):
     env = dataplan_env.make("household-v0", tasks=TASKS, setting="AFHS")
     if executor is not None:
         env.unwrapped.episode.executor = executor
-    robot = OpenLoopRobot(TASKS)
+    robot = OpenLoopRobot(TASKS, alias="lama-first")  # the same plan in both runs
     return env, run_episode(env, {"robot": robot, "human": make_human("plan-following")}, seed=0)
 
 

@@ -10,18 +10,20 @@ from dataplan_agent.planning import plan_joint
 from dataplan_agent.simulate import KEYS, format_timeline, simulate
 
 TASKS = ["prepare_food/breakfast/boiled_eggs", "serve_drink/juice"]
+ALIAS = "lama-first"  # one greedy search: the robot's plan is the same in every call (the anytime default
+# is stopped by a clock), so episodes can be compared with each other and with this plan
 
 
 @pytest.fixture(scope="module")
 def plan():
-    p = plan_joint("household-1", TASKS, alias="lama-first")  # what the open-loop robot plans with
+    p = plan_joint("household-1", TASKS, alias=ALIAS)  # what the open-loop robot plans with
     assert p.solved, p.message
     return p
 
 
 @pytest.fixture(scope="module")
 def result() -> dict:
-    return simulate("household-1", TASKS)
+    return simulate("household-1", TASKS, alias=ALIAS)
 
 
 def test_the_joint_plan_reaches_the_goal_in_the_env(result: dict) -> None:
@@ -46,8 +48,8 @@ def test_both_actors_work_at_once(result: dict) -> None:
 
 @pytest.mark.parametrize("k", [1, 2])
 def test_k_pickup_failures_fail_exactly_k_human_pickups(k: int, result: dict) -> None:
-    first = simulate("household-1", TASKS, pickup_failures=k, seed=5)
-    again = simulate("household-1", TASKS, pickup_failures=k, seed=5)
+    first = simulate("household-1", TASKS, pickup_failures=k, seed=5, alias=ALIAS)
+    again = simulate("household-1", TASKS, pickup_failures=k, seed=5, alias=ALIAS)
     assert first == again
     failed = [e for e in first["events"] if e["type"] == "pickup_failed"]
     assert first["pickup_failures"] == k == len(failed)
@@ -58,13 +60,13 @@ def test_k_pickup_failures_fail_exactly_k_human_pickups(k: int, result: dict) ->
 
 def test_an_interrupt_emits_its_utterance_and_changes_the_tasks() -> None:
     text = "I am working from home today"
-    out = simulate("household-1", TASKS, interrupts=[(20.0, text, ["setup_office_table"])], seed=0)
+    out = simulate("household-1", TASKS, interrupts=[(20.0, text, ["setup_office_table"])], seed=0, alias=ALIAS)
     (said,) = [e for e in out["events"] if e["type"] == "utterance"]
     assert said["time"] == 20.0 and said["text"] == text and said["tasks"] == ["setup_office_table"]
     assert out["success"] is False  # the open-loop robot keeps to the old plan; the tasks changed
 
 
 def test_readable_output() -> None:
-    out = simulate("household-1", TASKS, pickup_failures=1)
+    out = simulate("household-1", TASKS, pickup_failures=1, alias=ALIAS)
     text = format_timeline(out)
     assert "pickup_failed" in text and "makespan" in text

@@ -48,7 +48,8 @@ def cmd_simulate(args: argparse.Namespace) -> int:
     interrupts = [_interrupt(i) for i in args.interrupt]
     interrupts = [(t, u, tasks or _tasks_for_utterance(household, u)) for t, u, tasks in interrupts]
     result = simulate(household, args.tasks, human=args.human, pickup_failures=args.pickup_failures,
-                      interrupts=interrupts, setting=args.setting, seed=args.seed, **_sim_kwargs(args))
+                      interrupts=interrupts, setting=args.setting, seed=args.seed, objective=args.objective,
+                      **_planner_kwargs(args), **_sim_kwargs(args))
     if args.json:
         emit({k: v for k, v in result.items() if k != "timeline"})
     else:
@@ -103,7 +104,7 @@ def _demo_open_loop(args: argparse.Namespace, env: Any, anticipator: Any, contex
     anticipation = anticipator.anticipate(build_prompt(context, prompting="few-shot", k=4), 4)
     predicted = [t.instance for t in anticipation.tasks]
     print(f"anticipated ({anticipation.model}, {anticipation.status.value}): {', '.join(predicted)}")
-    robot = OpenLoopRobot(predicted, objective=args.objective)
+    robot = OpenLoopRobot(predicted, objective=args.objective, **_planner_kwargs(args))
     record = run_episode(env, {"robot": robot, "human": make_human("plan-following")}, seed=args.seed)
     plan = robot.plan
     print(f"joint plan: {plan.status.value}, {plan.length} actions, makespan {plan.makespan:.1f} s, sum of "
@@ -118,7 +119,7 @@ def _demo_dataplan(args: argparse.Namespace, env: Any, anticipator: Any, context
     from dataplan_env.env.runner import run_episode
     from dataplan_env.humans import make_human
 
-    robot = DaTAPlanRobot(anticipator, k=4, scenario=scenario, objective=args.objective)
+    robot = DaTAPlanRobot(anticipator, k=4, scenario=scenario, objective=args.objective, **_planner_kwargs(args))
     record = run_episode(env, {"robot": robot, "human": make_human("plan-following")}, seed=args.seed)
     log = robot.record
     print(f"anticipated ({getattr(anticipator, 'model', 'offline')}, {log.anticipations[0].status}): "
@@ -151,6 +152,22 @@ def _sim_kwargs(args: argparse.Namespace) -> dict[str, Any]:
     return out
 
 
+def _planner_kwargs(args: argparse.Namespace) -> dict[str, Any]:
+    if not args.budget > 0:
+        raise ValueError(f"--budget must be a positive number of seconds, got {args.budget:g}")
+    return {"alias": args.alias, "budget_s": args.budget}
+
+
+def _add_planner_options(p: Any) -> None:
+    from dataplan_agent.policies.open_loop import POLICY_BUDGET_S
+
+    p.add_argument("--alias", choices=("lama", "lama-first"), default="lama",
+                   help="the robot's search: lama (anytime, cost-aware, stopped by --budget) or lama-first "
+                        "(one greedy search that ignores costs; episodes reproducible bit for bit)")
+    p.add_argument("--budget", type=float, default=POLICY_BUDGET_S,
+                   help=f"lama: CPU seconds to improve each plan (default {POLICY_BUDGET_S:g})")
+
+
 def _add_sim_options(p: Any) -> None:
     p.add_argument("--sim", choices=("symbolic", "mujoco"), default="symbolic",
                    help="mujoco: act the episode out with the Fetch robot and the CMU human")
@@ -173,7 +190,11 @@ def register(sub: Any) -> None:
                         "(default: the matching scenario's, else the offline model's reading of the utterance)")
     s.add_argument("--setting", choices=("HFAS", "AFHS"), default="HFAS")
     s.add_argument("--seed", type=seed_arg, default=0)
+    s.add_argument("--objective", choices=("cost", "makespan"), default="cost",
+                   help="cost: the paper's sum of durations (often one actor does it all); makespan: the "
+                        "shortest schedule")
     s.add_argument("--json", action="store_true")
+    _add_planner_options(s)
     _add_sim_options(s)
     s.set_defaults(func=cmd_simulate)
 
@@ -185,5 +206,6 @@ def register(sub: Any) -> None:
     d.add_argument("--policy", choices=("dataplan", "open-loop"), default="dataplan",
                    help="dataplan: monitor, replan and re-anticipate; open-loop: plan once, execute")
     d.add_argument("--seed", type=seed_arg, default=0)
+    _add_planner_options(d)
     _add_sim_options(d)
     d.set_defaults(func=cmd_demo)

@@ -59,6 +59,7 @@ import numpy as np
 from dataplan_agent.planner.fast_downward import Alias
 from dataplan_agent.policies import evidence
 from dataplan_agent.policies.evidence import state_after
+from dataplan_agent.policies.open_loop import POLICY_BUDGET_S
 from dataplan_env.humans.plan_following import PlanFollowingHuman, PlanTracker, is_pickup
 from dataplan_env.plan_channel import SharedPlan
 
@@ -151,8 +152,8 @@ class DaTAPlanRobot:
         time_of_day, description: for a context built from the env's state (no scenario, no context).
         prompting: ``"few-shot"`` or ``"cot"``.
         actors: ``("robot", "human")`` (joint) or ``("robot",)`` (no collaboration).
-        alias, time_limit_s, objective: passed to :func:`~dataplan_agent.planning.plan_joint`; the
-            speed setting is the env's.
+        alias, time_limit_s, budget_s, objective: passed to :func:`~dataplan_agent.planning.plan_joint`
+            (``budget_s`` in the search's CPU seconds, :data:`POLICY_BUDGET_S`); the setting is the env's.
         adapt: monitor and replan / re-anticipate (``False``: the non-adaptive baseline).
         planner: replaces ``plan_joint`` (same keywords), e.g. for tests.
         max_wait_s: the longest a pending replan waits for both actors to be idle [s of episode time].
@@ -163,10 +164,9 @@ class DaTAPlanRobot:
 
     def __init__(self, anticipator: Any, *, k: int = 4, scenario: str | None = None, context: Any = None,
                  time_of_day: str = "", description: str = "", prompting: str = "few-shot",
-                 actors: Sequence[str] = ("robot", "human"), alias: Alias = "lama-first",
-                 time_limit_s: float = 10.0, objective: str = "cost", adapt: bool = True,
-                 planner: Callable[..., Any] | None = None, max_wait_s: float = 300.0,
-                 max_reanticipations: int = 12):
+                 actors: Sequence[str] = ("robot", "human"), alias: Alias = "lama", time_limit_s: float = 10.0,
+                 budget_s: float = POLICY_BUDGET_S, objective: str = "cost", adapt: bool = True,
+                 planner: Callable[..., Any] | None = None, max_wait_s: float = 300.0, max_reanticipations: int = 12):
         if not hasattr(anticipator, "anticipate"):
             raise TypeError(f"anticipator must have anticipate(prompt, k), got {anticipator!r}")
         if not isinstance(k, int) or k < 1:
@@ -175,7 +175,7 @@ class DaTAPlanRobot:
         self.scenario, self.context = scenario, context
         self.time_of_day, self.description, self.prompting = time_of_day, description, prompting
         self.actors = tuple(actors)
-        self.alias, self.time_limit_s, self.objective = alias, time_limit_s, objective
+        self.alias, self.time_limit_s, self.budget_s, self.objective = alias, time_limit_s, budget_s, objective
         if not (isinstance(max_wait_s, int | float) and max_wait_s >= 0):
             raise ValueError(f"max_wait_s must be a number of seconds >= 0, got {max_wait_s!r}")
         if not isinstance(max_reanticipations, int) or max_reanticipations < 0:
@@ -298,8 +298,8 @@ class DaTAPlanRobot:
             try:
                 self.plan = planner(view.household, self.tasks, actors=self.actors, setting=view.setting,
                                     state=view.fluents() if state is None else state, alias=self.alias,
-                                    time_limit_s=self.time_limit_s, objective=self.objective,
-                                    goal=evidence.kept_goal(self._literals, self.tasks))  # same objects
+                                    time_limit_s=self.time_limit_s, budget_s=self.budget_s, budget_clock="cpu",
+                                    objective=self.objective, goal=evidence.kept_goal(self._literals, self.tasks))  # same objects
                 break
             except ValueError:
                 self.tasks = self.tasks[:-1]

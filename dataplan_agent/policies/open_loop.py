@@ -18,6 +18,13 @@ import numpy as np
 from dataplan_agent.planner.fast_downward import Alias
 from dataplan_env.humans.plan_following import PlanFollowingHuman, PlanTracker
 
+POLICY_BUDGET_S = 0.2
+"""CPU seconds a policy's anytime search may spend improving a plan (its own budget, per planner call).
+
+CPU rather than wall seconds, so a loaded machine changes the plans less; planning takes no episode
+time.  An anytime search stopped by a clock still depends on the machine: ``alias="lama-first"`` (one
+greedy search) makes episodes bit-for-bit reproducible."""
+
 
 class OpenLoopRobot:
     """A policy for the ``"robot"`` agent (the protocol of :mod:`dataplan_env.humans.base`).
@@ -29,13 +36,13 @@ class OpenLoopRobot:
     name = "open-loop"
 
     def __init__(self, tasks: Sequence[str], *, actors: Sequence[str] = ("robot", "human"),
-                 alias: Alias = "lama-first", time_limit_s: float = 10.0,
+                 alias: Alias = "lama", time_limit_s: float = 10.0, budget_s: float = POLICY_BUDGET_S,
                  planner: Callable[..., Any] | None = None, **plan_kwargs: Any):
         if isinstance(tasks, str) or not tasks:
             raise ValueError(f"tasks must be a non-empty list of task ids, got {tasks!r}")
         self.tasks = tuple(tasks)
         self.actors = tuple(actors)
-        self.alias, self.time_limit_s = alias, time_limit_s
+        self.alias, self.time_limit_s, self.budget_s = alias, time_limit_s, budget_s
         self._planner = planner
         self.plan_kwargs = plan_kwargs  # more plan_joint keywords, e.g. objective="makespan"
         self.plan: Any = None  # the last JointPlan
@@ -47,7 +54,7 @@ class OpenLoopRobot:
         planner = self._planner or plan_joint
         self.plan = planner(env_view.household, self.tasks, actors=self.actors, setting=env_view.setting,
                             state=env_view.fluents(), alias=self.alias, time_limit_s=self.time_limit_s,
-                            **self.plan_kwargs)
+                            budget_s=self.budget_s, budget_clock="cpu", **self.plan_kwargs)
         self._follower = None
         if self.plan.solved:
             shared = self.plan.shared_plan()
