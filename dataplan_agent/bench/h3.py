@@ -24,8 +24,8 @@ zeta = makespan with collaboration / makespan without (< 1: collaboration pays).
 * The paper measures "execution time" and calls it "equivalently the cost": the same ratios of C(pi), the
   sum of durations, are ``zeta_cost_best`` (against the cheapest assignment) and ``zeta_cost_fixed``.
 
-Cost: per unit (one goal in one setting, all 16 start pairs) each actor's own plans are computed once per
-start room and task subset; the joint plan once per start pair and objective.
+Cost: each actor's own plans are computed once per start room, setting and task literals in a process
+(a task drawn for several goals is planned once); the joint plan once per start pair and objective.
 
 ``trials.csv``: one row per (household, setting, robot room, human room, trial, objective);
 ``summary.csv``: one row per (household, objective, setting, robot room, human room), the paper's cells.
@@ -186,22 +186,14 @@ class _Baselines:
 
     def own_plan(self, actor: str, room: str, tasks: tuple[str, ...]) -> tuple[Any, ...] | None:
         """``actor``'s plan alone (its actions only) from its start in ``room`` for ``tasks``' literals."""
-        from dataplan_agent.planning import plan_joint
-        from dataplan_env.tasks import Goal
-
         key = (actor, room, tasks)
         if key not in self.cache:
             if not tasks:
                 self.cache[key] = ()
             else:
                 lits = tuple(dict.fromkeys(f for t in tasks for f in self.literals[t]))
-                goal = Goal(lits, self.goal.incidents, tuple((t, self.literals[t]) for t in tasks))
-                t0 = time.perf_counter()
-                plan = plan_joint(self.household, tasks, actors=(actor,), setting=self.unit.setting,
-                                  starts={actor: self.household.places_in(room)[0].name}, goal=goal,
-                                  alias=self.unit.config.alias, time_limit_s=self.unit.config.time_limit_s)
-                self.planning_s += time.perf_counter() - t0
-                self.cache[key] = tuple(self.g.action(s.action.name) for s in plan.steps) if plan.solved else None
+                names = _own_plan_names(self, actor, room, tasks, lits)
+                self.cache[key] = None if names is None else tuple(self.g.action(n) for n in names)
         return self.cache[key]
 
     def parallel(self, rooms: dict[str, str], share: dict[str, tuple[str, ...]]
@@ -225,6 +217,30 @@ class _Baselines:
                 durations = [self.model.seconds(a.schema, a.args) for a in steps]
                 return round(schedule(steps, durations, self.g.is_place).makespan, 1), round(sum(durations), 1)
         return None
+
+
+_OWN_PLANS: dict[tuple[Any, ...], tuple[str, ...] | None] = {}
+"""Own plans by everything they depend on, shared by the units one process runs: a task drawn for
+several goals is planned once per actor, start room and setting (the rows do not change)."""
+
+
+def _own_plan_names(base: _Baselines, actor: str, room: str, tasks: tuple[str, ...], lits: tuple[str, ...]
+                    ) -> tuple[str, ...] | None:
+    from dataplan_agent.planning import plan_joint
+    from dataplan_env.tasks import Goal
+
+    config = base.unit.config
+    key = (base.household.fingerprint, base.unit.setting, actor, room, lits, base.goal.incidents, config.alias,
+           config.time_limit_s)
+    if key not in _OWN_PLANS:
+        goal = Goal(lits, base.goal.incidents, tuple((t, base.literals[t]) for t in tasks))
+        t0 = time.perf_counter()
+        plan = plan_joint(base.household, tasks, actors=(actor,), setting=base.unit.setting,
+                          starts={actor: base.household.places_in(room)[0].name}, goal=goal,
+                          alias=config.alias, time_limit_s=config.time_limit_s)
+        base.planning_s += time.perf_counter() - t0
+        _OWN_PLANS[key] = tuple(s.action.name for s in plan.steps) if plan.solved else None
+    return _OWN_PLANS[key]
 
 
 def _assignments(goal: tuple[str, ...]) -> Iterator[dict[str, tuple[str, ...]]]:
