@@ -135,19 +135,20 @@ def reference(fd: FastDownward, cache: ReferenceCache, domain: str, problem: str
 
 def run_goal(fd: FastDownward, household: str, setting: str, goal: list[str], budget: float,
              reference_limit: float | None, clock: str = "cpu",
-             cache: ReferenceCache | None = None) -> dict[str, object]:
+             cache: ReferenceCache | None = None, driver_run: bool = True) -> dict[str, object]:
     with tempfile.TemporaryDirectory(prefix="dataplan-quality-") as tmp:
         plan = plan_joint(household, goal, setting=setting, budget_s=budget, save_dir=Path(tmp), budget_clock=clock)
         ours = round(plan.cost_s * 10) if plan.solved else None
         domain, problem = (Path(tmp) / "domain.pddl").read_text(), (Path(tmp) / "problem.pddl").read_text()
-    driver = fd.plan_pddl(domain, problem, alias="lama", time_limit_s=budget, translate_limit_s=60)
+    driver = fd.plan_pddl(domain, problem, alias="lama", time_limit_s=budget, translate_limit_s=60) \
+        if driver_run else None
     ref = None
     if reference_limit:
         ref = reference(fd, cache or ReferenceCache(None), domain, problem, reference_limit,
                         (household, setting, " ".join(goal)))
     return {"household": household, "setting": setting, "tasks": " ".join(goal), "project": ours,
             "project_first_plan_s": round(plan.timings.get("first_plan_s", 0.0), 3),
-            "project_total_s": round(plan.timings["total_s"], 3), "driver": driver.cost,
+            "project_total_s": round(plan.timings["total_s"], 3), "driver": driver.cost if driver else None,
             "reference": int(ref["cost"]) if ref and ref["cost"] else None,
             "reference_at_budget": cost_at(ref["curve"], budget) if ref else None,
             "winner": plan.candidates and min(plan.candidates, key=lambda c: c[1])[0]}
@@ -175,10 +176,11 @@ def summarise(rows: list[dict[str, object]], label: str) -> str:
     share = sum(p <= d for p, d in pairs) / len(pairs) if pairs else float("nan")  # type: ignore[operator]
     refs = [r["project"] / r["reference"] for r in rows  # type: ignore[operator]
             if r["reference"] and r["project"] is not None]
-    ref = f"{statistics.median(refs):.3f} (n={len(refs)})" if refs else "-"
+    ref = (f"{statistics.median(refs):.3f} max {max(refs):.2f} <=1.05: {sum(v <= 1.05 for v in refs)}/{len(refs)}"
+           if refs else "-")
     unsolved = sum(r["project"] is None for r in rows)
     return (f"{label:24} {len(rows):>5} {unsolved:>8} {share * 100:>9.1f}% "
-            f"{statistics.median(ratios) if ratios else float('nan'):>13.3f} {ref:>18}")
+            f"{statistics.median(ratios) if ratios else float('nan'):>13.3f}   {ref}")
 
 
 FIELDS = ("household", "setting", "tasks", "project", "project_first_plan_s", "project_total_s", "driver",
@@ -206,7 +208,8 @@ def _run_all(args: argparse.Namespace) -> list[dict[str, object]]:
             if k >= len(goals):
                 continue
             ref = args.reference_limit if k % args.reference_every == 0 else None
-            rows.append(run_goal(fd, name, setting, goals[k], args.budget, ref, args.clock, cache))
+            rows.append(run_goal(fd, name, setting, goals[k], args.budget, ref, args.clock, cache,
+                                 not args.skip_driver))
             print(f"  {name} {setting} {' '.join(goals[k])}: project {rows[-1]['project']} "
                   f"driver {rows[-1]['driver']} reference {rows[-1]['reference']}", flush=True)
             if f is not None:
@@ -232,6 +235,7 @@ def main() -> None:
     ap.add_argument("--households", nargs="+", default=["household-1", "household-2"])
     ap.add_argument("--settings", nargs="+", default=["HFAS", "AFHS"])
     ap.add_argument("--clock", choices=("cpu", "wall"), default="cpu", help="what the project's budget counts")
+    ap.add_argument("--skip-driver", action="store_true", help="no driver run with the project's budget")
     ap.add_argument("--reference-cache", type=Path, default=None, help="reference results CSV (read and appended)")
     ap.add_argument("--reference-only", action="store_true", help="only fill --reference-cache for every goal")
     ap.add_argument("--jobs", type=int, default=1, help="reference runs at a time with --reference-only")
@@ -250,7 +254,8 @@ def main() -> None:
         rows = _run_all(args)
     print(f"\nbudget {args.budget:g} s ({args.clock} clock for the project); project = plan_joint default search, driver = fast-downward.py --alias "
           f"lama on the saved PDDL; costs in tenths of a second")
-    print(f"{'':24} {'goals':>5} {'unsolved':>8} {'<= driver':>10} {'median ratio':>13} {'vs reference':>18}")
+    print(f"{'':24} {'goals':>5} {'unsolved':>8} {'<= driver':>10} {'median ratio':>13}   vs reference "
+          "(median, max, goals within 5 %)")
     for name in args.households:
         for setting in args.settings:
             print(summarise([r for r in rows if r["household"] == name and r["setting"] == setting],
