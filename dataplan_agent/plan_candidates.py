@@ -24,7 +24,8 @@ from dataplan_env.costs import CostModel
 from dataplan_env.symbolic.ground import GroundAction, Grounding
 from dataplan_env.tasks import Goal, TaskInstance
 
-__all__ = ["WEIGHTS", "Solve", "chained", "seconds_of", "span", "splits", "tenths", "weighted"]
+__all__ = ["WEIGHTS", "Solve", "chained", "remember_durations", "seconds_of", "span", "splits", "tenths",
+           "weighted"]
 
 Solve = Callable[[tuple[str, ...], frozenset[str], tuple[str, ...], tuple[float, float] | None],
                  tuple[tuple[GroundAction, ...], frozenset[str]] | None]
@@ -109,6 +110,13 @@ def seconds_of(steps: Sequence[GroundAction], model: CostModel) -> list[float]:
 
 
 _DURATIONS: dict[tuple[str, str], dict[str, float]] = {}
+
+
+def remember_durations(model: CostModel, names: Sequence[str], costs: Sequence[int]) -> None:
+    """Serve these actions' durations [s] (integer costs in tenths, as the model computes them) for
+    :func:`seconds_of`, so a cost model whose distances were never looked up need not look them up."""
+    table = _DURATIONS.setdefault((model.household.fingerprint, model.setting), {})
+    table.update(zip(names, (c / 10 for c in costs)))
 
 
 def span(steps: Sequence[GroundAction], model: CostModel, g: Grounding) -> float:

@@ -10,7 +10,9 @@ the multi-valued encoding does not replay on the project's own semantics, the pl
 from __future__ import annotations
 
 import logging
-from collections.abc import Sequence
+import threading
+import time
+from collections.abc import Callable, Sequence
 from dataclasses import replace
 
 from dataplan_agent.planner.encoding import usable_groups, write_sas_mv
@@ -27,7 +29,8 @@ from dataplan_env.symbolic.ground_cache import cache_dir
 from dataplan_env.symbolic.replay import replay
 from dataplan_env.symbolic.task import GroundOperator, GroundTask
 
-__all__ = ["ENCODINGS", "Invariants", "invariants", "search", "unreachable_facts"]
+__all__ = ["ENCODINGS", "Invariants", "PendingSearch", "Searched", "invariants", "known_invariants",
+           "remember_invariants", "search", "start_search", "unreachable_facts"]
 
 log = logging.getLogger(__name__)
 
@@ -64,25 +67,37 @@ def invariants(household: Household, g: Grounding, ops: tuple[GroundOperator, ..
     return _INVARIANTS[key]
 
 
-def search(household: Household, g: Grounding, task: GroundTask, model: CostModel, planner: FastDownward, *,
-           alias: Alias, time_limit_s: float, budget_s: float | None, encoding: str = "multi-valued",
-           budget_clock: str = "wall") -> tuple[PlanResult, tuple[GroundAction, ...], float]:
-    """Search ``task``; (result, its steps as ground actions, SAS writing seconds).
+def known_invariants(household: Household, actors: tuple[str, ...]) -> Invariants | None:
+    """The invariants :func:`invariants` found (or was given) in this process, else ``None``."""
+    return _INVARIANTS.get((household.fingerprint, actors))
 
-    ``budget_s`` applies to ``alias="lama"`` only (see :meth:`FastDownward.plan_sas`).
-    """
-    import time
 
+def remember_invariants(household: Household, actors: tuple[str, ...], found: Invariants) -> None:
+    """Serve ``found`` (read from another cache of the same invariants) for this household and actors."""
+    _INVARIANTS[(household.fingerprint, actors)] = found
+
+
+Searched = tuple[PlanResult, tuple[GroundAction, ...], float]
+"""(result, its steps as ground actions of the grounding, SAS writing seconds)."""
+
+
+def _sas_text(household: Household, g: Grounding, task: GroundTask, model: CostModel, encoding: str
+              ) -> tuple[str, float]:
     if encoding not in ENCODINGS:
         raise ValueError(f"unknown encoding '{encoding}'; valid: {', '.join(ENCODINGS)}")
-    budget = budget_s if alias == "lama" else None
     t0 = time.perf_counter()
     if encoding == "multi-valued":
         groups, mutexes, order = invariants(household, g, task.operators, model)
         text = write_sas_mv(task, groups, mutexes, order=order).text
     else:
         text = write_sas(task)
-    write_s = time.perf_counter() - t0
+    return text, time.perf_counter() - t0
+
+
+def _run(text: str, write_s: float, household: Household, g: Grounding, task: GroundTask, model: CostModel,
+         planner: FastDownward, alias: Alias, time_limit_s: float, budget_s: float | None, encoding: str,
+         budget_clock: str) -> Searched:
+    budget = budget_s if alias == "lama" else None
     result = planner.plan_sas(text, alias=alias, time_limit_s=time_limit_s, budget_s=budget, budget_clock=budget_clock)
     steps = tuple(g.action(n) for n in result.steps) if result.solved else ()
     if result.solved and encoding == "multi-valued" and not replay(g, task.init, steps, task.goal_pos).valid:
@@ -92,6 +107,51 @@ def search(household: Household, g: Grounding, task: GroundTask, model: CostMode
                                      budget_clock=budget_clock)
         return replace(binary, message=binary.message), steps, write_s + more
     return result, steps, write_s
+
+
+def search(household: Household, g: Grounding, task: GroundTask, model: CostModel, planner: FastDownward, *,
+           alias: Alias, time_limit_s: float, budget_s: float | None, encoding: str = "multi-valued",
+           budget_clock: str = "wall") -> Searched:
+    """Search ``task``; (result, its steps as ground actions, SAS writing seconds).
+
+    ``budget_s`` applies to ``alias="lama"`` only (see :meth:`FastDownward.plan_sas`).
+    """
+    text, write_s = _sas_text(household, g, task, model, encoding)
+    return _run(text, write_s, household, g, task, model, planner, alias, time_limit_s, budget_s, encoding,
+                budget_clock)
+
+
+class PendingSearch:
+    """A :func:`search` running in a background thread (the search itself is a separate process, so
+    this process is free meanwhile, e.g. to plan other candidates on the second core)."""
+
+    def __init__(self, run: Callable[[], Searched]) -> None:
+        self._found: list[Searched] = []
+        self._error: list[BaseException] = []
+        self._thread = threading.Thread(target=self._work, args=(run,), name="dataplan-search", daemon=True)
+        self._thread.start()
+
+    def _work(self, run: Callable[[], Searched]) -> None:
+        try:
+            self._found.append(run())
+        except BaseException as err:  # noqa: BLE001 -- re-raised in the caller's thread by result()
+            self._error.append(err)
+
+    def result(self) -> Searched:
+        """Wait for the search; its (result, steps, SAS writing seconds), or the exception it raised."""
+        self._thread.join()
+        if self._error:
+            raise self._error[0]
+        return self._found[0]
+
+
+def start_search(household: Household, g: Grounding, task: GroundTask, model: CostModel, planner: FastDownward, *,
+                 alias: Alias, time_limit_s: float, budget_s: float | None, encoding: str = "multi-valued",
+                 budget_clock: str = "wall") -> PendingSearch:
+    """:func:`search`, with the SAS text written now and the search running in the background."""
+    text, write_s = _sas_text(household, g, task, model, encoding)
+    return PendingSearch(lambda: _run(text, write_s, household, g, task, model, planner, alias, time_limit_s,
+                                      budget_s, encoding, budget_clock))
 
 
 def unreachable_facts(g: Grounding, init: frozenset[int], goal: Sequence[int]) -> list[str]:

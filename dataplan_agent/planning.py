@@ -17,22 +17,22 @@ from functools import lru_cache
 from pathlib import Path
 from typing import NamedTuple
 
-from dataplan_agent import plan_candidates
+from dataplan_agent import plan_candidates, plan_state
 from dataplan_agent.joint_plan import JointPlan
 from dataplan_agent.plan_candidates import Candidate
 from dataplan_agent.plan_candidates import seconds_of as _seconds
 from dataplan_agent.plan_candidates import span as _span
 from dataplan_agent.plan_candidates import tenths as _tenths
-from dataplan_agent.plan_search import invariants, search
+from dataplan_agent.plan_search import invariants, search, start_search
 from dataplan_agent.plan_search import unreachable_facts as _unreachable
+from dataplan_agent.plan_state import costed_operators
 from dataplan_agent.planner.fast_downward import Alias, FastDownward
 from dataplan_agent.planner.result import PlanResult, PlanStatus
 from dataplan_agent.problem import write_problem
 from dataplan_agent.schedule import schedule
 from dataplan_env import paths
-from dataplan_env.costs import CostModel, cost_model_for
+from dataplan_env.costs import CostModel
 from dataplan_env.household import Household, load_household
-from dataplan_env.symbolic import ground_cache
 from dataplan_env.symbolic.facts import initial_fluents, split_fact
 from dataplan_env.symbolic.ground import GroundAction, Grounding, grounding_of
 from dataplan_env.symbolic.replay import eliminate_redundant, replay
@@ -43,13 +43,9 @@ from dataplan_env.tasks.resolve import resolve
 ACTOR_SETS = {"both": ("robot", "human"), "robot": ("robot",), "human": ("human",)}
 ALIASES = ("lama", "lama-first")
 OBJECTIVES = ("cost", "makespan")
-DEFAULT_BUDGET_S = 1.0
-"""Wall seconds the default anytime search may spend improving its first plan (``budget_s``)."""
-
-
-# ------------------------------------------------------------------------------ cached per household
-# Keyed by the household's fingerprint: a scenario's situated household grounds differently.
-_OPERATORS: dict[tuple[str, tuple[str, ...], str], tuple[tuple[GroundOperator, ...], CostModel]] = {}
+DEFAULT_BUDGET_S = 0.2
+"""Wall seconds the default anytime search may spend improving its first plan (``budget_s``), counted
+from the search's start; the one place this number is set (CLI help and benchmarks read it)."""
 
 
 def grounding(household: Household, actors: tuple[str, ...]) -> Grounding:
@@ -57,22 +53,7 @@ def grounding(household: Household, actors: tuple[str, ...]) -> Grounding:
     return grounding_of(household, actors)
 
 
-def costed_operators(household: Household, actors: tuple[str, ...], setting: str
-                     ) -> tuple[tuple[GroundOperator, ...], CostModel]:
-    """The grounding's operators with integer costs for one speed setting, once per process."""
-    key = (household.fingerprint, actors, setting)
-    if key not in _OPERATORS:
-        model = cost_model_for(household, setting)  # the env uses the same (geometry seed 0)
-        actions = grounding(household, actors).actions
-        ckey = ground_cache.costs_key((household.fingerprint, "\n".join(a.name for a in actions)), setting,
-                                      model.distances)
-        costs = ground_cache.load_costs(ckey, len(actions))
-        if costs is None:
-            costs = [model.tenths(a.schema, a.args) for a in actions]
-            ground_cache.store_costs(ckey, costs)
-        ops = tuple(GroundOperator(a.name, a.pre_pos, a.pre_neg, a.add, a.delete, c) for a, c in zip(actions, costs))
-        _OPERATORS[key] = (ops, model)
-    return _OPERATORS[key]
+_WEIGHTED: dict[tuple[str, tuple[str, ...], str], tuple[GroundOperator, ...]] = {}
 
 
 def cost_model(household: Household, actors: tuple[str, ...], setting: str) -> CostModel:
@@ -108,13 +89,13 @@ def _weighted_ops(household: Household, actors: tuple[str, ...], setting: str, w
                   ) -> tuple[GroundOperator, ...]:
     """The costed operators with each actor's costs multiplied by its weight (robot, human), cached."""
     key = (household.fingerprint, actors, f"{setting}:{weights[0]:g}:{weights[1]:g}")
-    if key not in _OPERATORS:
-        ops, model = costed_operators(household, actors, setting)
+    if key not in _WEIGHTED:
+        ops, _model = costed_operators(household, actors, setting)
         w = {"robot": weights[0], "human": weights[1]}
-        _OPERATORS[key] = (tuple(GroundOperator(o.name, o.pre_pos, o.pre_neg, o.add, o.delete,
-                                                max(1, round(o.cost * w.get(o.name.split(" ", 2)[1], 1.0))))
-                                 for o in ops), model)
-    return _OPERATORS[key][0]
+        _WEIGHTED[key] = tuple(GroundOperator(o.name, o.pre_pos, o.pre_neg, o.add, o.delete,
+                                              max(1, round(o.cost * w.get(o.name.split(" ", 2)[1], 1.0))))
+                               for o in ops)
+    return _WEIGHTED[key]
 
 
 def plan_joint(household: Household | str, tasks: Iterable[str | TaskInstance], *,
@@ -149,8 +130,8 @@ def plan_joint(household: Household | str, tasks: Iterable[str | TaskInstance], 
     actors = _check_options(actors, alias, objective)
     budget = min(DEFAULT_BUDGET_S if budget_s is None else budget_s, time_limit_s)
     instances = resolve_tasks(household, tasks)
-    g = grounding_of(household, actors, deadline_s=time_limit_s)
-    ops, model = costed_operators(household, actors, setting)
+    ops, model = costed_operators(household, actors, setting, deadline_s=time_limit_s)  # primes the grounding
+    g = grounding_of(household, actors)
     planner = planner or default_planner()
 
     fluents = _restrict(initial_fluents(household, actors, starts) if state is None else state, actors)
@@ -167,21 +148,25 @@ def plan_joint(household: Household | str, tasks: Iterable[str | TaskInstance], 
         return _saved(_finish(p, PlanStatus.SOLVED, (), "the goal already holds", None, zero, ()), save)
     if encoding == "multi-valued":
         invariants(household, g, ops, model)  # once per household and actors (translator, disk cache)
+        plan_state.store(household, actors, setting)  # once: a fresh process then reads one file
     t_search = time.perf_counter()  # the time limit and the budget count from here
-    result, steps, write_s = search(household, g, GroundTask(g.facts, p.init, p.goal_ids, (), ops), model, planner,
-                                    alias=alias, time_limit_s=time_limit_s, budget_s=budget, encoding=encoding,
-                                    budget_clock=budget_clock)
+    joint = start_search(household, g, GroundTask(g.facts, p.init, p.goal_ids, (), ops), model, planner,
+                         alias=alias, time_limit_s=time_limit_s, budget_s=budget, encoding=encoding,
+                         budget_clock=budget_clock)
+    # The other candidates are planned while the joint search runs (its own process, on the other core).
+    t_cand = time.perf_counter()
+    solve = _SubSolver(household, g, model, planner, setting, encoding, time_limit_s, t_search)
+    more = _more_candidates(solve, chain, objective, actors, instances, goal, fluents)
+    candidates_s = time.perf_counter() - t_cand
+    result, steps, write_s = joint.result()
     timings = {"translate_s": write_s, "search_s": result.search_s,
-               "first_plan_s": (t_search - t0 + write_s + result.first_plan_s) if result.first_plan_s else 0.0}
+               "first_plan_s": (t_search - t0 + write_s + result.first_plan_s) if result.first_plan_s else 0.0,
+               "candidates_s": candidates_s}
     if result.status is PlanStatus.UNSOLVABLE:  # name what cannot be reached (not on the hot path)
         missing = _unreachable(g, p.init, p.goal_ids)
         if missing:
             return _unsolvable(household, instances, actors, setting, goal, len(ops), missing, t0, save)
-    candidates = _searched(result, steps, alias, p)
-    t_cand = time.perf_counter()
-    solve = _SubSolver(household, g, model, planner, setting, encoding, time_limit_s, t_search)
-    candidates += _more_candidates(solve, chain, objective, actors, instances, goal, fluents)
-    timings["candidates_s"] = time.perf_counter() - t_cand
+    candidates = _searched(result, steps, alias, p) + more
     status, steps, message, summary = _choose(p, candidates, result, objective)
     return _saved(_finish(p, status, steps, message, result, timings, summary), save)
 
@@ -277,11 +262,11 @@ class _SubSolver:
                  weights: tuple[float, float] | None) -> tuple[tuple[GroundAction, ...], frozenset[str]] | None:
         """A lama-first plan for a sub-problem, as joint-grounding actions, and its end fluents."""
         household, g, setting, time_limit_s = self.household, self.g, self.setting, self.time_limit_s
+        sub_ops = costed_operators(household, who, setting)[0] if weights is None else \
+            _weighted_ops(household, who, setting, weights)
         gw = grounding_of(household, who)
         if any(f not in gw.index for f in literals) or time.perf_counter() - self.t_search > time_limit_s:
             return None
-        sub_ops = costed_operators(household, who, setting)[0] if weights is None else \
-            _weighted_ops(household, who, setting, weights)
         sub = GroundTask(gw.facts, gw.state_of(_restrict(facts, who)), tuple(gw.index[f] for f in literals), (), sub_ops)
         if all(f in sub.init for f in sub.goal_pos):
             return (), facts

@@ -9,7 +9,7 @@ of a second (:meth:`CostModel.tenths`); the env runs on the same numbers.
 from __future__ import annotations
 
 import tomllib
-from collections.abc import Mapping
+from collections.abc import Iterator, Mapping
 from dataclasses import dataclass
 from functools import lru_cache
 from typing import Any
@@ -103,3 +103,34 @@ def cost_model_for(household: Household, setting: str = "HFAS", seed: int = 0) -
     from dataplan_env.layout import travel_distances
 
     return CostModel(household, check_setting(setting), travel_distances(household, seed))
+
+
+class _DeferredDistances(Mapping[str, Mapping[tuple[str, str], float]]):
+    """``travel_distances(household, seed)`` [m], looked up on first use and then kept."""
+
+    def __init__(self, household: Household, seed: int) -> None:
+        self._household, self._seed = household, seed
+        self._table: dict[str, dict[tuple[str, str], float]] | None = None
+
+    def _get(self) -> dict[str, dict[tuple[str, str], float]]:
+        if self._table is None:
+            from dataplan_env.layout import travel_distances
+
+            self._table = travel_distances(self._household, self._seed)
+        return self._table
+
+    def __getitem__(self, actor: str) -> Mapping[tuple[str, str], float]:
+        return self._get()[actor]
+
+    def __iter__(self) -> Iterator[str]:
+        return iter(self._get())
+
+    def __len__(self) -> int:
+        return len(self._get())
+
+
+def deferred_cost_model(household: Household, setting: str = "HFAS", seed: int = 0) -> CostModel:
+    """:func:`cost_model_for` whose travel distances are looked up on first use (caching only: the same
+    numbers).  For callers that hold every cost they need already (the planner's cached integer costs)
+    and so may never touch the geometry."""
+    return CostModel(household, check_setting(setting), _DeferredDistances(household, seed))

@@ -23,16 +23,15 @@ this module only produces text for it.
 
 from __future__ import annotations
 
-import threading
-from collections.abc import Iterable, Sequence
+from collections.abc import Sequence
 from dataclasses import dataclass
 
+from dataplan_agent.planner.operator_encoding import Groups, OperatorEncoding, operator_encoding
 from dataplan_agent.planner.sas import SAS_VERSION, atom_name
 from dataplan_env.symbolic.task import GroundOperator, GroundTask
 
 __all__ = ["SasTask", "usable_groups", "write_sas_mv"]
 
-Groups = tuple[tuple[int, ...], ...]
 
 
 @dataclass(frozen=True, slots=True)
@@ -44,33 +43,6 @@ class SasTask:
     operators: int
     groups: int
     fallback_groups: int
-
-
-@dataclass(frozen=True, slots=True)
-class _Op:
-    text: str
-    pre_vars: tuple[int, ...]
-    eff_vars: tuple[int, ...]
-    static_pos: tuple[int, ...]
-    static_neg: tuple[int, ...]
-    pre_facts: tuple[int, ...]  # dynamic positive preconditions (fact ids)
-    add_facts: tuple[int, ...]
-
-
-@dataclass(frozen=True, slots=True)
-class _Encoding:
-    n_vars: int
-    fact_var: tuple[int, ...]  # fact -> variable, -1 for static facts
-    fact_val: tuple[int, ...]  # fact -> its value when true (binary variables: 0)
-    none_val: dict[int, int]  # group variable -> index of <none of those>
-    var_facts: tuple[tuple[int, ...], ...]  # variable -> its atoms (one for a binary variable)
-    variables_text: str
-    ops: tuple[_Op, ...]
-    changers: tuple[tuple[int, ...], ...]  # variable -> operators that change it
-    users: dict[int, tuple[int, ...]]  # fact -> operators with it as a dynamic positive precondition
-    need: tuple[int, ...]  # operator -> number of distinct dynamic positive preconditions
-    conditional: tuple[int, ...]  # operators with static preconditions (checked against each init)
-    groups: int
 
 
 def usable_groups(facts_n: int, ops: Sequence[GroundOperator], groups: Groups) -> Groups:
@@ -104,178 +76,89 @@ def usable_groups(facts_n: int, ops: Sequence[GroundOperator], groups: Groups) -
     return tuple(g for k, g in enumerate(groups) if k not in bad)
 
 
-def _variables(n_facts: int, ops: Sequence[GroundOperator], facts: Sequence[str], groups: Groups,
-               order: tuple[int, ...]):
-    """Variables (groups, then binary facts) sorted by ``order`` (fact ids; the translator's variable
-    order, which follows its causal graph), the rest after them in fact order."""
-    changed = sorted({f for op in ops for f in (*op.add, *op.delete)})
-    rank = {f: i for i, f in enumerate(order)}
-    in_group = {f for g in groups for f in g}
-    members = [*groups, *((f,) for f in changed if f not in in_group)]
-    members.sort(key=lambda m: min(rank.get(f, len(rank) + m[0]) for f in m))
-    fact_var, fact_val = [-1] * n_facts, [0] * n_facts
-    var_facts: list[tuple[int, ...]] = []
-    none_val: dict[int, int] = {}
-    blocks: list[str] = []
-    for m in members:
-        v = len(var_facts)
-        var_facts.append(m)
-        for i, f in enumerate(m):
-            fact_var[f], fact_val[f] = v, i
-        if len(m) >= 2:
-            none_val[v] = len(m)
-            atoms = "".join(f"Atom {atom_name(facts[f])}\n" for f in m)
-            blocks.append(f"begin_variable\nvar{v}\n-1\n{len(m) + 1}\n{atoms}<none of those>\nend_variable\n")
-        else:
-            atom = atom_name(facts[m[0]])
-            blocks.append(f"begin_variable\nvar{v}\n-1\n2\nAtom {atom}\nNegatedAtom {atom}\nend_variable\n")
-    return fact_var, fact_val, none_val, var_facts, "".join(blocks)
-
-
-def _operator(op: GroundOperator, fact_var: list[int], fact_val: list[int], none_val: dict[int, int]
-              ) -> _Op | None:
-    pre: dict[int, int] = {}
-    static_pos, static_neg = [], []
-    for f in op.pre_pos:
-        v = fact_var[f]
-        if v < 0:
-            static_pos.append(f)
-        elif pre.setdefault(v, fact_val[f]) != fact_val[f]:
-            return None  # two values of one variable required: never applicable
-    for f in op.pre_neg:
-        v = fact_var[f]
-        if v < 0:
-            static_neg.append(f)
-        elif pre.setdefault(v, 1) != 1:  # only binary variables have negative preconditions
-            return None
-    if set(static_pos) & set(static_neg):
-        return None
-    post: dict[int, int] = {}
-    for f in op.delete:
-        v = fact_var[f]
-        post[v] = none_val.get(v, 1)
-    for f in op.add:  # add wins over delete, as in PDDL
-        post[fact_var[f]] = fact_val[f]
-    effects = []
-    conditioned = list(pre)  # every variable with a precondition (prevail or pre_post)
-    for v in sorted(post):
-        p = pre.pop(v, -1)
-        if p == post[v]:
-            pre[v] = p  # unchanged: a prevail condition
-        else:
-            effects.append(f"0 {v} {p} {post[v]}\n")
-    if not effects:
-        return None  # changes nothing
-    prevail = "".join(f"{v} {pre[v]}\n" for v in sorted(pre))
-    text = f"begin_operator\n{op.name}\n{len(pre)}\n{prevail}{len(effects)}\n{''.join(effects)}{op.cost}\nend_operator\n"
-    pre_vars = tuple(sorted(conditioned))
-    pre_facts = tuple(f for f in op.pre_pos if fact_var[f] >= 0)
-    return _Op(text, pre_vars, tuple(sorted(post)), tuple(static_pos), tuple(static_neg), pre_facts, op.add)
-
-
-def _encode(task: GroundTask, groups: Groups, order: tuple[int, ...]) -> _Encoding:
-    n = len(task.facts)
-    fact_var, fact_val, none_val, var_facts, variables_text = _variables(n, task.operators, task.facts, groups,
-                                                                         order)
-    # Operators in name order, as Fast Downward's translator writes them: LAMA's tie-breaking follows the
-    # operator order, and with it the plans an iteration finds (measured: the same costs as the driver's).
-    by_name = sorted(task.operators, key=lambda op: op.name)
-    ops = tuple(o for o in (_operator(op, fact_var, fact_val, none_val) for op in by_name) if o is not None)
-    changers: list[list[int]] = [[] for _ in var_facts]
-    users: dict[int, list[int]] = {}
-    for i, o in enumerate(ops):
-        for v in o.eff_vars:
-            changers[v].append(i)
-        for f in set(o.pre_facts):
-            users.setdefault(f, []).append(i)
-    return _Encoding(len(var_facts), tuple(fact_var), tuple(fact_val), none_val, tuple(var_facts),
-                     variables_text, ops, tuple(tuple(c) for c in changers),
-                     {f: tuple(u) for f, u in users.items()},
-                     tuple(len(set(o.pre_facts)) for o in ops),
-                     tuple(i for i, o in enumerate(ops) if o.static_pos or o.static_neg), len(groups))
-
-
-_CACHE_SIZE = 16
-_entries: list[tuple[tuple[str, ...], tuple[GroundOperator, ...], Groups, tuple[int, ...], _Encoding]] = []
-_lock = threading.Lock()
-
-
-def _encoding(task: GroundTask, groups: Groups, order: tuple[int, ...]) -> _Encoding:
-    with _lock:
-        for facts, ops, grp, ordr, enc in reversed(_entries):
-            if facts is task.facts and ops is task.operators and (grp is groups or grp == groups) and (
-                    ordr is order or ordr == order):
-                return enc
-    enc = _encode(task, groups, order)
-    with _lock:
-        _entries.append((task.facts, task.operators, groups, order, enc))
-        del _entries[:-_CACHE_SIZE]
-    return enc
-
-
-def _reachable_ops(enc: _Encoding, init: frozenset[int]) -> set[int]:
+def _reachable_ops(enc: OperatorEncoding, init: frozenset[int]) -> set[int]:
     """Operators whose static preconditions hold and whose positive preconditions are reachable from
     ``init`` ignoring deletes and negative preconditions (an over-approximation: never drops a usable one)."""
-    ops = enc.ops
+    blocked: set[int] = set()
+    for static_pos, static_neg, members in enc.conditions:
+        if not all(f in init for f in static_pos) or any(f in init for f in static_neg):
+            blocked.update(members)
     missing = list(enc.need)
-    blocked = {i for i in enc.conditional
-               if not all(f in init for f in ops[i].static_pos) or any(f in init for f in ops[i].static_neg)}
-    reached: set[int] = set()
-    todo: list[int] = []
+    op_add, users = enc.op_add, enc.users
+    reached = set(init)
+    todo = list(reached)
     out: set[int] = set()
-
-    def reach(facts: Iterable[int]) -> None:
-        for f in facts:
-            if f not in reached:
-                reached.add(f)
-                todo.append(f)
-
-    reach(init)
     for i, n in enumerate(missing):
         if n == 0 and i not in blocked:
             out.add(i)
-            reach(ops[i].add_facts)
-    users = enc.users
+            for f in op_add[i]:
+                if f not in reached:
+                    reached.add(f)
+                    todo.append(f)
     while todo:
         for i in users.get(todo.pop(), ()):
             missing[i] -= 1
             if missing[i] == 0 and i not in blocked:
                 out.add(i)
-                reach(ops[i].add_facts)
+                for f in op_add[i]:
+                    if f not in reached:
+                        reached.add(f)
+                        todo.append(f)
     return out
 
 
-def _relevant_ops(enc: _Encoding, goal_vars: set[int], init: frozenset[int]) -> list[int]:
+def _relevant_ops(enc: OperatorEncoding, goal_vars: set[int], init: frozenset[int]) -> list[int]:
     """Relaxed-reachable operators (indices, in order) that change a relevant variable."""
-    ops = enc.ops
     reachable = _reachable_ops(enc, init)
+    pre_vars, changers = enc.op_pre_vars, enc.changers
     relevant = set(goal_vars)
     todo = list(goal_vars)
     kept: set[int] = set()
     while todo:
-        v = todo.pop()
-        for i in enc.changers[v]:
+        for i in changers[todo.pop()]:
             if i in kept or i not in reachable:
                 continue
-            o = ops[i]
             kept.add(i)
-            for w in o.pre_vars:
+            for w in pre_vars[i]:
                 if w not in relevant:
                     relevant.add(w)
                     todo.append(w)
     return sorted(kept)
 
 
-def _mutex_section(enc: _Encoding, mutexes: Groups, init: frozenset[int]) -> tuple[str, int]:
-    """Mutex groups over the task's variables; one that the initial state violates is left out."""
+def _applicable_ops(enc: OperatorEncoding, init: frozenset[int]) -> list[int]:
+    """Operators whose static preconditions hold in ``init`` (no pruning)."""
+    blocked: set[int] = set()
+    for static_pos, static_neg, members in enc.conditions:
+        if not all(f in init for f in static_pos) or any(f in init for f in static_neg):
+            blocked.update(members)
+    return [i for i in range(len(enc.op_text)) if i not in blocked]
+
+
+_MUTEX_BLOCKS: dict[tuple[int, Groups], tuple[OperatorEncoding, tuple[tuple[tuple[int, ...], str], ...]]] = {}
+
+
+def _mutex_blocks(enc: OperatorEncoding, mutexes: Groups) -> tuple[tuple[tuple[int, ...], str], ...]:
+    """Each mutex group with at least two variable values: (its facts, its SAS block), once per encoding."""
+    key = (id(enc), mutexes)
+    found = _MUTEX_BLOCKS.get(key)
+    if found is not None and found[0] is enc:
+        return found[1]
     blocks = []
     for m in mutexes:
-        if sum(f in init for f in m) > 1:
-            continue
         pairs = sorted({(enc.fact_var[f], enc.fact_val[f]) for f in m if enc.fact_var[f] >= 0})
         if len(pairs) >= 2:
-            blocks.append(f"begin_mutex_group\n{len(pairs)}\n" + "".join(f"{v} {x}\n" for v, x in pairs)
-                          + "end_mutex_group\n")
+            blocks.append((m, f"begin_mutex_group\n{len(pairs)}\n" + "".join(f"{v} {x}\n" for v, x in pairs)
+                           + "end_mutex_group\n"))
+    if len(_MUTEX_BLOCKS) >= 16:
+        _MUTEX_BLOCKS.clear()
+    _MUTEX_BLOCKS[key] = (enc, tuple(blocks))
+    return tuple(blocks)
+
+
+def _mutex_section(enc: OperatorEncoding, mutexes: Groups, init: frozenset[int]) -> tuple[str, int]:
+    """Mutex groups over the task's variables; one that the initial state violates is left out."""
+    blocks = [text for m, text in _mutex_blocks(enc, mutexes) if sum(f in init for f in m) <= 1]
     return "".join(blocks), len(blocks)
 
 
@@ -292,7 +175,7 @@ def write_sas_mv(task: GroundTask, groups: Groups, mutexes: Groups = (), *, prun
     bad = {k for k, g in enumerate(groups)
            if sum(f in init for f in g) > 1 or any(f in task.goal_neg for f in g)}
     use = groups if not bad else tuple(g for k, g in enumerate(groups) if k not in bad)
-    enc = _encoding(task, use, order)
+    enc = operator_encoding(task, use, order)
     fv, fval = enc.fact_var, enc.fact_val
     n_vars = enc.n_vars
     extra: list[tuple[str, str]] = []  # goal atoms that no operator changes: (atom, initial value)
@@ -319,9 +202,7 @@ def write_sas_mv(task: GroundTask, groups: Groups, mutexes: Groups = (), *, prun
             state.append(f"{true[0] if true else enc.none_val[v]}\n")
         else:
             state.append("0\n" if atoms[0] in init else "1\n")
-    kept = _relevant_ops(enc, {v for v in goal if v < n_vars}, init) if prune else [
-        i for i, o in enumerate(enc.ops)
-        if all(f in init for f in o.static_pos) and not any(f in init for f in o.static_neg)]
+    kept = _relevant_ops(enc, {v for v in goal if v < n_vars}, init) if prune else _applicable_ops(enc, init)
     out = [f"begin_version\n{SAS_VERSION}\nend_version\nbegin_metric\n1\nend_metric\n{total}\n", enc.variables_text]
     for k, (fact, _) in enumerate(extra):
         a = atom_name(fact)
@@ -338,6 +219,7 @@ def write_sas_mv(task: GroundTask, groups: Groups, mutexes: Groups = (), *, prun
     out.append(f"end_state\nbegin_goal\n{len(goal)}\n")
     out.extend(f"{v} {goal[v]}\n" for v in sorted(goal))
     out.append(f"end_goal\n{len(kept)}\n")
-    out.extend(enc.ops[i].text for i in kept)
+    op_text = enc.op_text
+    out.extend(op_text[i] for i in kept)
     out.append("0\n")
     return SasTask("".join(out), total, len(kept), enc.groups, len(bad))

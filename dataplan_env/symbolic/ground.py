@@ -139,6 +139,11 @@ def grounding_of(household: Household, actors: tuple[str, ...] = ("robot", "huma
     return _CACHE[key]
 
 
+def remember(household: Household, g: Grounding) -> None:
+    """Serve ``g`` as this household's grounding for ``g.actors`` from now on (``g`` read from another
+    cache that holds the same grounding, e.g. the planner's planning-state file)."""
+    _CACHE[(household.fingerprint, tuple(g.actors))] = g
+
 
 def grounding_for(household_name: str, actors: tuple[str, ...] = ("robot", "human")) -> Grounding:
     """Cached grounding of a named household."""

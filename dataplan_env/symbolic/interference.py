@@ -11,11 +11,12 @@ rule precomputed per fact and object (``tests/test_interference.py`` checks they
 from __future__ import annotations
 
 from collections.abc import Callable, Sequence
-from typing import NamedTuple
-
-import numpy as np
+from typing import TYPE_CHECKING, NamedTuple
 
 from dataplan_env.symbolic.ground import GroundAction
+
+if TYPE_CHECKING:  # numpy is imported where the index is built: planning schedules never need it
+    import numpy as np
 
 
 def lockable_objects(action: GroundAction, is_place: Callable[[str], bool]) -> frozenset[str]:
@@ -71,6 +72,8 @@ class InterferenceIndex:
 
     def interfering(self, i: int) -> np.ndarray:
         """Sorted indices of every action that interferes with action ``i`` (``i`` itself included)."""
+        import numpy as np
+
         a = self._actions[i]
         parts = [self._writers[f] for f in reads(a) | writes(a)]
         parts += [self._readers[f] for f in writes(a)]
@@ -82,6 +85,8 @@ class InterferenceIndex:
 
 
 def _buckets(pairs: object, n: int) -> tuple[np.ndarray, ...]:
+    import numpy as np
+
     lists: list[list[int]] = [[] for _ in range(n)]
     for key, value in pairs:  # type: ignore[attr-defined]
         lists[key].append(value)

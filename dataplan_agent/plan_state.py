@@ -1,0 +1,191 @@
+"""What a plan call sets up before its first search, for one (household, actors, speed setting): one file.
+
+A plan call needs the household grounded (facts, ground actions), each operator's integer cost, the
+mutex groups as fact ids and the goal-independent half of the SAS text (variables, ~7,000 rendered
+operator blocks; :mod:`dataplan_agent.planner.operator_encoding`).  Each has its own cache, but a
+fresh process that rebuilds them from those caches spends ~0.5 s (JSON decoding, OMPL travel
+distances for the cost key, rendering the operators).  This module keeps the finished products in one
+``marshal`` file per (household fingerprint, actors, setting) under the cache directory
+(``$DATAPLAN_CACHE_DIR``, see :func:`~dataplan_env.symbolic.ground_cache.cache_dir`) and primes the
+in-memory caches from it in ~30 ms; the travel distances are then looked up only if something asks
+for them (:func:`~dataplan_env.costs.deferred_cost_model`).
+
+``marshal`` holds only plain values here (strings, ints, tuples, dicts): reading a file never runs
+code.  The file stores its key, a SHA-256 of everything the products depend on: the domain text, the
+household fingerprint, the actors, the setting, ``costs.toml``, the geometry code version and the
+source text of the modules that compute them (so editing any of them recomputes).  A file that cannot
+be read or was computed from other content is reported with its path and rewritten.
+"""
+
+from __future__ import annotations
+
+import hashlib
+import logging
+import marshal
+import os
+import sys
+from pathlib import Path
+from typing import Any
+
+from dataplan_agent import plan_search
+from dataplan_agent.plan_candidates import remember_durations
+from dataplan_agent.planner.operator_encoding import OperatorEncoding, operator_encoding, remember
+from dataplan_env import paths
+from dataplan_env.costs import CostModel, cost_model_for, deferred_cost_model
+from dataplan_env.household import Household
+from dataplan_env.symbolic import ground_cache
+from dataplan_env.symbolic.ground import grounding_of
+from dataplan_env.symbolic.ground import remember as remember_grounding
+from dataplan_env.symbolic.grounding import GroundAction, Grounding
+from dataplan_env.symbolic.task import GroundOperator, GroundTask
+
+__all__ = ["FORMAT", "costed_operators", "state_key", "store"]
+
+log = logging.getLogger(__name__)
+
+FORMAT = 1
+"""Bumped when the file's layout changes."""
+
+_SOURCES = ("dataplan_env.symbolic.ground", "dataplan_env.symbolic.grounding", "dataplan_env.symbolic.facts",
+            "dataplan_env.symbolic.domain", "dataplan_env.costs", "dataplan_agent.planner.operator_encoding",
+            "dataplan_agent.planner.encoding", "dataplan_agent.planner.invariants", "dataplan_agent.plan_search",
+            __name__)
+"""Modules whose code decides what the file holds (their source text is part of the key)."""
+
+_Key = tuple[str, tuple[str, ...], str]
+_OPERATORS: dict[_Key, tuple[tuple[GroundOperator, ...], CostModel]] = {}
+_ON_DISK: set[_Key] = set()  # loaded from or written to disk in this process
+_CODE: list[str] = []
+
+
+def _code_digest() -> str:
+    if not _CODE:
+        from dataplan_env.geometry import CODE_VERSION
+
+        h = hashlib.sha256(CODE_VERSION.encode())
+        for name in _SOURCES:
+            h.update(Path(sys.modules[name].__file__ or "").read_bytes())
+        _CODE.append(h.hexdigest())
+    return _CODE[0]
+
+
+def state_key(household: Household, actors: tuple[str, ...], setting: str) -> str:
+    """SHA-256 of what the planning state depends on (see the module docstring)."""
+    h = hashlib.sha256()
+    for part in (f"plan state format {FORMAT}", _code_digest(), paths.domain_path().read_text(),
+                 household.fingerprint, " ".join(actors), setting,
+                 (paths.assets_dir() / "costs.toml").read_text()):
+        h.update(part.encode())
+        h.update(b"\0")
+    return h.hexdigest()
+
+
+def _path(key: str) -> Path:
+    return ground_cache.cache_dir() / f"planstate-{key[:32]}.marshal"
+
+
+def costed_operators(household: Household, actors: tuple[str, ...], setting: str, *,
+                     deadline_s: float | None = None) -> tuple[tuple[GroundOperator, ...], CostModel]:
+    """The grounding's operators with integer costs (tenths of a second) for one speed setting, and the
+    cost model: from memory, else the planning-state file (which also primes the grounding, the mutex
+    groups and the SAS encoding), else computed (the grounding and costs through their own caches;
+    ``deadline_s`` bounds a fresh grounding, see :func:`~dataplan_env.symbolic.ground.ground`)."""
+    key = (household.fingerprint, actors, setting)
+    if key not in _OPERATORS and not _load(household, actors, setting):
+        model = cost_model_for(household, setting)  # the env uses the same (geometry seed 0)
+        actions = grounding_of(household, actors, deadline_s=deadline_s).actions
+        ckey = ground_cache.costs_key((household.fingerprint, "\n".join(a.name for a in actions)), setting,
+                                      model.distances)
+        costs = ground_cache.load_costs(ckey, len(actions))
+        if costs is None:
+            costs = [model.tenths(a.schema, a.args) for a in actions]
+            ground_cache.store_costs(ckey, costs)
+        _OPERATORS[key] = (tuple(GroundOperator(a.name, a.pre_pos, a.pre_neg, a.add, a.delete, c)
+                                 for a, c in zip(actions, costs)), model)
+    return _OPERATORS[key]
+
+
+def _load(household: Household, actors: tuple[str, ...], setting: str) -> bool:
+    """Prime every in-memory cache from the planning-state file; ``False`` if there is none usable."""
+    key = state_key(household, actors, setting)
+    path = _path(key)
+    try:
+        data = marshal.loads(path.read_bytes())
+    except FileNotFoundError:
+        return False
+    except (OSError, ValueError, EOFError, TypeError) as err:
+        log.warning("ignoring planning-state cache %s (%s); recomputing", path, err)
+        return False
+    try:
+        g, costs, inv, enc = _decode(data, key, household, actors)
+    except (ValueError, KeyError, TypeError, IndexError) as err:
+        log.warning("ignoring planning-state cache %s (%s); recomputing", path, err)
+        return False
+    ops = tuple(GroundOperator(a.name, a.pre_pos, a.pre_neg, a.add, a.delete, c) for a, c in zip(g.actions, costs))
+    remember_grounding(household, g)
+    model = deferred_cost_model(household, setting)
+    _OPERATORS[(household.fingerprint, actors, setting)] = (ops, model)
+    remember_durations(model, [a.name for a in g.actions], costs)
+    plan_search.remember_invariants(household, actors, inv)
+    if enc is not None:
+        remember(GroundTask(g.facts, frozenset(), (), (), ops), inv[0], inv[2], enc)
+    _ON_DISK.add((household.fingerprint, actors, setting))
+    return True
+
+
+def _ids(data: Any) -> tuple[tuple[int, ...], ...]:
+    if not (isinstance(data, tuple) and all(isinstance(t, tuple) for t in data)):
+        raise ValueError("fact-id groups are not tuples")
+    return data
+
+
+def _decode(data: Any, key: str, household: Household, actors: tuple[str, ...]
+            ) -> tuple[Grounding, tuple[int, ...], plan_search.Invariants, OperatorEncoding | None]:
+    if not isinstance(data, dict) or data.get("key") != key:
+        raise ValueError("computed from other content (key mismatch)")
+    facts, rows, costs = data["facts"], data["actions"], data["costs"]
+    if not (isinstance(facts, tuple) and isinstance(rows, tuple) and isinstance(costs, tuple)
+            and len(costs) == len(rows) and all(type(c) is int and c >= 1 for c in costs)):
+        raise ValueError("not one positive integer cost per ground action")
+    actions = tuple(GroundAction(" ".join((schema, *args)), schema, args, pp, pn, ad, de, (fn, fargs))
+                    for schema, args, pp, pn, ad, de, fn, fargs in rows)
+    g = Grounding(household.name, actors, facts, {f: i for i, f in enumerate(facts)}, actions,
+                  frozenset(data["statics"]), dict(data["objects"]), data["domain"])
+    inv = (_ids(data["groups"]), _ids(data["mutexes"]), tuple(data["order"]))
+    enc = None if data["encoding"] is None else OperatorEncoding.from_plain(data["encoding"])
+    if enc is not None and len(enc.fact_var) != len(facts):
+        raise ValueError("the encoding does not match the facts")
+    return g, costs, inv, enc
+
+
+def store(household: Household, actors: tuple[str, ...], setting: str, *, multi_valued: bool = True) -> None:
+    """Write the planning state of this household, actors and setting if this process has not read or
+    written it yet (everything comes from the in-memory caches; the mutex groups must be known when
+    ``multi_valued``).  A failure to write only logs a warning."""
+    mkey = (household.fingerprint, actors, setting)
+    if mkey in _ON_DISK:
+        return
+    _ON_DISK.add(mkey)
+    g = grounding_of(household, actors)
+    if not g.domain_text or g.domain_text != paths.domain_path().read_text():
+        return  # grounded from another domain: not what the key would say
+    ops, _model = costed_operators(household, actors, setting)
+    inv = plan_search.known_invariants(household, actors)
+    if inv is None or not inv[0]:
+        return  # no mutex groups (the translator failed): nothing worth keeping beyond the other caches
+    enc = operator_encoding(GroundTask(g.facts, frozenset(), (), (), ops), inv[0], inv[2]) if multi_valued else None
+    key = state_key(household, actors, setting)
+    data = {"key": key, "facts": g.facts, "domain": g.domain_text, "statics": tuple(sorted(g.statics)),
+            "objects": tuple(g.objects.items()), "costs": tuple(o.cost for o in ops),
+            "actions": tuple((a.schema, a.args, a.pre_pos, a.pre_neg, a.add, a.delete, *a.cost_term)
+                             for a in g.actions),
+            "groups": inv[0], "mutexes": inv[1], "order": inv[2],
+            "encoding": None if enc is None else enc.to_plain()}
+    path = _path(key)
+    try:
+        path.parent.mkdir(parents=True, exist_ok=True)
+        tmp = path.with_suffix(f".tmp{os.getpid()}")
+        tmp.write_bytes(marshal.dumps(data))
+        tmp.replace(path)  # atomic: a concurrent reader sees the old file or the new one
+    except (OSError, ValueError) as err:
+        log.warning("cannot write planning-state cache %s (%s)", path, err)
