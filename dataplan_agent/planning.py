@@ -38,7 +38,6 @@ from dataplan_env.symbolic.ground import GroundAction, Grounding, grounding_of
 from dataplan_env.symbolic.replay import eliminate_redundant, replay
 from dataplan_env.symbolic.task import GroundOperator, GroundTask
 from dataplan_env.tasks import Goal, TaskError, TaskInstance, goal_for, instance_by_id
-from dataplan_env.tasks.resolve import resolve
 
 ACTOR_SETS = {"both": ("robot", "human"), "robot": ("robot",), "human": ("human",)}
 ALIASES = ("lama", "lama-first")
@@ -71,6 +70,8 @@ def resolve_tasks(household: Household, tasks: Iterable[str | TaskInstance]) -> 
         try:
             out.append(instance_by_id(household, t))
         except TaskError:
+            from dataplan_env.tasks.resolve import resolve  # free text only (it loads rapidfuzz)
+
             found = resolve(t, household)
             if found is None:
                 raise TaskError(f"unknown task '{t}' for {household.name}; list the valid ones with "
