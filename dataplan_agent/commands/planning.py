@@ -75,13 +75,26 @@ def _start_place(household: Any, room_or_place: str) -> str:
 
 
 
+class _PlanHelp(argparse.HelpFormatter):
+    """``plan --help``: the default budget is read from :mod:`dataplan_agent.planning` when the help is
+    shown, so the number lives in one place and ``dataplan --help`` does not import the planner."""
+
+    def _get_help_string(self, action: argparse.Action) -> str | None:
+        text = super()._get_help_string(action)
+        if text and "{default_budget_s}" in text:
+            from dataplan_agent.planning import DEFAULT_BUDGET_S
+
+            text = text.replace("{default_budget_s}", f"{DEFAULT_BUDGET_S:g}")
+        return text
+
+
 def register(sub: Any) -> None:
     t = sub.add_parser("tasks", help="list the task instances a household offers")
     t.add_argument("--household", default=DEFAULT_HOUSEHOLD)
     t.add_argument("--json", action="store_true")
     t.set_defaults(func=cmd_tasks)
 
-    pl = sub.add_parser("plan", help="plan jointly for some tasks and print the timeline")
+    pl = sub.add_parser("plan", help="plan jointly for some tasks and print the timeline", formatter_class=_PlanHelp)
     pl.add_argument("--household", default=DEFAULT_HOUSEHOLD)
     pl.add_argument("--tasks", nargs="+", required=True, help="instance ids or free text")
     pl.add_argument("--actors", choices=("both", "robot", "human"), default="both")
@@ -93,7 +106,8 @@ def register(sub: Any) -> None:
                          "lama-first: one greedy search that ignores action costs")
     pl.add_argument("--time-limit", type=float, default=10.0, help="planner time limit for a first plan [s]")
     pl.add_argument("--budget", type=float, default=None,
-                    help="lama: stop improving after this many seconds once a plan exists (default 1)")
+                    help="lama: stop improving after this many wall seconds from the search's start, once a "
+                         "plan exists (default {default_budget_s})")
     pl.add_argument("--objective", choices=("cost", "makespan"), default="cost",
                     help="cost: the paper's sum of durations, also against the chained one-task plans; "
                          "makespan: also try task splits between the actors and joint plans under "
