@@ -19,12 +19,14 @@ be read or was computed from other content is reported with its path and rewritt
 
 from __future__ import annotations
 
+import gc
 import hashlib
 import logging
 import marshal
 import os
 import sys
 from pathlib import Path
+from sys import intern
 from typing import Any
 
 from dataplan_agent import plan_search
@@ -43,7 +45,7 @@ __all__ = ["FORMAT", "costed_operators", "state_key", "store"]
 
 log = logging.getLogger(__name__)
 
-FORMAT = 1
+FORMAT = 2
 """Bumped when the file's layout changes."""
 
 _SOURCES = ("dataplan_env.symbolic.ground", "dataplan_env.symbolic.grounding", "dataplan_env.symbolic.facts",
@@ -106,7 +108,20 @@ def costed_operators(household: Household, actors: tuple[str, ...], setting: str
 
 
 def _load(household: Household, actors: tuple[str, ...], setting: str) -> bool:
-    """Prime every in-memory cache from the planning-state file; ``False`` if there is none usable."""
+    """Prime every in-memory cache from the planning-state file; ``False`` if there is none usable.
+
+    The garbage collector is paused meanwhile: the ~100,000 objects read are all kept, and collections
+    triggered by their allocation only traverse them (about a third of the reading time)."""
+    paused = gc.isenabled()
+    gc.disable()
+    try:
+        return _read(household, actors, setting)
+    finally:
+        if paused:
+            gc.enable()
+
+
+def _read(household: Household, actors: tuple[str, ...], setting: str) -> bool:
     key = state_key(household, actors, setting)
     path = _path(key)
     try:
@@ -139,6 +154,26 @@ def _ids(data: Any) -> tuple[tuple[int, ...], ...]:
     return data
 
 
+def _actions(rows: tuple[Any, ...]) -> tuple[GroundAction, ...]:
+    """Ground actions from (schema, args, pre_pos, pre_neg, add, delete, cost_term) rows.
+
+    :class:`GroundAction` is a plain frozen dataclass (no slots, no ``__post_init__``), so its fields can
+    be set as the instance dictionary, as ``pickle`` and ``copy`` do: half the time of calling the
+    frozen ``__init__`` 7,000 times.  Should the class gain slots or a ``__post_init__``, the
+    constructor is used."""
+    if hasattr(GroundAction, "__slots__") or hasattr(GroundAction, "__post_init__"):
+        return tuple(GroundAction(" ".join((schema, *args)), schema, args, pp, pn, ad, de, cost_term)
+                     for schema, args, pp, pn, ad, de, cost_term in rows)
+    new = object.__new__
+    out = []
+    for schema, args, pp, pn, ad, de, cost_term in rows:
+        action = new(GroundAction)
+        action.__dict__.update(name=" ".join((schema, *args)), schema=schema, args=args, pre_pos=pp, pre_neg=pn,
+                               add=ad, delete=de, cost_term=cost_term)
+        out.append(action)
+    return tuple(out)
+
+
 def _decode(data: Any, key: str, household: Household, actors: tuple[str, ...]
             ) -> tuple[Grounding, tuple[int, ...], plan_search.Invariants, OperatorEncoding | None]:
     if not isinstance(data, dict) or data.get("key") != key:
@@ -147,8 +182,7 @@ def _decode(data: Any, key: str, household: Household, actors: tuple[str, ...]
     if not (isinstance(facts, tuple) and isinstance(rows, tuple) and isinstance(costs, tuple)
             and len(costs) == len(rows) and all(type(c) is int and c >= 1 for c in costs)):
         raise ValueError("not one positive integer cost per ground action")
-    actions = tuple(GroundAction(" ".join((schema, *args)), schema, args, pp, pn, ad, de, (fn, fargs))
-                    for schema, args, pp, pn, ad, de, fn, fargs in rows)
+    actions = _actions(rows)
     g = Grounding(household.name, actors, facts, {f: i for i, f in enumerate(facts)}, actions,
                   frozenset(data["statics"]), dict(data["objects"]), data["domain"])
     inv = (_ids(data["groups"]), _ids(data["mutexes"]), tuple(data["order"]))
@@ -177,8 +211,8 @@ def store(household: Household, actors: tuple[str, ...], setting: str, *, multi_
     key = state_key(household, actors, setting)
     data = {"key": key, "facts": g.facts, "domain": g.domain_text, "statics": tuple(sorted(g.statics)),
             "objects": tuple(g.objects.items()), "costs": tuple(o.cost for o in ops),
-            "actions": tuple((a.schema, a.args, a.pre_pos, a.pre_neg, a.add, a.delete, *a.cost_term)
-                             for a in g.actions),
+            "actions": tuple((intern(a.schema), tuple(map(intern, a.args)), a.pre_pos, a.pre_neg, a.add, a.delete,
+                              (intern(a.cost_term[0]), tuple(map(intern, a.cost_term[1])))) for a in g.actions),
             "groups": inv[0], "mutexes": inv[1], "order": inv[2],
             "encoding": None if enc is None else enc.to_plain()}
     path = _path(key)
