@@ -76,7 +76,23 @@ def usable_groups(facts_n: int, ops: Sequence[GroundOperator], groups: Groups) -
     return tuple(g for k, g in enumerate(groups) if k not in bad)
 
 
-def _reachable_ops(enc: OperatorEncoding, init: frozenset[int]) -> set[int]:
+_REACHABLE_SIZE = 8
+_reachable: list[tuple[OperatorEncoding, frozenset[int], frozenset[int]]] = []  # most recent last
+
+
+def _reachable_ops(enc: OperatorEncoding, init: frozenset[int]) -> frozenset[int]:
+    """:func:`_reach` for this encoding and initial state, remembered for the last few (replanning
+    for a new goal from the same state asks again; a frozenset keeps its hash, so a hit costs ~1 us)."""
+    for entry in reversed(_reachable):
+        if entry[0] is enc and entry[1] == init:
+            return entry[2]
+    found = frozenset(_reach(enc, init))
+    _reachable.append((enc, init, found))
+    del _reachable[:-_REACHABLE_SIZE]
+    return found
+
+
+def _reach(enc: OperatorEncoding, init: frozenset[int]) -> set[int]:
     """Operators whose static preconditions hold and whose positive preconditions are reachable from
     ``init`` ignoring deletes and negative preconditions (an over-approximation: never drops a usable one)."""
     blocked: set[int] = set()
