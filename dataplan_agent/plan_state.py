@@ -192,6 +192,11 @@ def _decode(data: Any, key: str, household: Household, actors: tuple[str, ...]
     return g, costs, inv, enc
 
 
+def _name(text: str) -> str:
+    """One shared string object per name (``marshal`` then writes each name once, and reads it once)."""
+    return intern(str(text))
+
+
 def store(household: Household, actors: tuple[str, ...], setting: str, *, multi_valued: bool = True) -> None:
     """Write the planning state of this household, actors and setting if this process has not read or
     written it yet (everything comes from the in-memory caches; the mutex groups must be known when
@@ -211,8 +216,8 @@ def store(household: Household, actors: tuple[str, ...], setting: str, *, multi_
     key = state_key(household, actors, setting)
     data = {"key": key, "facts": g.facts, "domain": g.domain_text, "statics": tuple(sorted(g.statics)),
             "objects": tuple(g.objects.items()), "costs": tuple(o.cost for o in ops),
-            "actions": tuple((intern(a.schema), tuple(map(intern, a.args)), a.pre_pos, a.pre_neg, a.add, a.delete,
-                              (intern(a.cost_term[0]), tuple(map(intern, a.cost_term[1])))) for a in g.actions),
+            "actions": tuple((_name(a.schema), tuple(map(_name, a.args)), a.pre_pos, a.pre_neg, a.add, a.delete,
+                              (_name(a.cost_term[0]), tuple(map(_name, a.cost_term[1])))) for a in g.actions),
             "groups": inv[0], "mutexes": inv[1], "order": inv[2],
             "encoding": None if enc is None else enc.to_plain()}
     path = _path(key)

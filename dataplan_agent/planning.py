@@ -1,11 +1,14 @@
 """Joint planning: tasks -> goal -> grounded task -> Fast Downward -> validated candidates -> schedule.
 
 ``plan_joint`` is the one entry point the CLI, the policy, the scripted humans and the benchmarks
-share.  The household is grounded once (cached on disk, see :mod:`dataplan_env.symbolic.ground`)
-and its mutex groups found once by Fast Downward's translator (:mod:`dataplan_agent.plan_search`);
-each call only builds the initial state and goal, writes the SAS task and runs Fast Downward's
-search binary.  Every returned plan has been replayed on the project's own state semantics, and it
-is the best of the candidates tried (:mod:`dataplan_agent.plan_candidates`) for the objective.
+share.  The household is grounded once, its operators costed once and its mutex groups found once by
+Fast Downward's translator (:mod:`dataplan_agent.plan_search`); a fresh process reads all of it,
+with the rendered SAS operators, from one planning-state file (:mod:`dataplan_agent.plan_state`).
+Each call only builds the initial state and goal, writes the SAS task and starts Fast Downward's
+search binary; while that search runs (its own process), the other candidates (the chained one-task
+plans, for the makespan also task splits and weighted joint plans) are planned on the other core.
+Every returned plan has been replayed on the project's own state semantics, and it is the best of the
+candidates tried (:mod:`dataplan_agent.plan_candidates`) for the objective.
 """
 
 from __future__ import annotations

@@ -17,8 +17,11 @@ Soundness (the plans of the SAS task are exactly plans of the ground task, up to
   that changes a relevant variable does; operators that change no relevant variable are dropped
   (removing them from any plan leaves a plan: no kept precondition and no goal reads what they change).
 
-Costs are written as given (integers, tenths of a second), ``begin_metric 1``.  Fast Downward is GPL;
-this module only produces text for it.
+The goal-independent part (variables, rendered operator blocks) is built once per operator set
+(:mod:`dataplan_agent.planner.operator_encoding`); per task this module only checks the groups against
+the initial state, computes the relaxed reachability (remembered per initial state) and the goal
+relevance, and joins the kept blocks.  Costs are written as given (integers, tenths of a second),
+``begin_metric 1``.  Fast Downward is GPL; this module only produces text for it.
 """
 
 from __future__ import annotations
