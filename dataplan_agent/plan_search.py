@@ -125,7 +125,8 @@ class PendingSearch:
     """A :func:`search` running in a background thread (the search itself is a separate process, so
     this process is free meanwhile, e.g. to plan other candidates on the second core)."""
 
-    def __init__(self, run: Callable[[], Searched]) -> None:
+    def __init__(self, run: Callable[[], Searched], planner: FastDownward) -> None:
+        self._planner = planner
         self._found: list[Searched] = []
         self._error: list[BaseException] = []
         self._thread = threading.Thread(target=self._work, args=(run,), name="dataplan-search", daemon=True)
@@ -136,6 +137,11 @@ class PendingSearch:
             self._found.append(run())
         except BaseException as err:  # noqa: BLE001 -- re-raised in the caller's thread by result()
             self._error.append(err)
+
+    def cancel(self) -> None:
+        """Stop the search now (the caller was interrupted): no search outlives the call that started it."""
+        self._planner.stop_searches_of(self._thread)
+        self._thread.join(timeout=5.0)
 
     def result(self) -> Searched:
         """Wait for the search; its (result, steps, SAS writing seconds), or the exception it raised."""
@@ -151,7 +157,7 @@ def start_search(household: Household, g: Grounding, task: GroundTask, model: Co
     """:func:`search`, with the SAS text written now and the search running in the background."""
     text, write_s = _sas_text(household, g, task, model, encoding)
     return PendingSearch(lambda: _run(text, write_s, household, g, task, model, planner, alias, time_limit_s,
-                                      budget_s, encoding, budget_clock))
+                                      budget_s, encoding, budget_clock), planner)
 
 
 def unreachable_facts(g: Grounding, init: frozenset[int], goal: Sequence[int]) -> list[str]:

@@ -160,7 +160,11 @@ def plan_joint(household: Household | str, tasks: Iterable[str | TaskInstance], 
     # The other candidates are planned while the joint search runs (its own process, on the other core).
     t_cand = time.perf_counter()
     solve = _SubSolver(household, g, model, planner, setting, encoding, time_limit_s, t_search)
-    more = _more_candidates(solve, chain, objective, actors, instances, goal, fluents)
+    try:
+        more = _more_candidates(solve, chain, objective, actors, instances, goal, fluents)
+    except BaseException:  # e.g. Ctrl-C: stop the joint search too, then pass the exception on
+        joint.cancel()
+        raise
     candidates_s = time.perf_counter() - t_cand
     result, steps, write_s = joint.result()
     timings = {"translate_s": write_s, "search_s": result.search_s,

@@ -118,7 +118,9 @@ def test_alternatives_are_planned() -> None:
     # but fetching the vacuum cleaner is faster, so the cost-aware default search takes the cleaner.
     fewest = plan_joint("household-1", ["clean_room/kitchen/vacuum"], alias="lama-first")
     assert "auto-vacuum" in _schemas(fewest) and {s.actor for s in fewest.steps} == {"robot"}
-    cheapest = plan_joint("household-1", ["clean_room/kitchen/vacuum"])
+    # (A budget of its own, in search CPU seconds: what the search finds in the default wall-clock budget
+    # depends on the machine's load.)
+    cheapest = plan_joint("household-1", ["clean_room/kitchen/vacuum"], budget_s=1.0, budget_clock="cpu")
     assert "vacuum" in _schemas(cheapest) and cheapest.cost_s < fewest.cost_s
     alone = plan_joint("household-1", ["clean_room/kitchen/vacuum"], actors=("human",))
     assert alone.solved and "vacuum" in _schemas(alone)

@@ -33,11 +33,13 @@ import hashlib
 import math
 import os
 import shutil
+import signal
 import sys
 import tempfile
 import threading
 import time
 from collections import OrderedDict
+from collections.abc import Callable
 from dataclasses import replace
 from pathlib import Path
 from typing import Literal, NamedTuple
@@ -127,6 +129,25 @@ class FastDownward:
         self._lock = threading.Lock()
         self._hits = 0
         self._misses = 0
+        self._running: dict[int, int] = {}  # pid (= process group) of each search running now -> its thread
+
+    def stop_searches_of(self, thread: threading.Thread) -> None:
+        """SIGKILL the searches this instance runs for ``thread`` (e.g. a background search whose caller
+        was interrupted); those calls then return an error result."""
+        with self._lock:
+            pids = [pid for pid, ident in self._running.items() if ident == thread.ident]
+        for pid in pids:
+            try:
+                os.killpg(pid, signal.SIGKILL)
+            except (ProcessLookupError, PermissionError):
+                pass
+
+    def _track(self, pids: list[int]) -> Callable[[int], None]:
+        def started(pid: int) -> None:
+            pids.append(pid)
+            with self._lock:
+                self._running[pid] = threading.get_ident()
+        return started
 
     # --- cache ------------------------------------------------------------------------------------
     def clear_cache(self) -> None:
@@ -220,23 +241,31 @@ class FastDownward:
         t0 = time.perf_counter()
         work = Path(tempfile.mkdtemp(prefix="dataplan-fd-"))
         budget_stop = False
+        pids: list[int] = []
+        started = self._track(pids)
         try:
             cmd = [str(self.install.search_binary), *ALIASES[alias], "--internal-plan-file", "sas_plan"]
             cpu_s = math.ceil(time_limit_s) + 1
             if budget_s is not None and budget_s < time_limit_s:
-                done = run_anytime(cmd, work, sas_text, time_limit_s, budget_s,
-                                   lambda pid: limit_resources(pid, cpu_s, self.memory_limit_mb), budget_clock)
+                def start(pid: int) -> None:
+                    limit_resources(pid, cpu_s, self.memory_limit_mb)
+                    started(pid)
+
+                done = run_anytime(cmd, work, sas_text, time_limit_s, budget_s, start, budget_clock)
                 run = ProcessRun(done.returncode, done.stdout, done.stderr, done.seconds, done.hit_deadline)
                 budget_stop = done.stopped_at_budget
             else:
                 run = run_process(cmd, work, sas_text, time_limit_s, deadline_signal=DEADLINE_SIGNAL,
-                                  cpu_limit_s=cpu_s, memory_limit_mb=self.memory_limit_mb)
+                                  cpu_limit_s=cpu_s, memory_limit_mb=self.memory_limit_mb, on_start=started)
             plans = collect_plans(work)
         except OSError as err:
             return PlanResult(PlanStatus.ERROR, (), None, 0.0, 0.0, time.perf_counter() - t0,
                               _count_operators(sas_text), alias,
                               f"could not run {self.install.search_binary}: {err}. Fix: {PIP_INSTALL_HINT}")
         finally:
+            with self._lock:
+                for pid in pids:
+                    self._running.pop(pid, None)
             shutil.rmtree(work, ignore_errors=True)
         status, message = classify(run.returncode, run.hit_deadline, plans, run.stdout, run.stderr,
                                     time_limit_s, alias, "wall-clock", _SAS_HINT)

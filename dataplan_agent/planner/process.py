@@ -6,6 +6,7 @@ import os
 import signal
 import subprocess
 import time
+from collections.abc import Callable
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -41,12 +42,13 @@ def run_process(
     deadline_signal: int | None,
     cpu_limit_s: int | None,
     memory_limit_mb: int | None = None,
+    on_start: Callable[[int], None] | None = None,
 ) -> ProcessRun:
     """Run ``cmd`` in its own process group; at ``deadline_s`` (wall seconds) send ``deadline_signal``
     (or SIGKILL the group if ``None``), then SIGKILL the group after a grace period.
 
     With ``cpu_limit_s`` the child also gets CPU-time (that many seconds) and memory (``memory_limit_mb``
-    MiB) rlimits.
+    MiB) rlimits.  ``on_start``, if given, is called with the child's pid once it runs.
     """
     t0 = time.perf_counter()
     proc = subprocess.Popen(
@@ -56,6 +58,8 @@ def run_process(
     )
     if cpu_limit_s is not None:
         limit_resources(proc.pid, cpu_limit_s, memory_limit_mb)
+    if on_start is not None:
+        on_start(proc.pid)
     hit_deadline = False
     try:
         try:
