@@ -101,9 +101,9 @@ def main() -> None:
                     help=f"anytime budget [s] (default {DEFAULT_BUDGET_S:g}, the library's default)")
     ap.add_argument("--against", type=Path, help="another checkout to time the cold commands against")
     args = ap.parse_args()
+    print(f"load average (1, 5, 15 min) at the start: {' '.join(f'{x:.2f}' for x in os.getloadavg())}")
     print(f"{'household':12} {'tasks':>5} {'search':>10} {'solved':>7} {'median first_plan_s':>20} "
           f"{'median total_s':>15} {'p90 total_s':>12} {'operators':>10}")
-    print(f"load average (1, 5, 15 min) at the start: {' '.join(f'{x:.2f}' for x in os.getloadavg())}")
     for name in ("household-1", "household-2") if args.goals else ():
         h = load_household(name)
         t0 = time.perf_counter()
