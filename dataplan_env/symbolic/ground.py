@@ -5,7 +5,7 @@ in memory, and on disk as JSON keyed by the domain text, the household fingerpri
 (:mod:`dataplan_env.symbolic.ground_cache`), so a fresh process skips both the PDDL parse and the
 grounding.  Static preconditions are checked while parameters are bound (so the join stays small) and
 then compiled away.  The result lists every operator with its fact indices; costs are attached
-separately (they depend on the speed setting): see ``dataplan_agent.planning.costed_operators``.
+separately (they depend on the speed setting): see ``dataplan_agent.plan_state.costed_operators``.
 
 Grounding is bounded: more than ``max_operators`` operators, or past ``deadline_s`` seconds, raises
 :class:`GroundingLimitError` (a household with 20,000 objects fails in seconds, not gigabytes).
@@ -138,6 +138,11 @@ def grounding_of(household: Household, actors: tuple[str, ...] = ("robot", "huma
         _CACHE[key] = found
     return _CACHE[key]
 
+
+def remember(household: Household, g: Grounding) -> None:
+    """Serve ``g`` as this household's grounding for ``g.actors`` from now on (``g`` read from another
+    cache that holds the same grounding, e.g. the planner's planning-state file)."""
+    _CACHE[(household.fingerprint, tuple(g.actors))] = g
 
 
 def grounding_for(household_name: str, actors: tuple[str, ...] = ("robot", "human")) -> Grounding:
