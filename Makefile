@@ -11,6 +11,9 @@ $(BIN)/dataplan: pyproject.toml
 	$(PYTHON) -m venv $(VENV)
 	$(BIN)/pip install --quiet --upgrade pip
 	$(BIN)/pip install --quiet -e ".[dev]"
+	# byte-compile as a wheel install would: an editable install leaves that to the first import, which
+	# does not write it where PYTHONDONTWRITEBYTECODE is set (then every process compiles from source)
+	$(BIN)/python -m compileall -q dataplan_env dataplan_agent
 	touch $(BIN)/dataplan
 
 demo: $(BIN)/dataplan
