@@ -124,3 +124,12 @@ def test_help_starts_fast() -> None:
     t0 = time.perf_counter()
     subprocess.run([sys.executable, "-m", "dataplan_agent.cli", "--help"], check=True, capture_output=True)
     assert time.perf_counter() - t0 < 1.5  # generous on a loaded CI box; README quotes the measured figure
+
+
+def test_the_command_line_parser_imports_no_heavy_module() -> None:
+    """Every command's options are built on every call: none of them may pull in numpy or the policies
+    (a help text that imported the robot policies once cost a cold `dataplan plan` 0.4 s)."""
+    code = ("import sys; from dataplan_agent.cli import build_parser; build_parser(); "
+            "heavy = [m for m in ('numpy', 'dataplan_agent.policies', 'dataplan_agent.planning', 'pettingzoo') "
+            "if m in sys.modules]; assert not heavy, heavy")
+    subprocess.run([sys.executable, "-c", code], check=True)

@@ -5,7 +5,15 @@ Re-exported by :mod:`dataplan_agent.planner.fast_downward`.
 
 from __future__ import annotations
 
-__all__ = ["ALIASES", "LAMA_FIRST_OPTIONS", "LAMA_OPTIONS"]
+__all__ = ["ALIASES", "LAMA_FIRST_OPTIONS", "LAMA_OPTIONS", "POLICY_BUDGET_S"]
+
+POLICY_BUDGET_S = 0.2
+"""CPU seconds a robot policy's anytime search may spend improving a plan (its own budget, per call).
+
+CPU rather than wall seconds, so a loaded machine changes the plans less; planning takes no episode
+time.  An anytime search stopped by a clock still depends on the machine: ``alias="lama-first"`` (one
+greedy search) makes episodes bit-for-bit reproducible.  Here (a module without imports) so that the
+command line can name it in its help without importing the policies."""
 
 # --- Search options -------------------------------------------------------------------------------
 # Copied from Fast Downward 26.6's driver/aliases.py (the up-fast-downward 1.0.0 wheel) with spaces and

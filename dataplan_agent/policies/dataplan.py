@@ -56,10 +56,10 @@ from typing import Any
 
 import numpy as np
 
+from dataplan_agent.planner.aliases import POLICY_BUDGET_S
 from dataplan_agent.planner.fast_downward import Alias
 from dataplan_agent.policies import evidence
 from dataplan_agent.policies.evidence import state_after
-from dataplan_agent.policies.open_loop import POLICY_BUDGET_S
 from dataplan_env.humans.plan_following import PlanFollowingHuman, PlanTracker, is_pickup
 from dataplan_env.plan_channel import SharedPlan
 

@@ -15,15 +15,9 @@ from typing import Any
 
 import numpy as np
 
+from dataplan_agent.planner.aliases import POLICY_BUDGET_S
 from dataplan_agent.planner.fast_downward import Alias
 from dataplan_env.humans.plan_following import PlanFollowingHuman, PlanTracker
-
-POLICY_BUDGET_S = 0.2
-"""CPU seconds a policy's anytime search may spend improving a plan (its own budget, per planner call).
-
-CPU rather than wall seconds, so a loaded machine changes the plans less; planning takes no episode
-time.  An anytime search stopped by a clock still depends on the machine: ``alias="lama-first"`` (one
-greedy search) makes episodes bit-for-bit reproducible."""
 
 
 class OpenLoopRobot:
