@@ -230,8 +230,8 @@ def _own_plan_names(base: _Baselines, actor: str, room: str, tasks: tuple[str, .
     from dataplan_env.tasks import Goal
 
     config = base.unit.config
-    key = (base.household.fingerprint, base.unit.setting, actor, room, lits, base.goal.incidents, config.alias,
-           config.time_limit_s)
+    key = (base.household.fingerprint, base.unit.setting, actor, room, tasks, lits, base.goal.incidents,
+           config.alias, config.time_limit_s)
     if key not in _OWN_PLANS:
         goal = Goal(lits, base.goal.incidents, tuple((t, base.literals[t]) for t in tasks))
         t0 = time.perf_counter()
