@@ -64,7 +64,7 @@ def _episode(executor: Executor | None = None, tasks: list[str] = TASKS):
     env = dataplan_env.make("household-v0", tasks=tasks, setting="AFHS")
     if executor is not None:
         env.unwrapped.episode.executor = executor
-    robot = OpenLoopRobot(tasks)
+    robot = OpenLoopRobot(tasks, alias="lama-first")  # the same plan in both runs
     return env, run_episode(env, {"robot": robot, "human": make_human("plan-following")}, seed=0)
 
 

@@ -15,6 +15,7 @@ from typing import Any
 
 import numpy as np
 
+from dataplan_agent.planner.aliases import POLICY_BUDGET_S
 from dataplan_agent.planner.fast_downward import Alias
 from dataplan_env.humans.plan_following import PlanFollowingHuman, PlanTracker
 
@@ -29,13 +30,13 @@ class OpenLoopRobot:
     name = "open-loop"
 
     def __init__(self, tasks: Sequence[str], *, actors: Sequence[str] = ("robot", "human"),
-                 alias: Alias = "lama-first", time_limit_s: float = 10.0,
+                 alias: Alias = "lama", time_limit_s: float = 10.0, budget_s: float = POLICY_BUDGET_S,
                  planner: Callable[..., Any] | None = None, **plan_kwargs: Any):
         if isinstance(tasks, str) or not tasks:
             raise ValueError(f"tasks must be a non-empty list of task ids, got {tasks!r}")
         self.tasks = tuple(tasks)
         self.actors = tuple(actors)
-        self.alias, self.time_limit_s = alias, time_limit_s
+        self.alias, self.time_limit_s, self.budget_s = alias, time_limit_s, budget_s
         self._planner = planner
         self.plan_kwargs = plan_kwargs  # more plan_joint keywords, e.g. objective="makespan"
         self.plan: Any = None  # the last JointPlan
@@ -47,7 +48,7 @@ class OpenLoopRobot:
         planner = self._planner or plan_joint
         self.plan = planner(env_view.household, self.tasks, actors=self.actors, setting=env_view.setting,
                             state=env_view.fluents(), alias=self.alias, time_limit_s=self.time_limit_s,
-                            **self.plan_kwargs)
+                            budget_s=self.budget_s, budget_clock="cpu", **self.plan_kwargs)
         self._follower = None
         if self.plan.solved:
             shared = self.plan.shared_plan()
