@@ -21,8 +21,8 @@ from dataclasses import dataclass, fields
 from pathlib import Path
 from typing import Any
 
-from dataplan_agent.bench.records import SEP, TrialLog, provenance, ratio, read_rows, table, write_rows
-from dataplan_agent.bench.runner import RunOptions, run_units
+from dataplan_agent.bench.records import SEP, TrialLog, provenance, ratio, table
+from dataplan_agent.bench.runner import RunOptions, run_sweep
 from dataplan_agent.planner.fast_downward import Alias
 
 __all__ = ["CollabConfig", "CollabSummary", "CollabTrial", "format_collaboration", "run_collaboration",
@@ -130,11 +130,7 @@ def run_collaboration(config: CollabConfig, out_dir: str | Path, options: RunOpt
             if not log.has(household=h.name, setting=setting, tasks=SEP.join(goal), alias=config.alias,
                            objective=objective, time_limit_s=config.time_limit_s):
                 units.append(_Unit(config, name, setting, objective, goal))
-    for row in run_units(_run_unit, units, options or RunOptions(executor="serial"), "collaboration"):
-        log.append(row)
-    summary = summarise_collaboration(read_rows(out / "trials.csv"))
-    write_rows(out / "summary.csv", SUMMARY_HEADER, summary)
-    return summary
+    return run_sweep(_run_unit, units, options, "collaboration", log, summarise_collaboration, SUMMARY_HEADER)
 
 
 def summarise_collaboration(rows: Sequence[dict[str, str]]) -> list[CollabSummary]:

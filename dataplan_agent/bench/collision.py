@@ -27,11 +27,9 @@ from dataplan_agent.bench.records import (
     mean_std,
     provenance,
     ratio,
-    read_rows,
     table,
-    write_rows,
 )
-from dataplan_agent.bench.runner import RunOptions, run_units
+from dataplan_agent.bench.runner import RunOptions, run_sweep
 from dataplan_agent.planner.fast_downward import Alias
 
 __all__ = ["CollisionConfig", "CollisionSummary", "CollisionTrial", "format_collision", "run_collision",
@@ -150,11 +148,7 @@ def run_collision(config: CollisionConfig, out_dir: str | Path, options: RunOpti
                 if not log.has(household=household.name, setting=setting, trial=trial, seed=config.seed,
                                clearance_m=config.clearance_m, alias=config.alias, time_limit_s=config.time_limit_s):
                     units.append(_Unit(config, name, setting, trial, goal))
-    for row in run_units(_run_unit, units, options or RunOptions(executor="serial"), "collision"):
-        log.append(row)
-    summary = summarise_collision(read_rows(out / "trials.csv"))
-    write_rows(out / "summary.csv", SUMMARY_HEADER, summary)
-    return summary
+    return run_sweep(_run_unit, units, options, "collision", log, summarise_collision, SUMMARY_HEADER)
 
 
 def summarise_collision(rows: Sequence[dict[str, str]]) -> list[CollisionSummary]:

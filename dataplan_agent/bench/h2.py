@@ -40,11 +40,9 @@ from dataplan_agent.bench.records import (
     mean_std,
     provenance,
     ratio,
-    read_rows,
     table,
-    write_rows,
 )
-from dataplan_agent.bench.runner import RunOptions, run_units
+from dataplan_agent.bench.runner import RunOptions, run_sweep
 from dataplan_agent.planner.fast_downward import Alias
 
 __all__ = ["H2Config", "H2Summary", "H2Trial", "format_h2", "run_h2", "summarise_h2"]
@@ -257,12 +255,7 @@ def run_h2(config: H2Config, out_dir: str | Path, options: RunOptions | None = N
         todo = tuple(n for n in config.levels if not log.has(level=n, **common))
         if todo:
             units.append(_Unit(config, household.name, sid, todo))
-    for rows in run_units(_run_unit, units, options or RunOptions(executor="serial"), "H2"):
-        for row in rows:
-            log.append(row)
-    summary = summarise_h2(read_rows(out / "trials.csv"))
-    write_rows(out / "summary.csv", SUMMARY_HEADER, summary)
-    return summary
+    return run_sweep(_run_unit, units, options, "H2", log, summarise_h2, SUMMARY_HEADER)
 
 
 def summarise_h2(rows: Sequence[dict[str, str]]) -> list[H2Summary]:

@@ -48,11 +48,9 @@ from dataplan_agent.bench.records import (
     mean_std,
     provenance,
     ratio,
-    read_rows,
     table,
-    write_rows,
 )
-from dataplan_agent.bench.runner import RunOptions, run_units
+from dataplan_agent.bench.runner import RunOptions, run_sweep
 from dataplan_agent.planner.fast_downward import Alias
 
 __all__ = ["H3Config", "H3Summary", "H3Trial", "format_h3", "goals_h3", "run_h3", "summarise_h3"]
@@ -334,13 +332,7 @@ def run_h3(config: H3Config, out_dir: str | Path, options: RunOptions | None = N
     """Run the missing trials into ``out_dir/trials.csv``, write ``summary.csv``, return the summary."""
     out = Path(out_dir)
     log = TrialLog(out / "trials.csv", H3Trial, KEY)
-    for rows in run_units(_run_unit, _units(config, log), options or RunOptions(executor="serial"), "H3"):
-        for row in rows:
-            if not log.has(**{k: getattr(row, k) for k in KEY}):
-                log.append(row)
-    summary = summarise_h3(read_rows(out / "trials.csv"))
-    write_rows(out / "summary.csv", SUMMARY_HEADER, summary)
-    return summary
+    return run_sweep(_run_unit, _units(config, log), options, "H3", log, summarise_h3, SUMMARY_HEADER)
 
 
 def summarise_h3(rows: Sequence[dict[str, str]]) -> list[H3Summary]:

@@ -41,8 +41,8 @@ from typing import Any
 
 import numpy as np
 
-from dataplan_agent.bench.records import SEP, TrialLog, mean_std, provenance, read_rows, table, write_rows
-from dataplan_agent.bench.runner import RunOptions, run_units
+from dataplan_agent.bench.records import SEP, TrialLog, mean_std, provenance, table
+from dataplan_agent.bench.runner import RunOptions, run_sweep
 from dataplan_agent.planner.fast_downward import Alias
 from dataplan_agent.policies.dataplan import DaTAPlanRobot
 
@@ -285,11 +285,7 @@ def run_h4(config: H4Config, out_dir: str | Path, options: RunOptions | None = N
                     continue
                 units.append(_Unit(config, name, n, j, tasks, errors,
                                    failure_attempts(config.seed, n, j, errors, pickups)))
-    for row in run_units(_run_unit, units, options or RunOptions(executor="serial"), "H4"):
-        log.append(row)
-    summary = summarise_h4(read_rows(out / "trials.csv"))
-    write_rows(out / "summary.csv", SUMMARY_HEADER, summary)
-    return summary
+    return run_sweep(_run_unit, units, options, "H4", log, summarise_h4, SUMMARY_HEADER)
 
 
 def _summary(household: str, n_tasks: int, errors: str, rs: Sequence[dict[str, str]]) -> H4Summary:

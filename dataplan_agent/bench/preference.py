@@ -19,8 +19,8 @@ from collections.abc import Sequence
 from dataclasses import dataclass, fields
 from pathlib import Path
 
-from dataplan_agent.bench.records import SEP, TrialLog, mean_std, provenance, read_rows, table, write_rows
-from dataplan_agent.bench.runner import RunOptions, run_units
+from dataplan_agent.bench.records import SEP, TrialLog, mean_std, provenance, table
+from dataplan_agent.bench.runner import RunOptions, run_sweep
 from dataplan_agent.planner.fast_downward import Alias
 
 __all__ = ["PrefConfig", "PrefSummary", "PrefTrial", "format_preference", "run_preference", "summarise_preference"]
@@ -130,11 +130,7 @@ def run_preference(config: PrefConfig, out_dir: str | Path, options: RunOptions 
             if not log.has(household=household.name, scenario=sid, llm=config.llm, seed=config.seed,
                            alias=config.alias, time_limit_s=config.time_limit_s):
                 units.append(_Unit(config, name, sid))
-    for row in run_units(_run_unit, units, options or RunOptions(executor="serial"), "preference"):
-        log.append(row)
-    summary = summarise_preference(read_rows(out / "trials.csv"))
-    write_rows(out / "summary.csv", SUMMARY_HEADER, summary)
-    return summary
+    return run_sweep(_run_unit, units, options, "preference", log, summarise_preference, SUMMARY_HEADER)
 
 
 def summarise_preference(rows: Sequence[dict[str, str]]) -> list[PrefSummary]:

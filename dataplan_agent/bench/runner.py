@@ -25,7 +25,9 @@ from typing import Any, TypeVar
 
 from tqdm import tqdm
 
-__all__ = ["EXECUTORS", "RunOptions", "run_units"]
+from dataplan_agent.bench.records import TrialLog, read_rows, write_rows
+
+__all__ = ["EXECUTORS", "RunOptions", "run_sweep", "run_units"]
 
 EXECUTORS = ("serial", "processes", "ray")
 U = TypeVar("U")
@@ -107,3 +109,17 @@ def run_units(fn: Callable[[U], R], units: Sequence[U], options: RunOptions, des
         for result in results:
             bar.update(1)
             yield result
+
+
+def run_sweep(fn: Callable[[U], Any], units: Sequence[U], options: RunOptions | None, desc: str, log: TrialLog,
+              summarise: Callable[[list[dict[str, str]]], list[Any]], header: Sequence[str]) -> list[Any]:
+    """The tail every benchmark shares: run ``units`` (each gives one record or a list of them), append the
+    records ``log`` does not hold yet to its ``trials.csv`` in submission order, then write ``summary.csv``
+    beside it from the whole file (old rows included) and return that summary."""
+    for result in run_units(fn, units, options or RunOptions(executor="serial"), desc):
+        for row in result if isinstance(result, list) else [result]:
+            if not log.has(**{k: getattr(row, k) for k in log.key}):
+                log.append(row)
+    summary = summarise(read_rows(log.path))
+    write_rows(log.path.parent / "summary.csv", header, summary)
+    return summary
