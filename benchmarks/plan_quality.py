@@ -57,10 +57,6 @@ def goal_set(household_name: str, multi: int, seed: int) -> list[list[str]]:
     return goals
 
 
-def _ratio(a: int | None, b: int | None) -> float | None:
-    return None if a is None or not b else a / b
-
-
 _IMPROVEMENT = re.compile(r"^\[t=([0-9.eE+-]+)s[^\]]*\] Plan cost: (\d+)", re.MULTILINE)
 REFERENCE_FIELDS = ("digest", "limit_s", "household", "setting", "tasks", "cost", "curve")
 
@@ -99,7 +95,8 @@ class ReferenceCache:
     """Reference results in a CSV keyed by (problem digest, limit); rows are appended as they finish."""
 
     def __init__(self, path: Path | None) -> None:
-        self.path, self.rows = path, {}  # type: ignore[var-annotated]
+        self.path = path
+        self.rows: dict[tuple[str, float], dict[str, str]] = {}
         if path is not None and path.is_file():
             with path.open(newline="") as f:
                 for r in csv.DictReader(f):
