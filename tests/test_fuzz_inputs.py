@@ -17,7 +17,7 @@ from pathlib import Path
 from typing import Any
 
 import pytest
-from hypothesis import HealthCheck, given, settings
+from hypothesis import HealthCheck, example, given, settings
 from hypothesis import strategies as st
 
 from dataplan_agent.anticipation.replay import Recording, RecordingStore
@@ -157,6 +157,8 @@ OPTION_VALUES = st.one_of(VALUES, st.none(), st.sampled_from([
                                         "pickup_failure_prob", "interrupts", "illegal_action", "time_cost",
                                         "starts", "wait_s", "scenario", "household", "sim"]),
                        OPTION_VALUES, max_size=3))
+@example({"sim": "\n"})  # found by this test in CI: the value was quoted raw, the message broke in two
+@example({"starts": {"dog\n": "sofa"}})
 def test_env_options_are_accepted_or_rejected_with_one_clear_line(options: dict[str, Any]) -> None:
     try:
         EnvConfig(**options)

@@ -99,7 +99,7 @@ class EnvConfig:
             raise OptionError(f"illegal_action must be one of {', '.join(ILLEGAL_ACTION_MODES)}, "
                              f"got {_short(self.illegal_action)}")
         if self.sim not in SIMS:
-            raise OptionError(f"unknown sim '{self.sim}'.{did_you_mean(self.sim, SIMS)}")
+            raise OptionError(f"unknown sim {_short(self.sim)}.{did_you_mean(self.sim, SIMS)}")
         object.__setattr__(self, "max_time", _positive(self.max_time, "max_time"))
         object.__setattr__(self, "wait_s", _positive(self.wait_s, "wait_s"))
         if self.max_time / self.wait_s > MAX_TICKS:  # else waiting out the horizon takes forever
@@ -132,7 +132,7 @@ class EnvConfig:
         interrupts = tuple(sorted((Interrupt.coerce(i) for i in raw), key=lambda i: i.time_s))
         for i in interrupts:
             if i.time_s >= self.max_time:
-                raise OptionError(f"interrupt '{i.utterance}' at {i.time_s:g} s is at or after max_time "
+                raise OptionError(f"interrupt {_short(i.utterance)} at {i.time_s:g} s is at or after max_time "
                                  f"{self.max_time:g} s, so it would never happen; move it before max_time or "
                                  f"raise max_time")
         return interrupts
@@ -183,7 +183,7 @@ def _starts(value: object) -> dict[str, str]:
         raise OptionError(f"starts must be a mapping {{actor: place}}, got {_short(value)}")
     for actor, place in value.items():
         if actor not in AGENTS:
-            raise OptionError(f"starts: unknown actor '{actor}'.{did_you_mean(actor, AGENTS)}")
+            raise OptionError(f"starts: unknown actor {_short(actor)}.{did_you_mean(actor, AGENTS)}")
         if not isinstance(place, str):
             raise OptionError(f"starts: the start of '{actor}' must be a place name (a string), got {_short(place)}")
     return dict(value)
