@@ -8,11 +8,13 @@ import random
 import pytest
 
 import dataplan_env
+from dataplan_agent.planning import plan_joint
 from dataplan_agent.policies.open_loop import OpenLoopRobot
 from dataplan_env.env.runner import run_episode
 from dataplan_env.household import load_household
 from dataplan_env.humans import make_human
-from dataplan_env.tasks import default_instance, family_ids, instances
+from dataplan_env.symbolic.facts import initial_fluents, split_fact
+from dataplan_env.tasks import Goal, default_instance, family_ids, goal_for, instance_by_id, instances
 
 
 def _episode(household: str, tasks: list[str], setting: str = "HFAS", **kw):
@@ -74,3 +76,26 @@ def test_every_scenario_builds_an_env(household: str) -> None:
             assert interrupts[0].utterance == s.utterance
         else:
             assert not interrupts
+
+
+def test_a_dish_made_in_another_bowl_than_the_goal_allocated_completes_the_task() -> None:
+    """The env judges a task by what it asks for, not by the container its goal happened to allocate:
+    a robot that plans the fruit salad into another bowl (its own allocation, made from another state or
+    with other tasks) has still made the fruit salad."""
+    household = load_household("household-2")
+    task = "prepare_food/snack/fruit_salad"
+    goal = goal_for(household, [instance_by_id(household, task)], frozenset(initial_fluents(household)))
+    (literals,) = [lits for _, lits in goal.per_task]
+    (allocated,) = {a for lit in literals for a in split_fact(lit)[1:] if a.startswith("bowl_")}
+    other = next(b.name for b in household.containers("bowl") if b.name != allocated)
+    moved = tuple(lit.replace(allocated, other) for lit in literals)
+    assert moved in goal.accepted_for(task) and literals == goal.accepted_for(task)[0]
+
+    def planner(*args, **kwargs):  # type: ignore[no-untyped-def]
+        return plan_joint(*args, **dict(kwargs, goal=Goal(moved, (), ((task, moved),))))
+
+    env = dataplan_env.make("household-2-v0", tasks=[task])
+    robot = OpenLoopRobot([task], alias="lama-first", planner=planner)
+    record = run_episode(env, {"robot": robot, "human": make_human("plan-following")}, seed=0)
+    assert robot.plan.solved and f"(in apple {other})" in robot.plan.goal.facts
+    assert record.success and record.completed_tasks == (task,)

@@ -189,6 +189,34 @@ def test_three_drinks_get_three_cups() -> None:
     assert len(set().union(*(cups(lits) for _, lits in goal.per_task))) == 3
 
 
+def test_a_task_is_met_with_any_container_of_the_kinds_it_allows(house: Household) -> None:
+    """``Goal.accepted``: the task's literals first, then the same literals with each allocated container
+    swapped for another of an allowed kind; nothing but container names changes."""
+    state = initial_fluents(house)
+    kinds = {c.name: c.kind for c in house.containers()}
+    checked = 0
+    for inst in instances(house):
+        goal = goal_for(house, [inst], state)
+        ((task, literals),) = goal.per_task
+        options = goal.accepted_for(task)
+        assert options[0] == literals and len(set(options)) == len(options), task
+        used = containers_in(house, literals)
+        for option in options[1:]:
+            swapped = {(a, b) for lit, alt in zip(literals, option, strict=True)
+                       for a, b in zip(split_fact(lit), split_fact(alt), strict=True) if a != b}
+            assert swapped and all(a in used and b in kinds for a, b in swapped), (task, option)
+            assert all(kinds[b] in {"mug", "glass"} or kinds[b] == kinds[a] for a, b in swapped), (task, option)
+        checked += len(options) > 1
+    assert checked >= 5  # the dish, drink and medicine tasks
+
+
+def test_a_dish_in_any_bowl_meets_the_task() -> None:
+    h2 = load_household("household-2")
+    goal = goal_for(h2, by_id(h2, "prepare_food/snack/fruit_salad"), initial_fluents(h2))
+    bowls = {next(iter(containers_in(h2, option))) for option in goal.accepted_for("prepare_food/snack/fruit_salad")}
+    assert bowls == {b.name for b in h2.containers("bowl")}
+
+
 def _consistent(goal_facts: tuple[str, ...]) -> list[str]:
     """Items the goal puts in two places at once."""
     where: dict[str, set[str]] = {}

@@ -225,12 +225,18 @@ class Episode:
         return () if r is None else tuple(self.compiled.objects[o] for o in self.compiled.locks[r.action])
 
     # ------------------------------------------------------------------------------ internals
-    def _goal_ids(self, goal: Any) -> tuple[tuple[str, np.ndarray | None], ...]:
+    def _goal_ids(self, goal: Any) -> tuple[tuple[str, tuple[np.ndarray, ...]], ...]:
+        """Per task, the fact-id arrays any one of which meets it (``Goal.accepted_for``); a literal set
+        naming a fact this grounding lacks can never hold and is left out."""
         index = self.compiled.grounding.index
         out = []
-        for task, literals in goal.per_task:
-            ids = [index.get(f) for f in literals]
-            out.append((task, None if None in ids else np.asarray(ids, dtype=np.intp)))
+        for task, _ in goal.per_task:
+            options = []
+            for literals in goal.accepted_for(task):
+                ids = [index.get(f) for f in literals]
+                if None not in ids:
+                    options.append(np.asarray(ids, dtype=np.intp))
+            out.append((task, tuple(options)))
         return tuple(out)
 
     def _set(self, f: int, value: bool) -> None:
@@ -345,8 +351,8 @@ class Episode:
         truth = self.truth
         newly = 0.0
         all_done = True
-        for task, ids in self._goal:
-            holds = ids is not None and bool(truth[ids].all())
+        for task, options in self._goal:
+            holds = any(bool(truth[ids].all()) for ids in options)
             if holds and task not in self.completed:
                 self.completed += (task,)
                 newly += 1.0
@@ -370,6 +376,6 @@ class Episode:
         self.observer.update()
 
 
-def _fact_set(goal: tuple[tuple[str, np.ndarray | None], ...]) -> frozenset[int]:
-    """The fact ids the goal's literals mention (a change to any other fact cannot complete a task)."""
-    return frozenset(int(f) for _, ids in goal if ids is not None for f in ids)
+def _fact_set(goal: tuple[tuple[str, tuple[np.ndarray, ...]], ...]) -> frozenset[int]:
+    """The fact ids the goal's literal sets mention (a change to any other fact cannot complete a task)."""
+    return frozenset(int(f) for _, options in goal for ids in options for f in ids)

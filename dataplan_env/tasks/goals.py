@@ -4,15 +4,20 @@ Each family has a small goal function.  Goals are computed from the state at the
 posed (the dishes that are dirty now, the devices that are not charged now); containers a goal needs
 (a plate to serve on, a glass to pour into) are allocated once per goal so that two tasks never
 claim the same glass, and the same dish shares its bowl between "prepare" and "serve".
+
+The allocation is the planner's choice, not the task's: a fruit salad made in another bowl is still a
+fruit salad.  :attr:`Goal.accepted` lists, per task, every way of meeting it with other containers of
+the kinds the task allows; the env counts a task done when any of them holds.
 """
 
 from __future__ import annotations
 
+import itertools
 from collections.abc import Callable, Iterable
 from dataclasses import dataclass
 
 from dataplan_env.household import Household, Item
-from dataplan_env.symbolic.facts import fact
+from dataplan_env.symbolic.facts import fact, split_fact
 from dataplan_env.tasks.catalogue import TaskError, TaskInstance, task_data
 
 
@@ -23,6 +28,16 @@ class Goal:
     facts: tuple[str, ...]
     incidents: tuple[str, ...] = ()
     per_task: tuple[tuple[str, tuple[str, ...]], ...] = ()  # (instance id, its literals)
+    # (instance id, literal sets that each meet the task: its literals first, then the same literals with
+    # other containers of the allowed kinds); empty for a Goal built by hand: then only per_task counts
+    accepted: tuple[tuple[str, tuple[tuple[str, ...], ...]], ...] = ()
+
+    def accepted_for(self, task: str) -> tuple[tuple[str, ...], ...]:
+        """The literal sets any one of which meets ``task`` (just its literals when none are listed)."""
+        for name, options in self.accepted:
+            if name == task:
+                return options
+        return (dict(self.per_task)[task],)
 
 
 
@@ -32,6 +47,7 @@ class _Allocator:
     def __init__(self, household: Household, state: frozenset[str], laid_out: frozenset[str] = frozenset()):
         self.household, self.state = household, state
         self.taken: dict[str, str] = {}
+        self.kinds: dict[str, tuple[str, ...]] = {}  # container -> the kinds its purpose allows
         self.laid_out = laid_out  # clothes a task of this goal lays out (so laundry does not put them away)
 
     def take(self, kinds: tuple[str, ...], purpose: str) -> str:
@@ -50,7 +66,27 @@ class _Allocator:
 
         choice = min(candidates, key=rank).name
         self.taken[purpose] = choice
+        self.kinds[choice] = kinds
         return choice
+
+    def substitutes(self, literals: tuple[str, ...], limit: int = 64) -> tuple[tuple[str, ...], ...]:
+        """``literals`` and the same literals with each allocated container replaced by another container of
+        an allowed kind (distinct containers within the task; at most ``limit`` sets, ``literals`` first)."""
+        mentioned = {arg for lit in literals for arg in split_fact(lit)[1:]}
+        slots = [c for c in self.kinds if c in mentioned]
+        if not slots:
+            return (literals,)
+        choices = [[c] + [o.name for o in self.household.containers() if o.kind in self.kinds[c] and o.name != c]
+                   for c in slots]
+        out: list[tuple[str, ...]] = []
+        for combo in itertools.product(*choices):
+            if len(set(combo)) < len(combo):
+                continue
+            swap = dict(zip(slots, combo, strict=True))
+            out.append(tuple(fact(*(swap.get(a, a) for a in split_fact(lit))) for lit in literals))
+            if len(out) == limit:
+                break
+        return tuple(out)
 
 
 def _place_of_kind(household: Household, kind: str) -> str:
@@ -197,4 +233,5 @@ def goal_for(household: Household, tasks: Iterable[TaskInstance], state: frozens
         per_task.append((task.instance, tuple(lits)))
         literals += [x for x in lits if x not in literals]
         incidents += [x for x in inc if x not in incidents]
-    return Goal(tuple(literals), tuple(incidents), tuple(per_task))
+    accepted = tuple((task, alloc.substitutes(lits)) for task, lits in per_task)
+    return Goal(tuple(literals), tuple(incidents), tuple(per_task), accepted)
