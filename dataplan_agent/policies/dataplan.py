@@ -37,12 +37,19 @@
    goes on, makes it re-anticipate (the completed tasks as ``just_done``, skipping those done or shown
    wrong) and replan (reason ``wrong_anticipation``), at most ``max_reanticipations`` times per utterance.
 
-5. ``adapt=False`` is the paper's non-adaptive baseline: steps 2 and 3 are off, so the robot keeps
+5. **A human who does not take part** (``adapt=True``).  When nothing runs, the human's part of the
+   plan is not finished and the human has started nothing for ``human_idle_s`` of episode time, the
+   human is not following the plan (a human doing its own tasks may be stuck, for instance on an item
+   the robot holds, while the robot waits for its planned steps: nobody would act again).  The robot
+   replans (reason ``human_idle``) for itself alone, or jointly when it cannot do the tasks alone; the
+   new plan changes the state, so the human can plan again.
+
+6. ``adapt=False`` is the paper's non-adaptive baseline: steps 2 and 3 are off, so the robot keeps
    executing its original plan (open loop, like :class:`~dataplan_agent.policies.open_loop.OpenLoopRobot` with
    anticipated tasks): after a human deviation it keeps waiting for the steps it expects, and it never
    hears an utterance.
 
-6. :attr:`DaTAPlanRobot.record` is a frozen :class:`PolicyRecord` for benchmarks: the anticipated tasks,
+7. :attr:`DaTAPlanRobot.record` is a frozen :class:`PolicyRecord` for benchmarks: the anticipated tasks,
    every anticipation and every (re)plan with its episode time, reason and planning time, and the totals.
    A plan that is not found (unsolvable, timeout) leaves the robot waiting; the record keeps its status.
 """
@@ -63,9 +70,10 @@ from dataplan_agent.policies.evidence import state_after
 from dataplan_env.humans.plan_following import PlanFollowingHuman, PlanTracker, is_pickup
 from dataplan_env.plan_channel import SharedPlan
 
-REASONS = ("initial", "pickup_failed", "unexpected_action", "utterance", "wrong_anticipation")
+REASONS = ("initial", "pickup_failed", "unexpected_action", "utterance", "wrong_anticipation", "human_idle")
 """Why a plan was made: at reset, a failed human pick-up, the human starting an unplanned action, a
-preference change, evidence that the anticipated tasks were wrong."""
+preference change, evidence that the anticipated tasks were wrong, a human idle while the robot waits
+for its planned steps."""
 
 
 @dataclass(frozen=True)
@@ -158,6 +166,8 @@ class DaTAPlanRobot:
         planner: replaces ``plan_joint`` (same keywords), e.g. for tests.
         max_wait_s: the longest a pending replan waits for both actors to be idle [s of episode time].
         max_reanticipations: re-anticipations on evidence of a wrong anticipation, per utterance phase.
+        human_idle_s: how long both actors may stand idle with the human's planned steps not done before
+            the robot stops counting on the human [s of episode time].
     """
 
     name = "dataplan"
@@ -166,7 +176,8 @@ class DaTAPlanRobot:
                  time_of_day: str = "", description: str = "", prompting: str = "few-shot",
                  actors: Sequence[str] = ("robot", "human"), alias: Alias = "lama", time_limit_s: float = 10.0,
                  budget_s: float = POLICY_BUDGET_S, objective: str = "cost", adapt: bool = True,
-                 planner: Callable[..., Any] | None = None, max_wait_s: float = 300.0, max_reanticipations: int = 12):
+                 planner: Callable[..., Any] | None = None, max_wait_s: float = 300.0, max_reanticipations: int = 12,
+                 human_idle_s: float = 120.0):
         if not hasattr(anticipator, "anticipate"):
             raise TypeError(f"anticipator must have anticipate(prompt, k), got {anticipator!r}")
         if not isinstance(k, int) or k < 1:
@@ -180,7 +191,10 @@ class DaTAPlanRobot:
             raise ValueError(f"max_wait_s must be a number of seconds >= 0, got {max_wait_s!r}")
         if not isinstance(max_reanticipations, int) or max_reanticipations < 0:
             raise ValueError(f"max_reanticipations must be an integer >= 0, got {max_reanticipations!r}")
+        if not (isinstance(human_idle_s, int | float) and human_idle_s > 0):
+            raise ValueError(f"human_idle_s must be a number of seconds > 0, got {human_idle_s!r}")
         self.adapt, self.max_wait_s, self.max_reanticipations = adapt, float(max_wait_s), max_reanticipations
+        self.human_idle_s = float(human_idle_s)
         self._planner = planner
         self.plan: Any = None  # the last JointPlan
         self.tasks: tuple[str, ...] = ()  # the anticipated tasks the robot currently plans for
@@ -204,6 +218,8 @@ class DaTAPlanRobot:
         self._completed: frozenset[str] | None = None  # goal tasks seen completed
         self._surprises: set[str] = set()  # completed goal tasks that were not anticipated, not yet acted on
         self._idle_cycles = 0  # consecutive cycles with the plan done and nothing running
+        self._human_active = 0.0  # [s] episode time the human last started or ended an action (or a plan began)
+        self._solo = False  # the next replan is for the robot alone (the human did not take part)
         self._cycle = -1
         self._anticipated: tuple[str, ...] = ()
         self._anticipations: list[AnticipationRecord] = []
@@ -291,15 +307,20 @@ class DaTAPlanRobot:
 
         self._pending = None
         self._follower, self._human = None, None
+        self._human_active = now
         t0 = time.perf_counter()
         planner = self._planner or plan_joint
         view = self._view
+        actors, self._solo = (("robot",) if self._solo and "robot" in self.actors else self.actors), False
         while self.tasks:  # a goal the house cannot pose (no free plate for a 4th dish) drops the last task
             try:
-                self.plan = planner(view.household, self.tasks, actors=self.actors, setting=view.setting,
+                self.plan = planner(view.household, self.tasks, actors=actors, setting=view.setting,
                                     state=view.fluents() if state is None else state, alias=self.alias,
                                     time_limit_s=self.time_limit_s, budget_s=self.budget_s, budget_clock="cpu",
                                     objective=self.objective, goal=evidence.kept_goal(self._literals, self.tasks))  # same objects
+                if not self.plan.solved and actors != self.actors:  # the robot cannot do them alone
+                    actors = self.actors
+                    continue
                 break
             except ValueError:
                 self.tasks = self.tasks[:-1]
@@ -348,15 +369,29 @@ class DaTAPlanRobot:
                 if self._human_running is None and (expected is None or expected.action != ev["action"]):
                     self._deviation("unexpected_action", now)
                 self._human_running = ev["action"]
+                self._human_active = now
             elif kind == "end":
                 tracker.observe((ev,))
                 self._human_running = None
+                self._human_active = now
             elif kind == "pickup_failed":
                 self._human_running = None
                 if is_pickup(ev["action"]) and any(s.action == ev["action"] and s.index not in tracker.ended
                                                     for s in tracker.mine):
                     self._deviation("pickup_failed", now)
         self._check_anticipation(info, now)
+        self._check_human_idle(info, now)
+
+    def _check_human_idle(self, info: dict[str, Any], now: float) -> None:
+        """Both idle, the human's part not done and nothing started by the human for ``human_idle_s``."""
+        current = info["current_actions"]
+        if self._pending is not None or self._human is None or self._human.finished or not self._human.mine:
+            return
+        if current["robot"] is not None or current.get("human") is not None:
+            return
+        if now - self._human_active >= self.human_idle_s:
+            self._solo = True
+            self._deviation("human_idle", now)
 
     def _check_anticipation(self, info: dict[str, Any], now: float) -> None:
         """Act on evidence of a wrong anticipation.  Idle with the plan done for a second cycle: the env
