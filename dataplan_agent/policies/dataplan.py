@@ -311,16 +311,20 @@ class DaTAPlanRobot:
         t0 = time.perf_counter()
         planner = self._planner or plan_joint
         view = self._view
-        actors, self._solo = (("robot",) if self._solo and "robot" in self.actors else self.actors), False
+        start = view.fluents() if state is None else state
+
+        def solve(tasks: tuple[str, ...], actors: Sequence[str]) -> Any:
+            return planner(view.household, tasks, actors=actors, setting=view.setting, state=start,
+                           alias=self.alias, time_limit_s=self.time_limit_s, budget_s=self.budget_s,
+                           budget_clock="cpu", objective=self.objective,
+                           goal=evidence.kept_goal(self._literals, tasks))  # the objects first planned with
+
+        solo, self._solo = self._solo and "robot" in self.actors and len(self.actors) > 1, False
         while self.tasks:  # a goal the house cannot pose (no free plate for a 4th dish) drops the last task
             try:
-                self.plan = planner(view.household, self.tasks, actors=actors, setting=view.setting,
-                                    state=view.fluents() if state is None else state, alias=self.alias,
-                                    time_limit_s=self.time_limit_s, budget_s=self.budget_s, budget_clock="cpu",
-                                    objective=self.objective, goal=evidence.kept_goal(self._literals, self.tasks))  # same objects
-                if not self.plan.solved and actors != self.actors:  # the robot cannot do them alone
-                    actors = self.actors
-                    continue
+                self.plan = self._solo_plan(solve) if solo else None
+                if self.plan is None:
+                    self.plan = solve(self.tasks, self.actors)
                 break
             except ValueError:
                 self.tasks = self.tasks[:-1]
@@ -330,7 +334,8 @@ class DaTAPlanRobot:
             return
         elapsed = time.perf_counter() - t0
         self._revision += 1
-        self._plans.append(PlanRecord(now, reason, self._revision, self.tasks, self.plan.status.value,
+        planned = tuple(t for t, _ in self.plan.goal.per_task) or self.tasks  # a solo plan may cover fewer
+        self._plans.append(PlanRecord(now, reason, self._revision, planned, self.plan.status.value,
                                       self.plan.length, self.plan.makespan, self.plan.cost_s, round(elapsed, 6)))
         if not self.plan.solved:
             self._withdraw(bump=False)  # this revision number is the failed plan's
@@ -343,6 +348,18 @@ class DaTAPlanRobot:
         self._follower.reset(self._rng, view)
         self._human = PlanTracker(shared, "human")
         self._human_running = None  # the follower skips this cycle's events itself (they led to the plan)
+
+    def _solo_plan(self, solve: Callable[[tuple[str, ...], Sequence[str]], Any]) -> Any:
+        """The robot's plan alone for the anticipated tasks, or for those of them it can do alone (the
+        human is not taking part); ``None`` when it can do none of them alone."""
+        plan = solve(self.tasks, ("robot",))
+        if plan.solved or len(self.tasks) == 1:
+            return plan if plan.solved else None
+        doable = tuple(t for t in self.tasks if solve((t,), ("robot",)).solved)
+        if not doable:
+            return None
+        plan = solve(doable, ("robot",))
+        return plan if plan.solved else None
 
     def _withdraw(self, bump: bool = True) -> None:
         """Publish an empty revision so that a plan-following human stops following a stale plan."""
