@@ -69,6 +69,8 @@ from dataplan_agent.policies import evidence
 from dataplan_agent.policies.evidence import state_after
 from dataplan_env.humans.plan_following import PlanFollowingHuman, PlanTracker, is_pickup
 from dataplan_env.plan_channel import SharedPlan
+from dataplan_env.symbolic.facts import hands_empty
+from dataplan_env.tasks import Goal
 
 REASONS = ("initial", "pickup_failed", "unexpected_action", "utterance", "wrong_anticipation", "human_idle")
 """Why a plan was made: at reset, a failed human pick-up, the human starting an unplanned action, a
@@ -313,16 +315,16 @@ class DaTAPlanRobot:
         view = self._view
         start = view.fluents() if state is None else state
 
-        def solve(tasks: tuple[str, ...], actors: Sequence[str]) -> Any:
+        def solve(tasks: tuple[str, ...], actors: Sequence[str], goal: Goal | None = None) -> Any:
             return planner(view.household, tasks, actors=actors, setting=view.setting, state=start,
                            alias=self.alias, time_limit_s=self.time_limit_s, budget_s=self.budget_s,
                            budget_clock="cpu", objective=self.objective,
-                           goal=evidence.kept_goal(self._literals, tasks))  # the objects first planned with
+                           goal=goal or evidence.kept_goal(self._literals, tasks))  # the objects first planned with
 
         solo, self._solo = self._solo and "robot" in self.actors and len(self.actors) > 1, False
         while self.tasks:  # a goal the house cannot pose (no free plate for a 4th dish) drops the last task
             try:
-                self.plan = self._solo_plan(solve) if solo else None
+                self.plan = self._solo_plan(solve, frozenset(start)) if solo else None
                 if self.plan is None:
                     self.plan = solve(self.tasks, self.actors)
                 break
@@ -334,7 +336,8 @@ class DaTAPlanRobot:
             return
         elapsed = time.perf_counter() - t0
         self._revision += 1
-        planned = tuple(t for t, _ in self.plan.goal.per_task) or self.tasks  # a solo plan may cover fewer
+        # a solo plan may cover fewer tasks, or none (putting down what the robot holds)
+        planned = tuple(t for t, _ in self.plan.goal.per_task) if self.plan.solved else self.tasks
         self._plans.append(PlanRecord(now, reason, self._revision, planned, self.plan.status.value,
                                       self.plan.length, self.plan.makespan, self.plan.cost_s, round(elapsed, 6)))
         if not self.plan.solved:
@@ -349,16 +352,20 @@ class DaTAPlanRobot:
         self._human = PlanTracker(shared, "human")
         self._human_running = None  # the follower skips this cycle's events itself (they led to the plan)
 
-    def _solo_plan(self, solve: Callable[[tuple[str, ...], Sequence[str]], Any]) -> Any:
-        """The robot's plan alone for the anticipated tasks, or for those of them it can do alone (the
-        human is not taking part); ``None`` when it can do none of them alone."""
+    def _solo_plan(self, solve: Callable[..., Any], state: frozenset[str]) -> Any:
+        """The human is not taking part: the robot's plan alone for the anticipated tasks, or for those it
+        can do alone, or else to put down what it holds (the human may need it); ``None`` if none is."""
         plan = solve(self.tasks, ("robot",))
-        if plan.solved or len(self.tasks) == 1:
-            return plan if plan.solved else None
-        doable = tuple(t for t in self.tasks if solve((t,), ("robot",)).solved)
-        if not doable:
+        if plan.solved:
+            return plan
+        doable = tuple(t for t in self.tasks if len(self.tasks) > 1 and solve((t,), ("robot",)).solved)
+        plan = solve(doable, ("robot",)) if doable else None
+        if plan is not None and plan.solved:
+            return plan
+        empty = hands_empty("robot")
+        if empty in state:
             return None
-        plan = solve(doable, ("robot",))
+        plan = solve(self.tasks, ("robot",), Goal((empty,)))
         return plan if plan.solved else None
 
     def _withdraw(self, bump: bool = True) -> None:

@@ -56,6 +56,11 @@ def static_facts(household: Household, actors: tuple[str, ...] = ("robot", "huma
     return frozenset(out)
 
 
+def hands_empty(actor: str) -> str:
+    """The fact that holds exactly when ``actor`` holds nothing."""
+    return fact("hand-free", actor)
+
+
 def initial_fluents(household: Household, actors: tuple[str, ...] = ("robot", "human"),
                     starts: dict[str, str] | None = None) -> frozenset[str]:
     """The household's initial situation, with actors at their start places (or ``starts``)."""
@@ -64,7 +69,7 @@ def initial_fluents(household: Household, actors: tuple[str, ...] = ("robot", "h
     out: set[str] = set()
     for a in actors:
         out.add(fact("at", a, starts.get(a, household.actors[a].start)))
-        out.add(fact("hand-free", a))
+        out.add(hands_empty(a))
     for p in household.places:
         if not p.openable:
             out.add(fact("accessible", p.name))
