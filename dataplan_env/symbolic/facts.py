@@ -71,6 +71,11 @@ def static_facts(household: Household, actors: tuple[str, ...] = ("robot", "huma
     return frozenset(out)
 
 
+def hands_empty(actor: str) -> str:
+    """The fact that holds exactly when ``actor`` holds nothing (both hands free)."""
+    return fact("hands-free", actor, "h2")
+
+
 def initial_fluents(household: Household, actors: tuple[str, ...] = ("robot", "human"),
                     starts: dict[str, str] | None = None) -> frozenset[str]:
     """The household's initial situation, with actors at their start places (or ``starts``)."""
@@ -79,7 +84,7 @@ def initial_fluents(household: Household, actors: tuple[str, ...] = ("robot", "h
     out: set[str] = set()
     for a in actors:
         out.add(fact("at", a, starts.get(a, household.actors[a].start)))
-        out.add(fact("hands-free", a, "h2"))
+        out.add(hands_empty(a))
     for p in household.places:
         if not p.openable:
             out.add(fact("accessible", p.name))
