@@ -135,3 +135,26 @@ def test_a_goal_the_house_cannot_pose_drops_tasks_instead_of_crashing() -> None:
     (initial,) = robot.record.plans
     assert len(initial.tasks) == 2 and initial.tasks == robot.record.anticipated[:2]
     assert initial.status == "solved"
+
+
+def _idle_human_episode(**robot_kw: Any):  # type: ignore[no-untyped-def]
+    household = load_household("household-1")
+    env = dataplan_env.make("household-v0", scenario="h1-morning-office", max_time=1200.0)
+    robot = DaTAPlanRobot(make_anticipator(household, "offline"), scenario="h1-morning-office", alias="lama-first",
+                          **robot_kw)
+    return run_episode(env, {"robot": robot, "human": make_human("idle")}, seed=0), robot
+
+
+def test_a_human_who_never_acts_makes_the_robot_do_alone_what_it_can() -> None:
+    # the joint plan gives the human steps; the idle human never takes them, so after human_idle_s the
+    # robot plans for itself: everything but the office clothes (ironing is the human's) gets done
+    record, robot = _idle_human_episode()
+    plans = robot.record.plans
+    assert plans[1].reason == "human_idle" and plans[1].time >= 120.0
+    assert "prepare_clothes/office" in plans[0].tasks and "prepare_clothes/office" not in plans[1].tasks
+    assert {"serve_food/breakfast/toast", "do_laundry", "prepare_office_bag"} <= set(record.completed_tasks)
+    assert "prepare_clothes/office" not in record.completed_tasks and not record.success
+    # without the rule the robot waits for the human's steps of its first plan
+    waiting, robot = _idle_human_episode(human_idle_s=1e9)
+    assert "human_idle" not in [p.reason for p in robot.record.plans]
+    assert len(waiting.completed_tasks) < len(record.completed_tasks)

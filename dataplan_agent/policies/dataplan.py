@@ -41,10 +41,11 @@
    plan is not finished and the human has started nothing for ``human_idle_s`` of episode time, the
    human is not following the plan (a human doing its own tasks may be stuck, for instance on an item
    the robot holds, while the robot waits for its planned steps: nobody would act again).  The robot
-   replans (reason ``human_idle``) for itself alone, or jointly when it cannot do the tasks alone; the
-   new plan changes the state, so the human can plan again.
+   replans (reason ``human_idle``) for itself alone: all the anticipated tasks, else those it can do
+   alone, else putting down what it holds (the human may need it); jointly if none of these has a plan.
+   The new plan changes the state, so a human planning for itself can plan again.
 
-6. ``adapt=False`` is the paper's non-adaptive baseline: steps 2 and 3 are off, so the robot keeps
+6. ``adapt=False`` is the paper's non-adaptive baseline: steps 2 to 5 are off, so the robot keeps
    executing its original plan (open loop, like :class:`~dataplan_agent.policies.open_loop.OpenLoopRobot` with
    anticipated tasks): after a human deviation it keeps waiting for the steps it expects, and it never
    hears an utterance.
@@ -58,7 +59,7 @@ from __future__ import annotations
 
 import time
 from collections.abc import Callable, Sequence
-from dataclasses import dataclass, replace
+from dataclasses import replace
 from typing import Any
 
 import numpy as np
@@ -67,78 +68,13 @@ from dataplan_agent.planner.aliases import POLICY_BUDGET_S
 from dataplan_agent.planner.fast_downward import Alias
 from dataplan_agent.policies import evidence
 from dataplan_agent.policies.evidence import state_after
+from dataplan_agent.policies.record import REASONS, AnticipationRecord, PlanRecord, PolicyRecord
+
+__all__ = ["REASONS", "AnticipationRecord", "DaTAPlanRobot", "PlanRecord", "PolicyRecord"]
 from dataplan_env.humans.plan_following import PlanFollowingHuman, PlanTracker, is_pickup
 from dataplan_env.plan_channel import SharedPlan
 from dataplan_env.symbolic.facts import hands_empty
 from dataplan_env.tasks import Goal
-
-REASONS = ("initial", "pickup_failed", "unexpected_action", "utterance", "wrong_anticipation", "human_idle")
-"""Why a plan was made: at reset, a failed human pick-up, the human starting an unplanned action, a
-preference change, evidence that the anticipated tasks were wrong, a human idle while the robot waits
-for its planned steps."""
-
-
-@dataclass(frozen=True)
-class AnticipationRecord:
-    """One call of the anticipator.  ``time`` is the episode clock [s]; ``elapsed_s`` is wall time."""
-
-    time: float
-    utterance: str | None
-    tasks: tuple[str, ...]
-    status: str
-    elapsed_s: float
-
-
-@dataclass(frozen=True)
-class PlanRecord:
-    """One joint plan the robot computed (the initial one or a replan)."""
-
-    time: float  # [s] episode clock when it was computed
-    reason: str  # one of REASONS
-    revision: int  # the SharedPlan revision it was published as
-    tasks: tuple[str, ...]  # the anticipated tasks it plans for
-    status: str  # PlanStatus value
-    length: int
-    makespan: float  # [s] planned
-    cost_s: float  # [s] planned sum of durations
-    planning_s: float  # wall time of plan_joint
-
-
-@dataclass(frozen=True)
-class PolicyRecord:
-    """What the policy did in one episode (frozen; ``as_dict`` for CSV/JSON rows)."""
-
-    anticipated: tuple[str, ...]  # the tasks anticipated at reset
-    final_tasks: tuple[str, ...]  # the tasks the last plan was for
-    anticipations: tuple[AnticipationRecord, ...]
-    plans: tuple[PlanRecord, ...]  # plans[0] is the initial plan, the rest are replans
-    deviations: int  # deviations observed (several may lead to one replan)
-
-    @property
-    def replans(self) -> tuple[PlanRecord, ...]:
-        return self.plans[1:]
-
-    @property
-    def n_replans(self) -> int:
-        return len(self.plans) - 1 if self.plans else 0
-
-    @property
-    def planning_s(self) -> float:
-        """Total planning wall time [s], the initial plan included."""
-        return round(sum(p.planning_s for p in self.plans), 6)
-
-    @property
-    def anticipation_s(self) -> float:
-        return round(sum(a.elapsed_s for a in self.anticipations), 6)
-
-    def as_dict(self) -> dict[str, Any]:
-        return {
-            "anticipated": list(self.anticipated), "final_tasks": list(self.final_tasks),
-            "replans": self.n_replans, "replan_reasons": [p.reason for p in self.replans],
-            "planning_s": self.planning_s, "anticipation_s": self.anticipation_s, "deviations": self.deviations,
-            "plans": [dict(p.__dict__, tasks=list(p.tasks)) for p in self.plans],
-            "anticipations": [dict(a.__dict__, tasks=list(a.tasks)) for a in self.anticipations],
-        }
 
 
 def _advance_clock(time_of_day: str, seconds: float) -> str:
@@ -220,7 +156,7 @@ class DaTAPlanRobot:
         self._completed: frozenset[str] | None = None  # goal tasks seen completed
         self._surprises: set[str] = set()  # completed goal tasks that were not anticipated, not yet acted on
         self._idle_cycles = 0  # consecutive cycles with the plan done and nothing running
-        self._human_active = 0.0  # [s] episode time the human last started or ended an action (or a plan began)
+        self._stalled_since: float | None = None  # [s] since when both actors are seen idle, the human's part not done
         self._solo = False  # the next replan is for the robot alone (the human did not take part)
         self._cycle = -1
         self._anticipated: tuple[str, ...] = ()
@@ -309,7 +245,7 @@ class DaTAPlanRobot:
 
         self._pending = None
         self._follower, self._human = None, None
-        self._human_active = now
+        self._stalled_since = None
         t0 = time.perf_counter()
         planner = self._planner or plan_joint
         view = self._view
@@ -393,11 +329,9 @@ class DaTAPlanRobot:
                 if self._human_running is None and (expected is None or expected.action != ev["action"]):
                     self._deviation("unexpected_action", now)
                 self._human_running = ev["action"]
-                self._human_active = now
             elif kind == "end":
                 tracker.observe((ev,))
                 self._human_running = None
-                self._human_active = now
             elif kind == "pickup_failed":
                 self._human_running = None
                 if is_pickup(ev["action"]) and any(s.action == ev["action"] and s.index not in tracker.ended
@@ -407,13 +341,17 @@ class DaTAPlanRobot:
         self._check_human_idle(info, now)
 
     def _check_human_idle(self, info: dict[str, Any], now: float) -> None:
-        """Both idle, the human's part not done and nothing started by the human for ``human_idle_s``."""
+        """Both actors seen idle at every cycle for ``human_idle_s``, the human's part of the plan not done.
+        (The state, not the events: the robot does not act, so does not see events, while it is busy.)"""
         current = info["current_actions"]
-        if self._pending is not None or self._human is None or self._human.finished or not self._human.mine:
+        running = current["robot"] is not None or current.get("human") is not None
+        waiting = self._human is not None and bool(self._human.mine) and not self._human.finished
+        if self._pending is not None or running or not waiting or info["events"]:
+            self._stalled_since = None
             return
-        if current["robot"] is not None or current.get("human") is not None:
-            return
-        if now - self._human_active >= self.human_idle_s:
+        if self._stalled_since is None:
+            self._stalled_since = now
+        elif now - self._stalled_since >= self.human_idle_s:
             self._solo = True
             self._deviation("human_idle", now)
 
