@@ -5,6 +5,11 @@ separate process and cached on disk (:mod:`dataplan_agent.planner.invariants`); 
 the SAS text (a few ms) and runs the search binary.  If the translator cannot run, or a plan found on
 the multi-valued encoding does not replay on the project's own semantics, the plain binary encoding
 (:func:`~dataplan_agent.planner.sas.write_sas`) is used instead.
+
+The multi-valued task is first focused on the items a relaxed plan uses
+(:class:`~dataplan_agent.planner.encoding.Focus`): two hands and carriers multiply the operators on
+every item, and most items play no part in a goal.  When the focused task has no plan (unsolvable, or
+no plan in the time limit) the full task is searched.
 """
 
 from __future__ import annotations
@@ -15,7 +20,7 @@ import time
 from collections.abc import Callable, Sequence
 from dataclasses import replace
 
-from dataplan_agent.planner.encoding import usable_groups, write_sas_mv
+from dataplan_agent.planner.encoding import Focus, usable_groups, write_sas_mv
 from dataplan_agent.planner.fast_downward import Alias, FastDownward
 from dataplan_agent.planner.invariants import InvariantError, mutex_groups
 from dataplan_agent.planner.result import PlanResult
@@ -81,24 +86,33 @@ Searched = tuple[PlanResult, tuple[GroundAction, ...], float]
 """(result, its steps as ground actions of the grounding, SAS writing seconds)."""
 
 
-def _sas_text(household: Household, g: Grounding, task: GroundTask, model: CostModel, encoding: str
-              ) -> tuple[str, float]:
+def _sas_text(household: Household, g: Grounding, task: GroundTask, model: CostModel, encoding: str,
+              focus: bool = True) -> tuple[str, float, bool]:
+    """(SAS text, seconds to write it, whether it is focused on fewer items than the task has)."""
     if encoding not in ENCODINGS:
         raise ValueError(f"unknown encoding '{encoding}'; valid: {', '.join(ENCODINGS)}")
     t0 = time.perf_counter()
+    focused = False
     if encoding == "multi-valued":
         groups, mutexes, order = invariants(household, g, task.operators, model)
-        text = write_sas_mv(task, groups, mutexes, order=order).text
+        on = Focus(frozenset(i.name for i in household.items), frozenset(g.actors)) if focus else None
+        sas = write_sas_mv(task, groups, mutexes, order=order, focus=on)
+        text, focused = sas.text, sas.focused
     else:
         text = write_sas(task)
-    return text, time.perf_counter() - t0
+    return text, time.perf_counter() - t0, focused
 
 
 def _run(text: str, write_s: float, household: Household, g: Grounding, task: GroundTask, model: CostModel,
          planner: FastDownward, alias: Alias, time_limit_s: float, budget_s: float | None, encoding: str,
-         budget_clock: str) -> Searched:
+         budget_clock: str, focused: bool = False) -> Searched:
     budget = budget_s if alias == "lama" else None
     result = planner.plan_sas(text, alias=alias, time_limit_s=time_limit_s, budget_s=budget, budget_clock=budget_clock)
+    if focused and not result.solved and result.status.value in ("unsolvable", "timeout"):
+        log.info("no plan on the focused task (%s); searching the full task", result.status.value)
+        full, more, _ = _sas_text(household, g, task, model, encoding, focus=False)
+        return _run(full, write_s + more, household, g, task, model, planner, alias, time_limit_s, budget_s,
+                    encoding, budget_clock)
     steps = tuple(g.action(n) for n in result.steps) if result.solved else ()
     if result.solved and encoding == "multi-valued" and not replay(g, task.init, steps, task.goal_pos).valid:
         log.warning("a plan on the multi-valued encoding does not replay; replanning with binary variables")
@@ -116,9 +130,9 @@ def search(household: Household, g: Grounding, task: GroundTask, model: CostMode
 
     ``budget_s`` applies to ``alias="lama"`` only (see :meth:`FastDownward.plan_sas`).
     """
-    text, write_s = _sas_text(household, g, task, model, encoding)
+    text, write_s, focused = _sas_text(household, g, task, model, encoding)
     return _run(text, write_s, household, g, task, model, planner, alias, time_limit_s, budget_s, encoding,
-                budget_clock)
+                budget_clock, focused)
 
 
 class PendingSearch:
@@ -155,9 +169,9 @@ def start_search(household: Household, g: Grounding, task: GroundTask, model: Co
                  alias: Alias, time_limit_s: float, budget_s: float | None, encoding: str = "multi-valued",
                  budget_clock: str = "wall") -> PendingSearch:
     """:func:`search`, with the SAS text written now and the search running in the background."""
-    text, write_s = _sas_text(household, g, task, model, encoding)
+    text, write_s, focused = _sas_text(household, g, task, model, encoding)
     return PendingSearch(lambda: _run(text, write_s, household, g, task, model, planner, alias, time_limit_s,
-                                      budget_s, encoding, budget_clock), planner)
+                                      budget_s, encoding, budget_clock, focused), planner)
 
 
 def unreachable_facts(g: Grounding, init: frozenset[int], goal: Sequence[int]) -> list[str]:

@@ -4,13 +4,17 @@ returns what the same search in the foreground returns, and stops when its calle
 from __future__ import annotations
 
 import time
+from dataclasses import replace
 
-from dataplan_agent.plan_search import search, start_search
+from dataplan_agent.plan_search import invariants, search, start_search
 from dataplan_agent.plan_state import costed_operators
+from dataplan_agent.planner.encoding import Focus, write_sas_mv
+from dataplan_agent.planner.result import PlanStatus
 from dataplan_agent.planning import default_planner, resolve_tasks
 from dataplan_env.household import load_household
 from dataplan_env.symbolic.facts import initial_fluents
 from dataplan_env.symbolic.ground import grounding_of
+from dataplan_env.symbolic.replay import replay
 from dataplan_env.symbolic.task import GroundTask
 from dataplan_env.tasks import goal_for
 
@@ -52,3 +56,39 @@ def test_cancel_stops_the_background_search_at_once() -> None:
     result, _steps, _write_s = pending.result()
     assert result.search_s < 5.0
     assert not planner._running  # no search of this planner outlives the call
+
+
+class _FocusRefused:
+    """A planner that finds no plan on a focused SAS text (fewer operators than the full one), then
+    plans normally: the search must then plan the full task."""
+
+    def __init__(self, planner, full_operators: int):  # type: ignore[no-untyped-def]
+        self.planner, self.full_operators, self.texts = planner, full_operators, []
+
+    def plan_sas(self, text, **kw):  # type: ignore[no-untyped-def]
+        self.texts.append(text)
+        if _operators(text) < self.full_operators:
+            return replace(self.planner.plan_sas(text, **kw), status=PlanStatus.UNSOLVABLE, steps=())
+        return self.planner.plan_sas(text, **kw)
+
+
+def _operators(text: str) -> int:
+    return text.count("begin_operator")
+
+
+def test_the_search_focuses_on_few_items_and_plans_the_full_task_when_the_focus_has_no_plan() -> None:
+    h, g, task, model = _task(["make_tea", "set_table"])
+    groups, mutexes, order = invariants(h, g, task.operators, model)
+    full = write_sas_mv(task, groups, mutexes, order=order)
+    focused = write_sas_mv(task, groups, mutexes, order=order,
+                           focus=Focus(frozenset(i.name for i in h.items), frozenset(ACTORS)))
+    assert focused.focused and not full.focused and focused.operators < full.operators / 2
+    planner = default_planner()
+    planner.clear_cache()
+    found = search(h, g, task, model, planner, alias="lama-first", time_limit_s=10, budget_s=None)
+    assert found[0].solved and replay(g, task.init, found[1], task.goal_pos).valid
+    refusing = _FocusRefused(planner, full.operators)
+    planner.clear_cache()
+    again = search(h, g, task, model, refusing, alias="lama-first", time_limit_s=10, budget_s=None)  # type: ignore[arg-type]
+    assert [_operators(t) for t in refusing.texts] == [focused.operators, full.operators]
+    assert again[0].solved and replay(g, task.init, again[1], task.goal_pos).valid

@@ -13,7 +13,7 @@ import pytest
 from test_planner_fd import FIXTURE_TASK_ARGS, corridor_args, gripper_task, optimal_cost, random_task, replay
 
 from dataplan_agent.planner import invariants as inv
-from dataplan_agent.planner.encoding import usable_groups, write_sas_mv
+from dataplan_agent.planner.encoding import Focus, usable_groups, write_sas_mv
 from dataplan_agent.planner.fast_downward import FastDownward
 from dataplan_agent.planner.result import PlanStatus
 from dataplan_agent.planner.sas import write_sas
@@ -157,3 +157,19 @@ def test_budget_stops_anytime_search_with_its_best_plan(fd: FastDownward) -> Non
     assert result.plans >= 1 and replay(task, result.steps) == result.cost
     with pytest.raises(ValueError, match="budget_s"):
         fd.plan_sas(write_sas(task), "lama", 5.0, budget_s=-1)
+
+
+def test_focus_keeps_only_the_items_a_relaxed_plan_uses(fd: FastDownward) -> None:
+    balls = {f"ball{k}": ("kitchen", "hall")[k % 2] for k in range(8)}
+    task = gripper_task(**dict(FIXTURE_TASK_ARGS, balls=balls))
+    one = GroundTask(task.facts, task.init, (task.facts.index("(at ball0 pantry)"),), (), task.operators)
+    groups = gripper_groups(one)
+    full = write_sas_mv(one, groups)
+    focused = write_sas_mv(one, groups, focus=Focus(frozenset(balls), frozenset()))
+    assert focused.focused and not full.focused
+    kept = {line.split()[1] for line in focused.text.split("begin_operator\n")[1:] for line in [line.split("\n")[0]]
+            if line.split()[0] in ("pick", "drop")}
+    assert kept == {"ball0"}
+    assert fd.plan_sas(focused.text, "lama", 5.0).cost == fd.plan_sas(full.text, "lama", 5.0).cost == 5 + 7 + 2 + 2
+    # nothing to cut: the goal names every ball
+    assert not write_sas_mv(task, gripper_groups(task), focus=Focus(frozenset(balls), frozenset())).focused

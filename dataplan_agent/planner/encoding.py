@@ -17,6 +17,13 @@ Soundness (the plans of the SAS task are exactly plans of the ground task, up to
   that changes a relevant variable does; operators that change no relevant variable are dropped
   (removing them from any plan leaves a plan: no kept precondition and no goal reads what they change).
 
+* Focus (``focus=``, optional): the operators are further restricted to those that touch only the
+  items a relaxed plan for the goal uses (plus the goal's items, what the actors hold and what shares
+  an initial fact with a focused item: a bowl's contents, the bowl an item is in).  Every plan of the
+  restricted task is a plan of the full one; the restriction may lose the only plans (an item in the
+  way that the relaxed plan ignores), so the caller replans without focus when the focused task has
+  no plan (:attr:`SasTask.focused` says whether anything was cut).
+
 The goal-independent part (variables, rendered operator blocks) is built once per operator set
 (:mod:`dataplan_agent.planner.operator_encoding`); per task this module only checks the groups against
 the initial state, computes the relaxed reachability (remembered per initial state) and the goal
@@ -26,6 +33,7 @@ relevance, and joins the kept blocks.  Costs are written as given (integers, ten
 
 from __future__ import annotations
 
+from collections import deque
 from collections.abc import Sequence
 from dataclasses import dataclass
 
@@ -33,7 +41,7 @@ from dataplan_agent.planner.operator_encoding import Groups, OperatorEncoding, o
 from dataplan_agent.planner.sas import SAS_VERSION, atom_name
 from dataplan_env.symbolic.task import GroundOperator, GroundTask
 
-__all__ = ["SasTask", "usable_groups", "write_sas_mv"]
+__all__ = ["Focus", "SasTask", "usable_groups", "write_sas_mv"]
 
 
 
@@ -46,6 +54,15 @@ class SasTask:
     operators: int
     groups: int
     fallback_groups: int
+    focused: bool = False  # operators were cut to the relaxed plan's items (see ``focus``)
+
+
+@dataclass(frozen=True, slots=True)
+class Focus:
+    """What :func:`write_sas_mv` needs to focus a task on few items: the item and actor names."""
+
+    items: frozenset[str]
+    actors: frozenset[str]
 
 
 def usable_groups(facts_n: int, ops: Sequence[GroundOperator], groups: Groups) -> Groups:
@@ -145,6 +162,83 @@ def _relevant_ops(enc: OperatorEncoding, goal_vars: set[int], init: frozenset[in
     return sorted(kept)
 
 
+_OP_FACTS: dict[int, tuple[OperatorEncoding, tuple[tuple[str, ...], ...], tuple[tuple[int, ...], ...]]] = {}
+
+
+def _op_names_and_pre(enc: OperatorEncoding) -> tuple[tuple[tuple[str, ...], ...], tuple[tuple[int, ...], ...]]:
+    """Per operator its name's arguments (from its SAS block) and its dynamic positive preconditions."""
+    hit = _OP_FACTS.get(id(enc))
+    if hit is not None and hit[0] is enc:
+        return hit[1], hit[2]
+    args = tuple(tuple(text.split("\n", 2)[1].split(" ")[1:]) for text in enc.op_text)
+    pre: list[list[int]] = [[] for _ in enc.op_text]
+    for f, ops in enc.users.items():
+        for i in ops:
+            pre[i].append(f)
+    _OP_FACTS.clear()
+    _OP_FACTS[id(enc)] = (enc, args, tuple(tuple(p) for p in pre))
+    return args, _OP_FACTS[id(enc)][2]
+
+
+def _relaxed_plan(enc: OperatorEncoding, init: frozenset[int], goal: Sequence[int], usable: frozenset[int],
+                  pre: tuple[tuple[int, ...], ...]) -> set[int] | None:
+    """Operators of a relaxed plan (deletes ignored; each fact by the operator that first reached it in
+    breadth-first order); ``None`` if a goal fact is not relaxed-reachable."""
+    missing = list(enc.need)
+    achiever: dict[int, int] = {}
+    queue = deque(init)
+    for i in usable:
+        if missing[i] == 0:
+            for f in enc.op_add[i]:
+                if f not in init and f not in achiever:
+                    achiever[f] = i
+                    queue.append(f)
+    while queue:
+        for i in enc.users.get(queue.popleft(), ()):
+            missing[i] -= 1
+            if missing[i] == 0 and i in usable:
+                for f in enc.op_add[i]:
+                    if f not in init and f not in achiever:
+                        achiever[f] = i
+                        queue.append(f)
+    plan: set[int] = set()
+    todo, seen = [f for f in goal if f not in init], set()
+    while todo:
+        f = todo.pop()
+        if f in seen or f in init:
+            continue
+        seen.add(f)
+        if f not in achiever:
+            return None
+        i = achiever[f]
+        if i not in plan:
+            plan.add(i)
+            todo.extend(pre[i])
+    return plan
+
+
+def _focus(enc: OperatorEncoding, task: GroundTask, kept: list[int], focus: Focus) -> list[int]:
+    """``kept`` cut to the operators whose items all belong to the focus set (see the module docstring)."""
+    args, pre = _op_names_and_pre(enc)
+    plan = _relaxed_plan(enc, task.init, task.goal_pos, frozenset(kept), pre)
+    if plan is None:
+        return kept
+    items, actors = focus.items, focus.actors
+    chosen = {a for i in plan for a in args[i] if a in items}
+    chosen |= {a for f in task.goal_pos for a in task.facts[f][1:-1].split(" ")[1:] if a in items}
+    linked = set()
+    for f in task.init:
+        named = task.facts[f][1:-1].split(" ")[1:]
+        mine = [a for a in named if a in items]
+        if not mine:
+            continue
+        held = any(a in actors for a in named)
+        if all(a in items or a in actors for a in named) and (held or set(mine) & chosen):
+            linked.update(mine)  # what the actors hold; the contents and holders of chosen items
+    chosen |= linked
+    return [i for i in kept if all(a in chosen or a not in items for a in args[i])]
+
+
 def _applicable_ops(enc: OperatorEncoding, init: frozenset[int]) -> list[int]:
     """Operators whose static preconditions hold in ``init`` (no pruning)."""
     blocked: set[int] = set()
@@ -182,7 +276,7 @@ def _mutex_section(enc: OperatorEncoding, mutexes: Groups, init: frozenset[int])
 
 
 def write_sas_mv(task: GroundTask, groups: Groups, mutexes: Groups = (), *, prune: bool = True,
-                 order: tuple[int, ...] = ()) -> SasTask:
+                 order: tuple[int, ...] = (), focus: Focus | None = None) -> SasTask:
     """``task`` as multi-valued SAS text (version 3); ``groups`` as from :func:`usable_groups`, ``mutexes``
     as fact-id sets of which at most one holds in any reachable state (written when the initial state agrees),
     ``order`` as fact ids in the order the variables should take (the translator's).
@@ -222,6 +316,9 @@ def write_sas_mv(task: GroundTask, groups: Groups, mutexes: Groups = (), *, prun
         else:
             state.append("0\n" if atoms[0] in init else "1\n")
     kept = _relevant_ops(enc, {v for v in goal if v < n_vars}, init) if prune else _applicable_ops(enc, init)
+    n_kept = len(kept)
+    if focus is not None and not contradictory:
+        kept = _focus(enc, task, kept, focus)
     out = [f"begin_version\n{SAS_VERSION}\nend_version\nbegin_metric\n1\nend_metric\n{total}\n", enc.variables_text]
     for k, (fact, _) in enumerate(extra):
         a = atom_name(fact)
@@ -241,4 +338,4 @@ def write_sas_mv(task: GroundTask, groups: Groups, mutexes: Groups = (), *, prun
     op_text = enc.op_text
     out.extend(op_text[i] for i in kept)
     out.append("0\n")
-    return SasTask("".join(out), total, len(kept), enc.groups, len(bad))
+    return SasTask("".join(out), total, len(kept), enc.groups, len(bad), len(kept) < n_kept)
