@@ -28,7 +28,7 @@ from dataplan_agent.anticipation.scoring import overlap
 from dataplan_env import paths
 from dataplan_env.household import HouseholdError, load_household
 from dataplan_env.situation import Situation, apply_situation, situated_household
-from dataplan_env.symbolic.facts import initial_fluents
+from dataplan_env.symbolic.facts import hands_empty, initial_fluents
 from dataplan_env.tasks.catalogue import instances
 
 HOUSEHOLDS = paths.household_names()
@@ -238,9 +238,10 @@ def test_scene_shows_rooms_places_objects_and_states() -> None:
 def test_scene_follows_the_state() -> None:
     h = load_household("household-1")
     state = set(initial_fluents(h))
-    state -= {"(on phone sofa)", "(hand-free human)"}
+    state -= {"(on phone sofa)", hands_empty("human")}
     state |= {
         "(holding human phone)",
+        "(hands-free human h1)",
         "(charged phone)",
         "(on-fire stove)",
         "(vacuumed kitchen)",
