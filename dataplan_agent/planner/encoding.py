@@ -162,22 +162,19 @@ def _relevant_ops(enc: OperatorEncoding, goal_vars: set[int], init: frozenset[in
     return sorted(kept)
 
 
-_OP_FACTS: dict[int, tuple[OperatorEncoding, tuple[tuple[str, ...], ...], tuple[tuple[int, ...], ...]]] = {}
+_OP_ITEMS: list[tuple[OperatorEncoding, frozenset[str], tuple[frozenset[str], ...]]] = []
 
 
-def _op_names_and_pre(enc: OperatorEncoding) -> tuple[tuple[tuple[str, ...], ...], tuple[tuple[int, ...], ...]]:
-    """Per operator its name's arguments (from its SAS block) and its dynamic positive preconditions."""
-    hit = _OP_FACTS.get(id(enc))
-    if hit is not None and hit[0] is enc:
-        return hit[1], hit[2]
-    args = tuple(tuple(text.split("\n", 2)[1].split(" ")[1:]) for text in enc.op_text)
-    pre: list[list[int]] = [[] for _ in enc.op_text]
-    for f, ops in enc.users.items():
-        for i in ops:
-            pre[i].append(f)
-    _OP_FACTS.clear()
-    _OP_FACTS[id(enc)] = (enc, args, tuple(tuple(p) for p in pre))
-    return args, _OP_FACTS[id(enc)][2]
+def _op_items(enc: OperatorEncoding, items: frozenset[str]) -> tuple[frozenset[str], ...]:
+    """Per operator the items among its arguments; remembered for the last few encodings (the joint
+    task and the one-actor chains)."""
+    for enc_, items_, op_items in _OP_ITEMS:
+        if enc_ is enc and items_ == items:
+            return op_items
+    op_items = tuple(frozenset(a for a in args if a in items) for args in enc.op_args)
+    _OP_ITEMS.append((enc, items, op_items))
+    del _OP_ITEMS[:-4]
+    return op_items
 
 
 def _relaxed_plan(enc: OperatorEncoding, init: frozenset[int], goal: Sequence[int], usable: frozenset[int],
@@ -219,12 +216,12 @@ def _relaxed_plan(enc: OperatorEncoding, init: frozenset[int], goal: Sequence[in
 
 def _focus(enc: OperatorEncoding, task: GroundTask, kept: list[int], focus: Focus) -> list[int]:
     """``kept`` cut to the operators whose items all belong to the focus set (see the module docstring)."""
-    args, pre = _op_names_and_pre(enc)
-    plan = _relaxed_plan(enc, task.init, task.goal_pos, frozenset(kept), pre)
+    items, actors = focus.items, focus.actors
+    op_items = _op_items(enc, items)
+    plan = _relaxed_plan(enc, task.init, task.goal_pos, frozenset(kept), enc.op_pre)
     if plan is None:
         return kept
-    items, actors = focus.items, focus.actors
-    chosen = {a for i in plan for a in args[i] if a in items}
+    chosen = {a for i in plan for a in op_items[i]}
     chosen |= {a for f in task.goal_pos for a in task.facts[f][1:-1].split(" ")[1:] if a in items}
     linked = set()
     for f in task.init:
@@ -236,7 +233,7 @@ def _focus(enc: OperatorEncoding, task: GroundTask, kept: list[int], focus: Focu
         if all(a in items or a in actors for a in named) and (held or set(mine) & chosen):
             linked.update(mine)  # what the actors hold; the contents and holders of chosen items
     chosen |= linked
-    return [i for i in kept if all(a in chosen or a not in items for a in args[i])]
+    return [i for i in kept if op_items[i] <= chosen]
 
 
 def _applicable_ops(enc: OperatorEncoding, init: frozenset[int]) -> list[int]:

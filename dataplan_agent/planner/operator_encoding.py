@@ -51,6 +51,8 @@ class OperatorEncoding:
     need: Ints  # operator -> number of distinct dynamic positive preconditions
     conditions: tuple[tuple[Ints, Ints, Ints], ...]  # (static true, static false, operators)
     groups: int
+    op_args: tuple[tuple[str, ...], ...] = ()  # operator -> its name's arguments ("pick robot egg ..." -> robot, egg, ...)
+    op_pre: tuple[Ints, ...] = ()  # operator -> its distinct dynamic positive preconditions (fact ids)
 
     def to_plain(self) -> tuple[object, ...]:
         """The fields as a tuple of plain values (for ``marshal``)."""
@@ -67,7 +69,8 @@ class OperatorEncoding:
         if not (isinstance(enc.n_vars, int) and len(enc.var_facts) == enc.n_vars and len(enc.fact_var) ==
                 len(enc.fact_val) and len(enc.op_pre_vars) == len(enc.op_add) == len(enc.need) == n_ops
                 and len(enc.changers) == enc.n_vars and isinstance(enc.variables_text, str)
-                and isinstance(enc.none_val, dict) and isinstance(enc.users, dict)):
+                and isinstance(enc.none_val, dict) and isinstance(enc.users, dict)
+                and len(enc.op_args) == len(enc.op_pre) == n_ops):
             raise ValueError("not an operator encoding (inconsistent sizes)")
         return enc
 
@@ -151,7 +154,9 @@ def encode_operators(task: GroundTask, groups: Groups, order: Ints) -> OperatorE
     fact_var, fact_val, none_val, var_facts, variables_text = _variables(n, task.operators, task.facts, groups,
                                                                          order)
     by_name = sorted(task.operators, key=lambda op: op.name)
-    ops = [o for o in (_operator(op, fact_var, fact_val, none_val) for op in by_name) if o is not None]
+    rendered = ((op, _operator(op, fact_var, fact_val, none_val)) for op in by_name)
+    kept = [(op, o) for op, o in rendered if o is not None]
+    ops = [o for _, o in kept]
     changers: list[list[int]] = [[] for _ in var_facts]
     users: dict[int, list[int]] = {}
     conditions: dict[tuple[Ints, Ints], list[int]] = {}
@@ -167,7 +172,8 @@ def encode_operators(task: GroundTask, groups: Groups, order: Ints) -> OperatorE
         tuple(o[0] for o in ops), tuple(o[1] for o in ops), tuple(o[6] for o in ops),
         tuple(tuple(c) for c in changers), {f: tuple(u) for f, u in users.items()},
         tuple(len(set(o[5])) for o in ops), tuple((p, q, tuple(i)) for (p, q), i in conditions.items()),
-        len(groups))
+        len(groups), tuple(tuple(op.name.split(" ")[1:]) for op, _ in kept),
+        tuple(tuple(dict.fromkeys(o[5])) for o in ops))
 
 
 _CACHE_SIZE = 16
