@@ -222,7 +222,7 @@ def _focus(enc: OperatorEncoding, task: GroundTask, kept: list[int], focus: Focu
     if plan is None:
         return kept
     chosen = {a for i in plan for a in op_items[i]}
-    chosen |= {a for f in task.goal_pos for a in task.facts[f][1:-1].split(" ")[1:] if a in items}
+    chosen |= {a for f in (*task.goal_pos, *task.goal_neg) for a in task.facts[f][1:-1].split(" ")[1:] if a in items}
     linked = set()
     for f in task.init:
         named = task.facts[f][1:-1].split(" ")[1:]
