@@ -6,10 +6,13 @@ the SAS text (a few ms) and runs the search binary.  If the translator cannot ru
 the multi-valued encoding does not replay on the project's own semantics, the plain binary encoding
 (:func:`~dataplan_agent.planner.sas.write_sas`) is used instead.
 
-The multi-valued task is first focused on the items a relaxed plan uses
-(:class:`~dataplan_agent.planner.encoding.Focus`): two hands and carriers multiply the operators on
-every item, and most items play no part in a goal.  When the focused task has no plan (unsolvable, or
-no plan in the time limit) the full task is searched.
+The anytime search (``alias="lama"``) first runs on the multi-valued task focused on the items a
+relaxed plan uses (:class:`~dataplan_agent.planner.encoding.Focus`): two hands and carriers multiply
+the operators on every item, most items play no part in a goal, and within its budget the anytime
+search improves its plan further on the smaller task.  When the focused task has no plan (unsolvable,
+or no plan in the time limit) the full task is searched.  ``lama-first`` (the reproducible choice of
+the golden episodes and benchmarks) searches the full task: its greedy first plan is not cheaper on the
+focused one (on 8 seeded goals: 3 costlier by up to 31 %, 2 cheaper).
 """
 
 from __future__ import annotations
@@ -130,7 +133,7 @@ def search(household: Household, g: Grounding, task: GroundTask, model: CostMode
 
     ``budget_s`` applies to ``alias="lama"`` only (see :meth:`FastDownward.plan_sas`).
     """
-    text, write_s, focused = _sas_text(household, g, task, model, encoding)
+    text, write_s, focused = _sas_text(household, g, task, model, encoding, focus=alias == "lama")
     return _run(text, write_s, household, g, task, model, planner, alias, time_limit_s, budget_s, encoding,
                 budget_clock, focused)
 
@@ -169,7 +172,7 @@ def start_search(household: Household, g: Grounding, task: GroundTask, model: Co
                  alias: Alias, time_limit_s: float, budget_s: float | None, encoding: str = "multi-valued",
                  budget_clock: str = "wall") -> PendingSearch:
     """:func:`search`, with the SAS text written now and the search running in the background."""
-    text, write_s, focused = _sas_text(household, g, task, model, encoding)
+    text, write_s, focused = _sas_text(household, g, task, model, encoding, focus=alias == "lama")
     return PendingSearch(lambda: _run(text, write_s, household, g, task, model, planner, alias, time_limit_s,
                                       budget_s, encoding, budget_clock, focused), planner)
 

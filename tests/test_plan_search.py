@@ -85,10 +85,16 @@ def test_the_search_focuses_on_few_items_and_plans_the_full_task_when_the_focus_
     assert focused.focused and not full.focused and focused.operators < full.operators / 2
     planner = default_planner()
     planner.clear_cache()
-    found = search(h, g, task, model, planner, alias="lama-first", time_limit_s=10, budget_s=None)
+    found = search(h, g, task, model, planner, alias="lama", time_limit_s=10, budget_s=0.2, budget_clock="cpu")
     assert found[0].solved and replay(g, task.init, found[1], task.goal_pos).valid
     refusing = _FocusRefused(planner, full.operators)
     planner.clear_cache()
-    again = search(h, g, task, model, refusing, alias="lama-first", time_limit_s=10, budget_s=None)  # type: ignore[arg-type]
+    again = search(h, g, task, model, refusing, alias="lama", time_limit_s=10, budget_s=0.2,  # type: ignore[arg-type]
+                   budget_clock="cpu")
     assert [_operators(t) for t in refusing.texts] == [focused.operators, full.operators]
     assert again[0].solved and replay(g, task.init, again[1], task.goal_pos).valid
+    # lama-first (golden episodes, benchmarks) searches the full task
+    refusing.texts.clear()
+    planner.clear_cache()
+    first = search(h, g, task, model, refusing, alias="lama-first", time_limit_s=10, budget_s=None)  # type: ignore[arg-type]
+    assert first[0].solved and [_operators(t) for t in refusing.texts] == [full.operators]

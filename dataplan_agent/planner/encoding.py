@@ -18,8 +18,9 @@ Soundness (the plans of the SAS task are exactly plans of the ground task, up to
   (removing them from any plan leaves a plan: no kept precondition and no goal reads what they change).
 
 * Focus (``focus=``, optional): the operators are further restricted to those that touch only the
-  items a relaxed plan for the goal uses (plus the goal's items, what the actors hold and what shares
-  an initial fact with a focused item: a bowl's contents, the bowl an item is in).  Every plan of the
+  items a relaxed plan for the goal uses (plus the goal's items, the items of every operator that adds
+  a goal fact, what the actors hold and what shares an initial fact with a focused item: a bowl's
+  contents, the bowl an item is in).  Every plan of the
   restricted task is a plan of the full one; the restriction may lose the only plans (an item in the
   way that the relaxed plan ignores), so the caller replans without focus when the focused task has
   no plan (:attr:`SasTask.focused` says whether anything was cut).
@@ -221,7 +222,11 @@ def _focus(enc: OperatorEncoding, task: GroundTask, kept: list[int], focus: Focu
     plan = _relaxed_plan(enc, task.init, task.goal_pos, frozenset(kept), enc.op_pre)
     if plan is None:
         return kept
+    goal = set(task.goal_pos)
     chosen = {a for i in plan for a in op_items[i]}
+    # every way of achieving a goal fact directly, not only the relaxed plan's: another tool (the vacuum
+    # cleaner instead of the robot's own suction unit) may be cheaper
+    chosen |= {a for i in kept if goal.intersection(enc.op_add[i]) for a in op_items[i]}
     chosen |= {a for f in (*task.goal_pos, *task.goal_neg) for a in task.facts[f][1:-1].split(" ")[1:] if a in items}
     linked = set()
     for f in task.init:
