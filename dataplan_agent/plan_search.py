@@ -10,8 +10,10 @@ The anytime search (``alias="lama"``) first runs on the multi-valued task focuse
 relaxed plan uses (:class:`~dataplan_agent.planner.encoding.Focus`): two hands and carriers multiply
 the operators on every item, most items play no part in a goal, and within its budget the anytime
 search improves its plan further on the smaller task.  When the focused task has no plan (unsolvable,
-or no plan in the time limit) the full task is searched.  ``lama-first`` (the reproducible choice of
-the golden episodes and benchmarks) searches the full task: its greedy first plan is not cheaper on the
+or no plan in the time limit) the full task is searched.  :func:`~dataplan_agent.planning.plan_joint`
+with ``lama`` focuses the one-actor sub-searches of its candidates too (they use ``lama-first``);
+``plan_joint`` with ``lama-first`` (the reproducible choice of the golden episodes and benchmarks)
+searches every task in full: its greedy first plan is not cheaper on the
 focused one (on 8 seeded goals: 3 costlier by up to 31 %, 2 cheaper).
 """
 
@@ -128,12 +130,14 @@ def _run(text: str, write_s: float, household: Household, g: Grounding, task: Gr
 
 def search(household: Household, g: Grounding, task: GroundTask, model: CostModel, planner: FastDownward, *,
            alias: Alias, time_limit_s: float, budget_s: float | None, encoding: str = "multi-valued",
-           budget_clock: str = "wall") -> Searched:
+           budget_clock: str = "wall", focus: bool | None = None) -> Searched:
     """Search ``task``; (result, its steps as ground actions, SAS writing seconds).
 
-    ``budget_s`` applies to ``alias="lama"`` only (see :meth:`FastDownward.plan_sas`).
+    ``budget_s`` applies to ``alias="lama"`` only (see :meth:`FastDownward.plan_sas`); ``focus`` (default:
+    for ``alias="lama"``) searches the focused task first (see the module docstring).
     """
-    text, write_s, focused = _sas_text(household, g, task, model, encoding, focus=alias == "lama")
+    focus = alias == "lama" if focus is None else focus
+    text, write_s, focused = _sas_text(household, g, task, model, encoding, focus=focus)
     return _run(text, write_s, household, g, task, model, planner, alias, time_limit_s, budget_s, encoding,
                 budget_clock, focused)
 
@@ -170,9 +174,10 @@ class PendingSearch:
 
 def start_search(household: Household, g: Grounding, task: GroundTask, model: CostModel, planner: FastDownward, *,
                  alias: Alias, time_limit_s: float, budget_s: float | None, encoding: str = "multi-valued",
-                 budget_clock: str = "wall") -> PendingSearch:
+                 budget_clock: str = "wall", focus: bool | None = None) -> PendingSearch:
     """:func:`search`, with the SAS text written now and the search running in the background."""
-    text, write_s, focused = _sas_text(household, g, task, model, encoding, focus=alias == "lama")
+    focus = alias == "lama" if focus is None else focus
+    text, write_s, focused = _sas_text(household, g, task, model, encoding, focus=focus)
     return PendingSearch(lambda: _run(text, write_s, household, g, task, model, planner, alias, time_limit_s,
                                       budget_s, encoding, budget_clock, focused), planner)
 

@@ -109,7 +109,7 @@ def plan_joint(household: Household | str, tasks: Iterable[str | TaskInstance], 
                objective: str = "cost", planner: FastDownward | None = None,
                save_dir: Path | None = None, goal: Goal | None = None,
                budget_s: float | None = None, chain: bool = True, encoding: str = "multi-valued",
-               budget_clock: str = "wall") -> JointPlan:
+               budget_clock: str = "wall", focus: bool | None = None) -> JointPlan:
     """Plan for ``tasks`` from ``state`` (fluent atoms; default: the household's initial state).
 
     ``objective="cost"`` minimises the paper's C(pi), the sum of durations, within the budget: the
@@ -124,6 +124,8 @@ def plan_joint(household: Household | str, tasks: Iterable[str | TaskInstance], 
     computed once for a whole routine and planned for in parts).  ``encoding="binary"`` uses one
     binary SAS variable per fact instead of the translator's mutex groups; ``budget_clock="cpu"`` counts
     the budget in the search's CPU seconds (as Fast Downward's own limits do) instead of wall seconds.
+    ``focus`` (default: for ``alias="lama"``) searches first on the operators of the items a relaxed plan
+    uses, then the full task if that has no plan (:mod:`dataplan_agent.plan_search`).
 
     Raises :class:`TaskError` / :class:`HouseholdError` for unknown names, ``ValueError`` for bad
     options; planner outcomes (unsolvable, timeout, error) come back as a status with a message.
@@ -133,6 +135,7 @@ def plan_joint(household: Household | str, tasks: Iterable[str | TaskInstance], 
         household = load_household(household)
     actors = _check_options(actors, alias, objective)
     budget = min(DEFAULT_BUDGET_S if budget_s is None else budget_s, time_limit_s)
+    focus = alias == "lama" if focus is None else focus
     instances = resolve_tasks(household, tasks)
     ops, model = costed_operators(household, actors, setting, deadline_s=time_limit_s)  # primes the grounding
     g = grounding_of(household, actors)
@@ -155,11 +158,11 @@ def plan_joint(household: Household | str, tasks: Iterable[str | TaskInstance], 
         plan_state.store(household, actors, setting)  # once: a fresh process then reads one file
     t_search = time.perf_counter()  # the time limit and the budget count from here
     joint = start_search(household, g, GroundTask(g.facts, p.init, p.goal_ids, (), ops), model, planner,
-                         alias=alias, time_limit_s=time_limit_s, budget_s=budget, encoding=encoding,
+                         alias=alias, time_limit_s=time_limit_s, budget_s=budget, encoding=encoding, focus=focus,
                          budget_clock=budget_clock)
     # The other candidates are planned while the joint search runs (its own process, on the other core).
     t_cand = time.perf_counter()
-    solve = _SubSolver(household, g, model, planner, setting, encoding, time_limit_s, t_search)
+    solve = _SubSolver(household, g, model, planner, setting, encoding, time_limit_s, t_search, focus)
     try:
         more = _more_candidates(solve, chain, objective, actors, instances, goal, fluents)
     except BaseException:  # e.g. Ctrl-C: stop the joint search too, then pass the exception on
@@ -262,6 +265,7 @@ class _SubSolver:
     encoding: str
     time_limit_s: float
     t_search: float
+    focus: bool = False  # focus the sub-searches as the joint one (the anytime default)
 
     def in_time(self) -> bool:
         return time.perf_counter() - self.t_search < self.time_limit_s
@@ -280,7 +284,7 @@ class _SubSolver:
             return (), facts
         result, steps, _ = search(household, gw, sub, self.model, self.planner, alias="lama-first",
                                   time_limit_s=max(0.1, time_limit_s - (time.perf_counter() - self.t_search)),
-                                  budget_s=None, encoding=self.encoding)
+                                  budget_s=None, encoding=self.encoding, focus=self.focus)
         if not result.solved:
             return None
         steps = tuple(g.action(a.name) for a in eliminate_redundant(sub.init, steps, sub.goal_pos))

@@ -32,7 +32,8 @@ def _chained_cost(household, tasks) -> float:
         done.append(t.instance)
         wanted = tuple(dict.fromkeys(f for d in done for f in literals[d]))
         goal = Goal(wanted, full.incidents if number == 0 else (), ((t.instance, literals[t.instance]),))
-        plan = plan_joint(household, [t], state=state, goal=goal, alias="lama-first", chain=False)
+        # the same one-task searches as the joint planner's chained candidate (focused, as for lama)
+        plan = plan_joint(household, [t], state=state, goal=goal, alias="lama-first", chain=False, focus=True)
         assert plan.solved, plan.message
         cost += plan.cost_s
         g = grounding(household, plan.actors)
