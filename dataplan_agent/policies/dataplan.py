@@ -294,10 +294,11 @@ class DaTAPlanRobot:
         plan = solve(self.tasks, ("robot",))
         if plan.solved:
             return plan
-        doable = tuple(t for t in self.tasks if len(self.tasks) > 1 and solve((t,), ("robot",)).solved)
-        plan = solve(doable, ("robot",)) if doable else None
-        if plan is not None and plan.solved:
-            return plan
+        if len(self.tasks) > 1:  # those it can do alone
+            doable = tuple(t for t in self.tasks if solve((t,), ("robot",)).solved)
+            plan = solve(doable, ("robot",)) if doable else plan
+            if plan.solved:
+                return plan
         empty = hands_empty("robot")
         if empty in state:
             return None
