@@ -45,7 +45,8 @@ class InvariantError(RuntimeError):
 
 
 def _atom_to_pddl(atom: str) -> str:
-    """``'at(robot, fridge)'`` -> ``'(at robot fridge)'``; ``'hand-free(robot)'`` -> ``'(hand-free robot)'``."""
+    """``'at(robot, fridge)'`` -> ``'(at robot fridge)'``; ``'hands-free(robot, h2)'`` ->
+    ``'(hands-free robot h2)'``."""
     name, _, rest = atom.partition("(")
     args = [a.strip() for a in rest.rstrip(")").split(",") if a.strip()]
     return "(" + " ".join([name, *args]) + ")"
