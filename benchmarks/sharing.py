@@ -18,6 +18,8 @@ from __future__ import annotations
 
 import argparse
 import itertools
+import os
+import platform
 import statistics
 import time
 
@@ -68,7 +70,8 @@ def main() -> None:
     ap.add_argument("--households", nargs="+", default=["household-1", "household-2"])
     ap.add_argument("--budget", type=float, default=0.3, help="anytime search seconds per plan call")
     args = ap.parse_args()
-    print("machine: 2 cores, no GPU (shared); search: lama anytime, budget", args.budget, "s per call")
+    print(f"machine: {platform.machine()}, {os.cpu_count()} cores, load {os.getloadavg()[0]:.1f}; "
+          f"search: lama anytime, budget {args.budget:g} s per call")
     for name in args.households:
         r = survey(name, args.budget)
         print(f"{name}: {r['pairs']} pairs; share a goal fact: {r['goal']}; joint plan cheaper than chained: "
