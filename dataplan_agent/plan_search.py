@@ -87,6 +87,8 @@ def remember_invariants(household: Household, actors: tuple[str, ...], found: In
     _INVARIANTS[(household.fingerprint, actors)] = found
 
 
+_FALLBACK_MIN_S = 0.1  # [s] the least time worth giving the full task after a focused search without a plan
+
 Searched = tuple[PlanResult, tuple[GroundAction, ...], float]
 """(result, its steps as ground actions of the grounding, SAS writing seconds)."""
 
@@ -112,12 +114,21 @@ def _run(text: str, write_s: float, household: Household, g: Grounding, task: Gr
          planner: FastDownward, alias: Alias, time_limit_s: float, budget_s: float | None, encoding: str,
          budget_clock: str, focused: bool = False) -> Searched:
     budget = budget_s if alias == "lama" else None
+    t0 = time.perf_counter()
     result = planner.plan_sas(text, alias=alias, time_limit_s=time_limit_s, budget_s=budget, budget_clock=budget_clock)
     if focused and not result.solved and result.status.value in ("unsolvable", "timeout"):
+        # the full task gets what is left of the time limit and budget, and the timings count both searches
+        spent = time.perf_counter() - t0
+        left = time_limit_s - spent
+        if left < _FALLBACK_MIN_S:
+            return result, (), write_s
         log.info("no plan on the focused task (%s); searching the full task", result.status.value)
         full, more, _ = _sas_text(household, g, task, model, encoding, focus=False)
-        return _run(full, write_s + more, household, g, task, model, planner, alias, time_limit_s, budget_s,
-                    encoding, budget_clock)
+        rest = None if budget_s is None else max(_FALLBACK_MIN_S, budget_s - spent)
+        found, steps, written = _run(full, write_s + more, household, g, task, model, planner, alias, left,
+                                     min(rest, left) if rest is not None else None, encoding, budget_clock)
+        first = None if found.first_plan_s is None else spent + found.first_plan_s
+        return replace(found, search_s=result.search_s + found.search_s, first_plan_s=first), steps, written
     steps = tuple(g.action(n) for n in result.steps) if result.solved else ()
     if result.solved and encoding == "multi-valued" and not replay(g, task.init, steps, task.goal_pos).valid:
         log.warning("a plan on the multi-valued encoding does not replay; replanning with binary variables")

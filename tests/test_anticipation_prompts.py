@@ -255,6 +255,25 @@ def test_scene_follows_the_state() -> None:
     assert scene["rooms"]["kitchen"]["places"]["fridge"]["objects"]["egg"] == ["boiled"]
 
 
+
+def test_scene_places_nested_and_carried_contents_by_the_outermost_container() -> None:
+    # an egg on a plate on the tray: listed at the tray's place (in its own container), whatever the
+    # order of the facts; once the robot holds the tray, plate and egg are the robot's "contents"
+    h = load_household("household-1")
+    state = set(initial_fluents(h))
+    state = {f for f in state if not f.startswith(("(on egg ", "(on plate_1 "))}
+    state |= {"(in plate_1 tray)", "(in egg plate_1)"}
+    scene = scene_description(h, frozenset(state))
+    counter = scene["rooms"]["kitchen"]["places"]["countertop"]["objects"]
+    assert counter["plate_1"][0] == "in tray" and counter["egg"][0] == "in plate_1"
+    state -= {"(on tray countertop)", hands_empty("robot")}
+    state |= {"(holding robot tray)", "(hands-free robot h0)"}
+    scene = scene_description(h, frozenset(state))
+    robot = scene["actors"]["robot"]
+    assert robot["holding"] == ["tray"] and robot["contents"] == {"egg": "plate_1", "plate_1": "tray"}
+    assert "egg" not in json.dumps(scene["rooms"])
+
+
 # ----------------------------------------------------------------------------------------------- situation
 
 

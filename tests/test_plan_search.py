@@ -9,7 +9,7 @@ from dataclasses import replace
 from dataplan_agent.plan_search import invariants, search, start_search
 from dataplan_agent.plan_state import costed_operators
 from dataplan_agent.planner.encoding import Focus, write_sas_mv
-from dataplan_agent.planner.result import PlanStatus
+from dataplan_agent.planner.result import PlanResult, PlanStatus
 from dataplan_agent.planning import default_planner, resolve_tasks
 from dataplan_env.household import load_household
 from dataplan_env.symbolic.facts import initial_fluents
@@ -98,3 +98,41 @@ def test_the_search_focuses_on_few_items_and_plans_the_full_task_when_the_focus_
     planner.clear_cache()
     first = search(h, g, task, model, refusing, alias="lama-first", time_limit_s=10, budget_s=None)  # type: ignore[arg-type]
     assert first[0].solved and [_operators(t) for t in refusing.texts] == [full.operators]
+
+
+class _FocusTimesOut:
+    """A planner whose focused searches take ``focused_s`` seconds and time out; it records the limits
+    each call was given."""
+
+    def __init__(self, planner, full_operators: int, focused_s: float):  # type: ignore[no-untyped-def]
+        self.planner, self.full_operators, self.focused_s, self.calls = planner, full_operators, focused_s, []
+
+    def plan_sas(self, text, **kw):  # type: ignore[no-untyped-def]
+        self.calls.append((_operators(text), kw["time_limit_s"], kw["budget_s"]))
+        if _operators(text) < self.full_operators:
+            time.sleep(self.focused_s)
+            return PlanResult(PlanStatus.TIMEOUT, (), None, 0.0, self.focused_s, self.focused_s,
+                              _operators(text), kw["alias"], "no plan in time")
+        return self.planner.plan_sas(text, **kw)
+
+
+def test_the_full_task_after_a_focused_timeout_gets_only_the_time_that_is_left() -> None:
+    h, g, task, model = _task(["make_tea", "set_table"])
+    groups, mutexes, order = invariants(h, g, task.operators, model)
+    full = write_sas_mv(task, groups, mutexes, order=order)
+    planner = default_planner()
+    planner.clear_cache()
+    slow = _FocusTimesOut(planner, full.operators, focused_s=0.5)
+    found, steps, _ = search(h, g, task, model, slow, alias="lama", time_limit_s=3.0, budget_s=1.0,  # type: ignore[arg-type]
+                             budget_clock="cpu")
+    (_, limit1, budget1), (ops2, limit2, budget2) = slow.calls
+    assert (limit1, budget1) == (3.0, 1.0) and ops2 == full.operators
+    assert 2.3 < limit2 < 2.5 and 0.3 < budget2 < 0.5  # what the focused search left of both
+    assert found.solved and replay(g, task.init, steps, task.goal_pos).valid
+    assert found.search_s >= 0.5 and found.first_plan_s is not None and found.first_plan_s >= 0.5
+    # no time left after the focused search: its timeout is the answer, the full task is not searched
+    slow = _FocusTimesOut(planner, full.operators, focused_s=0.5)
+    planner.clear_cache()
+    out, steps, _ = search(h, g, task, model, slow, alias="lama", time_limit_s=0.55, budget_s=0.2,  # type: ignore[arg-type]
+                           budget_clock="cpu")
+    assert len(slow.calls) == 1 and out.status is PlanStatus.TIMEOUT and steps == ()

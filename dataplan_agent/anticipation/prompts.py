@@ -277,20 +277,13 @@ def scene_description(household: Household, fluents: frozenset[str]) -> dict[str
     """The scene as a JSON-ready dict: rooms → places → objects → their states, plus the actors.
 
     ``{"rooms": {room: {"state": [...], "places": {place: {"state": [...], "objects": {obj: [...]}}}}},
-    "actors": {actor: {"at": place, "holding": [...]}}}``. Object states: dirty, wet, uncharged, dusty,
+    "actors": {actor: {"at": place, "holding": [...], "contents": {item: container}}}}`` ("contents":
+    what is inside the containers the actor holds, only when there is any). Object states: dirty, wet, uncharged, dusty,
     leftover, cooked states, "contains <drink>", "in <container>"; room state: dirty (an initially dirty
     room not yet vacuumed or mopped), vacuumed, mopped; place state: on fire, switched on.
     """
     state = frozenset(fluents)
-    where: dict[str, tuple[str, str | None]] = {}  # item -> (place, container)
-    for f in state:
-        parts = split_fact(f)
-        if parts[0] == "on" and len(parts) == 3:
-            where[parts[1]] = (parts[2], None)
-    for f in state:
-        parts = split_fact(f)
-        if parts[0] == "in" and len(parts) == 3 and parts[2] in where:
-            where[parts[1]] = (where[parts[2]][0], parts[2])
+    where, carried = _locations(state)
     names = set(household.item_names)
     rooms: dict[str, Any] = {}
     for room in household.rooms:
@@ -321,7 +314,41 @@ def scene_description(household: Household, fluents: frozenset[str]) -> dict[str
         parts = split_fact(f)
         if parts[0] == "holding" and parts[1] in actors:
             actors[parts[1]]["holding"].append(parts[2])
+    for name, (actor, container) in sorted(carried.items()):
+        if actor in actors:  # inside something the actor holds: "contents": {item: its container}
+            actors[actor].setdefault("contents", {})[name] = container
     return {"rooms": rooms, "actors": actors}
+
+
+def _locations(state: frozenset[str]) -> tuple[dict[str, tuple[str, str | None]], dict[str, tuple[str, str]]]:
+    """Where each item is: ``({item: (place, its container or None)}, {item: (actor, its container)})``.
+
+    Containers nest (a plate in the tray) and move with their contents, so an item's place or holder is
+    that of the outermost container; an item held directly is in neither map (see ``holding``).
+    """
+    on: dict[str, str] = {}
+    inside: dict[str, str] = {}
+    held: dict[str, str] = {}
+    for f in state:
+        parts = split_fact(f)
+        if len(parts) == 3 and parts[0] == "on":
+            on[parts[1]] = parts[2]
+        elif len(parts) == 3 and parts[0] == "in":
+            inside[parts[1]] = parts[2]
+        elif len(parts) == 3 and parts[0] == "holding":
+            held[parts[2]] = parts[1]
+    where: dict[str, tuple[str, str | None]] = {item: (place, None) for item, place in on.items()}
+    carried: dict[str, tuple[str, str]] = {}
+    for item, container in inside.items():
+        outer, seen = container, {item}
+        while outer in inside and outer not in seen:  # a cycle cannot arise from the domain; guard anyway
+            seen.add(outer)
+            outer = inside[outer]
+        if outer in on:
+            where[item] = (on[outer], container)
+        elif outer in held:
+            carried[item] = (held[outer], container)
+    return where, carried
 
 
 def scene_json(household: Household, fluents: frozenset[str]) -> str:

@@ -1,7 +1,8 @@
 """Mutex groups of the household domain, found once by Fast Downward's translator and cached on disk.
 
 The translator's invariant synthesis proves which sets of atoms can never hold two at a time (an item
-is on one place, in one container or held; an actor is at one place; a hand holds one thing).  These
+is on one place, in one container or held; an actor is at one place; an actor has one count of free
+hands, ``(hands-free a h0|h1|h2)``).  These
 invariants depend on the domain and the objects, not on the goal, so they are computed once per
 (domain text, household fingerprint, actor set) by running the translator **as a separate process**
 (Fast Downward is GPL; it is executed, never imported) on a representative problem (the household's

@@ -5,7 +5,7 @@ depend only on the operator set, the mutex groups used as variables and the vari
 initial state, the goal and the operators relevant to it.  This module builds the first part once per
 (facts, operators, groups, order), as plain values (``str``, ``int``, tuples, dicts of ints) so that a
 planning-state file (:mod:`dataplan_agent.plan_state`) can store it and a fresh process reads it
-instead of re-rendering ~7,000 operators (:meth:`OperatorEncoding.to_plain` / :meth:`from_plain`).
+instead of re-rendering ~13,000 operators (:meth:`OperatorEncoding.to_plain` / :meth:`from_plain`).
 
 Operators are rendered in name order, as Fast Downward's translator writes them: LAMA's tie-breaking
 follows the operator order, and with it the plans an iteration finds.  Fast Downward is GPL; this module

@@ -34,7 +34,7 @@ class PlanResult:
 
     Attributes:
         status: how the call ended.
-        steps: operator names in plan order (``("pick robot egg fridge", ...)``); empty unless solved.
+        steps: operator names in plan order (``("pick robot egg fridge h2 h1", ...)``); empty unless solved.
         cost: total plan cost in tenths of a second (the operators' integer costs), ``None`` unless solved.
         translate_s: seconds spent producing the SAS task (our own ``write_sas`` on the ground-task
             route, ``0.0`` when SAS text was handed in, Fast Downward's translator on the PDDL route).

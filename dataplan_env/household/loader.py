@@ -262,7 +262,7 @@ def _decorations(r: Reader, ini: Mapping[str, Any], places: list[Place], items: 
         r.choice(deco, decorable, where, "decoration")
         target = r.text(table, deco, where)
         r.choice(target, place_by_name, where, "place")
-        if item_by_name[deco].type not in place_by_name[target].accepts:
+        if not place_by_name[target].takes(item_by_name[deco]):
             what = "decorations" if item_by_name[deco].type == "decoration" else "vases (containers)"
             raise r.fail(where, f"'{target}' does not accept {what}")
     return dict(table)

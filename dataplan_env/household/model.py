@@ -88,7 +88,7 @@ class Item:
     on: str | None  # initial place
     inside: str | None  # initial container
     props: tuple[str, ...]
-    holds: tuple[str, ...] = ()  # containers: item types they can hold
+    holds: tuple[str, ...] = ()  # containers: item types and container kinds they can hold
     flags: tuple[str, ...] = ()  # containers: tableware, drinkware, pot, pan, tray
 
     @property
