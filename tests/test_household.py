@@ -459,3 +459,16 @@ def test_paper_examples_are_included() -> None:
         assert phrase in both, phrase
     for name in HOUSEHOLDS:
         assert "guests are coming over" in text[name] and "working from home" in text[name], name
+
+
+def test_every_kind_accepts_and_holds_only_known_item_types_and_container_kinds() -> None:
+    # kinds.toml's defaults are not checked by the loader; a typo ("plates") would silently match nothing
+    from dataplan_env.household.model import ITEM_TYPES
+
+    kinds = tomllib.loads((paths.assets_dir() / "kinds.toml").read_text())
+    known = {*ITEM_TYPES, "container", *kinds["containers"]}
+    for table in ("places", "containers"):
+        for name, spec in kinds[table].items():
+            for key in ("accepts", "holds"):
+                unknown = set(spec.get(key, ())) - known
+                assert not unknown, f"kinds.toml [{table}.{name}] {key}: unknown {sorted(unknown)}"
