@@ -46,6 +46,12 @@ def item_locations(facts: tuple[str, ...]) -> dict[str, tuple[str, str]]:
     return out
 
 
+def item_label(item: str, contents: dict[str, list[str]], depth: int = 0) -> str:
+    """``item`` with what is inside it, nested containers too: ``tray[plate_1[egg],bowl_1]``."""
+    inside = contents.get(item) if depth < 8 else None  # the domain cannot nest in a cycle; guard anyway
+    return f"{item}[{','.join(item_label(i, contents, depth + 1) for i in inside)}]" if inside else item
+
+
 def actor_places(facts: tuple[str, ...]) -> dict[str, str]:
     return {p[1]: p[2] for p in (f[1:-1].split(" ") for f in facts) if p[0] == "at" and len(p) == 3}
 
@@ -112,8 +118,7 @@ class TopDownRenderer:
                 contents.setdefault(holder, []).append(item)
 
         def label(item: str) -> str:
-            inside = contents.get(item)
-            return f"{item}[{','.join(inside)}]" if inside else item
+            return item_label(item, contents)
 
         on_place: dict[str, list[str]] = {}
         for item, (rel, holder) in where.items():
