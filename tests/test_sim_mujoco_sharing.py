@@ -81,3 +81,22 @@ def test_the_wash_cycle_is_acted_out() -> None:
     facts, stats = _act(WASH_PLAN, check)
     assert {"(clean gym_clothes)", "(wet towel)", "(cycle-done washing_machine)"} <= facts
     assert stats["pose_check_failures"] == 0
+
+
+@pytest.mark.parametrize("env_id", ["household-v0", "household-2-v0"])
+def test_items_at_rest_stay_put_when_physics_starts(env_id: str) -> None:
+    # hybrid mode integrates only while something lying is awake; items laid out where they cannot rest
+    # (a wide tray dropped on a banana, an item inside a wall) kept it awake for the whole episode
+    env = dataplan_env.make(env_id, sim="mujoco", mode="hybrid", tasks=["serve_drink/water"])
+    env.reset(seed=0)
+    ex = env.unwrapped.episode.executor
+    lying = [i for i, p in ex.placements.where.items() if isinstance(p, OnSlot)]
+    before = {i: ex.data.xpos[ex.model.body(i).id].copy() for i in lying}
+    ex._go_to(ex.t + 3.0)
+    assert not [i for i in lying if ex.data.tree_awake[ex._item_tree[i]]]  # everything fell asleep
+    moved = {i: float(np.linalg.norm(ex.data.xpos[ex.model.body(i).id] - before[i])) for i in lying}
+    # the 0.32-m laundry basket shares the 0.5-m laundry bag with two garments and is pushed aside
+    # (README, "The embodiment"); everything else settles within 2.5 cm of where it was laid out
+    assert moved["laundry_basket"] < 0.15
+    assert max(d for i, d in moved.items() if i != "laundry_basket") < 0.025, moved
+    env.close()

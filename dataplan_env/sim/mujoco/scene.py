@@ -26,6 +26,7 @@ WALL_HEIGHT = 1.2  # [m] half-height walls, so the robot-following camera sees o
 SLOT_SPACING = 0.26  # [m] between item slots on a surface
 SLOT_DEPTHS = (0.13, 0.29)  # [m] from the front (facing) edge: rows of slots (within the arms' reach)
 SLOT_REACH = 0.4  # [m] slots lie at most this far sideways from where the actors stand
+WALL_HALF_THICKNESS = 0.02  # [m] of the walls of open-topped places (fridge, cabinets, bins, bags)
 HANDS = {"robot": models.ROBOT_PREFIX + "robot0:gripper_link", "human": models.HUMAN_PREFIX + "cmu_rhand"}
 GRIP_SITES = {"robot": models.ROBOT_PREFIX + models.ROBOT_GRIP_SITE,
               "human": models.HUMAN_PREFIX + models.HUMAN_HAND_SITE}
@@ -119,7 +120,7 @@ def _add_place(world: Any, mj: Any, info: PlaceInfo, rgba: list[float]) -> None:
     body.pos = [info.center[0], info.center[1], 0.0]
     w, d, h = info.size[0] / 2, info.size[1] / 2, info.shape.height
     if info.shape.open:
-        t = 0.02
+        t = WALL_HALF_THICKNESS
         z0 = info.rest_z
         _add_box(body, mj, f"{info.name}/base", [0, 0, z0 / 2], [w, d, z0 / 2], rgba)
         wall_h = (h - z0) / 2

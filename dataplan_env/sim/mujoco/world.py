@@ -12,7 +12,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from dataplan_env.sim.mujoco.scene import Scene
+from dataplan_env.sim.mujoco.scene import WALL_HALF_THICKNESS, Scene
 
 STACK_STEP = 0.12  # [m] height of a second layer when a place has more items than slots
 
@@ -67,6 +67,12 @@ def compose(hand_pos: np.ndarray, hand_quat: np.ndarray, rel_pos: np.ndarray, re
     return hand_pos + _rotate(hand_quat, rel_pos), _quat_mul(hand_quat, rel_quat)
 
 
+def _clamp(v: float, centre: float, reach: float) -> float:
+    """``v`` moved into ``centre ± reach`` (the centre itself if ``reach`` is negative)."""
+    reach = max(0.0, reach)
+    return min(max(v, centre - reach), centre + reach)
+
+
 class Placements:
     """Item -> :data:`Placement`, with slot bookkeeping per place."""
 
@@ -80,14 +86,18 @@ class Placements:
         self.where = {}
         self.used = {p: set() for p in self.scene.places}
         inside: dict[str, list[str]] = {}
+        on: list[tuple[str, str]] = []
         for fact in facts:
             parts = fact.strip("()").split()
             if parts[0] == "on" and parts[1] in self.scene.shapes and parts[2] in self.scene.places:
-                self.put_on(parts[1], parts[2])
+                on.append((parts[1], parts[2]))
             elif parts[0] == "in" and parts[1] in self.scene.shapes:
                 inside.setdefault(parts[2], []).append(parts[1])
             elif parts[0] == "holding":
                 self.where[parts[2]] = InHand(parts[1], (0.0, 0.0, -0.02), (1.0, 0.0, 0.0, 0.0))
+        # the widest items take the first-layer slots: what does not fit is small and rests on top
+        for item, place in sorted(on, key=lambda ip: (-self.scene.shapes[ip[0]].radius, ip[0])):
+            self.put_on(item, place)
         for container, items in inside.items():
             for item in sorted(items):
                 self.put_in(item, container)
@@ -148,10 +158,19 @@ class Placements:
 
     def slot_pose(self, item: str, place: str, slot: int) -> np.ndarray:
         """Centre [m] of ``item`` resting on ``slot`` of ``place``."""
-        info = self.scene.places[place]
+        info, shape = self.scene.places[place], self.scene.shapes[item]
         n = len(info.slots)
         x, y = info.slots[slot % n]
-        return np.array([x, y, info.rest_z + self.scene.shapes[item].half_height + STACK_STEP * (slot // n)])
+        if info.shape.open:  # inside the walls: the item's footprint may not reach into them
+            x, y = (_clamp(v, c, half - 2 * WALL_HALF_THICKNESS - shape.radius)
+                    for v, c, half in ((x, info.center[0], info.size[0] / 2), (y, info.center[1], info.size[1] / 2)))
+        if slot < n:
+            return np.array([x, y, info.rest_z + shape.half_height])
+        below = next((i for i, p in self.where.items() if p == OnSlot(place, slot - n)), None)
+        if below is None:  # nothing under this slot (it was taken away): a layer up, as before
+            return np.array([x, y, info.rest_z + shape.half_height + STACK_STEP * (slot // n)])
+        top = self.slot_pose(below, place, slot - n)[2] + self.scene.shapes[below].half_height
+        return np.array([x, y, top + shape.half_height])  # on top of the item below it
 
     def inside_offset(self, item: str, container: str, index: int) -> np.ndarray:
         """Offset [m] of an item inside a container from the container's centre (container frame)."""
