@@ -87,6 +87,11 @@ def remember_invariants(household: Household, actors: tuple[str, ...], found: In
     _INVARIANTS[(household.fingerprint, actors)] = found
 
 
+def default_focus(alias: str, focus: bool | None) -> bool:
+    """``focus`` as given, else focused for the anytime search only (see the module docstring)."""
+    return alias == "lama" if focus is None else focus
+
+
 _FALLBACK_MIN_S = 0.1  # [s] the least time worth giving the full task after a focused search without a plan
 
 Searched = tuple[PlanResult, tuple[GroundAction, ...], float]
@@ -124,9 +129,9 @@ def _run(text: str, write_s: float, household: Household, g: Grounding, task: Gr
             return result, (), write_s
         log.info("no plan on the focused task (%s); searching the full task", result.status.value)
         full, more, _ = _sas_text(household, g, task, model, encoding, focus=False)
-        rest = None if budget_s is None else max(_FALLBACK_MIN_S, budget_s - spent)
-        found, steps, written = _run(full, write_s + more, household, g, task, model, planner, alias, left,
-                                     min(rest, left) if rest is not None else None, encoding, budget_clock)
+        rest = None if budget_s is None else min(left, max(_FALLBACK_MIN_S, budget_s - spent))
+        found, steps, written = _run(full, write_s + more, household, g, task, model, planner, alias, left, rest,
+                                     encoding, budget_clock)
         first = None if found.first_plan_s is None else spent + found.first_plan_s
         return replace(found, search_s=result.search_s + found.search_s, first_plan_s=first), steps, written
     steps = tuple(g.action(n) for n in result.steps) if result.solved else ()
@@ -147,7 +152,7 @@ def search(household: Household, g: Grounding, task: GroundTask, model: CostMode
     ``budget_s`` applies to ``alias="lama"`` only (see :meth:`FastDownward.plan_sas`); ``focus`` (default:
     for ``alias="lama"``) searches the focused task first (see the module docstring).
     """
-    focus = alias == "lama" if focus is None else focus
+    focus = default_focus(alias, focus)
     text, write_s, focused = _sas_text(household, g, task, model, encoding, focus=focus)
     return _run(text, write_s, household, g, task, model, planner, alias, time_limit_s, budget_s, encoding,
                 budget_clock, focused)
@@ -187,7 +192,7 @@ def start_search(household: Household, g: Grounding, task: GroundTask, model: Co
                  alias: Alias, time_limit_s: float, budget_s: float | None, encoding: str = "multi-valued",
                  budget_clock: str = "wall", focus: bool | None = None) -> PendingSearch:
     """:func:`search`, with the SAS text written now and the search running in the background."""
-    focus = alias == "lama" if focus is None else focus
+    focus = default_focus(alias, focus)
     text, write_s, focused = _sas_text(household, g, task, model, encoding, focus=focus)
     return PendingSearch(lambda: _run(text, write_s, household, g, task, model, planner, alias, time_limit_s,
                                       budget_s, encoding, budget_clock, focused), planner)

@@ -26,7 +26,7 @@ from dataplan_agent.plan_candidates import Candidate
 from dataplan_agent.plan_candidates import seconds_of as _seconds
 from dataplan_agent.plan_candidates import span as _span
 from dataplan_agent.plan_candidates import tenths as _tenths
-from dataplan_agent.plan_search import invariants, search, start_search
+from dataplan_agent.plan_search import default_focus, invariants, search, start_search
 from dataplan_agent.plan_search import unreachable_facts as _unreachable
 from dataplan_agent.plan_state import costed_operators
 from dataplan_agent.planner.fast_downward import Alias, FastDownward
@@ -135,7 +135,7 @@ def plan_joint(household: Household | str, tasks: Iterable[str | TaskInstance], 
         household = load_household(household)
     actors = _check_options(actors, alias, objective)
     budget = min(DEFAULT_BUDGET_S if budget_s is None else budget_s, time_limit_s)
-    focus = alias == "lama" if focus is None else focus
+    focus = default_focus(alias, focus)
     instances = resolve_tasks(household, tasks)
     ops, model = costed_operators(household, actors, setting, deadline_s=time_limit_s)  # primes the grounding
     g = grounding_of(household, actors)

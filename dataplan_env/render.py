@@ -46,6 +46,15 @@ def item_locations(facts: tuple[str, ...]) -> dict[str, tuple[str, str]]:
     return out
 
 
+def item_contents(where: dict[str, tuple[str, str]]) -> dict[str, list[str]]:
+    """container -> the items directly inside it, from :func:`item_locations`."""
+    contents: dict[str, list[str]] = {}
+    for item, (rel, holder) in where.items():
+        if rel == "in":
+            contents.setdefault(holder, []).append(item)
+    return contents
+
+
 def item_label(item: str, contents: dict[str, list[str]], depth: int = 0) -> str:
     """``item`` with what is inside it, nested containers too: ``tray[plate_1[egg],bowl_1]``."""
     inside = contents.get(item) if depth < 8 else None  # the domain cannot nest in a cycle; guard anyway
@@ -112,10 +121,7 @@ class TopDownRenderer:
         d = ImageDraw.Draw(img)
         facts = episode.fluents()
         where = item_locations(facts)
-        contents: dict[str, list[str]] = {}
-        for item, (rel, holder) in where.items():
-            if rel == "in":
-                contents.setdefault(holder, []).append(item)
+        contents = item_contents(where)
 
         def label(item: str) -> str:
             return item_label(item, contents)

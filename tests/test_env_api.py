@@ -151,12 +151,9 @@ def test_parallel_api_is_exactly_the_aec_cycle() -> None:
 
 
 def test_the_picture_labels_nested_contents() -> None:
-    from dataplan_env.render import item_label, item_locations
+    from dataplan_env.render import item_contents, item_label, item_locations
 
     facts = ("(on tray countertop)", "(in plate_1 tray)", "(in egg plate_1)", "(in bowl_1 tray)")
-    contents: dict[str, list[str]] = {}
-    for item, (rel, holder) in item_locations(facts).items():
-        if rel == "in":
-            contents.setdefault(holder, []).append(item)
+    contents = item_contents(item_locations(facts))
     assert item_label("tray", contents) == "tray[plate_1[egg],bowl_1]"
     assert item_label("egg", contents) == "egg"

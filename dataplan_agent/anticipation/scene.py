@@ -8,6 +8,7 @@ import json
 from typing import Any
 
 from dataplan_env.household import Household
+from dataplan_env.render import item_locations
 from dataplan_env.symbolic.facts import fact, split_fact
 
 __all__ = ["scene_description", "scene_json"]
@@ -91,17 +92,8 @@ def _locations(state: frozenset[str]) -> tuple[dict[str, tuple[str, str | None]]
     Containers nest (a plate in the tray) and move with their contents, so an item's place or holder is
     that of the outermost container; an item held directly is in neither map (see ``holding``).
     """
-    on: dict[str, str] = {}
-    inside: dict[str, str] = {}
-    held: dict[str, str] = {}
-    for f in state:
-        parts = split_fact(f)
-        if len(parts) == 3 and parts[0] == "on":
-            on[parts[1]] = parts[2]
-        elif len(parts) == 3 and parts[0] == "in":
-            inside[parts[1]] = parts[2]
-        elif len(parts) == 3 and parts[0] == "holding":
-            held[parts[2]] = parts[1]
+    located = item_locations(tuple(state))
+    on, inside, held = ({i: w for i, (rel, w) in located.items() if rel == kind} for kind in ("on", "in", "holding"))
     where: dict[str, tuple[str, str | None]] = {item: (place, None) for item, place in on.items()}
     carried: dict[str, tuple[str, str]] = {}
     for item, container in inside.items():

@@ -178,8 +178,8 @@ def _op_items(enc: OperatorEncoding, items: frozenset[str]) -> tuple[frozenset[s
     return op_items
 
 
-def _relaxed_plan(enc: OperatorEncoding, init: frozenset[int], goal: Sequence[int], usable: frozenset[int],
-                  pre: tuple[tuple[int, ...], ...]) -> set[int] | None:
+def _relaxed_plan(enc: OperatorEncoding, init: frozenset[int], goal: Sequence[int], usable: frozenset[int]
+                  ) -> set[int] | None:
     """Operators of a relaxed plan (deletes ignored; each fact by the operator that first reached it in
     breadth-first order); ``None`` if a goal fact is not relaxed-reachable."""
     missing = list(enc.need)
@@ -211,7 +211,7 @@ def _relaxed_plan(enc: OperatorEncoding, init: frozenset[int], goal: Sequence[in
         i = achiever[f]
         if i not in plan:
             plan.add(i)
-            todo.extend(pre[i])
+            todo.extend(enc.op_pre[i])
     return plan
 
 
@@ -219,7 +219,7 @@ def _focus(enc: OperatorEncoding, task: GroundTask, kept: list[int], focus: Focu
     """``kept`` cut to the operators whose items all belong to the focus set (see the module docstring)."""
     items, actors = focus.items, focus.actors
     op_items = _op_items(enc, items)
-    plan = _relaxed_plan(enc, task.init, task.goal_pos, frozenset(kept), enc.op_pre)
+    plan = _relaxed_plan(enc, task.init, task.goal_pos, frozenset(kept))
     if plan is None:
         return kept
     goal = set(task.goal_pos)

@@ -69,12 +69,12 @@ from dataplan_agent.planner.fast_downward import Alias
 from dataplan_agent.policies import evidence
 from dataplan_agent.policies.evidence import state_after
 from dataplan_agent.policies.record import REASONS, AnticipationRecord, PlanRecord, PolicyRecord
-
-__all__ = ["REASONS", "AnticipationRecord", "DaTAPlanRobot", "PlanRecord", "PolicyRecord"]
 from dataplan_env.humans.plan_following import PlanFollowingHuman, PlanTracker, is_pickup
 from dataplan_env.plan_channel import SharedPlan
 from dataplan_env.symbolic.facts import hands_empty
 from dataplan_env.tasks import Goal
+
+__all__ = ["REASONS", "AnticipationRecord", "DaTAPlanRobot", "PlanRecord", "PolicyRecord"]
 
 
 def _advance_clock(time_of_day: str, seconds: float) -> str:
