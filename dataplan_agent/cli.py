@@ -13,6 +13,7 @@ from collections.abc import Sequence
 from typing import TextIO
 
 from dataplan_agent.commands import COMMAND_MODULES
+from dataplan_env.errors import BadInputError, InternalError, ToolError
 
 MAX_MESSAGE = 600
 """The longest error or warning line the CLI prints [characters]."""
@@ -67,23 +68,39 @@ def one_line(message: object, limit: int = MAX_MESSAGE) -> str:
     return text if len(text) <= limit else text[: limit - 3] + "..."
 
 
+EXIT_CODES: tuple[tuple[type[BaseException], int], ...] = (
+    (KeyboardInterrupt, 130),
+    (BadInputError, 2),
+    (ToolError, 3),
+    (InternalError, 4),
+    # builtin exceptions from outside the project's own classes (first match wins)
+    (RecursionError, 4),
+    (NotImplementedError, 2),
+    (ValueError, 2),
+    (KeyError, 2),
+    (OSError, 2),
+    (RuntimeError, 3),
+)
+"""The one map from an exception to the CLI's exit code (see :func:`main`); anything else exits 4."""
+
+
+def exit_code(exc: BaseException) -> int:
+    """The exit code for ``exc``: its first matching class in :data:`EXIT_CODES`, else 4 (internal)."""
+    return next((code for kind, code in EXIT_CODES if isinstance(exc, kind)), 4)
+
+
 def report(exc: BaseException) -> int:
     """Print the one-line message for ``exc`` and return the exit code (see :func:`main`)."""
-    from dataplan_env.household import HouseholdError
-
-    if isinstance(exc, KeyboardInterrupt):
+    code = exit_code(exc)
+    if code == 130:
         print("dataplan: interrupted", file=sys.stderr)
-        return 130
-    if isinstance(exc, HouseholdError | ValueError | KeyError | OSError | NotImplementedError):
+    elif code == 4:
+        print(f"dataplan: internal error: {type(exc).__name__}: {one_line(exc)} (run again with --debug for "
+              "the traceback, and please report it)", file=sys.stderr)
+    else:  # bad input (2) or a missing or failing tool (3): the message names the fix
         message = exc.args[0] if isinstance(exc, KeyError) and exc.args else exc
         print(f"dataplan: error: {one_line(message)}", file=sys.stderr)
-        return 2
-    if isinstance(exc, RuntimeError) and not isinstance(exc, RecursionError):  # a missing tool (Fast Downward not installed), with its install hint
-        print(f"dataplan: error: {one_line(exc)}", file=sys.stderr)
-        return 3
-    print(f"dataplan: internal error: {type(exc).__name__}: {one_line(exc)} (run again with --debug for the "
-          "traceback, and please report it)", file=sys.stderr)
-    return 4
+    return code
 
 
 def _show_warning(message: Warning | str, category: type[Warning], filename: str, lineno: int,

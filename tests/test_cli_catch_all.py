@@ -8,6 +8,8 @@ import warnings
 import pytest
 
 from dataplan_agent import cli
+from dataplan_env.errors import BadInputError, InternalError, ToolError
+from dataplan_env.geometry import NoPathError
 
 
 def _raising(exc: BaseException):  # type: ignore[no-untyped-def]
@@ -43,6 +45,11 @@ def broken_tasks(monkeypatch: pytest.MonkeyPatch):  # type: ignore[no-untyped-de
         (KeyError("no such key"), 2, "dataplan: error: no such key"),
         (RuntimeError("Fast Downward is not installed"), 3, "dataplan: error: Fast Downward"),
         (KeyboardInterrupt(), 130, "dataplan: interrupted"),
+        (BadInputError("widen the door"), 2, "dataplan: error: widen the door"),
+        (ToolError("install Fast Downward"), 3, "dataplan: error: install Fast Downward"),
+        (InternalError("broken contract"), 4, "dataplan: internal error: InternalError: broken contract"),
+        # the project's kind wins over the builtin base kept for callers (a RuntimeError would exit 3)
+        (NoPathError("no path; widen a door"), 2, "dataplan: error: no path; widen a door"),
     ],
 )
 def test_any_exception_is_one_line_and_a_non_zero_exit(

@@ -83,6 +83,16 @@ def test_malformed_household_file(capsys, tmp_path) -> None:
     assert code == 2 and "unknown place 'dishrack'" in err and "Did you mean 'dish_rack'" in err
 
 
+def test_impassable_door_is_bad_input(capsys, tmp_path) -> None:
+    narrow = tmp_path / "narrow-door.toml"
+    text = load_household("household-1").source.read_text()
+    narrow.write_text(text.replace("width = 1.0", "width = 0.3", 1))  # the kitchen-livingroom door
+    code, out, err = run(capsys, "plan", "--household", str(narrow), "--tasks", "wash_dishes")
+    assert code == 2 and out == "" and err.count("\n") == 1 and "Traceback" not in err
+    assert err.startswith("dataplan: error: approach point of place ")
+    assert "Doors too narrow for this actor: door kitchen-livingroom at (4, 6.2) (0.3 m). Widen a door" in err
+
+
 def test_unsolvable_goal_exit_1(capsys) -> None:
     code, out, _ = run(capsys, "plan", "--tasks", "prepare_clothes/office", "--actors", "robot", "--json")
     plan = json.loads(out)

@@ -23,6 +23,8 @@ from dataclasses import dataclass, field
 from typing import TYPE_CHECKING, Any
 from urllib.parse import urlsplit
 
+from dataplan_env.errors import ToolError
+
 from .base import (
     API_KEY_ENV,
     DEFAULT_MODEL,
@@ -112,7 +114,7 @@ def _check_url(url: str) -> None:
                       "travel unencrypted; use https", stacklevel=3)
 
 
-class MalformedResponseError(ValueError):
+class MalformedResponseError(ToolError, ValueError):
     """The API answered 200 but the body is not a usable message (e.g. ``content`` is missing)."""
 
 

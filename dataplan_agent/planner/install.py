@@ -12,12 +12,14 @@ import sys
 from dataclasses import dataclass
 from pathlib import Path
 
+from dataplan_env.errors import ToolError
+
 PIP_INSTALL_HINT = "pip install up-fast-downward==1.0.0"
 ROOT_ENV_VAR = "DATAPLAN_FAST_DOWNWARD_ROOT"
 """Optional override: a Fast Downward checkout/build dir containing ``fast-downward.py`` and ``builds/``."""
 
 
-class FastDownwardNotFoundError(RuntimeError):
+class FastDownwardNotFoundError(ToolError, RuntimeError):
     """Fast Downward (driver or search binary) is not installed where we look; the message names the fix."""
 
 

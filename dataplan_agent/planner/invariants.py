@@ -30,6 +30,7 @@ from dataclasses import dataclass
 from pathlib import Path
 
 from dataplan_agent.planner.install import locate_fast_downward
+from dataplan_env.errors import ToolError
 
 __all__ = ["CACHE_FORMAT", "InvariantError", "Invariants", "mutex_groups", "parse_groups", "translate_groups"]
 
@@ -41,7 +42,7 @@ CACHE_FORMAT = 2
 _TRANSLATE_LIMIT_S = 120.0  # wall seconds for the one translator run per household and actor set
 
 
-class InvariantError(RuntimeError):
+class InvariantError(ToolError, RuntimeError):
     """The translator could not produce mutex groups (the caller falls back to binary variables)."""
 
 

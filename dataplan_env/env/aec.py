@@ -25,9 +25,10 @@ from dataplan_env.env.compiled import AGENTS, Compiled
 from dataplan_env.env.config import EnvConfig
 from dataplan_env.env.episode import OTHER, Episode
 from dataplan_env.env.view import EnvView, action_index, action_name
+from dataplan_env.errors import BadInputError
 
 
-class IllegalActionError(ValueError):
+class IllegalActionError(BadInputError, ValueError):
     """An agent chose an action its mask forbids (pass ``illegal_action="wait"`` to turn these into waits)."""
 
 

@@ -12,6 +12,7 @@ from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
 from typing import Any
 
+from dataplan_env.errors import BadInputError
 from dataplan_env.names import did_you_mean
 
 DEFAULT_TASKS = ("prepare_food/breakfast/boiled_eggs", "serve_drink/juice")
@@ -22,7 +23,7 @@ MAX_TICKS = 1_000_000
 """The most ``wait_s`` clock ticks an episode may have (``max_time / wait_s``): bounds a waiting episode."""
 
 
-class OptionError(ValueError, TypeError):
+class OptionError(BadInputError, ValueError, TypeError):
     """A bad option of :func:`dataplan_env.make` (a wrong value or type); one line naming the option.
 
     Both a ``ValueError`` and a ``TypeError``, so callers catching either see it.

@@ -34,6 +34,7 @@ from dataclasses import dataclass
 from functools import lru_cache
 from typing import Any
 
+from dataplan_env.errors import BadInputError
 from dataplan_env.geometry.collision import CollisionModel, collision_model
 from dataplan_env.geometry.refine import SCREEN_ROUNDS, corner_hubs, polyline_length, tighten
 from dataplan_env.geometry.shapes import FloorPlan
@@ -47,11 +48,11 @@ RETRY_FACTOR = 5.0  # the retry gets this many times the first limit
 DEFAULT_RESTARTS = 2  # independent RRTConnect seeds per blocked pair; the shortest path wins
 
 
-class BlockedPointError(ValueError):
+class BlockedPointError(BadInputError, ValueError):
     """A query point is not free for the actor's radius; the message names the blockers and the fix."""
 
 
-class NoPathError(RuntimeError):
+class NoPathError(BadInputError, RuntimeError):
     """No collision-free path was found within the time limits; the message suggests fixes."""
 
 

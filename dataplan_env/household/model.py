@@ -14,6 +14,7 @@ from functools import cached_property
 from pathlib import Path
 from typing import Any
 
+from dataplan_env.errors import BadInputError
 from dataplan_env.names import did_you_mean
 
 ACTORS = ("robot", "human")
@@ -33,7 +34,7 @@ SITUATION_KEYS = ("dirty", "uncharged", "leftover", "dirty_rooms", "unavailable"
 """The keys a scenario's ``situation`` table may use."""
 
 
-class HouseholdError(ValueError):
+class HouseholdError(BadInputError, ValueError):
     """A household file is malformed; the message names the entry and the valid choices."""
 
 

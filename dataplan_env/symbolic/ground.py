@@ -16,6 +16,7 @@ from __future__ import annotations
 import time
 from collections.abc import Iterable
 
+from dataplan_env.errors import BadInputError
 from dataplan_env.household import Household, load_household
 from dataplan_env.symbolic import facts as F
 from dataplan_env.symbolic import ground_cache
@@ -26,7 +27,7 @@ MAX_OPERATORS = 200_000
 """Default cap on ground operators (household-1 with both actors has about 7,000)."""
 
 
-class GroundingLimitError(ValueError):
+class GroundingLimitError(BadInputError, ValueError):
     """Grounding would exceed its operator cap or its time limit; the message names the fix."""
 
 

@@ -21,6 +21,7 @@ from typing import Any
 
 import numpy as np
 
+from dataplan_env.errors import InternalError
 from dataplan_env.sim.avoidance import Avoidance, household_paths
 from dataplan_env.sim.base import ActionEnd, ActionStart, Outcome
 from dataplan_env.sim.motion import BasePath, hold
@@ -36,7 +37,7 @@ from dataplan_env.sim.mujoco.world import InHand, Inside, OnSlot, Placements, co
 _ORDER = ("robot", "human")
 
 
-class EmbodimentMismatch(RuntimeError):
+class EmbodimentMismatch(InternalError, RuntimeError):
     """The physical outcome of an action disagrees with the symbolic episode."""
 
 

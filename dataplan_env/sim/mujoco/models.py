@@ -21,6 +21,8 @@ from typing import Any
 
 import numpy as np
 
+from dataplan_env.errors import ToolError
+
 ROBOT_PREFIX = "robot/"
 HUMAN_PREFIX = "human/"
 ROBOT_GRIP_SITE = "robot0:grip"
@@ -30,7 +32,7 @@ HUMAN_ROOT_HEIGHT = 1.0  # [m] of the CMU root (pelvis) above the floor, feet on
 BASE_JOINTS = ("base_x", "base_y", "base_yaw")
 
 
-class ModelFilesMissing(RuntimeError):
+class ModelFilesMissing(ToolError, RuntimeError):
     """A package that ships a body model is not installed (the message names the pip command)."""
 
 

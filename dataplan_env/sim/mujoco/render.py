@@ -17,11 +17,13 @@ from typing import Any
 
 import numpy as np
 
+from dataplan_env.errors import ToolError
+
 CAMERA_NAMES = {"overview": "overview", "follow": "robot/follow"}
 VIDEO_SUFFIXES = (".mp4", ".gif")
 
 
-class RenderUnavailable(RuntimeError):
+class RenderUnavailable(ToolError, RuntimeError):
     """No OpenGL backend for offscreen rendering; the message names the fix."""
 
 
