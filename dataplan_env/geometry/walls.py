@@ -3,17 +3,28 @@
 from __future__ import annotations
 
 import itertools
+from collections.abc import Hashable
 from dataclasses import dataclass
 from functools import lru_cache
-from typing import TYPE_CHECKING
+from typing import Protocol
 
-from dataplan_env.geometry.primitives import _TOL, Door, Rect
-
-if TYPE_CHECKING:
-    from dataplan_env.geometry.shapes import FloorPlan
+from dataplan_env.geometry.primitives import _TOL, Door, Rect, Room
 
 Point = tuple[float, float]
 Segment = tuple[Point, Point]
+
+
+class RoomsAndDoors(Hashable, Protocol):
+    """What the walls need of a :class:`~dataplan_env.geometry.shapes.FloorPlan` (which validates its
+    doors with :func:`walls`, so this module cannot import it)."""
+
+    @property
+    def rooms(self) -> tuple[Room, ...]: ...
+
+    @property
+    def doors(self) -> tuple[Door, ...]: ...
+
+    def room(self, name: str) -> Room: ...
 
 
 @dataclass(frozen=True)
@@ -61,7 +72,7 @@ def _shared_edge(a: Rect, b: Rect) -> tuple[str, float, float, float] | None:
     return None
 
 
-def _door_gap(plan: FloorPlan, door: Door) -> tuple[str, float, float, float]:
+def _door_gap(plan: RoomsAndDoors, door: Door) -> tuple[str, float, float, float]:
     """``(orientation, coordinate, lo, hi)`` of the gap a door cuts; ValueError if misplaced."""
     a, b = (plan.room(n) for n in door.between)
     edge = _shared_edge(a.bounds, b.bounds)
@@ -87,7 +98,7 @@ def _door_gap(plan: FloorPlan, door: Door) -> tuple[str, float, float, float]:
 
 
 @lru_cache(maxsize=64)
-def walls(plan: FloorPlan) -> tuple[Wall, ...]:
+def walls(plan: RoomsAndDoors) -> tuple[Wall, ...]:
     """All wall pieces of ``plan`` with the rooms they separate (each shared edge once).
 
     Raises ValueError when a door is not on an edge shared by exactly its two rooms, or when doors overlap.
@@ -149,7 +160,7 @@ def walls(plan: FloorPlan) -> tuple[Wall, ...]:
     return tuple(out)
 
 
-def wall_segments(plan: FloorPlan) -> list[Segment]:
+def wall_segments(plan: RoomsAndDoors) -> list[Segment]:
     """All room-rectangle edges as segments ``((x0, y0), (x1, y1))`` [m], minus the door gaps.
 
     Each shared edge appears once, the outer boundary is included, and collinear touching pieces are

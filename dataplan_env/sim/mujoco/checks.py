@@ -13,16 +13,16 @@ Units: metres [m].
 from __future__ import annotations
 
 import math
-from typing import TYPE_CHECKING
+from typing import TYPE_CHECKING, Any, Protocol
 
 import numpy as np
 
 from dataplan_env.sim.base import Outcome
-from dataplan_env.sim.mujoco.world import InHand
+from dataplan_env.sim.mujoco.scene import Scene
+from dataplan_env.sim.mujoco.world import InHand, Placements
 
 if TYPE_CHECKING:
     from dataplan_env.sim.mujoco.acting import Act
-    from dataplan_env.sim.mujoco.executor import MujocoExecutor
 
 GRASP_TOLERANCE = 0.03  # [m] hand-to-item distance for a grasp to close and for a held item
 LIFT_MIN = 0.02  # [m] a pick must raise the item at least this much
@@ -30,7 +30,15 @@ PLACE_TOLERANCE = 0.03  # [m] height tolerance of a placed item
 BASE_TOLERANCE = 0.01  # [m] a moved base must end this close to its destination
 
 
-def physical_check(ex: MujocoExecutor, act: Act) -> tuple[bool, Outcome, str]:
+class Simulation(Protocol):
+    """What the checks read of the executor (a protocol, so this module need not import the executor)."""
+
+    data: Any  # mujoco.MjData
+    scene: Scene
+    placements: Placements
+
+
+def physical_check(ex: Simulation, act: Act) -> tuple[bool, Outcome, str]:
     """``(consistent, outcome, explanation)`` for ``act`` at the current time."""
     d, sc = ex.data, ex.scene
     grip = d.site_xpos[sc.grip_site[act.actor]]
@@ -60,7 +68,7 @@ def physical_check(ex: MujocoExecutor, act: Act) -> tuple[bool, Outcome, str]:
     return True, Outcome.DONE, "pose held"
 
 
-def _resting(ex: MujocoExecutor, act: Act) -> tuple[bool, Outcome, str]:
+def _resting(ex: Simulation, act: Act) -> tuple[bool, Outcome, str]:
     assert act.item is not None
     d, sc = ex.data, ex.scene
     pos = d.xpos[sc.item_body[act.item]]
