@@ -39,6 +39,7 @@ from pathlib import Path
 
 from dataplan_agent.planner.fast_downward import FastDownward
 from dataplan_agent.planning import DEFAULT_BUDGET_S, plan_joint
+from dataplan_env.constants import SETTINGS
 from dataplan_env.household import load_household
 from dataplan_env.tasks import default_instance, family_ids, instances
 
@@ -230,7 +231,7 @@ def main() -> None:
     ap.add_argument("--reference-every", type=int, default=6, help="every n-th goal of each household and "
                     "setting also gets the reference run (default 6)")
     ap.add_argument("--households", nargs="+", default=["household-1", "household-2"])
-    ap.add_argument("--settings", nargs="+", default=["HFAS", "AFHS"])
+    ap.add_argument("--settings", nargs="+", choices=SETTINGS, default=list(SETTINGS))
     ap.add_argument("--clock", choices=("cpu", "wall"), default="cpu", help="what the project's budget counts")
     ap.add_argument("--skip-driver", action="store_true", help="no driver run with the project's budget")
     ap.add_argument("--reference-cache", type=Path, default=None, help="reference results CSV (read and appended)")

@@ -12,13 +12,14 @@ from typing import Any
 from dataplan_agent.planner.aliases import POLICY_BUDGET_S
 from dataplan_agent.planner.fast_downward import Alias
 from dataplan_agent.policies.open_loop import OpenLoopRobot
+from dataplan_env.constants import DEFAULT_SETTING
 from dataplan_env.household import Household, resolve_household
 
 KEYS = ("success", "makespan", "sum_cost", "both_busy_s", "human_pickups", "pickup_failures", "events")
 
 
 def simulate(household: Household | str, tasks: Sequence[str], human: Any = "plan-following", pickup_failures: int = 0,
-             interrupts: Sequence[Any] = (), setting: str = "HFAS", seed: int = 0,
+             interrupts: Sequence[Any] = (), setting: str = DEFAULT_SETTING, seed: int = 0,
              max_time: float = 3600.0, sim: str = "symbolic", video: str | None = None,
              alias: Alias = "lama", budget_s: float = POLICY_BUDGET_S, objective: str = "cost",
              **make_kw: Any) -> dict[str, Any]:

@@ -15,10 +15,9 @@ from functools import lru_cache
 from typing import Any
 
 from dataplan_env import paths
+from dataplan_env.constants import DEFAULT_SETTING, SETTINGS
 from dataplan_env.household import Household, HouseholdError
 from dataplan_env.names import did_you_mean
-
-SETTINGS = ("HFAS", "AFHS")
 
 
 @lru_cache(maxsize=1)
@@ -98,7 +97,7 @@ class CostModel:
         return self.tenths(schema, args) / 10
 
 
-def cost_model_for(household: Household, setting: str = "HFAS", seed: int = 0) -> CostModel:
+def cost_model_for(household: Household, setting: str = DEFAULT_SETTING, seed: int = 0) -> CostModel:
     """The cost model with travel distances from the household geometry (OMPL, cached on disk)."""
     from dataplan_env.layout import travel_distances
 
@@ -129,7 +128,7 @@ class _DeferredDistances(Mapping[str, Mapping[tuple[str, str], float]]):
         return len(self._get())
 
 
-def deferred_cost_model(household: Household, setting: str = "HFAS", seed: int = 0) -> CostModel:
+def deferred_cost_model(household: Household, setting: str = DEFAULT_SETTING, seed: int = 0) -> CostModel:
     """:func:`cost_model_for` whose travel distances are looked up on first use (caching only: the same
     numbers).  For callers that hold every cost they need already (the planner's cached integer costs)
     and so may never touch the geometry."""

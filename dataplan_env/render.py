@@ -11,6 +11,7 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
+from dataplan_env.constants import ACTORS
 from dataplan_env.household import Household
 from dataplan_env.layout import approach_points
 
@@ -143,7 +144,7 @@ class TopDownRenderer:
             for n, text in enumerate(listed):
                 d.text((x0 + 4, top + 10 * n), "· " + text, fill=(60, 60, 140), font=self.small)
         at = actor_places(facts)
-        for actor in ("robot", "human"):
+        for actor in ACTORS:
             x, y = self._xy(*self.actor_position(episode, actor, at))
             radius = self.household.actors[actor].radius * SCALE
             d.ellipse((x - radius, y - radius, x + radius, y + radius), fill=ACTOR_COLOURS[actor], outline=WALL)
@@ -157,7 +158,7 @@ class TopDownRenderer:
                fill=TEXT, font=self.big)
         if episode.utterance:
             d.text((MARGIN, 25), f'human: "{episode.utterance}"', fill=(160, 40, 40), font=self.font)
-        for n, actor in enumerate(("robot", "human")):
+        for n, actor in enumerate(ACTORS):
             r = episode.running[actor]
             text = "idle" if r is None else (f"{episode.current_action(actor)}  "
                                              f"[{r.start:.1f} -> {r.end:.1f} s]")
@@ -177,7 +178,7 @@ def timeline_text(episode: Episode, last: int = 20) -> str:
     header = (f"{episode.household.name}  t = {episode.t:.1f} s  cycle {episode.cycle}  "
               f"tasks {len(done)}/{len(episode.tasks)} done: {', '.join(episode.tasks)}")
     lines = [header]
-    for actor in ("robot", "human"):
+    for actor in ACTORS:
         r = episode.running[actor]
         now = "idle" if r is None else f"{episode.current_action(actor)} [{r.start:.1f} -> {r.end:.1f} s]"
         lines.append(f"  {actor:5s} now: {now}")

@@ -13,7 +13,8 @@ import warnings
 from pathlib import Path
 from typing import Any
 
-from dataplan_agent.commands.common import DEFAULT_HOUSEHOLD, bench_subparsers, emit
+from dataplan_agent.commands.common import bench_subparsers, emit
+from dataplan_env.constants import DEFAULT_HOUSEHOLD
 
 LLMS = ("offline", "claude", "replay")
 PROMPTINGS = ("few-shot", "cot")

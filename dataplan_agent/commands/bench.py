@@ -15,7 +15,8 @@ from dataclasses import asdict
 from pathlib import Path
 from typing import Any
 
-from dataplan_agent.commands.common import DEFAULT_HOUSEHOLD, bench_subparsers, emit, seed_arg
+from dataplan_agent.commands.common import bench_subparsers, emit, seed_arg
+from dataplan_env.constants import DEFAULT_HOUSEHOLD, DEFAULT_SETTING, SETTINGS
 
 
 def _finish(args: argparse.Namespace, summary: list[Any], text: str, t0: float) -> int:
@@ -140,7 +141,7 @@ def register(sub: Any) -> None:
     p2.add_argument("--tasks", choices=("anticipated", "expected"), default="anticipated",
                     help="the routine: the offline anticipator's 4 tasks (default) or the scenario's expected")
     p2.add_argument("--levels", type=int, nargs="+", default=[0, 1, 2, 3, 4], help="anticipation levels")
-    p2.add_argument("--setting", choices=("HFAS", "AFHS"), default="HFAS")
+    p2.add_argument("--setting", choices=SETTINGS, default=DEFAULT_SETTING)
     p2.add_argument("--objective", choices=("cost", "makespan"), default="cost")
     p2.add_argument("--budget", type=float, default=20.0,
                     help="total planner budget of each level [s], the same for every level (default 20)")
@@ -153,7 +154,7 @@ def register(sub: Any) -> None:
     p3.add_argument("--trials", type=int, default=50, help="goals per initial condition (default 50, the paper's)")
     p3.add_argument("--seed", type=seed_arg, default=0)
     p3.add_argument("--tasks-per-goal", type=int, default=2)
-    p3.add_argument("--settings", nargs="+", choices=("HFAS", "AFHS"), default=["HFAS", "AFHS"])
+    p3.add_argument("--settings", nargs="+", choices=SETTINGS, default=list(SETTINGS))
     p3.add_argument("--robot-rooms", nargs="+", help="robot start rooms (default: all four)")
     p3.add_argument("--human-rooms", nargs="+", help="human start rooms (default: all four)")
     p3.add_argument("--objectives", nargs="+", choices=("cost", "makespan"), default=["cost"],
@@ -168,7 +169,7 @@ def register(sub: Any) -> None:
     p4.add_argument("--goal", action="append",
                     help="an explicit goal, comma-separated task ids (repeatable; replaces the seeded draw)")
     p4.add_argument("--seed", type=seed_arg, default=0)
-    p4.add_argument("--setting", choices=("HFAS", "AFHS"), default="HFAS")
+    p4.add_argument("--setting", choices=SETTINGS, default=DEFAULT_SETTING)
     p4.add_argument("--max-time", type=float, default=3600.0, help="episode truncation [s] of adaptive runs")
     p4.set_defaults(func=cmd_bench_h4)
 

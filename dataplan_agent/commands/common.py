@@ -6,8 +6,6 @@ import argparse
 import json
 from typing import Any
 
-DEFAULT_HOUSEHOLD = "household-1"
-
 
 def emit(obj: Any) -> None:
     """Print one JSON document (the ``--json`` output of every command)."""

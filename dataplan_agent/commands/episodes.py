@@ -7,7 +7,8 @@ from __future__ import annotations
 import argparse
 from typing import Any
 
-from dataplan_agent.commands.common import DEFAULT_HOUSEHOLD, emit, seed_arg
+from dataplan_agent.commands.common import emit, seed_arg
+from dataplan_env.constants import DEFAULT_HOUSEHOLD, DEFAULT_SETTING, SETTINGS
 
 
 def _interrupt(text: str) -> tuple[float, str, list[str]]:
@@ -188,7 +189,7 @@ def register(sub: Any) -> None:
     s.add_argument("--interrupt", action="append", default=[], metavar="TIME:UTTERANCE[:TASKS]",
                    help="a preference change at TIME seconds; TASKS (comma-separated ids) become the human's "
                         "(default: the matching scenario's, else the offline model's reading of the utterance)")
-    s.add_argument("--setting", choices=("HFAS", "AFHS"), default="HFAS")
+    s.add_argument("--setting", choices=SETTINGS, default=DEFAULT_SETTING)
     s.add_argument("--seed", type=seed_arg, default=0)
     s.add_argument("--objective", choices=("cost", "makespan"), default="cost",
                    help="cost: the paper's sum of durations (often one actor does it all); makespan: the "
@@ -201,7 +202,7 @@ def register(sub: Any) -> None:
     d = sub.add_parser("demo", help="one DaTAPlan episode: anticipate (offline), plan jointly, collaborate")
     d.add_argument("--household", default=DEFAULT_HOUSEHOLD)
     d.add_argument("--scenario", help="a scenario id (default: the household's first anticipation scenario)")
-    d.add_argument("--setting", choices=("HFAS", "AFHS"), default="HFAS")
+    d.add_argument("--setting", choices=SETTINGS, default=DEFAULT_SETTING)
     d.add_argument("--objective", choices=("cost", "makespan"), default="makespan")
     d.add_argument("--policy", choices=("dataplan", "open-loop"), default="dataplan",
                    help="dataplan: monitor, replan and re-anticipate; open-loop: plan once, execute")

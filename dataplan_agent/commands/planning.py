@@ -5,7 +5,8 @@ from __future__ import annotations
 import argparse
 from typing import Any
 
-from dataplan_agent.commands.common import DEFAULT_HOUSEHOLD, emit
+from dataplan_agent.commands.common import emit
+from dataplan_env.constants import ACTORS, DEFAULT_HOUSEHOLD, DEFAULT_SETTING, SETTINGS
 
 
 # ------------------------------------------------------------------------------------ tasks
@@ -102,8 +103,8 @@ def register(sub: Any) -> None:
     pl = sub.add_parser("plan", help="plan jointly for some tasks and print the timeline", formatter_class=_PlanHelp)
     pl.add_argument("--household", default=DEFAULT_HOUSEHOLD)
     pl.add_argument("--tasks", nargs="+", required=True, help="instance ids or free text")
-    pl.add_argument("--actors", choices=("both", "robot", "human"), default="both")
-    pl.add_argument("--setting", choices=("HFAS", "AFHS"), default="HFAS")
+    pl.add_argument("--actors", choices=("both", *ACTORS), default="both")
+    pl.add_argument("--setting", choices=SETTINGS, default=DEFAULT_SETTING)
     pl.add_argument("--robot-room", help="room (or place) where the robot starts")
     pl.add_argument("--human-room", help="room (or place) where the human starts")
     pl.add_argument("--alias", choices=("lama", "lama-first"), default="lama",

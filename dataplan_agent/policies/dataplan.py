@@ -69,6 +69,7 @@ from dataplan_agent.planner.fast_downward import Alias
 from dataplan_agent.policies import evidence
 from dataplan_agent.policies.evidence import state_after
 from dataplan_agent.policies.record import REASONS, AnticipationRecord, PlanRecord, PolicyRecord
+from dataplan_env.constants import ACTORS
 from dataplan_env.humans.plan_following import PlanFollowingHuman, PlanTracker, is_pickup
 from dataplan_env.plan_channel import SharedPlan
 from dataplan_env.symbolic.facts import hands_empty
@@ -112,7 +113,7 @@ class DaTAPlanRobot:
 
     def __init__(self, anticipator: Any, *, k: int = 4, scenario: str | None = None, context: Any = None,
                  time_of_day: str = "", description: str = "", prompting: str = "few-shot",
-                 actors: Sequence[str] = ("robot", "human"), alias: Alias = "lama", time_limit_s: float = 10.0,
+                 actors: Sequence[str] = ACTORS, alias: Alias = "lama", time_limit_s: float = 10.0,
                  budget_s: float = POLICY_BUDGET_S, objective: str = "cost", adapt: bool = True,
                  planner: Callable[..., Any] | None = None, max_wait_s: float = 300.0, max_reanticipations: int = 12,
                  human_idle_s: float = 120.0):

@@ -18,6 +18,7 @@ from __future__ import annotations
 from collections.abc import Iterable, Mapping, Sequence
 from typing import Any
 
+from dataplan_env.constants import ACTORS
 from dataplan_env.household import Household
 from dataplan_env.tasks import Goal
 
@@ -68,7 +69,7 @@ def state_after(household: Household, fluents: Iterable[str], running: Iterable[
     """
     from dataplan_env.symbolic.ground import grounding_of
 
-    grounding = grounding_of(household, ("robot", "human"))
+    grounding = grounding_of(household, ACTORS)
     state = set(fluents)
     for name in running:
         if name:

@@ -17,6 +17,7 @@ import numpy as np
 
 from dataplan_agent.planner.aliases import POLICY_BUDGET_S
 from dataplan_agent.planner.fast_downward import Alias
+from dataplan_env.constants import ACTORS
 from dataplan_env.humans.plan_following import PlanFollowingHuman, PlanTracker
 
 
@@ -29,7 +30,7 @@ class OpenLoopRobot:
 
     name = "open-loop"
 
-    def __init__(self, tasks: Sequence[str], *, actors: Sequence[str] = ("robot", "human"),
+    def __init__(self, tasks: Sequence[str], *, actors: Sequence[str] = ACTORS,
                  alias: Alias = "lama", time_limit_s: float = 10.0, budget_s: float = POLICY_BUDGET_S,
                  planner: Callable[..., Any] | None = None, **plan_kwargs: Any):
         if isinstance(tasks, str) or not tasks:

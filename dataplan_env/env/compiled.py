@@ -17,13 +17,14 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from dataplan_env.constants import ACTORS
 from dataplan_env.costs import cost_model_for
 from dataplan_env.household import Household
 from dataplan_env.symbolic.domain import load_domain
 from dataplan_env.symbolic.ground import GroundAction, Grounding, grounding_of
 from dataplan_env.symbolic.interference import InterferenceIndex, interferes, lockable_objects
 
-AGENTS = ("robot", "human")
+AGENTS = ACTORS
 PICKUP_SCHEMAS = ("pick", "take-out")  # actions that lift an item into the hand (subject to failure)
 
 

@@ -12,13 +12,14 @@ from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
 from typing import Any
 
+from dataplan_env.constants import ACTORS, DEFAULT_CLEARANCE, DEFAULT_HOUSEHOLD, DEFAULT_SETTING
 from dataplan_env.errors import BadInputError
 from dataplan_env.names import did_you_mean
 
 DEFAULT_TASKS = ("prepare_food/breakfast/boiled_eggs", "serve_drink/juice")
 ILLEGAL_ACTION_MODES = ("raise", "wait")
 SIMS = ("symbolic", "mujoco")
-AGENTS = ("robot", "human")
+AGENTS = ACTORS
 MAX_TICKS = 1_000_000
 """The most ``wait_s`` clock ticks an episode may have (``max_time / wait_s``): bounds a waiting episode."""
 
@@ -68,10 +69,10 @@ class Interrupt:
 class EnvConfig:
     """What decides a symbolic episode.  Times in seconds, rewards per task and per second."""
 
-    household: str = "household-1"
+    household: str = DEFAULT_HOUSEHOLD
     tasks: tuple[str, ...] = DEFAULT_TASKS  # task instance ids (validated against the household)
     scenario: str | None = None
-    setting: str = "HFAS"
+    setting: str = DEFAULT_SETTING
     max_time: float = 3600.0  # [s] truncation
     max_cycles: int | None = None  # truncation after this many cycles (both agents stepped once)
     pickup_failures: int = 0  # the human's first K pick-up attempts fail
@@ -87,7 +88,7 @@ class EnvConfig:
     failure_source: str = "episode"  # or "physics": the simulator's outcome decides
     camera: str = "overview"  # sim="mujoco" rgb_array camera
     avoidance: bool = False  # the robot yields to a passing human (both sims)
-    clearance: float = 0.8  # [m] avoidance clearance
+    clearance: float = DEFAULT_CLEARANCE  # [m] avoidance clearance
 
     def __post_init__(self) -> None:
         for name in ("household", "setting"):

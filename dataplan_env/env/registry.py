@@ -5,6 +5,7 @@ from __future__ import annotations
 from collections.abc import Mapping
 from typing import TYPE_CHECKING, Any
 
+from dataplan_env.constants import DEFAULT_CLEARANCE, DEFAULT_SETTING
 from dataplan_env.names import did_you_mean
 
 if TYPE_CHECKING:
@@ -26,7 +27,7 @@ MAKE_KWARGS: Mapping[str, str] = {
     "failure_source": "'episode' (default: injected failures, physics must agree) or 'physics' (physics decides)",
     "camera": "sim='mujoco' rgb_array camera: 'overview' (default, top-down) or 'follow' (behind the robot)",
     "avoidance": "True: the robot stops for a passing human (both sims; default False)",
-    "clearance": "avoidance clearance [m] between the actors' centres (default 0.8)",
+    "clearance": f"avoidance clearance [m] between the actors' centres (default {DEFAULT_CLEARANCE:g})",
     "render_mode": "None, 'rgb_array', 'ansi' or 'human' (prints the ansi text)",
     "max_time": "truncation time [s] (default 3600)",
     "max_cycles": "truncation after this many cycles (default None)",
@@ -82,7 +83,7 @@ def make_raw(env_id: str = "household-v0", **kwargs: Any) -> HouseholdAEC:
     base = resolve_household(custom if custom is not None else household_for(env_id))
     human = make_human(kwargs.pop("human", "plan-following"))
     render_mode = kwargs.pop("render_mode", None)
-    check_setting(kwargs.get("setting", "HFAS"))
+    check_setting(kwargs.get("setting", DEFAULT_SETTING))
     situated = _apply_scenario(base, kwargs)
     config = EnvConfig(household=base.name, **kwargs)
     compiled = compiled_for(situated, config.setting)

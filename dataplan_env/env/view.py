@@ -3,6 +3,7 @@ the action vocabulary, durations and the shared-plan channel.  Never the human's
 
 from __future__ import annotations
 
+from dataplan_env.constants import ACTORS
 from dataplan_env.env.episode import Episode
 from dataplan_env.household import Household
 from dataplan_env.plan_channel import SharedPlan
@@ -78,7 +79,7 @@ def action_index(episode: Episode, agent: str, name: str) -> int:
     names = episode.compiled.names[agent]
     if key not in names:
         actor = key.split(" ")[1] if " " in key else "?"
-        hint = f" (it is a {actor} action)" if actor in ("robot", "human") and actor != agent else ""
+        hint = f" (it is a {actor} action)" if actor in ACTORS and actor != agent else ""
         raise KeyError(f"'{name}' is not an action of {agent}{hint}; actions are 'wait' and ground actions "
                        f"such as '{next(iter(names))}'")
     return names[key]

@@ -4,9 +4,9 @@ validating loader (:mod:`.loader`, :mod:`.scenarios`)."""
 from os import PathLike
 from pathlib import Path
 
+from dataplan_env.constants import ACTORS
 from dataplan_env.household.loader import load_household, parse_household
 from dataplan_env.household.model import (
-    ACTORS,
     FACINGS,
     ITEM_TYPES,
     OBJECT_PROPS,

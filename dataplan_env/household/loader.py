@@ -13,10 +13,10 @@ from pathlib import Path
 from typing import Any
 
 from dataplan_env import paths
+from dataplan_env.constants import ACTORS
 from dataplan_env.geometry import wall_segments
 from dataplan_env.household.floor import floor_plan
 from dataplan_env.household.model import (
-    ACTORS,
     FACINGS,
     ITEM_TYPES,
     OBJECT_PROPS,

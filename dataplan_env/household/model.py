@@ -17,7 +17,6 @@ from typing import Any
 from dataplan_env.errors import BadInputError
 from dataplan_env.names import did_you_mean
 
-ACTORS = ("robot", "human")
 FACINGS = ("north", "south", "east", "west")
 ITEM_TYPES = (
     "food", "fruit", "vegetable", "drink", "clothes", "electronics", "medicine", "tool", "decoration",

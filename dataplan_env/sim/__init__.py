@@ -2,6 +2,7 @@
 
 from typing import Any
 
+from dataplan_env.constants import DEFAULT_CLEARANCE
 from dataplan_env.sim.base import ActionEnd, ActionStart, Executor, Outcome
 
 __all__ = ["ActionEnd", "ActionStart", "Executor", "Outcome", "make_executor"]
@@ -22,7 +23,7 @@ def make_executor(compiled: Any, config: Any) -> Executor:
     if source not in FAILURE_SOURCES:
         raise ValueError(f"failure_source must be one of {', '.join(FAILURE_SOURCES)}, got {source!r}")
     avoid = bool(getattr(config, "avoidance", False))
-    clearance = getattr(config, "clearance", 0.8)
+    clearance = getattr(config, "clearance", DEFAULT_CLEARANCE)
     if config.sim == "symbolic":
         from dataplan_env.sim.symbolic import SymbolicExecutor
 

@@ -20,10 +20,10 @@ from collections.abc import Mapping
 from dataclasses import dataclass, field
 from typing import Any
 
+from dataplan_env.constants import DEFAULT_CLEARANCE
 from dataplan_env.sim.motion import BasePath
 
 TICK = 0.1  # [s] grid of the avoidance schedule
-DEFAULT_CLEARANCE = 0.8  # [m] centre-to-centre separation the robot keeps from a moving human
 DEFAULT_LOOKAHEAD = 1.5  # [s]
 MAX_YIELD_S = 120.0  # [s] a single move never waits longer (then it continues regardless)
 

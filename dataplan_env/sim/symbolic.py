@@ -10,9 +10,10 @@ from __future__ import annotations
 import math
 from typing import Any
 
+from dataplan_env.constants import ACTORS
 from dataplan_env.sim.base import ActionEnd, ActionStart
 
-_ORDER = ("robot", "human")
+_ORDER = ACTORS
 
 
 class SymbolicExecutor:

@@ -6,6 +6,7 @@ household file, the planner's problem text, the env's state and the infos resear
 
 from __future__ import annotations
 
+from dataplan_env.constants import ACTORS
 from dataplan_env.household import Household, Item
 
 # Who can do the actions only one actor can: the knife (slice, peel), the iron and an open flame (light
@@ -27,7 +28,7 @@ def split_fact(f: str) -> tuple[str, ...]:
     return tuple(f[1:-1].split(" "))
 
 
-def objects(household: Household, actors: tuple[str, ...] = ("robot", "human")) -> dict[str, str]:
+def objects(household: Household, actors: tuple[str, ...] = ACTORS) -> dict[str, str]:
     """Object name -> most specific domain type, in a stable order."""
     out: dict[str, str] = {a: "actor" for a in actors}
     out.update({r.name: "room" for r in household.rooms})
@@ -44,7 +45,7 @@ def grip_facts(item: Item) -> tuple[str, ...]:
     return fact("grip", item.name, "h2", "h1"), fact("grip", item.name, "h1", "h0")
 
 
-def static_facts(household: Household, actors: tuple[str, ...] = ("robot", "human")) -> frozenset[str]:
+def static_facts(household: Household, actors: tuple[str, ...] = ACTORS) -> frozenset[str]:
     """Facts no action changes: the house layout, object properties and actor capabilities."""
     out: set[str] = {fact("some", "h1"), fact("some", "h2")}
     for p in household.places:
@@ -76,7 +77,7 @@ def hands_empty(actor: str) -> str:
     return fact("hands-free", actor, "h2")
 
 
-def initial_fluents(household: Household, actors: tuple[str, ...] = ("robot", "human"),
+def initial_fluents(household: Household, actors: tuple[str, ...] = ACTORS,
                     starts: dict[str, str] | None = None) -> frozenset[str]:
     """The household's initial situation, with actors at their start places (or ``starts``)."""
     starts = starts or {}

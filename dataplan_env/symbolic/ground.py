@@ -16,6 +16,7 @@ from __future__ import annotations
 import time
 from collections.abc import Iterable
 
+from dataplan_env.constants import ACTORS
 from dataplan_env.errors import BadInputError
 from dataplan_env.household import Household, load_household
 from dataplan_env.symbolic import facts as F
@@ -74,7 +75,7 @@ def _limit_error(household: Household, what: str) -> GroundingLimitError:
         "fewer objects or places in the household file, or raise the planner's time limit (--time-limit)")
 
 
-def ground(household: Household, actors: tuple[str, ...] = ("robot", "human"),
+def ground(household: Household, actors: tuple[str, ...] = ACTORS,
            domain: Domain | None = None, *, deadline_s: float | None = None,
            max_operators: int = MAX_OPERATORS) -> Grounding:
     """Ground the domain for ``household`` and ``actors``; ``deadline_s`` is a wall-clock limit [s]."""
@@ -124,7 +125,7 @@ def ground(household: Household, actors: tuple[str, ...] = ("robot", "human"),
 _CACHE: dict[tuple[str, tuple[str, ...]], Grounding] = {}
 
 
-def grounding_of(household: Household, actors: tuple[str, ...] = ("robot", "human"), *,
+def grounding_of(household: Household, actors: tuple[str, ...] = ACTORS, *,
                  deadline_s: float | None = None) -> Grounding:
     """The household grounded for ``actors``: from memory, else the disk cache, else grounded now (and
     stored).  Keyed by the household's fingerprint, so a scenario's situated household gets its own
@@ -146,6 +147,6 @@ def remember(household: Household, g: Grounding) -> None:
     _CACHE[(household.fingerprint, tuple(g.actors))] = g
 
 
-def grounding_for(household_name: str, actors: tuple[str, ...] = ("robot", "human")) -> Grounding:
+def grounding_for(household_name: str, actors: tuple[str, ...] = ACTORS) -> Grounding:
     """Cached grounding of a named household."""
     return grounding_of(load_household(household_name), actors)

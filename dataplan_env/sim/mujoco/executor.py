@@ -21,6 +21,7 @@ from typing import Any
 
 import numpy as np
 
+from dataplan_env.constants import ACTORS
 from dataplan_env.errors import InternalError
 from dataplan_env.sim.avoidance import Avoidance, household_paths
 from dataplan_env.sim.base import ActionEnd, ActionStart, Outcome
@@ -34,7 +35,7 @@ from dataplan_env.sim.mujoco.render import FrameRenderer, Recorder
 from dataplan_env.sim.mujoco.scene import Scene, build_scene
 from dataplan_env.sim.mujoco.world import InHand, Inside, OnSlot, Placements, compose, relative
 
-_ORDER = ("robot", "human")
+_ORDER = ACTORS
 
 
 class EmbodimentMismatch(InternalError, RuntimeError):

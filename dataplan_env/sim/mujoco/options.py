@@ -4,7 +4,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
-from dataplan_env.sim.avoidance import DEFAULT_CLEARANCE
+from dataplan_env.constants import DEFAULT_CLEARANCE
 
 MODES = ("kinematic", "hybrid")
 FAILURE_SOURCES = ("episode", "physics")
