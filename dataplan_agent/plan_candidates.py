@@ -20,6 +20,7 @@ from __future__ import annotations
 from collections.abc import Callable, Sequence
 
 from dataplan_agent.schedule import schedule
+from dataplan_env.constants import ACTORS
 from dataplan_env.costs import CostModel
 from dataplan_env.symbolic.ground import GroundAction, Grounding
 from dataplan_env.tasks import Goal, TaskInstance
@@ -66,7 +67,7 @@ def splits(solve: Solve, instances: Sequence[TaskInstance], goal: Goal, fluents:
     for mask in range(1, 2 ** n - 1):  # every split with work for both actors
         share = {"human": [t for i, t in enumerate(instances) if mask >> i & 1],
                  "robot": [t for i, t in enumerate(instances) if not mask >> i & 1]}
-        for first, second in (("robot", "human"), ("human", "robot")):
+        for first, second in (ACTORS, ACTORS[::-1]):
             if not in_time():
                 return out
             lits = tuple(dict.fromkeys(f for t in share[first] for f in per_task.get(t.instance, ())))
@@ -76,7 +77,7 @@ def splits(solve: Solve, instances: Sequence[TaskInstance], goal: Goal, fluents:
             two = solve((second,), one[1], goal.facts, None)
             if two is None:
                 continue
-            label = "; ".join(f"{a}: {', '.join(t.instance for t in share[a])}" for a in ("robot", "human"))
+            label = "; ".join(f"{a}: {', '.join(t.instance for t in share[a])}" for a in ACTORS)
             out.append((f"split {label} ({first} planned first)", one[0] + two[0]))
     return out
 
@@ -88,7 +89,7 @@ def weighted(solve: Solve, goal: Goal, fluents: frozenset[str], in_time: Callabl
     for w in weights:
         if not in_time():
             break
-        found = solve(("robot", "human"), fluents, goal.facts, w)
+        found = solve(ACTORS, fluents, goal.facts, w)
         if found is not None:
             out.append((f"joint plan with costs weighted robot x{w[0]:g}, human x{w[1]:g}", found[0]))
     return out

@@ -1,7 +1,7 @@
 """What a plan call sets up before its first search, for one (household, actors, speed setting): one file.
 
 A plan call needs the household grounded (facts, ground actions), each operator's integer cost, the
-mutex groups as fact ids and the goal-independent half of the SAS text (variables, ~7,000 rendered
+mutex groups as fact ids and the goal-independent half of the SAS text (variables, ~13,000 rendered
 operator blocks; :mod:`dataplan_agent.planner.operator_encoding`).  Each has its own cache, but a
 fresh process that rebuilds them from those caches spends ~0.5 s (JSON decoding, OMPL travel
 distances for the cost key, rendering the operators).  This module keeps the finished products in one
@@ -159,7 +159,7 @@ def _actions(rows: tuple[Any, ...]) -> tuple[GroundAction, ...]:
 
     :class:`GroundAction` is a plain frozen dataclass (no slots, no ``__post_init__``), so its fields can
     be set as the instance dictionary, as ``pickle`` and ``copy`` do: half the time of calling the
-    frozen ``__init__`` 7,000 times.  Should the class gain slots or a ``__post_init__``, the
+    frozen ``__init__`` 13,000 times.  Should the class gain slots or a ``__post_init__``, the
     constructor is used."""
     if hasattr(GroundAction, "__slots__") or hasattr(GroundAction, "__post_init__"):
         return tuple(GroundAction(" ".join((schema, *args)), schema, args, pp, pn, ad, de, cost_term)

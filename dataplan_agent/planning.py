@@ -34,6 +34,7 @@ from dataplan_agent.planner.result import PlanResult, PlanStatus
 from dataplan_agent.problem import write_problem
 from dataplan_agent.schedule import schedule
 from dataplan_env import paths
+from dataplan_env.constants import ACTORS, DEFAULT_SETTING, HUMAN, ROBOT
 from dataplan_env.costs import CostModel
 from dataplan_env.household import Household, load_household
 from dataplan_env.symbolic.facts import initial_fluents, split_fact
@@ -42,7 +43,7 @@ from dataplan_env.symbolic.replay import eliminate_redundant, replay
 from dataplan_env.symbolic.task import GroundOperator, GroundTask
 from dataplan_env.tasks import Goal, TaskError, TaskInstance, goal_for, instance_by_id
 
-ACTOR_SETS = {"both": ("robot", "human"), "robot": ("robot",), "human": ("human",)}
+ACTOR_SETS = {"both": ACTORS, ROBOT: (ROBOT,), HUMAN: (HUMAN,)}
 ALIASES = ("lama", "lama-first")
 OBJECTIVES = ("cost", "makespan")
 DEFAULT_BUDGET_S = 0.2
@@ -85,7 +86,7 @@ def resolve_tasks(household: Household, tasks: Iterable[str | TaskInstance]) -> 
 
 def _restrict(state: Iterable[str], actors: tuple[str, ...]) -> frozenset[str]:
     """Drop facts about an actor that is not part of this plan."""
-    absent = {"robot", "human"} - set(actors)
+    absent = set(ACTORS) - set(actors)
     return frozenset(f for f in state if not absent & set(split_fact(f)[1:]))
 
 
@@ -103,7 +104,7 @@ def _weighted_ops(household: Household, actors: tuple[str, ...], setting: str, w
 
 
 def plan_joint(household: Household | str, tasks: Iterable[str | TaskInstance], *,
-               actors: Sequence[str] = ("robot", "human"), setting: str = "HFAS",
+               actors: Sequence[str] = ACTORS, setting: str = DEFAULT_SETTING,
                state: Iterable[str] | None = None, starts: dict[str, str] | None = None,
                alias: Alias = "lama", time_limit_s: float = 10.0,
                objective: str = "cost", planner: FastDownward | None = None,
@@ -199,7 +200,7 @@ class _Problem(NamedTuple):
 
 def _check_options(actors: Sequence[str], alias: str, objective: str) -> tuple[str, ...]:
     """The actors in canonical order; ``ValueError`` for no actor, an unknown alias or objective."""
-    actors = tuple(a for a in ("robot", "human") if a in actors)
+    actors = tuple(a for a in ACTORS if a in actors)
     if not actors:
         raise ValueError("actors must include 'robot' and/or 'human'")
     if alias not in ALIASES:
@@ -349,7 +350,7 @@ def save_plan(plan: JointPlan, g: Grounding, state: frozenset[str], model: CostM
 
 
 def plan_single_actor(household: Household | str, fluents: Iterable[str], task_ids: Sequence[str], actor: str,
-                      setting: str = "HFAS") -> list[str]:
+                      setting: str = DEFAULT_SETTING) -> list[str]:
     """For scripted humans: ``actor``'s own plan for its tasks, as ground action names (empty if none)."""
     plan = plan_joint(household, task_ids, actors=(actor,), setting=setting, state=fluents, alias="lama-first")
     return [s.action.name for s in plan.steps] if plan.solved else []

@@ -3,7 +3,8 @@
 - no import cycles between the project's modules, counting imports inside functions and under
   ``if TYPE_CHECKING`` (both only hide a cycle) and relative imports;
 - modules stay small (at most ``MAX_MODULE_LINES`` lines);
-- every project exception derives from the one root, ``dataplan_env.errors.DataplanError``.
+- every project exception derives from the one root, ``dataplan_env.errors.DataplanError``;
+- the actors and the speed settings are spelled once, in ``dataplan_env/constants.py``.
 """
 
 from __future__ import annotations
@@ -23,6 +24,9 @@ ERROR_ROOT = "DataplanError"
 # no longer needed, so they cannot go stale.
 CYCLES_PENDING = [["dataplan_env.env.episode", "dataplan_env.env.observer"]]
 OFF_ROOT_PENDING = {"OutcomeMismatchError"}
+SPELLED_ONCE = {("robot", "human"): "ACTORS", ("HFAS", "AFHS"): "SETTINGS"}
+SPELLING_HOME = "dataplan_env.constants"
+SPELLING_PENDING = {"dataplan_env.env.episode", "dataplan_env.env.observer"}
 
 _BUILTIN_EXCEPTIONS = {n for n, v in vars(builtins).items() if isinstance(v, type) and issubclass(v, BaseException)}
 _BUILTIN_WARNINGS = {n for n, v in vars(builtins).items() if isinstance(v, type) and issubclass(v, Warning)}
@@ -132,6 +136,17 @@ def exceptions_off_root(modules: dict[str, Path], root: str = ERROR_ROOT) -> dic
     return {n: where[n] for n in sorted(exceptions) if n != root and not reaches(n, {root})}
 
 
+def literal_spellings(modules: dict[str, Path]) -> dict[str, list[int]]:
+    """Module -> the lines where a tuple or list literal spells out a :data:`SPELLED_ONCE` value."""
+    out: dict[str, list[int]] = {}
+    for module, path in modules.items():
+        for node in ast.walk(ast.parse(path.read_text())):
+            values = tuple(e.value if isinstance(e, ast.Constant) else e for e in getattr(node, "elts", ()))
+            if isinstance(node, ast.Tuple | ast.List) and values in SPELLED_ONCE:
+                out.setdefault(module, []).append(node.lineno)
+    return out
+
+
 # --------------------------------------------------------------------------------------- the rules
 def test_no_import_cycles() -> None:
     assert import_cycles(import_graph(project_modules(ROOT, PACKAGES))) == CYCLES_PENDING
@@ -145,6 +160,13 @@ def test_every_project_exception_derives_from_the_root() -> None:
     off = exceptions_off_root(project_modules(ROOT, PACKAGES))
     assert set(off) == OFF_ROOT_PENDING, (
         f"derive these from dataplan_env.errors (BadInputError, ToolError or InternalError): {off}")
+
+
+def test_actors_and_settings_are_spelled_once() -> None:
+    found = literal_spellings(project_modules(ROOT, PACKAGES))
+    stray = {m: lines for m, lines in found.items() if m not in SPELLING_PENDING | {SPELLING_HOME}}
+    assert stray == {}, f"read these from {SPELLING_HOME} ({', '.join(SPELLED_ONCE.values())})"
+    assert SPELLING_HOME in found  # the rule sees the one spelling
 
 
 def test_the_exception_rule_sees_the_known_classes() -> None:
@@ -209,3 +231,14 @@ def test_root_rule_fails_on_an_exception_off_the_root(tmp_path: Path) -> None:
                      "class NotAnException: ...\n"),
     })
     assert exceptions_off_root(modules) == {"Stray": "pkg.a", "StrayChild": "pkg.a", "WrapsThirdParty": "pkg.a"}
+
+
+def test_spelling_rule_fails_on_a_literal(tmp_path: Path) -> None:
+    modules = _tree(tmp_path, {
+        "pkg/__init__.py": "",
+        "pkg/a.py": ('ACTORS = ("robot", "human")\n'
+                     'for s in ["HFAS", "AFHS"]:\n    pass\n'
+                     'other = ("human", "robot"), ("HFAS",)\n'
+                     'doc = """(\'robot\', \'human\')"""\n'),
+    })
+    assert literal_spellings(modules) == {"pkg.a": [1, 2]}

@@ -24,6 +24,7 @@ from typing import Any
 from dataplan_agent.bench.records import SEP, TrialLog, provenance, ratio, table
 from dataplan_agent.bench.runner import RunOptions, run_sweep
 from dataplan_agent.planner.fast_downward import Alias
+from dataplan_env.constants import ACTORS, SETTINGS
 
 __all__ = ["CollabConfig", "CollabSummary", "CollabTrial", "format_collaboration", "run_collaboration",
            "summarise_collaboration"]
@@ -35,7 +36,7 @@ TIMING_COLUMNS = ("planning_s",)
 @dataclass(frozen=True)
 class CollabConfig:
     households: tuple[str, ...] = ("household-1", "household-2")
-    settings: tuple[str, ...] = ("HFAS", "AFHS")
+    settings: tuple[str, ...] = SETTINGS
     objectives: tuple[str, ...] = ("cost", "makespan")
     alias: Alias = "lama-first"
     time_limit_s: float = 2.0  # the planner's budget per call [s]
@@ -101,7 +102,7 @@ def _run_unit(unit: _Unit) -> CollabTrial:
     t0 = time.perf_counter()
     opts: dict[str, Any] = {"setting": unit.setting, "alias": c.alias, "time_limit_s": c.time_limit_s}
     joint = plan_joint(h, unit.goal, objective=unit.objective, **opts)
-    single = {a: plan_joint(h, unit.goal, actors=(a,), **opts) for a in ("robot", "human")}
+    single = {a: plan_joint(h, unit.goal, actors=(a,), **opts) for a in ACTORS}
     spans = [p.makespan for p in single.values() if p.solved]
     best = min(spans) if spans else None
     return CollabTrial(h.name, unit.setting, SEP.join(unit.goal), c.alias, unit.objective, c.time_limit_s,

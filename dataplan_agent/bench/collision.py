@@ -31,6 +31,7 @@ from dataplan_agent.bench.records import (
 )
 from dataplan_agent.bench.runner import RunOptions, run_sweep
 from dataplan_agent.planner.fast_downward import Alias
+from dataplan_env.constants import DEFAULT_CLEARANCE, SETTINGS
 
 __all__ = ["CollisionConfig", "CollisionSummary", "CollisionTrial", "format_collision", "run_collision",
            "summarise_collision"]
@@ -42,10 +43,10 @@ WATCH_CLEARANCE = 0.01  # [m] "watching only": yields only for near-contact
 @dataclass(frozen=True)
 class CollisionConfig:
     households: tuple[str, ...] = ("household-1", "household-2")
-    settings: tuple[str, ...] = ("HFAS", "AFHS")
+    settings: tuple[str, ...] = SETTINGS
     trials: int = 20
     seed: int = 0
-    clearance_m: float = 0.8
+    clearance_m: float = DEFAULT_CLEARANCE
     alias: Alias = "lama-first"
     time_limit_s: float = 10.0
 

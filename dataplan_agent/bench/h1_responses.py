@@ -13,6 +13,7 @@ from dataplan_agent.anticipation.prompts import scenario_context
 from dataplan_agent.anticipation.scoring import Prediction, score_per_respondent, score_top4, write_score_csvs
 from dataplan_agent.bench.h1_records import ResponsesRun
 from dataplan_env import paths
+from dataplan_env.constants import DEFAULT_HOUSEHOLD
 from dataplan_env.household import Household, load_household
 
 __all__ = ["score_responses"]
@@ -67,7 +68,7 @@ def score_responses(
     ground_truth_file: str | Path,
     out_dir: str | Path,
     *,
-    household: str = "household-1",
+    household: str = DEFAULT_HOUSEHOLD,
     k: int = 4,
 ) -> ResponsesRun:
     """Score raw response texts against a respondents' ground truth; write the CSVs to ``out_dir``.

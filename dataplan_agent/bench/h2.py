@@ -44,6 +44,7 @@ from dataplan_agent.bench.records import (
 )
 from dataplan_agent.bench.runner import RunOptions, run_sweep
 from dataplan_agent.planner.fast_downward import Alias
+from dataplan_env.constants import DEFAULT_SETTING
 
 __all__ = ["H2Config", "H2Summary", "H2Trial", "format_h2", "run_h2", "summarise_h2"]
 
@@ -58,7 +59,7 @@ class H2Config:
     scenarios: tuple[str, ...] = ()  # default: every anticipation scenario
     tasks: str = "anticipated"  # or "expected"
     levels: tuple[int, ...] = (0, 1, 2, 3, 4)
-    setting: str = "HFAS"
+    setting: str = DEFAULT_SETTING
     alias: Alias = "lama-first"
     objective: str = "cost"
     budget_s: float = 20.0  # total planner budget of every level [s]

@@ -52,12 +52,12 @@ from dataplan_agent.bench.records import (
 )
 from dataplan_agent.bench.runner import RunOptions, run_sweep
 from dataplan_agent.planner.fast_downward import Alias
+from dataplan_env.constants import ACTORS, SETTINGS
 
 __all__ = ["H3Config", "H3Summary", "H3Trial", "format_h3", "goals_h3", "run_h3", "summarise_h3"]
 
 KEY = ("household", "setting", "robot_room", "human_room", "trial", "seed", "tasks_per_goal", "objective",
        "alias", "time_limit_s")
-SETTINGS = ("HFAS", "AFHS")
 ZETAS = ("zeta_best", "zeta_fixed", "zeta_single", "zeta_cost_best", "zeta_cost_fixed")
 
 
@@ -177,8 +177,8 @@ class _Baselines:
 
         self.household, self.unit, self.goal = household, unit, goal
         self.literals = dict(goal.per_task)
-        self.g = grounding(household, ("robot", "human"))
-        self.model = cost_model(household, ("robot", "human"), unit.setting)
+        self.g = grounding(household, ACTORS)
+        self.model = cost_model(household, ACTORS, unit.setting)
         self.cache: dict[tuple[str, str, tuple[str, ...]], tuple[Any, ...] | None] = {}
         self.planning_s = 0.0
 
@@ -201,15 +201,15 @@ class _Baselines:
         from dataplan_env.symbolic.facts import initial_fluents
         from dataplan_env.symbolic.replay import replay
 
-        robot, human = (self.own_plan(a, rooms[a], share[a]) for a in ("robot", "human"))
+        robot, human = (self.own_plan(a, rooms[a], share[a]) for a in ACTORS)
         if robot is None or human is None:
             return None
         plans = {"robot": robot, "human": human}
         starts = {a: self.household.places_in(rooms[a])[0].name for a in rooms}
-        init = self.g.state_of(initial_fluents(self.household, ("robot", "human"), starts)
+        init = self.g.state_of(initial_fluents(self.household, ACTORS, starts)
                                | set(self.goal.incidents))
         goal_ids = tuple(self.g.index[f] for f in self.goal.facts)
-        for first, second in (("robot", "human"), ("human", "robot")):
+        for first, second in (ACTORS, ACTORS[::-1]):
             steps = plans[first] + plans[second]
             if replay(self.g, init, steps, goal_ids).valid:
                 durations = [self.model.seconds(a.schema, a.args) for a in steps]
@@ -242,12 +242,12 @@ def _own_plan_names(base: _Baselines, actor: str, room: str, tasks: tuple[str, .
 
 
 def _assignments(goal: tuple[str, ...]) -> Iterator[dict[str, tuple[str, ...]]]:
-    for owners in product(("robot", "human"), repeat=len(goal)):
-        yield {a: tuple(t for t, o in zip(goal, owners, strict=True) if o == a) for a in ("robot", "human")}
+    for owners in product(ACTORS, repeat=len(goal)):
+        yield {a: tuple(t for t, o in zip(goal, owners, strict=True) if o == a) for a in ACTORS}
 
 
 def _label(share: dict[str, tuple[str, ...]]) -> str:
-    return "; ".join(f"{a}: {', '.join(share[a]) or '-'}" for a in ("robot", "human"))
+    return "; ".join(f"{a}: {', '.join(share[a]) or '-'}" for a in ACTORS)
 
 
 def _baseline_cells(base: _Baselines, rooms: dict[str, str], goal: tuple[str, ...]) -> dict[str, Any]:
@@ -257,7 +257,7 @@ def _baseline_cells(base: _Baselines, rooms: dict[str, str], goal: tuple[str, ..
     best = min(feasible, key=lambda sr: sr[1][0]) if feasible else None
     fixed_share = {"human": goal[0::2], "robot": goal[1::2]}
     fixed = base.parallel(rooms, fixed_share)
-    singles = [(a, r) for s, r in feasible for a in ("robot", "human") if len(s[a]) == len(goal)]
+    singles = [(a, r) for s, r in feasible for a in ACTORS if len(s[a]) == len(goal)]
     single = min(singles, key=lambda ar: ar[1][0]) if singles else None
     cheapest = min((r[1] for _, r in feasible), default=None)
     return {"best_assignment": _label(best[0]) if best else "",

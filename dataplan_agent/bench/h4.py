@@ -45,6 +45,7 @@ from dataplan_agent.bench.records import SEP, TrialLog, mean_std, provenance, ta
 from dataplan_agent.bench.runner import RunOptions, run_sweep
 from dataplan_agent.planner.fast_downward import Alias
 from dataplan_agent.policies.dataplan import DaTAPlanRobot
+from dataplan_env.constants import DEFAULT_SETTING
 
 __all__ = ["GoalAnticipator", "H4Config", "H4Summary", "H4Trial", "LateReplanningRobot", "failure_attempts",
            "format_h4", "goals_h4", "run_h4", "summarise_h4"]
@@ -111,7 +112,7 @@ class H4Config:
     errors: tuple[int, ...] = (1, 2, 3)
     goals: tuple[tuple[str, ...], ...] = ()  # explicit goals instead of the seeded draw
     seed: int = 0
-    setting: str = "HFAS"
+    setting: str = DEFAULT_SETTING
     alias: Alias = "lama-first"
     time_limit_s: float = 10.0  # the planner's budget per call [s]
     max_time: float = 3600.0

@@ -15,6 +15,8 @@ from pathlib import Path
 
 import matplotlib
 
+from dataplan_env.constants import SETTINGS
+
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt
 
@@ -93,7 +95,7 @@ def h3_heatmaps(rows: Rows, path: Path, column: str = "zeta_best") -> Path | Non
     if not panels:
         return None
     rooms = list(paper.H3_ROOMS)
-    ref = [(f"paper ({s})", s) for s in ("HFAS", "AFHS")]
+    ref = [(f"paper ({s})", s) for s in SETTINGS]
     n = len(panels) + len(ref)
     fig, axes = plt.subplots(1, n, figsize=(3.6 * n, 3.6), squeeze=False)
     grids: list[tuple[str, list[list[float | None]]]] = [

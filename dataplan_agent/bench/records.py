@@ -1,6 +1,6 @@
 """Trial records shared by the H2-H4 benchmarks: CSV writing, resuming, provenance and summary helpers.
 
-Contract (ARCHITECTURE.md, 10): one frozen dataclass per trial whose field names are the CSV header, with
+Contract: one frozen dataclass per trial whose field names are the CSV header, with
 ``seed``, ``env_version`` and ``git_revision`` columns; ``DIR/trials.csv`` is appended to one row per
 trial, so a run that stops can be resumed (trials whose key is already in the file are skipped); summaries
 are computed from ``trials.csv`` only (:func:`read_rows`), never from in-memory results.

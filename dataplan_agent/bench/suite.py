@@ -24,6 +24,7 @@ from dataplan_agent.bench import collaboration, collision, h2, h3, h4, preferenc
 from dataplan_agent.bench.provenance import git_revision, machine, package_version
 from dataplan_agent.bench.runner import RunOptions
 from dataplan_agent.planner.fast_downward import Alias
+from dataplan_env.constants import DEFAULT_SETTING, SETTINGS
 
 __all__ = ["SuiteConfig", "run_all"]
 
@@ -80,7 +81,7 @@ def _parts(config: SuiteConfig, out: Path, options: RunOptions) -> dict[str, Any
         "preference_anticipation": lambda: _h1(config, out / "preference" / "anticipation", "preference-change",
                                                ("cot",)),
         "collision": lambda: collision.run_collision(
-            collision.CollisionConfig(households=hh, settings=("HFAS",) if q else ("HFAS", "AFHS"),
+            collision.CollisionConfig(households=hh, settings=(DEFAULT_SETTING,) if q else SETTINGS,
                                       trials=2 if q else 20, alias=alias, time_limit_s=2 * limit),
             out / "collision", options),
     }
