@@ -1,7 +1,7 @@
 """Other APIs over the household env: PettingZoo's parallel API and a single-agent Gymnasium robot env.
 
 * :func:`parallel_env`: exact, because the AEC env changes state only at the end of a cycle (both
-  agents choose from the state at the start of the cycle; see :mod:`dataplan_env.env.core`).
+  agents choose from the state at the start of the cycle; see :mod:`dataplan_env.env.episode`).
 * :class:`HouseholdRobotEnv`: the robot's view, with a human model inside that acts every cycle;
   registered as ``dataplan_env/HouseholdRobot-v0`` when this module is imported.  Its observation is
   the AEC observation ``{"observation", "action_mask"}``; masked-out actions become ``wait``

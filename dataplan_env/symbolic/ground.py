@@ -25,7 +25,7 @@ from dataplan_env.symbolic.domain import Domain, Schema, load_domain
 from dataplan_env.symbolic.grounding import GroundAction, Grounding
 
 MAX_OPERATORS = 200_000
-"""Default cap on ground operators (household-1 with both actors has about 7,000)."""
+"""Default cap on ground operators (household-1 with both actors has about 13,000)."""
 
 
 class GroundingLimitError(BadInputError, ValueError):
