@@ -26,7 +26,7 @@ CYCLES_PENDING = [["dataplan_env.env.episode", "dataplan_env.env.observer"]]
 OFF_ROOT_PENDING = {"OutcomeMismatchError"}
 SPELLED_ONCE = {("robot", "human"): "ACTORS", ("HFAS", "AFHS"): "SETTINGS"}
 SPELLING_HOME = "dataplan_env.constants"
-SPELLING_PENDING = {"dataplan_env.env.episode", "dataplan_env.env.observer"}
+SPELLING_PENDING = {"dataplan_env.env.observer"}
 
 _BUILTIN_EXCEPTIONS = {n for n, v in vars(builtins).items() if isinstance(v, type) and issubclass(v, BaseException)}
 _BUILTIN_WARNINGS = {n for n, v in vars(builtins).items() if isinstance(v, type) and issubclass(v, Warning)}
@@ -164,9 +164,9 @@ def test_every_project_exception_derives_from_the_root() -> None:
 
 def test_actors_and_settings_are_spelled_once() -> None:
     found = literal_spellings(project_modules(ROOT, PACKAGES))
-    stray = {m: lines for m, lines in found.items() if m not in SPELLING_PENDING | {SPELLING_HOME}}
-    assert stray == {}, f"read these from {SPELLING_HOME} ({', '.join(SPELLED_ONCE.values())})"
     assert SPELLING_HOME in found  # the rule sees the one spelling
+    stray = {m: lines for m, lines in found.items() if m != SPELLING_HOME}
+    assert set(stray) == SPELLING_PENDING, f"read these from {SPELLING_HOME} ({', '.join(SPELLED_ONCE.values())}): {stray}"
 
 
 def test_the_exception_rule_sees_the_known_classes() -> None:
