@@ -14,9 +14,9 @@ from functools import cached_property
 from pathlib import Path
 from typing import Any
 
+from dataplan_env.errors import BadInputError
 from dataplan_env.names import did_you_mean
 
-ACTORS = ("robot", "human")
 FACINGS = ("north", "south", "east", "west")
 ITEM_TYPES = (
     "food", "fruit", "vegetable", "drink", "clothes", "electronics", "medicine", "tool", "decoration",
@@ -33,7 +33,7 @@ SITUATION_KEYS = ("dirty", "uncharged", "leftover", "dirty_rooms", "unavailable"
 """The keys a scenario's ``situation`` table may use."""
 
 
-class HouseholdError(ValueError):
+class HouseholdError(BadInputError, ValueError):
     """A household file is malformed; the message names the entry and the valid choices."""
 
 
