@@ -15,7 +15,7 @@ import tempfile
 import time
 from pathlib import Path
 
-from dataplan_agent.planner.fast_downward import FastDownward
+from dataplan_agent.fast_downward.driver import FastDownward
 
 FIXTURES = Path(__file__).resolve().parent.parent / "tests" / "fixtures" / "pddl"
 

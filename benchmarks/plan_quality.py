@@ -37,7 +37,7 @@ import tempfile
 from concurrent.futures import ThreadPoolExecutor
 from pathlib import Path
 
-from dataplan_agent.planner.fast_downward import FastDownward
+from dataplan_agent.fast_downward.driver import FastDownward
 from dataplan_agent.planning import DEFAULT_BUDGET_S, plan_joint
 from dataplan_env.household import load_household
 from dataplan_env.tasks import default_instance, family_ids, instances

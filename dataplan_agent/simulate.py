@@ -9,8 +9,8 @@ from __future__ import annotations
 from collections.abc import Sequence
 from typing import Any
 
-from dataplan_agent.planner.aliases import POLICY_BUDGET_S
-from dataplan_agent.planner.fast_downward import Alias
+from dataplan_agent.fast_downward.aliases import POLICY_BUDGET_S
+from dataplan_agent.fast_downward.driver import Alias
 from dataplan_agent.policies.open_loop import OpenLoopRobot
 from dataplan_env.household import Household, resolve_household
 

@@ -11,7 +11,7 @@ import time
 import pytest
 
 from dataplan_agent.cli import main
-from dataplan_agent.planner.fast_downward import FastDownward
+from dataplan_agent.fast_downward.driver import FastDownward
 from dataplan_agent.planning import grounding
 from dataplan_env.household import load_household
 from dataplan_env.symbolic.facts import initial_fluents

@@ -6,7 +6,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from dataplan_agent.schedule import partial_order
+from dataplan_agent.planning.schedule import partial_order
 from dataplan_env.env.compiled import compiled_for
 from dataplan_env.household import load_household
 from dataplan_env.symbolic.interference import interferes

@@ -6,11 +6,11 @@ from __future__ import annotations
 import time
 from dataclasses import replace
 
-from dataplan_agent.plan_search import invariants, search, start_search
-from dataplan_agent.plan_state import costed_operators
-from dataplan_agent.planner.encoding import Focus, write_sas_mv
-from dataplan_agent.planner.result import PlanResult, PlanStatus
+from dataplan_agent.fast_downward.encoding import Focus, write_sas_mv
+from dataplan_agent.fast_downward.result import PlanResult, PlanStatus
 from dataplan_agent.planning import default_planner, resolve_tasks
+from dataplan_agent.planning.search import invariants, search, start_search
+from dataplan_agent.planning.state import costed_operators
 from dataplan_env.household import load_household
 from dataplan_env.symbolic.facts import initial_fluents
 from dataplan_env.symbolic.ground import grounding_of

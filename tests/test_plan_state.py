@@ -12,11 +12,13 @@ from pathlib import Path
 
 import pytest
 
-from dataplan_agent import plan_candidates, plan_search, plan_state
 from dataplan_agent.cli import build_parser
-from dataplan_agent.planner import operator_encoding
-from dataplan_agent.planner.encoding import write_sas_mv
+from dataplan_agent.fast_downward import operator_encoding
+from dataplan_agent.fast_downward.encoding import write_sas_mv
 from dataplan_agent.planning import DEFAULT_BUDGET_S, plan_joint
+from dataplan_agent.planning import candidates as plan_candidates
+from dataplan_agent.planning import search as plan_search
+from dataplan_agent.planning import state as plan_state
 from dataplan_env import layout
 from dataplan_env.costs import cost_model_for, deferred_cost_model
 from dataplan_env.household import load_household

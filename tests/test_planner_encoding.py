@@ -12,11 +12,11 @@ from pathlib import Path
 import pytest
 from test_planner_fd import FIXTURE_TASK_ARGS, corridor_args, gripper_task, optimal_cost, random_task, replay
 
-from dataplan_agent.planner import invariants as inv
-from dataplan_agent.planner.encoding import Focus, usable_groups, write_sas_mv
-from dataplan_agent.planner.fast_downward import FastDownward
-from dataplan_agent.planner.result import PlanStatus
-from dataplan_agent.planner.sas import write_sas
+from dataplan_agent.fast_downward import invariants as inv
+from dataplan_agent.fast_downward.driver import FastDownward
+from dataplan_agent.fast_downward.encoding import Focus, usable_groups, write_sas_mv
+from dataplan_agent.fast_downward.result import PlanStatus
+from dataplan_agent.fast_downward.sas import write_sas
 from dataplan_env.symbolic.task import GroundOperator, GroundTask
 
 

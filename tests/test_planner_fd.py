@@ -17,17 +17,17 @@ from pathlib import Path
 
 import pytest
 
-from dataplan_agent.planner import fast_downward as fdmod
-from dataplan_agent.planner import outcomes
-from dataplan_agent.planner.fast_downward import (
+from dataplan_agent.fast_downward import fast_downward as fdmod
+from dataplan_agent.fast_downward import outcomes
+from dataplan_agent.fast_downward.driver import (
     LAMA_FIRST_OPTIONS,
     LAMA_OPTIONS,
     FastDownward,
     FastDownwardNotFoundError,
     locate_fast_downward,
 )
-from dataplan_agent.planner.result import PlanResult, PlanStatus
-from dataplan_agent.planner.sas import write_sas
+from dataplan_agent.fast_downward.result import PlanResult, PlanStatus
+from dataplan_agent.fast_downward.sas import write_sas
 from dataplan_env.symbolic.task import GroundOperator, GroundTask
 
 FIXTURES = Path(__file__).parent / "fixtures" / "pddl"

@@ -8,7 +8,13 @@ import time
 
 import pytest
 
-from dataplan_agent.planner.sas import atom_name, clear_sas_cache, read_plan, unreachable_goals, write_sas
+from dataplan_agent.fast_downward.sas import (
+    atom_name,
+    clear_sas_cache,
+    read_plan,
+    unreachable_goals,
+    write_sas,
+)
 from dataplan_env.symbolic.task import GroundOperator, GroundTask
 
 

@@ -12,7 +12,7 @@ from pathlib import Path
 import pytest
 
 from dataplan_agent.planning import cost_model, grounding
-from dataplan_agent.problem import write_problem
+from dataplan_agent.planning.problem import write_problem
 from dataplan_env.household import load_household
 from dataplan_env.symbolic.facts import initial_fluents
 from dataplan_env.tasks import goal_for, instance_by_id

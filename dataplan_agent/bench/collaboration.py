@@ -23,7 +23,7 @@ from typing import Any
 
 from dataplan_agent.bench.records import SEP, TrialLog, provenance, ratio, table
 from dataplan_agent.bench.runner import RunOptions, run_sweep
-from dataplan_agent.planner.fast_downward import Alias
+from dataplan_agent.fast_downward.driver import Alias
 
 __all__ = ["CollabConfig", "CollabSummary", "CollabTrial", "format_collaboration", "run_collaboration",
            "summarise_collaboration"]

@@ -30,7 +30,7 @@ from dataplan_agent.bench.records import (
     table,
 )
 from dataplan_agent.bench.runner import RunOptions, run_sweep
-from dataplan_agent.planner.fast_downward import Alias
+from dataplan_agent.fast_downward.driver import Alias
 
 __all__ = ["CollisionConfig", "CollisionSummary", "CollisionTrial", "format_collision", "run_collision",
            "summarise_collision"]

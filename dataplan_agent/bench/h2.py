@@ -43,7 +43,7 @@ from dataplan_agent.bench.records import (
     table,
 )
 from dataplan_agent.bench.runner import RunOptions, run_sweep
-from dataplan_agent.planner.fast_downward import Alias
+from dataplan_agent.fast_downward.driver import Alias
 
 __all__ = ["H2Config", "H2Summary", "H2Trial", "format_h2", "run_h2", "summarise_h2"]
 
@@ -145,7 +145,7 @@ def _plan(config: H2Config, household: Any, tasks: Sequence[str], state: frozens
           goal: Any, allowance: float, deadline: float) -> Any:
     """One chunk: ``allowance`` seconds, retried with ``time_increment_s`` more after a timeout until the
     level's ``deadline`` (a ``time.perf_counter`` value)."""
-    from dataplan_agent.planner.result import PlanStatus
+    from dataplan_agent.fast_downward.result import PlanStatus
     from dataplan_agent.planning import plan_joint
 
     limit = allowance

@@ -51,7 +51,7 @@ from dataplan_agent.bench.records import (
     table,
 )
 from dataplan_agent.bench.runner import RunOptions, run_sweep
-from dataplan_agent.planner.fast_downward import Alias
+from dataplan_agent.fast_downward.driver import Alias
 
 __all__ = ["H3Config", "H3Summary", "H3Trial", "format_h3", "goals_h3", "run_h3", "summarise_h3"]
 
@@ -197,7 +197,7 @@ class _Baselines:
     def parallel(self, rooms: dict[str, str], share: dict[str, tuple[str, ...]]
                  ) -> tuple[float, float] | None:
         """(makespan, cost) [s] of the two own plans run in parallel, or None if they cannot both run."""
-        from dataplan_agent.schedule import schedule
+        from dataplan_agent.planning.schedule import schedule
         from dataplan_env.symbolic.facts import initial_fluents
         from dataplan_env.symbolic.replay import replay
 

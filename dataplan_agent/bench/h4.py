@@ -13,7 +13,7 @@ Paired episodes on the same seed and failures, both planning for the goal's task
 no part):
 
 1. **Adaptive** (DaTAPlan): monitoring, replanning from the observed state after each deviation.
-2. **Non-adaptive, the paper's baseline** (:class:`LateReplanningRobot`): it keeps executing its plan "to
+2. **Non-adaptive, the paper's baseline** (:class:`~dataplan_agent.policies.late_replanning.LateReplanningRobot`): it keeps executing its plan "to
    the extent possible" and "became aware of the unexpected outcome only when the current plan resulted
    in failure, at which point a new plan could be generated": it replans (from the observed state, for
    the same goal) only when its plan can no longer proceed or has ended with the goal unmet, i.e. when a
@@ -43,10 +43,11 @@ import numpy as np
 
 from dataplan_agent.bench.records import SEP, TrialLog, mean_std, provenance, table
 from dataplan_agent.bench.runner import RunOptions, run_sweep
-from dataplan_agent.planner.fast_downward import Alias
+from dataplan_agent.fast_downward.driver import Alias
 from dataplan_agent.policies.dataplan import DaTAPlanRobot
+from dataplan_agent.policies.late_replanning import LateReplanningRobot
 
-__all__ = ["GoalAnticipator", "H4Config", "H4Summary", "H4Trial", "LateReplanningRobot", "failure_attempts",
+__all__ = ["GoalAnticipator", "H4Config", "H4Summary", "H4Trial", "failure_attempts",
            "format_h4", "goals_h4", "run_h4", "summarise_h4"]
 
 KEY = ("household", "setting", "n_tasks", "goal", "tasks", "errors", "seed", "alias", "time_limit_s")
@@ -67,40 +68,6 @@ class GoalAnticipator:
 
         refs = tuple(TaskRef(t.split("/", 1)[0], tuple(t.split("/")[1:]), t) for t in self.tasks[:k])
         return AnticipationResult(refs, (), "", prompt, self.name, AnticipationStatus.OK)
-
-
-class LateReplanningRobot(DaTAPlanRobot):
-    """The paper's non-adaptive agent: no monitoring; a new plan only once the current one is stuck or over.
-
-    "Stuck or over" is observed, not predicted: a whole cycle in which both actors were idle and nothing
-    started (the robot's plan waits for a human step that will not come, or both plans have ended with the
-    goal unmet; had the goal been met the episode would have ended). It then replans like DaTAPlan, from
-    the observed state, at most ``max_replans`` times.
-    """
-
-    def __init__(self, anticipator: Any, *, max_replans: int = 20, **kwargs: Any) -> None:
-        self.max_replans = max_replans
-        super().__init__(anticipator, adapt=False, **kwargs)
-
-    def _reset_state(self) -> None:
-        super()._reset_state()
-        self._idle_cycle: int | None = None
-        self._late_replans = 0
-
-    def act(self, observation: dict[str, np.ndarray], info: dict[str, Any]) -> int:
-        current = info["current_actions"]
-        idle = current["robot"] is None and current.get("human") is None
-        started = any(e["type"] == "start" for e in info["events"])
-        cycle = int(info["cycle"])
-        if not idle or started:
-            self._idle_cycle = None
-        elif self._idle_cycle is None:
-            self._idle_cycle = cycle
-        elif cycle > self._idle_cycle and self._late_replans < self.max_replans:  # a whole idle cycle
-            self._late_replans += 1
-            self._idle_cycle = None
-            self._pending = "plan_stuck"
-        return super().act(observation, info)
 
 
 @dataclass(frozen=True)

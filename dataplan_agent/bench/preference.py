@@ -21,7 +21,7 @@ from pathlib import Path
 
 from dataplan_agent.bench.records import SEP, TrialLog, mean_std, provenance, table
 from dataplan_agent.bench.runner import RunOptions, run_sweep
-from dataplan_agent.planner.fast_downward import Alias
+from dataplan_agent.fast_downward.driver import Alias
 
 __all__ = ["PrefConfig", "PrefSummary", "PrefTrial", "format_preference", "run_preference", "summarise_preference"]
 

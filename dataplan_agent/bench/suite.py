@@ -23,7 +23,7 @@ from typing import Any
 from dataplan_agent.bench import collaboration, collision, h2, h3, h4, preference
 from dataplan_agent.bench.provenance import git_revision, machine, package_version
 from dataplan_agent.bench.runner import RunOptions
-from dataplan_agent.planner.fast_downward import Alias
+from dataplan_agent.fast_downward.driver import Alias
 
 __all__ = ["SuiteConfig", "run_all"]
 

@@ -159,7 +159,7 @@ def _planner_kwargs(args: argparse.Namespace) -> dict[str, Any]:
 
 
 def _add_planner_options(p: Any) -> None:
-    from dataplan_agent.planner.aliases import POLICY_BUDGET_S
+    from dataplan_agent.fast_downward.aliases import POLICY_BUDGET_S
 
     p.add_argument("--alias", choices=("lama", "lama-first"), default="lama",
                    help="the robot's search: lama (anytime, cost-aware, stopped by --budget) or lama-first "

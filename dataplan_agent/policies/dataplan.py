@@ -64,8 +64,8 @@ from typing import Any
 
 import numpy as np
 
-from dataplan_agent.planner.aliases import POLICY_BUDGET_S
-from dataplan_agent.planner.fast_downward import Alias
+from dataplan_agent.fast_downward.aliases import POLICY_BUDGET_S
+from dataplan_agent.fast_downward.driver import Alias
 from dataplan_agent.policies import evidence
 from dataplan_agent.policies.evidence import state_after
 from dataplan_agent.policies.record import REASONS, AnticipationRecord, PlanRecord, PolicyRecord

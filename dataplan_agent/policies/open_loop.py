@@ -15,8 +15,8 @@ from typing import Any
 
 import numpy as np
 
-from dataplan_agent.planner.aliases import POLICY_BUDGET_S
-from dataplan_agent.planner.fast_downward import Alias
+from dataplan_agent.fast_downward.aliases import POLICY_BUDGET_S
+from dataplan_agent.fast_downward.driver import Alias
 from dataplan_env.humans.plan_following import PlanFollowingHuman, PlanTracker
 
 

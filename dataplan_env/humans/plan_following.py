@@ -1,7 +1,7 @@
 """The plan-following human: executes its part of the shared joint plan, in order.
 
 Each step starts once every one of its predecessors (the partial order of
-:func:`dataplan_agent.schedule.partial_order`, carried in :class:`~dataplan_env.plan_channel.PlanStep`)
+:func:`dataplan_agent.planning.schedule.partial_order`, carried in :class:`~dataplan_env.plan_channel.PlanStep`)
 has ended, and once the env allows it (its mask).  Steps end when the env reports an ``end`` event
 for them.  With both actors following the plan this way the episode's timeline is the plan's
 earliest-start schedule.

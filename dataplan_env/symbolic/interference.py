@@ -3,7 +3,7 @@
 Effects apply when an action ends and the objects it touches stay locked while it runs, so two
 actions of different actors may run at the same time only if neither changes a fact the other needs
 or changes, and they touch no common lockable object.  :func:`interferes` is that rule;
-:func:`dataplan_agent.schedule.partial_order` orders interfering plan steps by it, the env's
+:func:`dataplan_agent.planning.schedule.partial_order` orders interfering plan steps by it, the env's
 ``conflict`` check uses it as is, and the env's action masks use :class:`InterferenceIndex`, the same
 rule precomputed per fact and object (``tests/test_interference.py`` checks they agree).
 

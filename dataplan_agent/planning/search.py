@@ -1,13 +1,13 @@
 """One search for a ground task: the multi-valued SAS encoding, Fast Downward, a replayed plan.
 
 The mutex groups come from Fast Downward's translator, run once per (domain, household, actors) as a
-separate process and cached on disk (:mod:`dataplan_agent.planner.invariants`); each call only writes
+separate process and cached on disk (:mod:`dataplan_agent.fast_downward.invariants`); each call only writes
 the SAS text (a few ms) and runs the search binary.  If the translator cannot run, or a plan found on
 the multi-valued encoding does not replay on the project's own semantics, the plain binary encoding
-(:func:`~dataplan_agent.planner.sas.write_sas`) is used instead.
+(:func:`~dataplan_agent.fast_downward.sas.write_sas`) is used instead.
 
 The anytime search (``alias="lama"``) first runs on the multi-valued task focused on the items a
-relaxed plan uses (:class:`~dataplan_agent.planner.encoding.Focus`): two hands and carriers multiply
+relaxed plan uses (:class:`~dataplan_agent.fast_downward.encoding.Focus`): two hands and carriers multiply
 the operators on every item, most items play no part in a goal, and within its budget the anytime
 search improves its plan further on the smaller task.  When the focused task has no plan (unsolvable,
 or no plan in the time limit) the full task is searched.  :func:`~dataplan_agent.planning.plan_joint`
@@ -25,12 +25,12 @@ import time
 from collections.abc import Callable, Sequence
 from dataclasses import replace
 
-from dataplan_agent.planner.encoding import Focus, usable_groups, write_sas_mv
-from dataplan_agent.planner.fast_downward import Alias, FastDownward
-from dataplan_agent.planner.invariants import InvariantError, mutex_groups
-from dataplan_agent.planner.result import PlanResult
-from dataplan_agent.planner.sas import write_sas
-from dataplan_agent.problem import write_problem
+from dataplan_agent.fast_downward.driver import Alias, FastDownward
+from dataplan_agent.fast_downward.encoding import Focus, usable_groups, write_sas_mv
+from dataplan_agent.fast_downward.invariants import InvariantError, mutex_groups
+from dataplan_agent.fast_downward.result import PlanResult
+from dataplan_agent.fast_downward.sas import write_sas
+from dataplan_agent.planning.problem import write_problem
 from dataplan_env.costs import CostModel
 from dataplan_env.household import Household
 from dataplan_env.symbolic.facts import initial_fluents

@@ -1,6 +1,6 @@
 """The search options that Fast Downward's driver aliases expand to, as command-line strings.
 
-Re-exported by :mod:`dataplan_agent.planner.fast_downward`.
+Re-exported by :mod:`dataplan_agent.fast_downward.driver`.
 """
 
 from __future__ import annotations

@@ -1,10 +1,10 @@
 """The goal-independent half of the multi-valued SAS encoding: variables and rendered operator blocks.
 
-:func:`~dataplan_agent.planner.encoding.write_sas_mv` writes a task as the variables and operators that
+:func:`~dataplan_agent.fast_downward.encoding.write_sas_mv` writes a task as the variables and operators that
 depend only on the operator set, the mutex groups used as variables and the variable order, plus the
 initial state, the goal and the operators relevant to it.  This module builds the first part once per
 (facts, operators, groups, order), as plain values (``str``, ``int``, tuples, dicts of ints) so that a
-planning-state file (:mod:`dataplan_agent.plan_state`) can store it and a fresh process reads it
+planning-state file (:mod:`dataplan_agent.planning.state`) can store it and a fresh process reads it
 instead of re-rendering ~13,000 operators (:meth:`OperatorEncoding.to_plain` / :meth:`from_plain`).
 
 Operators are rendered in name order, as Fast Downward's translator writes them: LAMA's tie-breaking
@@ -18,7 +18,7 @@ import threading
 from collections.abc import Sequence
 from dataclasses import dataclass, fields
 
-from dataplan_agent.planner.sas import atom_name
+from dataplan_agent.fast_downward.sas import atom_name
 from dataplan_env.symbolic.task import GroundOperator, GroundTask
 
 __all__ = ["Groups", "OperatorEncoding", "encode_operators", "operator_encoding", "remember"]

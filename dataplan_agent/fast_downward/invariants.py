@@ -9,7 +9,7 @@ invariants depend on the domain and the objects, not on the goal, so they are co
 initial state), reading the multi-valued variables of its ``output.sas``, and storing them as JSON
 under the cache directory (``$DATAPLAN_CACHE_DIR``, else ``~/.cache/dataplan``).
 
-The groups are only as good as that initial state: :mod:`dataplan_agent.planner.encoding` checks
+The groups are only as good as that initial state: :mod:`dataplan_agent.fast_downward.encoding` checks
 each new initial state against them and encodes a violated group (two atoms true) as binary
 variables.  A cache file that cannot be read, or that was computed from other content, is reported
 with its path and recomputed.
@@ -29,7 +29,7 @@ from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 from pathlib import Path
 
-from dataplan_agent.planner.install import locate_fast_downward
+from dataplan_agent.fast_downward.install import locate_fast_downward
 
 __all__ = ["CACHE_FORMAT", "InvariantError", "Invariants", "mutex_groups", "parse_groups", "translate_groups"]
 

@@ -15,7 +15,7 @@ try:
 except ImportError:  # Windows: no rlimits, the wall-clock deadline still applies
     resource = None  # type: ignore[assignment]
 
-from dataplan_agent.planner.outcomes import DEADLINE_SIGNAL
+from dataplan_agent.fast_downward.outcomes import DEADLINE_SIGNAL
 
 __all__ = ["ProcessRun", "kill_group", "limit_resources", "run_process", "signal_group"]
 

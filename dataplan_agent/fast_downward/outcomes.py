@@ -9,8 +9,8 @@ import re
 import signal
 from pathlib import Path
 
-from dataplan_agent.planner.result import PlanStatus
-from dataplan_agent.planner.sas import read_plan
+from dataplan_agent.fast_downward.result import PlanStatus
+from dataplan_agent.fast_downward.sas import read_plan
 
 # --- Exit codes (driver/returncodes.py; https://www.fast-downward.org/latest/documentation/exit-codes/)
 SUCCESS = 0

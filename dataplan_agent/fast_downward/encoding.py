@@ -1,8 +1,8 @@
 """A multi-valued SAS encoding of a :class:`~dataplan_env.symbolic.task.GroundTask`, pruned to the goal.
 
-:func:`~dataplan_agent.planner.sas.write_sas` writes one binary variable per fact.  That is exact but
+:func:`~dataplan_agent.fast_downward.sas.write_sas` writes one binary variable per fact.  That is exact but
 weak: LAMA's landmarks and FF heuristic do not know that an item is in one place at a time.  This
-writer uses mutex groups (:mod:`dataplan_agent.planner.invariants`) as multi-valued variables
+writer uses mutex groups (:mod:`dataplan_agent.fast_downward.invariants`) as multi-valued variables
 (values: the group's atoms plus ``<none of those>``) and keeps only the operators relevant to the goal.
 
 Soundness (the plans of the SAS task are exactly plans of the ground task, up to dropped operators):
@@ -26,7 +26,7 @@ Soundness (the plans of the SAS task are exactly plans of the ground task, up to
   no plan (:attr:`SasTask.focused` says whether anything was cut).
 
 The goal-independent part (variables, rendered operator blocks) is built once per operator set
-(:mod:`dataplan_agent.planner.operator_encoding`); per task this module only checks the groups against
+(:mod:`dataplan_agent.fast_downward.operator_encoding`); per task this module only checks the groups against
 the initial state, computes the relaxed reachability (remembered per initial state) and the goal
 relevance, and joins the kept blocks.  Costs are written as given (integers, tenths of a second),
 ``begin_metric 1``.  Fast Downward is GPL; this module only produces text for it.
@@ -38,8 +38,8 @@ from collections import deque
 from collections.abc import Sequence
 from dataclasses import dataclass
 
-from dataplan_agent.planner.operator_encoding import Groups, OperatorEncoding, operator_encoding
-from dataplan_agent.planner.sas import SAS_VERSION, atom_name
+from dataplan_agent.fast_downward.operator_encoding import Groups, OperatorEncoding, operator_encoding
+from dataplan_agent.fast_downward.sas import SAS_VERSION, atom_name
 from dataplan_env.symbolic.task import GroundOperator, GroundTask
 
 __all__ = ["Focus", "SasTask", "usable_groups", "write_sas_mv"]

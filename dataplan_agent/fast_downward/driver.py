@@ -5,11 +5,11 @@ never imported: the install is found with :func:`importlib.util.find_spec`, whic
 ``up_fast_downward`` package without running its ``__init__`` (which would also fail, as it imports
 ``unified_planning``).
 
-Two routes, both returning a :class:`~dataplan_agent.planner.result.PlanResult` and never raising for
+Two routes, both returning a :class:`~dataplan_agent.fast_downward.result.PlanResult` and never raising for
 planner outcomes:
 
 * :meth:`FastDownward.plan_task` / :meth:`FastDownward.plan_sas`: our own SAS text
-  (:func:`~dataplan_agent.planner.sas.write_sas`) piped into ``builds/release/bin/downward`` with the
+  (:func:`~dataplan_agent.fast_downward.sas.write_sas`) piped into ``builds/release/bin/downward`` with the
   search options that the driver aliases expand to (copied below as CLI strings).  About 10 ms per
   call for small tasks, versus ~0.1 s for the driver (Python start-up + translator).
   Time limit: **wall clock**, sub-second precision.  At the deadline the search gets ``SIGXCPU``, which
@@ -44,19 +44,19 @@ from dataclasses import replace
 from pathlib import Path
 from typing import Literal, NamedTuple
 
-from dataplan_agent.planner.aliases import ALIASES, LAMA_FIRST_OPTIONS, LAMA_OPTIONS
-from dataplan_agent.planner.anytime import first_solution_s, run_anytime
-from dataplan_agent.planner.install import (
+from dataplan_agent.fast_downward.aliases import ALIASES, LAMA_FIRST_OPTIONS, LAMA_OPTIONS
+from dataplan_agent.fast_downward.anytime import first_solution_s, run_anytime
+from dataplan_agent.fast_downward.install import (
     PIP_INSTALL_HINT,
     ROOT_ENV_VAR,
     FastDownwardInstall,
     FastDownwardNotFoundError,
     locate_fast_downward,
 )
-from dataplan_agent.planner.outcomes import DEADLINE_SIGNAL, SUCCESS, classify, collect_plans
-from dataplan_agent.planner.process import ProcessRun, limit_resources, run_process
-from dataplan_agent.planner.result import PlanResult, PlanStatus
-from dataplan_agent.planner.sas import unreachable_goals, write_sas
+from dataplan_agent.fast_downward.outcomes import DEADLINE_SIGNAL, SUCCESS, classify, collect_plans
+from dataplan_agent.fast_downward.process import ProcessRun, limit_resources, run_process
+from dataplan_agent.fast_downward.result import PlanResult, PlanStatus
+from dataplan_agent.fast_downward.sas import unreachable_goals, write_sas
 from dataplan_env.symbolic.task import GroundTask
 
 __all__ = [
@@ -213,12 +213,12 @@ class FastDownward:
         """Run the ``downward`` search binary on SAS text (format version 3) in a temp directory.
 
         Args:
-            sas_text: the task, e.g. from :func:`~dataplan_agent.planner.sas.write_sas`.
+            sas_text: the task, e.g. from :func:`~dataplan_agent.fast_downward.sas.write_sas`.
             alias: ``"lama-first"`` (first plan, fast) or ``"lama"`` (anytime: best plan found in time).
             time_limit_s: wall-clock limit for the search, seconds (see module docstring).
             budget_s: anytime ``lama`` only: stop improving once this many wall seconds have passed and
                 a plan exists (it still searches up to ``time_limit_s`` for a first plan); ``None``
-                runs until ``time_limit_s``.  See :mod:`dataplan_agent.planner.anytime`.
+                runs until ``time_limit_s``.  See :mod:`dataplan_agent.fast_downward.anytime`.
             budget_clock: ``"wall"`` (default) or ``"cpu"`` (the search's CPU seconds, like the driver's limits).
         """
         _check_args(alias, time_limit_s)

@@ -5,8 +5,8 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 from typing import Any
 
-from dataplan_agent.planner.result import PlanResult, PlanStatus
-from dataplan_agent.schedule import Schedule, ScheduledStep
+from dataplan_agent.fast_downward.result import PlanResult, PlanStatus
+from dataplan_agent.planning.schedule import Schedule, ScheduledStep
 from dataplan_env.plan_channel import PlanStep, SharedPlan
 from dataplan_env.symbolic.replay import ReplayResult
 from dataplan_env.tasks import Goal, TaskInstance

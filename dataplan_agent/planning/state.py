@@ -2,7 +2,7 @@
 
 A plan call needs the household grounded (facts, ground actions), each operator's integer cost, the
 mutex groups as fact ids and the goal-independent half of the SAS text (variables, ~7,000 rendered
-operator blocks; :mod:`dataplan_agent.planner.operator_encoding`).  Each has its own cache, but a
+operator blocks; :mod:`dataplan_agent.fast_downward.operator_encoding`).  Each has its own cache, but a
 fresh process that rebuilds them from those caches spends ~0.5 s (JSON decoding, OMPL travel
 distances for the cost key, rendering the operators).  This module keeps the finished products in one
 ``marshal`` file per (household fingerprint, actors, setting) under the cache directory
@@ -29,9 +29,9 @@ from pathlib import Path
 from sys import intern
 from typing import Any
 
-from dataplan_agent import plan_search
-from dataplan_agent.plan_candidates import remember_durations
-from dataplan_agent.planner.operator_encoding import OperatorEncoding, operator_encoding, remember
+from dataplan_agent.fast_downward.operator_encoding import OperatorEncoding, operator_encoding, remember
+from dataplan_agent.planning import search as plan_search
+from dataplan_agent.planning.candidates import remember_durations
 from dataplan_env import paths
 from dataplan_env.costs import CostModel, cost_model_for, deferred_cost_model
 from dataplan_env.household import Household
@@ -49,8 +49,8 @@ FORMAT = 2
 """Bumped when the file's layout changes."""
 
 _SOURCES = ("dataplan_env.symbolic.ground", "dataplan_env.symbolic.grounding", "dataplan_env.symbolic.facts",
-            "dataplan_env.symbolic.domain", "dataplan_env.costs", "dataplan_agent.planner.operator_encoding",
-            "dataplan_agent.planner.encoding", "dataplan_agent.planner.invariants", "dataplan_agent.plan_search",
+            "dataplan_env.symbolic.domain", "dataplan_env.costs", "dataplan_agent.fast_downward.operator_encoding",
+            "dataplan_agent.fast_downward.encoding", "dataplan_agent.fast_downward.invariants", "dataplan_agent.planning.search",
             __name__)
 """Modules whose code decides what the file holds (their source text is part of the key)."""
 

@@ -18,7 +18,7 @@ import time
 from dataclasses import dataclass
 from pathlib import Path
 
-from dataplan_agent.planner.outcomes import DEADLINE_SIGNAL
+from dataplan_agent.fast_downward.outcomes import DEADLINE_SIGNAL
 
 __all__ = ["AnytimeRun", "first_solution_s", "run_anytime"]
 

@@ -2,13 +2,13 @@
 
 ``plan_joint`` is the one entry point the CLI, the policy, the scripted humans and the benchmarks
 share.  The household is grounded once, its operators costed once and its mutex groups found once by
-Fast Downward's translator (:mod:`dataplan_agent.plan_search`); a fresh process reads all of it,
-with the rendered SAS operators, from one planning-state file (:mod:`dataplan_agent.plan_state`).
+Fast Downward's translator (:mod:`dataplan_agent.planning.search`); a fresh process reads all of it,
+with the rendered SAS operators, from one planning-state file (:mod:`dataplan_agent.planning.state`).
 Each call only builds the initial state and goal, writes the SAS task and starts Fast Downward's
 search binary; while that search runs (its own process), the other candidates (the chained one-task
 plans, for the makespan also task splits and weighted joint plans) are planned on the other core.
 Every returned plan has been replayed on the project's own state semantics, and it is the best of the
-candidates tried (:mod:`dataplan_agent.plan_candidates`) for the objective.
+candidates tried (:mod:`dataplan_agent.planning.candidates`) for the objective.
 """
 
 from __future__ import annotations
@@ -20,19 +20,20 @@ from functools import lru_cache
 from pathlib import Path
 from typing import NamedTuple
 
-from dataplan_agent import plan_candidates, plan_state
-from dataplan_agent.joint_plan import JointPlan
-from dataplan_agent.plan_candidates import Candidate
-from dataplan_agent.plan_candidates import seconds_of as _seconds
-from dataplan_agent.plan_candidates import span as _span
-from dataplan_agent.plan_candidates import tenths as _tenths
-from dataplan_agent.plan_search import default_focus, invariants, search, start_search
-from dataplan_agent.plan_search import unreachable_facts as _unreachable
-from dataplan_agent.plan_state import costed_operators
-from dataplan_agent.planner.fast_downward import Alias, FastDownward
-from dataplan_agent.planner.result import PlanResult, PlanStatus
-from dataplan_agent.problem import write_problem
-from dataplan_agent.schedule import schedule
+from dataplan_agent.fast_downward.driver import Alias, FastDownward
+from dataplan_agent.fast_downward.result import PlanResult, PlanStatus
+from dataplan_agent.planning import candidates as plan_candidates
+from dataplan_agent.planning import state as plan_state
+from dataplan_agent.planning.candidates import Candidate
+from dataplan_agent.planning.candidates import seconds_of as _seconds
+from dataplan_agent.planning.candidates import span as _span
+from dataplan_agent.planning.candidates import tenths as _tenths
+from dataplan_agent.planning.joint_plan import JointPlan
+from dataplan_agent.planning.problem import write_problem
+from dataplan_agent.planning.schedule import schedule
+from dataplan_agent.planning.search import default_focus, invariants, search, start_search
+from dataplan_agent.planning.search import unreachable_facts as _unreachable
+from dataplan_agent.planning.state import costed_operators
 from dataplan_env import paths
 from dataplan_env.costs import CostModel
 from dataplan_env.household import Household, load_household
@@ -119,13 +120,13 @@ def plan_joint(household: Household | str, tasks: Iterable[str | TaskInstance], 
     from the previous end state, ``lama-first``) are a candidate too, so the result is never costlier
     than planning one task at a time.  ``alias="lama-first"`` is the old single greedy search.
     ``objective="makespan"`` also tries every split of the tasks between the two actors and joint plans
-    under per-actor cost weights (:data:`~dataplan_agent.plan_candidates.WEIGHTS`), and keeps the
+    under per-actor cost weights (:data:`~dataplan_agent.planning.candidates.WEIGHTS`), and keeps the
     validated plan with the shortest schedule.  ``goal`` overrides the goal mapping (e.g. literals
     computed once for a whole routine and planned for in parts).  ``encoding="binary"`` uses one
     binary SAS variable per fact instead of the translator's mutex groups; ``budget_clock="cpu"`` counts
     the budget in the search's CPU seconds (as Fast Downward's own limits do) instead of wall seconds.
     ``focus`` (default: for ``alias="lama"``) searches first on the operators of the items a relaxed plan
-    uses, then the full task if that has no plan (:mod:`dataplan_agent.plan_search`).
+    uses, then the full task if that has no plan (:mod:`dataplan_agent.planning.search`).
 
     Raises :class:`TaskError` / :class:`HouseholdError` for unknown names, ``ValueError`` for bad
     options; planner outcomes (unsolvable, timeout, error) come back as a status with a message.
@@ -255,7 +256,7 @@ def _choose(p: _Problem, candidates: Sequence[Candidate], result: PlanResult, ob
 
 @dataclass(frozen=True)
 class _SubSolver:
-    """:data:`~dataplan_agent.plan_candidates.Solve` for one :func:`plan_joint` call; times count from ``t_search``."""
+    """:data:`~dataplan_agent.planning.candidates.Solve` for one :func:`plan_joint` call; times count from ``t_search``."""
 
     household: Household
     g: Grounding

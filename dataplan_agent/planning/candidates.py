@@ -19,7 +19,7 @@ from __future__ import annotations
 
 from collections.abc import Callable, Sequence
 
-from dataplan_agent.schedule import schedule
+from dataplan_agent.planning.schedule import schedule
 from dataplan_env.costs import CostModel
 from dataplan_env.symbolic.ground import GroundAction, Grounding
 from dataplan_env.tasks import Goal, TaskInstance
