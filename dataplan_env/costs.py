@@ -3,13 +3,14 @@
 ``duration(action)`` [s] follows ``assets/costs.toml``: travel is path length / speed, every other
 action is a base time per actor scaled by the object factors (fragile, heavy), the action priority
 (fetching is the robot's job) and, for cleaning, the room area.  Fast Downward gets integer tenths
-of a second (:meth:`CostModel.tenths`); the env runs on the same numbers.
+of a second (:meth:`CostModel.tenths`); every ground action's tenths and seconds are tabled once in
+:mod:`dataplan_env.symbolic.durations`, which the env, the planner and the benchmarks read.
 """
 
 from __future__ import annotations
 
 import tomllib
-from collections.abc import Iterator, Mapping
+from collections.abc import Mapping
 from dataclasses import dataclass
 from functools import lru_cache
 from typing import Any
@@ -90,12 +91,9 @@ class CostModel:
         return seconds
 
     def tenths(self, schema: str, args: tuple[str, ...]) -> int:
-        """Integer cost for Fast Downward: the duration in tenths of a second, at least 1."""
+        """Integer cost for Fast Downward: the duration in tenths of a second, at least 1 (the env's clock
+        runs on the same numbers, ``tenths / 10`` [s], through :mod:`dataplan_env.symbolic.durations`)."""
         return max(1, round(self.duration(schema, args) * 10))
-
-    def seconds(self, schema: str, args: tuple[str, ...]) -> float:
-        """The duration the env's clock and the schedules use [s]: exactly ``tenths / 10``."""
-        return self.tenths(schema, args) / 10
 
 
 def cost_model_for(household: Household, setting: str = "HFAS", seed: int = 0) -> CostModel:
@@ -103,34 +101,3 @@ def cost_model_for(household: Household, setting: str = "HFAS", seed: int = 0) -
     from dataplan_env.layout import travel_distances
 
     return CostModel(household, check_setting(setting), travel_distances(household, seed))
-
-
-class _DeferredDistances(Mapping[str, Mapping[tuple[str, str], float]]):
-    """``travel_distances(household, seed)`` [m], looked up on first use and then kept."""
-
-    def __init__(self, household: Household, seed: int) -> None:
-        self._household, self._seed = household, seed
-        self._table: dict[str, dict[tuple[str, str], float]] | None = None
-
-    def _get(self) -> dict[str, dict[tuple[str, str], float]]:
-        if self._table is None:
-            from dataplan_env.layout import travel_distances
-
-            self._table = travel_distances(self._household, self._seed)
-        return self._table
-
-    def __getitem__(self, actor: str) -> Mapping[tuple[str, str], float]:
-        return self._get()[actor]
-
-    def __iter__(self) -> Iterator[str]:
-        return iter(self._get())
-
-    def __len__(self) -> int:
-        return len(self._get())
-
-
-def deferred_cost_model(household: Household, setting: str = "HFAS", seed: int = 0) -> CostModel:
-    """:func:`cost_model_for` whose travel distances are looked up on first use (caching only: the same
-    numbers).  For callers that hold every cost they need already (the planner's cached integer costs)
-    and so may never touch the geometry."""
-    return CostModel(household, check_setting(setting), _DeferredDistances(household, seed))

@@ -25,7 +25,7 @@ H1 = load_household("household-1")
 
 def seconds(action: str) -> float:
     schema, *args = action.split(" ")
-    return cost_model_for(H1, "HFAS").seconds(schema, tuple(args))
+    return cost_model_for(H1, "HFAS").tenths(schema, tuple(args)) / 10  # the env runs on tenths / 10
 
 
 def cycle(env, robot: str = "wait", human: str = "wait") -> None:

@@ -9,8 +9,8 @@ from dataclasses import replace
 from dataplan_agent.fast_downward.encoding import Focus, write_sas_mv
 from dataplan_agent.fast_downward.result import PlanResult, PlanStatus
 from dataplan_agent.planning import default_planner, resolve_tasks
+from dataplan_agent.planning.durations import costed_operators, durations_table
 from dataplan_agent.planning.search import invariants, search, start_search
-from dataplan_agent.planning.state import costed_operators
 from dataplan_env.household import load_household
 from dataplan_env.symbolic.facts import initial_fluents
 from dataplan_env.symbolic.ground import grounding_of
@@ -23,32 +23,32 @@ ACTORS = ("robot", "human")
 
 def _task(tasks: list[str]):
     h = load_household("household-1")
-    ops, model = costed_operators(h, ACTORS, "HFAS")
+    ops, table = costed_operators(h, ACTORS, "HFAS"), durations_table(h, ACTORS, "HFAS")
     g = grounding_of(h, ACTORS)
     fluents = initial_fluents(h, ACTORS)
     goal = goal_for(h, resolve_tasks(h, tasks), fluents)
     task = GroundTask(g.facts, g.state_of(fluents | set(goal.incidents)), tuple(g.index[f] for f in goal.facts), (),
                       ops)
-    return h, g, task, model
+    return h, g, task, table
 
 
 def test_a_background_search_returns_what_search_returns() -> None:
-    h, g, task, model = _task(["make_tea", "set_table"])
+    h, g, task, table = _task(["make_tea", "set_table"])
     planner = default_planner()
     planner.clear_cache()
-    foreground = search(h, g, task, model, planner, alias="lama-first", time_limit_s=10, budget_s=None)
+    foreground = search(h, g, task, table, planner, alias="lama-first", time_limit_s=10, budget_s=None)
     planner.clear_cache()
-    background = start_search(h, g, task, model, planner, alias="lama-first", time_limit_s=10, budget_s=None).result()
+    background = start_search(h, g, task, table, planner, alias="lama-first", time_limit_s=10, budget_s=None).result()
     assert foreground[0].solved and background[0].solved
     assert [a.name for a in background[1]] == [a.name for a in foreground[1]]
     assert background[0].cost == foreground[0].cost
 
 
 def test_cancel_stops_the_background_search_at_once() -> None:
-    h, g, task, model = _task(["prepare_food/dinner/pasta", "wash_dishes", "do_laundry", "clean_room/kitchen/mop"])
+    h, g, task, table = _task(["prepare_food/dinner/pasta", "wash_dishes", "do_laundry", "clean_room/kitchen/mop"])
     planner = default_planner()
     planner.clear_cache()
-    pending = start_search(h, g, task, model, planner, alias="lama", time_limit_s=30, budget_s=20)
+    pending = start_search(h, g, task, table, planner, alias="lama", time_limit_s=30, budget_s=20)
     time.sleep(0.3)  # the search is running (anytime LAMA would go on for 20 s)
     t0 = time.perf_counter()
     pending.cancel()
@@ -77,26 +77,26 @@ def _operators(text: str) -> int:
 
 
 def test_the_search_focuses_on_few_items_and_plans_the_full_task_when_the_focus_has_no_plan() -> None:
-    h, g, task, model = _task(["make_tea", "set_table"])
-    groups, mutexes, order = invariants(h, g, task.operators, model)
+    h, g, task, table = _task(["make_tea", "set_table"])
+    groups, mutexes, order = invariants(h, g, task.operators, table)
     full = write_sas_mv(task, groups, mutexes, order=order)
     focused = write_sas_mv(task, groups, mutexes, order=order,
                            focus=Focus(frozenset(i.name for i in h.items), frozenset(ACTORS)))
     assert focused.focused and not full.focused and focused.operators < full.operators / 2
     planner = default_planner()
     planner.clear_cache()
-    found = search(h, g, task, model, planner, alias="lama", time_limit_s=10, budget_s=0.2, budget_clock="cpu")
+    found = search(h, g, task, table, planner, alias="lama", time_limit_s=10, budget_s=0.2, budget_clock="cpu")
     assert found[0].solved and replay(g, task.init, found[1], task.goal_pos).valid
     refusing = _FocusRefused(planner, full.operators)
     planner.clear_cache()
-    again = search(h, g, task, model, refusing, alias="lama", time_limit_s=10, budget_s=0.2,  # type: ignore[arg-type]
+    again = search(h, g, task, table, refusing, alias="lama", time_limit_s=10, budget_s=0.2,  # type: ignore[arg-type]
                    budget_clock="cpu")
     assert [_operators(t) for t in refusing.texts] == [focused.operators, full.operators]
     assert again[0].solved and replay(g, task.init, again[1], task.goal_pos).valid
     # lama-first (golden episodes, benchmarks) searches the full task
     refusing.texts.clear()
     planner.clear_cache()
-    first = search(h, g, task, model, refusing, alias="lama-first", time_limit_s=10, budget_s=None)  # type: ignore[arg-type]
+    first = search(h, g, task, table, refusing, alias="lama-first", time_limit_s=10, budget_s=None)  # type: ignore[arg-type]
     assert first[0].solved and [_operators(t) for t in refusing.texts] == [full.operators]
 
 
@@ -117,13 +117,13 @@ class _FocusTimesOut:
 
 
 def test_the_full_task_after_a_focused_timeout_gets_only_the_time_that_is_left() -> None:
-    h, g, task, model = _task(["make_tea", "set_table"])
-    groups, mutexes, order = invariants(h, g, task.operators, model)
+    h, g, task, table = _task(["make_tea", "set_table"])
+    groups, mutexes, order = invariants(h, g, task.operators, table)
     full = write_sas_mv(task, groups, mutexes, order=order)
     planner = default_planner()
     planner.clear_cache()
     slow = _FocusTimesOut(planner, full.operators, focused_s=0.5)
-    found, steps, _ = search(h, g, task, model, slow, alias="lama", time_limit_s=3.0, budget_s=1.0,  # type: ignore[arg-type]
+    found, steps, _ = search(h, g, task, table, slow, alias="lama", time_limit_s=3.0, budget_s=1.0,  # type: ignore[arg-type]
                              budget_clock="cpu")
     (_, limit1, budget1), (ops2, limit2, budget2) = slow.calls
     assert (limit1, budget1) == (3.0, 1.0) and ops2 == full.operators
@@ -133,6 +133,6 @@ def test_the_full_task_after_a_focused_timeout_gets_only_the_time_that_is_left()
     # no time left after the focused search: its timeout is the answer, the full task is not searched
     slow = _FocusTimesOut(planner, full.operators, focused_s=0.5)
     planner.clear_cache()
-    out, steps, _ = search(h, g, task, model, slow, alias="lama", time_limit_s=0.55, budget_s=0.2,  # type: ignore[arg-type]
+    out, steps, _ = search(h, g, task, table, slow, alias="lama", time_limit_s=0.55, budget_s=0.2,  # type: ignore[arg-type]
                            budget_clock="cpu")
     assert len(slow.calls) == 1 and out.status is PlanStatus.TIMEOUT and steps == ()

@@ -16,12 +16,13 @@ from dataplan_agent.cli import build_parser
 from dataplan_agent.fast_downward import operator_encoding
 from dataplan_agent.fast_downward.encoding import write_sas_mv
 from dataplan_agent.planning import DEFAULT_BUDGET_S, plan_joint
-from dataplan_agent.planning import candidates as plan_candidates
+from dataplan_agent.planning import durations as plan_durations
 from dataplan_agent.planning import search as plan_search
 from dataplan_agent.planning import state as plan_state
 from dataplan_env import layout
-from dataplan_env.costs import cost_model_for, deferred_cost_model
+from dataplan_env.env.compiled import compile_household
 from dataplan_env.household import load_household
+from dataplan_env.symbolic import durations as env_durations
 from dataplan_env.symbolic import ground as G
 from dataplan_env.symbolic.facts import initial_fluents
 from dataplan_env.symbolic.task import GroundTask
@@ -40,16 +41,17 @@ def fresh_state(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> Path:
 
 def forget(monkeypatch: pytest.MonkeyPatch) -> None:
     """A fresh process's memory: nothing grounded, costed, encoded or known about mutex groups."""
-    monkeypatch.setattr(plan_state, "_OPERATORS", {})
+    monkeypatch.setattr(plan_durations, "_OPERATORS", {})
+    monkeypatch.setattr(plan_durations, "_WEIGHTED", {})
+    monkeypatch.setattr(env_durations, "_TABLES", {})
     monkeypatch.setattr(plan_state, "_ON_DISK", set())
     monkeypatch.setattr(G, "_CACHE", {})
     monkeypatch.setattr(plan_search, "_INVARIANTS", {})
     monkeypatch.setattr(operator_encoding, "_entries", [])
-    monkeypatch.setattr(plan_candidates, "_DURATIONS", {})
 
 
 def _sas_text(household, setting: str = "HFAS") -> str:
-    ops, _model = plan_state.costed_operators(household, ACTORS, setting)
+    ops = plan_durations.costed_operators(household, ACTORS, setting)
     g = G.grounding_of(household, ACTORS)
     groups, mutexes, order = plan_search.known_invariants(household, ACTORS)
     init = g.state_of(initial_fluents(household, ACTORS))
@@ -61,15 +63,19 @@ def test_the_state_file_round_trips(fresh_state: Path, monkeypatch: pytest.Monke
     h = load_household("household-1")
     computed = plan_joint(h, TASKS, alias="lama-first")
     (path,) = fresh_state.glob("planstate-*.marshal")
-    ops, _ = plan_state.costed_operators(h, ACTORS, "HFAS")
+    ops = plan_durations.costed_operators(h, ACTORS, "HFAS")
+    table = env_durations.durations_for(h, G.grounding_of(h, ACTORS), "HFAS")
     g = G.grounding_of(h, ACTORS)
     inv = plan_search.known_invariants(h, ACTORS)
     text = _sas_text(h)
 
     forget(monkeypatch)
-    loaded_ops, _model = plan_state.costed_operators(h, ACTORS, "HFAS")  # reads the file only
+    loaded_ops = plan_durations.costed_operators(h, ACTORS, "HFAS")  # reads the file only
     loaded_g = G.grounding_of(h, ACTORS)
     assert loaded_ops is not ops and loaded_ops == ops
+    loaded_table = env_durations.durations_for(h, loaded_g, "HFAS")  # primed by the file, shared with the env
+    assert loaded_table is not table and loaded_table.tenths == table.tenths
+    assert loaded_table.seconds == table.seconds and [o.cost for o in ops] == list(table.tenths)
     assert (loaded_g.facts, loaded_g.actions, loaded_g.statics, loaded_g.objects, loaded_g.domain_text) == (
         g.facts, g.actions, g.statics, g.objects, g.domain_text)
     assert plan_search.known_invariants(h, ACTORS) == inv
@@ -92,6 +98,9 @@ def test_a_plan_from_the_state_file_never_looks_up_travel_distances(fresh_state:
     monkeypatch.setattr(layout, "travel_distances", no_geometry)
     again = plan_joint(h, TASKS, alias="lama-first")
     assert again.solved and [s.duration for s in again.steps] == [s.duration for s in computed.steps]
+    compiled = compile_household(h, G.grounding_of(h, ACTORS), "HFAS")  # the env reads the same table
+    local = {a.name: compiled.duration[i] for i, a in enumerate(compiled.actions)}
+    assert [local[s.action.name] for s in again.steps] == [s.duration for s in again.steps]
 
 
 def test_a_bad_state_file_is_reported_and_rewritten(fresh_state: Path, monkeypatch: pytest.MonkeyPatch,
@@ -118,15 +127,6 @@ def test_the_key_names_household_actors_and_setting() -> None:
     keys = {plan_state.state_key(h, actors, setting) for h in (h1, h2) for actors in (ACTORS, ("robot",))
             for setting in ("HFAS", "AFHS")}
     assert len(keys) == 8
-
-
-def test_deferred_cost_model_gives_the_same_durations() -> None:
-    h = load_household("household-1")
-    eager, deferred = cost_model_for(h, "AFHS"), deferred_cost_model(h, "AFHS")
-    a, b = h.place_names[0], h.place_names[-1]
-    for actor in ACTORS:
-        assert deferred.duration("move", (actor, a, b)) == eager.duration("move", (actor, a, b)) > 0
-    assert dict(deferred.distances) == dict(eager.distances)
 
 
 def test_plan_help_names_the_library_default_budget() -> None:

@@ -11,7 +11,7 @@ from pathlib import Path
 
 import pytest
 
-from dataplan_agent.planning import cost_model, grounding
+from dataplan_agent.planning import durations_table, grounding
 from dataplan_agent.planning.problem import write_problem
 from dataplan_env.household import load_household
 from dataplan_env.symbolic.facts import initial_fluents
@@ -29,7 +29,7 @@ def _problem(household_name: str, actors: tuple[str, ...], setting: str, tasks: 
     state = initial_fluents(h, actors)
     goal = goal_for(h, [instance_by_id(h, t) for t in tasks], state)
     return write_problem(grounding(h, actors), state | set(goal.incidents), goal.facts,
-                         cost_model(h, actors, setting))
+                         durations_table(h, actors, setting))
 
 
 @pytest.mark.parametrize("household_name, actors, setting, tasks", CASES)

@@ -30,12 +30,12 @@ def _run(plan: list[str], goal: list[str], state: set[str] | None = None, actors
     steps = [g.action(n) for n in plan]
     result = replay(g, init, steps, [g.fact_id(f) for f in goal])
     assert result.valid, result.failure
-    return round(sum(model.seconds(a.schema, a.args) for a in steps), 1)
+    return round(sum(model.tenths(a.schema, a.args) / 10 for a in steps), 1)
 
 
 def _seconds(name: str) -> float:
     schema, *args = name.split()
-    return cost_model_for(H1, "HFAS").seconds(schema, tuple(args))
+    return cost_model_for(H1, "HFAS").tenths(schema, tuple(args)) / 10  # the env runs on tenths / 10
 
 
 # ------------------------------------------------------------------------------------------ hands
@@ -187,9 +187,9 @@ def test_the_tray_costs_more_per_item_than_half_a_round_trip(setting: str, actor
     """Why the planner carries glasses by hand: a tray saves one countertop-table round trip per two
     items, but costs a put-in and a take-out per item (fragile glass; costs.toml), so it never pays here."""
     m = cost_model_for(H1, setting)
-    trip = m.seconds("move", (actor, "countertop", "dining_table")) + m.seconds("move", (actor, "dining_table",
-                                                                                         "countertop"))
-    extra = (m.seconds("put-in", (actor, "glass_1", "tray", "countertop", "h1", "h0"))
-             + m.seconds("take-out", (actor, "glass_1", "tray", "dining_table", "h2", "h1")))
+    trip = (m.tenths("move", (actor, "countertop", "dining_table"))
+            + m.tenths("move", (actor, "dining_table", "countertop"))) / 10
+    extra = (m.tenths("put-in", (actor, "glass_1", "tray", "countertop", "h1", "h0"))
+             + m.tenths("take-out", (actor, "glass_1", "tray", "dining_table", "h2", "h1"))) / 10
     assert (trip, extra) == pytest.approx((round_trip, per_item))
     assert 2 * extra > trip  # two items on the tray cost more than the trip they save

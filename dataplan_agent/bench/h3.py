@@ -173,12 +173,12 @@ class _Baselines:
     """Each actor's own plans (per start room and task subset) and the assignments built from them."""
 
     def __init__(self, household: Any, unit: _Unit, goal: Any) -> None:
-        from dataplan_agent.planning import cost_model, grounding
+        from dataplan_agent.planning import durations_table, grounding
 
         self.household, self.unit, self.goal = household, unit, goal
         self.literals = dict(goal.per_task)
         self.g = grounding(household, ("robot", "human"))
-        self.model = cost_model(household, ("robot", "human"), unit.setting)
+        self.durations = durations_table(household, ("robot", "human"), unit.setting)
         self.cache: dict[tuple[str, str, tuple[str, ...]], tuple[Any, ...] | None] = {}
         self.planning_s = 0.0
 
@@ -212,7 +212,7 @@ class _Baselines:
         for first, second in (("robot", "human"), ("human", "robot")):
             steps = plans[first] + plans[second]
             if replay(self.g, init, steps, goal_ids).valid:
-                durations = [self.model.seconds(a.schema, a.args) for a in steps]
+                durations = self.durations.seconds_of(steps)
                 return round(schedule(steps, durations, self.g.is_place).makespan, 1), round(sum(durations), 1)
         return None
 

@@ -17,12 +17,12 @@ What is where:
 The Fast Downward driver itself (a separate process) is :mod:`dataplan_agent.fast_downward`.
 """
 
+from dataplan_agent.planning.durations import durations_table
 from dataplan_agent.planning.joint import (
     ACTOR_SETS,
     ALIASES,
     DEFAULT_BUDGET_S,
     OBJECTIVES,
-    cost_model,
     default_planner,
     grounding,
     plan_joint,
@@ -32,5 +32,5 @@ from dataplan_agent.planning.joint import (
 )
 from dataplan_agent.planning.joint_plan import JointPlan
 
-__all__ = ["ACTOR_SETS", "ALIASES", "DEFAULT_BUDGET_S", "OBJECTIVES", "JointPlan", "cost_model", "default_planner",
+__all__ = ["ACTOR_SETS", "ALIASES", "DEFAULT_BUDGET_S", "OBJECTIVES", "JointPlan", "default_planner", "durations_table",
            "grounding", "plan_joint", "plan_single_actor", "resolve_tasks", "save_plan"]

@@ -1,7 +1,7 @@
 """Candidate plans besides the joint search: chained one-task plans, task splits, per-actor cost weights.
 
-Each function takes a ``solve(actors, fluents, literals, weights)`` callable (supplied by
-:func:`~dataplan_agent.planning.plan_joint`) that returns a replayed, redundancy-free plan as ground
+Each function takes a ``solve(actors, fluents, literals, weights)`` callable (:class:`SubSolver`, made
+by :func:`~dataplan_agent.planning.plan_joint`) that returns a replayed, redundancy-free plan as ground
 actions of the *joint* grounding, or ``None``; the functions only decide which sub-problems to pose
 and how to glue the answers, so they hold no planner state.  Costs are in tenths of a second.
 
@@ -17,15 +17,21 @@ and how to glue the answers, so they hold no planner state.  Costs are in tenths
 
 from __future__ import annotations
 
-from collections.abc import Callable, Sequence
+import time
+from collections.abc import Callable, Iterable, Sequence
+from dataclasses import dataclass
 
-from dataplan_agent.planning.schedule import schedule
-from dataplan_env.costs import CostModel
-from dataplan_env.symbolic.ground import GroundAction, Grounding
+from dataplan_agent.fast_downward.driver import FastDownward
+from dataplan_agent.planning.durations import costed_operators, durations_table, weighted_operators
+from dataplan_agent.planning.search import search
+from dataplan_env.household import Household
+from dataplan_env.symbolic.facts import split_fact
+from dataplan_env.symbolic.ground import GroundAction, Grounding, grounding_of
+from dataplan_env.symbolic.replay import eliminate_redundant, replay
+from dataplan_env.symbolic.task import GroundTask
 from dataplan_env.tasks import Goal, TaskInstance
 
-__all__ = ["WEIGHTS", "Solve", "chained", "remember_durations", "seconds_of", "span", "splits", "tenths",
-           "weighted"]
+__all__ = ["WEIGHTS", "Candidate", "Solve", "SubSolver", "chained", "restrict_to", "splits", "weighted"]
 
 Solve = Callable[[tuple[str, ...], frozenset[str], tuple[str, ...], tuple[float, float] | None],
                  tuple[tuple[GroundAction, ...], frozenset[str]] | None]
@@ -94,34 +100,48 @@ def weighted(solve: Solve, goal: Goal, fluents: frozenset[str], in_time: Callabl
     return out
 
 
-def seconds_of(steps: Sequence[GroundAction], model: CostModel) -> list[float]:
-    """Each step's duration [s]: its integer cost / 10, from the costed operators (the model's ``seconds``)."""
-    key = (model.household.fingerprint, model.setting)
-    table = _DURATIONS.get(key)
-    if table is None:
-        table = _DURATIONS[key] = {}
-    out = []
-    for a in steps:
-        d = table.get(a.name)
-        if d is None:
-            d = table[a.name] = model.seconds(a.schema, a.args)
-        out.append(d)
-    return out
+def restrict_to(state: Iterable[str], actors: tuple[str, ...]) -> frozenset[str]:
+    """Drop facts about an actor that is not part of this plan."""
+    absent = {"robot", "human"} - set(actors)
+    return frozenset(f for f in state if not absent & set(split_fact(f)[1:]))
 
 
-_DURATIONS: dict[tuple[str, str], dict[str, float]] = {}
+@dataclass(frozen=True)
+class SubSolver:
+    """:data:`Solve` for one :func:`~dataplan_agent.planning.plan_joint` call; times count from ``t_search``."""
 
+    household: Household
+    g: Grounding  # the joint call's grounding: sub-plans come back as its actions
+    planner: FastDownward
+    setting: str
+    encoding: str
+    time_limit_s: float
+    t_search: float
+    focus: bool = False  # focus the sub-searches as the joint one (the anytime default)
 
-def remember_durations(model: CostModel, names: Sequence[str], costs: Sequence[int]) -> None:
-    """Serve these actions' durations [s] (integer costs in tenths, as the model computes them) for
-    :func:`seconds_of`, so a cost model whose distances were never looked up need not look them up."""
-    table = _DURATIONS.setdefault((model.household.fingerprint, model.setting), {})
-    table.update(zip(names, (c / 10 for c in costs)))
+    def in_time(self) -> bool:
+        return time.perf_counter() - self.t_search < self.time_limit_s
 
-
-def span(steps: Sequence[GroundAction], model: CostModel, g: Grounding) -> float:
-    return schedule(steps, seconds_of(steps, model), g.is_place).makespan
-
-
-def tenths(steps: Sequence[GroundAction], model: CostModel) -> int:
-    return round(sum(seconds_of(steps, model)) * 10)
+    def __call__(self, who: tuple[str, ...], facts: frozenset[str], literals: tuple[str, ...],
+                 weights: tuple[float, float] | None) -> tuple[tuple[GroundAction, ...], frozenset[str]] | None:
+        """A lama-first plan for a sub-problem, as joint-grounding actions, and its end fluents."""
+        household, g, setting, time_limit_s = self.household, self.g, self.setting, self.time_limit_s
+        sub_ops = costed_operators(household, who, setting) if weights is None else \
+            weighted_operators(household, who, setting, weights)
+        gw = grounding_of(household, who)
+        if any(f not in gw.index for f in literals) or time.perf_counter() - self.t_search > time_limit_s:
+            return None
+        sub = GroundTask(gw.facts, gw.state_of(restrict_to(facts, who)), tuple(gw.index[f] for f in literals), (),
+                         sub_ops)
+        if all(f in sub.init for f in sub.goal_pos):
+            return (), facts
+        result, steps, _ = search(household, gw, sub, durations_table(household, who, setting), self.planner,
+                                  alias="lama-first",
+                                  time_limit_s=max(0.1, time_limit_s - (time.perf_counter() - self.t_search)),
+                                  budget_s=None, encoding=self.encoding, focus=self.focus)
+        if not result.solved:
+            return None
+        steps = tuple(g.action(a.name) for a in eliminate_redundant(sub.init, steps, sub.goal_pos))
+        start = g.state_of(facts)
+        check = replay(g, start, steps, tuple(g.index[f] for f in literals))
+        return (steps, frozenset(g.facts[f] for f in check.final_state)) if check.valid else None

@@ -4,43 +4,41 @@
 share.  The household is grounded once, its operators costed once and its mutex groups found once by
 Fast Downward's translator (:mod:`dataplan_agent.planning.search`); a fresh process reads all of it,
 with the rendered SAS operators, from one planning-state file (:mod:`dataplan_agent.planning.state`).
+Durations come from one table (:mod:`dataplan_agent.planning.durations`, shared with the env).
 Each call only builds the initial state and goal, writes the SAS task and starts Fast Downward's
 search binary; while that search runs (its own process), the other candidates (the chained one-task
 plans, for the makespan also task splits and weighted joint plans) are planned on the other core.
-Every returned plan has been replayed on the project's own state semantics, and it is the best of the
-candidates tried (:mod:`dataplan_agent.planning.candidates`) for the objective.
+Every candidate (:mod:`dataplan_agent.planning.candidates`) is replayed on the project's own state
+semantics once, and each valid one scheduled and costed once; the returned plan is the best of them
+for the objective, with that replay as its validation and that schedule as its steps.
 """
 
 from __future__ import annotations
 
 import time
 from collections.abc import Callable, Iterable, Sequence
-from dataclasses import dataclass
 from functools import lru_cache
 from pathlib import Path
 from typing import NamedTuple
 
 from dataplan_agent.fast_downward.driver import Alias, FastDownward
 from dataplan_agent.fast_downward.result import PlanResult, PlanStatus
-from dataplan_agent.planning import candidates as plan_candidates
+from dataplan_agent.planning import candidates
 from dataplan_agent.planning import state as plan_state
-from dataplan_agent.planning.candidates import Candidate
-from dataplan_agent.planning.candidates import seconds_of as _seconds
-from dataplan_agent.planning.candidates import span as _span
-from dataplan_agent.planning.candidates import tenths as _tenths
+from dataplan_agent.planning.candidates import Candidate, SubSolver, restrict_to
+from dataplan_agent.planning.durations import costed_operators
 from dataplan_agent.planning.joint_plan import JointPlan
 from dataplan_agent.planning.problem import write_problem
-from dataplan_agent.planning.schedule import schedule
-from dataplan_agent.planning.search import default_focus, invariants, search, start_search
+from dataplan_agent.planning.schedule import Schedule, schedule
+from dataplan_agent.planning.search import default_focus, invariants, start_search
 from dataplan_agent.planning.search import unreachable_facts as _unreachable
-from dataplan_agent.planning.state import costed_operators
 from dataplan_env import paths
-from dataplan_env.costs import CostModel
 from dataplan_env.household import Household, load_household
-from dataplan_env.symbolic.facts import initial_fluents, split_fact
+from dataplan_env.symbolic.durations import Durations, durations_for
+from dataplan_env.symbolic.facts import initial_fluents
 from dataplan_env.symbolic.ground import GroundAction, Grounding, grounding_of
-from dataplan_env.symbolic.replay import eliminate_redundant, replay
-from dataplan_env.symbolic.task import GroundOperator, GroundTask
+from dataplan_env.symbolic.replay import ReplayResult, eliminate_redundant, replay
+from dataplan_env.symbolic.task import GroundTask
 from dataplan_env.tasks import Goal, TaskError, TaskInstance, goal_for, instance_by_id
 
 ACTOR_SETS = {"both": ("robot", "human"), "robot": ("robot",), "human": ("human",)}
@@ -54,14 +52,6 @@ from the search's start; the one place this number is set (CLI help and benchmar
 def grounding(household: Household, actors: tuple[str, ...]) -> Grounding:
     """The household grounded for ``actors``, once per process and cached on disk (shared with the env)."""
     return grounding_of(household, actors)
-
-
-_WEIGHTED: dict[tuple[str, tuple[str, ...], str], tuple[GroundOperator, ...]] = {}
-
-
-def cost_model(household: Household, actors: tuple[str, ...], setting: str) -> CostModel:
-    """The cost model :func:`plan_joint` uses for these actors and setting."""
-    return costed_operators(household, actors, setting)[1]
 
 
 def resolve_tasks(household: Household, tasks: Iterable[str | TaskInstance]) -> tuple[TaskInstance, ...]:
@@ -82,25 +72,6 @@ def resolve_tasks(household: Household, tasks: Iterable[str | TaskInstance]) -> 
                                 f"`dataplan tasks --household {household.name}`") from None
             out.append(found)
     return tuple(out)
-
-
-def _restrict(state: Iterable[str], actors: tuple[str, ...]) -> frozenset[str]:
-    """Drop facts about an actor that is not part of this plan."""
-    absent = {"robot", "human"} - set(actors)
-    return frozenset(f for f in state if not absent & set(split_fact(f)[1:]))
-
-
-def _weighted_ops(household: Household, actors: tuple[str, ...], setting: str, weights: tuple[float, float]
-                  ) -> tuple[GroundOperator, ...]:
-    """The costed operators with each actor's costs multiplied by its weight (robot, human), cached."""
-    key = (household.fingerprint, actors, f"{setting}:{weights[0]:g}:{weights[1]:g}")
-    if key not in _WEIGHTED:
-        ops, _model = costed_operators(household, actors, setting)
-        w = {"robot": weights[0], "human": weights[1]}
-        _WEIGHTED[key] = tuple(GroundOperator(o.name, o.pre_pos, o.pre_neg, o.add, o.delete,
-                                              max(1, round(o.cost * w.get(o.name.split(" ", 2)[1], 1.0))))
-                               for o in ops)
-    return _WEIGHTED[key]
 
 
 def plan_joint(household: Household | str, tasks: Iterable[str | TaskInstance], *,
@@ -138,32 +109,34 @@ def plan_joint(household: Household | str, tasks: Iterable[str | TaskInstance], 
     budget = min(DEFAULT_BUDGET_S if budget_s is None else budget_s, time_limit_s)
     focus = default_focus(alias, focus)
     instances = resolve_tasks(household, tasks)
-    ops, model = costed_operators(household, actors, setting, deadline_s=time_limit_s)  # primes the grounding
+    ops = costed_operators(household, actors, setting, deadline_s=time_limit_s)  # primes the grounding and table
     g = grounding_of(household, actors)
+    table = durations_for(household, g, setting)
     planner = planner or default_planner()
 
-    fluents = _restrict(initial_fluents(household, actors, starts) if state is None else state, actors)
+    fluents = restrict_to(initial_fluents(household, actors, starts) if state is None else state, actors)
     goal = goal if goal is not None else goal_for(household, instances, fluents)
     fluents = fluents | set(goal.incidents)
-    save = (lambda plan: save_plan(plan, g, fluents, model, Path(save_dir))) if save_dir is not None else None
+    save = (lambda plan: save_plan(plan, g, fluents, table, Path(save_dir))) if save_dir is not None else None
     impossible = [f for f in goal.facts if f not in g.index]
     if impossible:  # no action of these actors ever makes these facts true
         return _unsolvable(household, instances, actors, setting, goal, len(ops), impossible, t0, save)
-    p = _Problem(household, instances, actors, setting, goal, g, model, g.state_of(fluents),
-                 tuple(g.fact_id(f) for f in goal.facts), t0)
+    p = _Problem(household, instances, actors, setting, goal, g, table, g.state_of(fluents),
+                 tuple(g.fact_id(f) for f in goal.facts), len(ops), t0)
     if all(f in p.init for f in p.goal_ids):
         zero = {"translate_s": 0.0, "search_s": 0.0, "first_plan_s": 0.0, "candidates_s": 0.0}
-        return _saved(_finish(p, PlanStatus.SOLVED, (), "the goal already holds", None, zero, ()), save)
+        return _saved(_finish(p, PlanStatus.SOLVED, _evaluate(p, "", ()), "the goal already holds", None, zero,
+                              ()), save)
     if encoding == "multi-valued":
-        invariants(household, g, ops, model)  # once per household and actors (translator, disk cache)
-        plan_state.store(household, actors, setting)  # once: a fresh process then reads one file
+        invariants(household, g, ops, table)  # once per household and actors (translator, disk cache)
+        plan_state.store(household, actors, setting, ops)  # once: a fresh process then reads one file
     t_search = time.perf_counter()  # the time limit and the budget count from here
-    joint = start_search(household, g, GroundTask(g.facts, p.init, p.goal_ids, (), ops), model, planner,
+    joint = start_search(household, g, GroundTask(g.facts, p.init, p.goal_ids, (), ops), table, planner,
                          alias=alias, time_limit_s=time_limit_s, budget_s=budget, encoding=encoding, focus=focus,
                          budget_clock=budget_clock)
     # The other candidates are planned while the joint search runs (its own process, on the other core).
     t_cand = time.perf_counter()
-    solve = _SubSolver(household, g, model, planner, setting, encoding, time_limit_s, t_search, focus)
+    solve = SubSolver(household, g, planner, setting, encoding, time_limit_s, t_search, focus)
     try:
         more = _more_candidates(solve, chain, objective, actors, instances, goal, fluents)
     except BaseException:  # e.g. Ctrl-C: stop the joint search too, then pass the exception on
@@ -178,9 +151,9 @@ def plan_joint(household: Household | str, tasks: Iterable[str | TaskInstance], 
         missing = _unreachable(g, p.init, p.goal_ids)
         if missing:
             return _unsolvable(household, instances, actors, setting, goal, len(ops), missing, t0, save)
-    candidates = _searched(result, steps, alias, p) + more
-    status, steps, message, summary = _choose(p, candidates, result, objective)
-    return _saved(_finish(p, status, steps, message, result, timings, summary), save)
+    tried = [_evaluate(p, label, s) for label, s in _searched(result, steps, alias, p) + more]
+    status, best, message, summary = _choose(tried, result, objective)
+    return _saved(_finish(p, status, best, message, result, timings, summary), save)
 
 
 class _Problem(NamedTuple):
@@ -192,10 +165,29 @@ class _Problem(NamedTuple):
     setting: str
     goal: Goal
     g: Grounding
-    model: CostModel
+    durations: Durations
     init: frozenset[int]
     goal_ids: tuple[int, ...]
+    operators: int
     t0: float
+
+
+class _Evaluated(NamedTuple):
+    """One candidate replayed once; a valid one also scheduled and costed once."""
+
+    label: str
+    steps: tuple[GroundAction, ...]
+    check: ReplayResult
+    schedule: Schedule | None  # None unless valid
+    tenths: int  # C(pi) [0.1 s] (0 unless valid)
+
+
+def _evaluate(p: _Problem, label: str, steps: tuple[GroundAction, ...]) -> _Evaluated:
+    check = replay(p.g, p.init, steps, p.goal_ids)
+    if not check.valid:
+        return _Evaluated(label, steps, check, None, 0)
+    return _Evaluated(label, steps, check, schedule(steps, p.durations.seconds_of(steps), p.g.is_place),
+                      p.durations.tenths_of(steps))
 
 
 def _check_options(actors: Sequence[str], alias: str, objective: str) -> tuple[str, ...]:
@@ -222,76 +214,39 @@ def _searched(result: PlanResult, steps: tuple[GroundAction, ...], alias: str, p
     return candidates
 
 
-def _more_candidates(solve: _SubSolver, chain: bool, objective: str, actors: tuple[str, ...],
+def _more_candidates(solve: SubSolver, chain: bool, objective: str, actors: tuple[str, ...],
                      instances: tuple[TaskInstance, ...], goal: Goal, fluents: frozenset[str]) -> list[Candidate]:
     """The chained one-task plans and, for the makespan, the task splits and weighted joint plans."""
     out: list[Candidate] = []
     if chain:
-        chained_plan = plan_candidates.chained(solve, actors, instances, goal, fluents)
+        chained_plan = candidates.chained(solve, actors, instances, goal, fluents)
         if chained_plan is not None:
             out.append(chained_plan)
     if objective == "makespan" and len(actors) == 2:
-        out += plan_candidates.splits(solve, instances, goal, fluents, solve.in_time)
-        out += plan_candidates.weighted(solve, goal, fluents, solve.in_time)
+        out += candidates.splits(solve, instances, goal, fluents, solve.in_time)
+        out += candidates.weighted(solve, goal, fluents, solve.in_time)
     return out
 
 
-def _choose(p: _Problem, candidates: Sequence[Candidate], result: PlanResult, objective: str
-            ) -> tuple[PlanStatus, tuple[GroundAction, ...], str, tuple[tuple[str, float, float], ...]]:
-    """Status, steps and message of the best valid candidate for the objective, and each valid one's figures."""
-    g, model = p.g, p.model
-    valid = [(label, s) for label, s in candidates if replay(g, p.init, s, p.goal_ids).valid]
-    summary = tuple((label, round(_tenths(s, model) / 10, 1), round(_span(s, model, g), 1)) for label, s in valid)
+def _choose(tried: Sequence[_Evaluated], result: PlanResult, objective: str
+            ) -> tuple[PlanStatus, _Evaluated | None, str, tuple[tuple[str, float, float], ...]]:
+    """Status, the best valid candidate for the objective and its message, and each valid one's figures."""
+    valid = [c for c in tried if c.schedule is not None]
+    summary = tuple((c.label, round(c.tenths / 10, 1), round(_makespan(c), 1)) for c in valid)
     if not valid:
         status = result.status if not result.solved else PlanStatus.ERROR
-        return status, (), result.message if not result.solved else "the planner's plan does not validate", summary
+        return status, None, result.message if not result.solved else "the planner's plan does not validate", summary
     if objective == "makespan":
-        best = min(valid, key=lambda c: (_span(c[1], model, g), _tenths(c[1], model)))
+        best = min(valid, key=lambda c: (_makespan(c), c.tenths))
     else:
-        best = min(valid, key=lambda c: (_tenths(c[1], model), _span(c[1], model, g)))
-    label, steps = best
-    message = result.message if label == valid[0][0] and result.solved else f"objective {objective}: {label}"
-    return PlanStatus.SOLVED, steps, message, summary
+        best = min(valid, key=lambda c: (c.tenths, _makespan(c)))
+    message = result.message if best.label == valid[0].label and result.solved else f"objective {objective}: {best.label}"
+    return PlanStatus.SOLVED, best, message, summary
 
 
-@dataclass(frozen=True)
-class _SubSolver:
-    """:data:`~dataplan_agent.planning.candidates.Solve` for one :func:`plan_joint` call; times count from ``t_search``."""
-
-    household: Household
-    g: Grounding
-    model: CostModel
-    planner: FastDownward
-    setting: str
-    encoding: str
-    time_limit_s: float
-    t_search: float
-    focus: bool = False  # focus the sub-searches as the joint one (the anytime default)
-
-    def in_time(self) -> bool:
-        return time.perf_counter() - self.t_search < self.time_limit_s
-
-    def __call__(self, who: tuple[str, ...], facts: frozenset[str], literals: tuple[str, ...],
-                 weights: tuple[float, float] | None) -> tuple[tuple[GroundAction, ...], frozenset[str]] | None:
-        """A lama-first plan for a sub-problem, as joint-grounding actions, and its end fluents."""
-        household, g, setting, time_limit_s = self.household, self.g, self.setting, self.time_limit_s
-        sub_ops = costed_operators(household, who, setting)[0] if weights is None else \
-            _weighted_ops(household, who, setting, weights)
-        gw = grounding_of(household, who)
-        if any(f not in gw.index for f in literals) or time.perf_counter() - self.t_search > time_limit_s:
-            return None
-        sub = GroundTask(gw.facts, gw.state_of(_restrict(facts, who)), tuple(gw.index[f] for f in literals), (), sub_ops)
-        if all(f in sub.init for f in sub.goal_pos):
-            return (), facts
-        result, steps, _ = search(household, gw, sub, self.model, self.planner, alias="lama-first",
-                                  time_limit_s=max(0.1, time_limit_s - (time.perf_counter() - self.t_search)),
-                                  budget_s=None, encoding=self.encoding, focus=self.focus)
-        if not result.solved:
-            return None
-        steps = tuple(g.action(a.name) for a in eliminate_redundant(sub.init, steps, sub.goal_pos))
-        start = g.state_of(facts)
-        check = replay(g, start, steps, tuple(g.index[f] for f in literals))
-        return (steps, frozenset(g.facts[f] for f in check.final_state)) if check.valid else None
+def _makespan(c: _Evaluated) -> float:
+    assert c.schedule is not None  # only valid candidates are scheduled
+    return c.schedule.makespan
 
 
 def _saved(plan: JointPlan, save: Callable[[JointPlan], None] | None) -> JointPlan:
@@ -300,17 +255,15 @@ def _saved(plan: JointPlan, save: Callable[[JointPlan], None] | None) -> JointPl
     return plan
 
 
-def _finish(p: _Problem, status: PlanStatus, steps: tuple[GroundAction, ...], message: str,
-            result: PlanResult | None, timings: dict[str, float], candidates: tuple[tuple[str, float, float], ...]
+def _finish(p: _Problem, status: PlanStatus, chosen: _Evaluated | None, message: str,
+            result: PlanResult | None, timings: dict[str, float], summary: tuple[tuple[str, float, float], ...]
             ) -> JointPlan:
-    sched = schedule(steps, _seconds(steps, p.model), p.g.is_place)
-    check = replay(p.g, p.init, steps, p.goal_ids) if status is PlanStatus.SOLVED else None
-    if check is not None and not check.valid:
-        status, message = PlanStatus.ERROR, f"the planner's plan does not validate: {check.failure}"
+    """The chosen candidate's schedule and replay, as evaluated once, become the plan's steps and validation."""
+    steps = chosen.schedule.steps if chosen is not None and chosen.schedule is not None else ()
+    check = chosen.check if chosen is not None else None
     timings = {**timings, "total_s": time.perf_counter() - p.t0}
-    return JointPlan(status, p.household.name, p.instances, p.actors, p.setting, p.goal, sched.steps,
-                     len(costed_operators(p.household, p.actors, p.setting)[0]), timings, message, check, result,
-                     candidates)
+    return JointPlan(status, p.household.name, p.instances, p.actors, p.setting, p.goal, steps, p.operators,
+                     timings, message, check, result, summary)
 
 
 def _unsolvable(household: Household, instances: tuple[TaskInstance, ...], actors: tuple[str, ...],
@@ -331,7 +284,7 @@ def default_planner() -> FastDownward:
     return FastDownward()
 
 
-def save_plan(plan: JointPlan, g: Grounding, state: frozenset[str], model: CostModel, out: Path) -> None:
+def save_plan(plan: JointPlan, g: Grounding, state: frozenset[str], durations: Durations, out: Path) -> None:
     """Write the exact domain and problem used, and ``plan.txt`` if solved, for checking with any PDDL tool.
 
     Unsolvable, timed-out and failed calls write the domain and problem too (what one wants to inspect
@@ -339,12 +292,12 @@ def save_plan(plan: JointPlan, g: Grounding, state: frozenset[str], model: CostM
     """
     out.mkdir(parents=True, exist_ok=True)
     (out / "domain.pddl").write_text(g.domain_text or paths.domain_path().read_text())
-    (out / "problem.pddl").write_text(write_problem(g, state, plan.goal.facts, model))
+    (out / "problem.pddl").write_text(write_problem(g, state, plan.goal.facts, durations))
     (out / "status.txt").write_text(f"{plan.status.value}\n{plan.message}\n")
     if not plan.solved:
         (out / "plan.txt").unlink(missing_ok=True)
         return
-    cost = sum(model.tenths(s.action.schema, s.action.args) for s in plan.steps)
+    cost = durations.tenths_of([s.action for s in plan.steps])
     lines = [f"({s.action.name})" for s in plan.steps] + [f"; cost = {cost} (general cost)"]
     (out / "plan.txt").write_text("\n".join(lines) + "\n")
 

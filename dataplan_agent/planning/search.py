@@ -31,8 +31,8 @@ from dataplan_agent.fast_downward.invariants import InvariantError, mutex_groups
 from dataplan_agent.fast_downward.result import PlanResult
 from dataplan_agent.fast_downward.sas import write_sas
 from dataplan_agent.planning.problem import write_problem
-from dataplan_env.costs import CostModel
 from dataplan_env.household import Household
+from dataplan_env.symbolic.durations import Durations
 from dataplan_env.symbolic.facts import initial_fluents
 from dataplan_env.symbolic.ground import GroundAction, Grounding
 from dataplan_env.symbolic.ground_cache import cache_dir
@@ -51,7 +51,7 @@ Invariants = tuple[tuple[tuple[int, ...], ...], tuple[tuple[int, ...], ...], tup
 _INVARIANTS: dict[tuple[str, tuple[str, ...]], Invariants] = {}
 
 
-def invariants(household: Household, g: Grounding, ops: tuple[GroundOperator, ...], model: CostModel) -> Invariants:
+def invariants(household: Household, g: Grounding, ops: tuple[GroundOperator, ...], durations: Durations) -> Invariants:
     """Usable mutex groups, all mutexes and the variable order of this household and actors, as fact ids."""
     key = (household.fingerprint, g.actors)
     if key in _INVARIANTS:
@@ -61,7 +61,7 @@ def invariants(household: Household, g: Grounding, ops: tuple[GroundOperator, ..
     def representative() -> str:
         state = g.state_of(init)
         target = next((g.facts[f] for a in g.actions for f in a.add if f not in state), None)
-        return write_problem(g, init, [target] if target else [], model)
+        return write_problem(g, init, [target] if target else [], durations)
 
     try:
         found = mutex_groups(g.domain_text, representative, household.fingerprint, g.actors, cache_dir())
@@ -98,7 +98,7 @@ Searched = tuple[PlanResult, tuple[GroundAction, ...], float]
 """(result, its steps as ground actions of the grounding, SAS writing seconds)."""
 
 
-def _sas_text(household: Household, g: Grounding, task: GroundTask, model: CostModel, encoding: str,
+def _sas_text(household: Household, g: Grounding, task: GroundTask, durations: Durations, encoding: str,
               focus: bool = True) -> tuple[str, float, bool]:
     """(SAS text, seconds to write it, whether it is focused on fewer items than the task has)."""
     if encoding not in ENCODINGS:
@@ -106,7 +106,7 @@ def _sas_text(household: Household, g: Grounding, task: GroundTask, model: CostM
     t0 = time.perf_counter()
     focused = False
     if encoding == "multi-valued":
-        groups, mutexes, order = invariants(household, g, task.operators, model)
+        groups, mutexes, order = invariants(household, g, task.operators, durations)
         on = Focus(frozenset(i.name for i in household.items), frozenset(g.actors)) if focus else None
         sas = write_sas_mv(task, groups, mutexes, order=order, focus=on)
         text, focused = sas.text, sas.focused
@@ -115,7 +115,7 @@ def _sas_text(household: Household, g: Grounding, task: GroundTask, model: CostM
     return text, time.perf_counter() - t0, focused
 
 
-def _run(text: str, write_s: float, household: Household, g: Grounding, task: GroundTask, model: CostModel,
+def _run(text: str, write_s: float, household: Household, g: Grounding, task: GroundTask, durations: Durations,
          planner: FastDownward, alias: Alias, time_limit_s: float, budget_s: float | None, encoding: str,
          budget_clock: str, focused: bool = False) -> Searched:
     budget = budget_s if alias == "lama" else None
@@ -128,23 +128,23 @@ def _run(text: str, write_s: float, household: Household, g: Grounding, task: Gr
         if left < _FALLBACK_MIN_S:
             return result, (), write_s
         log.info("no plan on the focused task (%s); searching the full task", result.status.value)
-        full, more, _ = _sas_text(household, g, task, model, encoding, focus=False)
+        full, more, _ = _sas_text(household, g, task, durations, encoding, focus=False)
         rest = None if budget_s is None else min(left, max(_FALLBACK_MIN_S, budget_s - spent))
-        found, steps, written = _run(full, write_s + more, household, g, task, model, planner, alias, left, rest,
+        found, steps, written = _run(full, write_s + more, household, g, task, durations, planner, alias, left, rest,
                                      encoding, budget_clock)
         first = None if found.first_plan_s is None else spent + found.first_plan_s
         return replace(found, search_s=result.search_s + found.search_s, first_plan_s=first), steps, written
     steps = tuple(g.action(n) for n in result.steps) if result.solved else ()
     if result.solved and encoding == "multi-valued" and not replay(g, task.init, steps, task.goal_pos).valid:
         log.warning("a plan on the multi-valued encoding does not replay; replanning with binary variables")
-        binary, steps, more = search(household, g, task, model, planner, alias=alias,
+        binary, steps, more = search(household, g, task, durations, planner, alias=alias,
                                      time_limit_s=time_limit_s, budget_s=budget_s, encoding="binary",
                                      budget_clock=budget_clock)
         return replace(binary, message=binary.message), steps, write_s + more
     return result, steps, write_s
 
 
-def search(household: Household, g: Grounding, task: GroundTask, model: CostModel, planner: FastDownward, *,
+def search(household: Household, g: Grounding, task: GroundTask, durations: Durations, planner: FastDownward, *,
            alias: Alias, time_limit_s: float, budget_s: float | None, encoding: str = "multi-valued",
            budget_clock: str = "wall", focus: bool | None = None) -> Searched:
     """Search ``task``; (result, its steps as ground actions, SAS writing seconds).
@@ -153,8 +153,8 @@ def search(household: Household, g: Grounding, task: GroundTask, model: CostMode
     for ``alias="lama"``) searches the focused task first (see the module docstring).
     """
     focus = default_focus(alias, focus)
-    text, write_s, focused = _sas_text(household, g, task, model, encoding, focus=focus)
-    return _run(text, write_s, household, g, task, model, planner, alias, time_limit_s, budget_s, encoding,
+    text, write_s, focused = _sas_text(household, g, task, durations, encoding, focus=focus)
+    return _run(text, write_s, household, g, task, durations, planner, alias, time_limit_s, budget_s, encoding,
                 budget_clock, focused)
 
 
@@ -188,13 +188,13 @@ class PendingSearch:
         return self._found[0]
 
 
-def start_search(household: Household, g: Grounding, task: GroundTask, model: CostModel, planner: FastDownward, *,
+def start_search(household: Household, g: Grounding, task: GroundTask, durations: Durations, planner: FastDownward, *,
                  alias: Alias, time_limit_s: float, budget_s: float | None, encoding: str = "multi-valued",
                  budget_clock: str = "wall", focus: bool | None = None) -> PendingSearch:
     """:func:`search`, with the SAS text written now and the search running in the background."""
     focus = default_focus(alias, focus)
-    text, write_s, focused = _sas_text(household, g, task, model, encoding, focus=focus)
-    return PendingSearch(lambda: _run(text, write_s, household, g, task, model, planner, alias, time_limit_s,
+    text, write_s, focused = _sas_text(household, g, task, durations, encoding, focus=focus)
+    return PendingSearch(lambda: _run(text, write_s, household, g, task, durations, planner, alias, time_limit_s,
                                       budget_s, encoding, budget_clock, focused), planner)
 
 

@@ -7,8 +7,8 @@ fresh process that rebuilds them from those caches spends ~0.5 s (JSON decoding,
 distances for the cost key, rendering the operators).  This module keeps the finished products in one
 ``marshal`` file per (household fingerprint, actors, setting) under the cache directory
 (``$DATAPLAN_CACHE_DIR``, see :func:`~dataplan_env.symbolic.ground_cache.cache_dir`) and primes the
-in-memory caches from it in ~30 ms; the travel distances are then looked up only if something asks
-for them (:func:`~dataplan_env.costs.deferred_cost_model`).
+in-memory caches from it in ~30 ms (the durations table among them, so the travel distances are not
+looked up at all); :func:`~dataplan_agent.planning.durations.costed_operators` reads it first.
 
 ``marshal`` holds only plain values here (strings, ints, tuples, dicts): reading a file never runs
 code.  The file stores its key, a SHA-256 of everything the products depend on: the domain text, the
@@ -31,17 +31,15 @@ from typing import Any
 
 from dataplan_agent.fast_downward.operator_encoding import OperatorEncoding, operator_encoding, remember
 from dataplan_agent.planning import search as plan_search
-from dataplan_agent.planning.candidates import remember_durations
 from dataplan_env import paths
-from dataplan_env.costs import CostModel, cost_model_for, deferred_cost_model
 from dataplan_env.household import Household
-from dataplan_env.symbolic import ground_cache
+from dataplan_env.symbolic import durations, ground_cache
 from dataplan_env.symbolic.ground import grounding_of
 from dataplan_env.symbolic.ground import remember as remember_grounding
 from dataplan_env.symbolic.grounding import GroundAction, Grounding
 from dataplan_env.symbolic.task import GroundOperator, GroundTask
 
-__all__ = ["FORMAT", "costed_operators", "state_key", "store"]
+__all__ = ["FORMAT", "load", "state_key", "store"]
 
 log = logging.getLogger(__name__)
 
@@ -49,13 +47,12 @@ FORMAT = 2
 """Bumped when the file's layout changes."""
 
 _SOURCES = ("dataplan_env.symbolic.ground", "dataplan_env.symbolic.grounding", "dataplan_env.symbolic.facts",
-            "dataplan_env.symbolic.domain", "dataplan_env.costs", "dataplan_agent.fast_downward.operator_encoding",
+            "dataplan_env.symbolic.domain", "dataplan_env.costs", "dataplan_env.symbolic.durations", "dataplan_agent.fast_downward.operator_encoding",
             "dataplan_agent.fast_downward.encoding", "dataplan_agent.fast_downward.invariants", "dataplan_agent.planning.search",
             __name__)
 """Modules whose code decides what the file holds (their source text is part of the key)."""
 
 _Key = tuple[str, tuple[str, ...], str]
-_OPERATORS: dict[_Key, tuple[tuple[GroundOperator, ...], CostModel]] = {}
 _ON_DISK: set[_Key] = set()  # loaded from or written to disk in this process
 _CODE: list[str] = []
 
@@ -86,29 +83,9 @@ def _path(key: str) -> Path:
     return ground_cache.cache_dir() / f"planstate-{key[:32]}.marshal"
 
 
-def costed_operators(household: Household, actors: tuple[str, ...], setting: str, *,
-                     deadline_s: float | None = None) -> tuple[tuple[GroundOperator, ...], CostModel]:
-    """The grounding's operators with integer costs (tenths of a second) for one speed setting, and the
-    cost model: from memory, else the planning-state file (which also primes the grounding, the mutex
-    groups and the SAS encoding), else computed (the grounding and costs through their own caches;
-    ``deadline_s`` bounds a fresh grounding, see :func:`~dataplan_env.symbolic.ground.ground`)."""
-    key = (household.fingerprint, actors, setting)
-    if key not in _OPERATORS and not _load(household, actors, setting):
-        model = cost_model_for(household, setting)  # the env uses the same (geometry seed 0)
-        actions = grounding_of(household, actors, deadline_s=deadline_s).actions
-        ckey = ground_cache.costs_key((household.fingerprint, "\n".join(a.name for a in actions)), setting,
-                                      model.distances)
-        costs = ground_cache.load_costs(ckey, len(actions))
-        if costs is None:
-            costs = [model.tenths(a.schema, a.args) for a in actions]
-            ground_cache.store_costs(ckey, costs)
-        _OPERATORS[key] = (tuple(GroundOperator(a.name, a.pre_pos, a.pre_neg, a.add, a.delete, c)
-                                 for a, c in zip(actions, costs)), model)
-    return _OPERATORS[key]
-
-
-def _load(household: Household, actors: tuple[str, ...], setting: str) -> bool:
-    """Prime every in-memory cache from the planning-state file; ``False`` if there is none usable.
+def load(household: Household, actors: tuple[str, ...], setting: str) -> tuple[GroundOperator, ...] | None:
+    """Prime every in-memory cache from the planning-state file and return the costed operators; ``None``
+    if there is no usable file.
 
     The garbage collector is paused meanwhile: the ~100,000 objects read are all kept, and collections
     triggered by their allocation only traverse them (about a third of the reading time)."""
@@ -121,31 +98,29 @@ def _load(household: Household, actors: tuple[str, ...], setting: str) -> bool:
             gc.enable()
 
 
-def _read(household: Household, actors: tuple[str, ...], setting: str) -> bool:
+def _read(household: Household, actors: tuple[str, ...], setting: str) -> tuple[GroundOperator, ...] | None:
     key = state_key(household, actors, setting)
     path = _path(key)
     try:
         data = marshal.loads(path.read_bytes())
     except FileNotFoundError:
-        return False
+        return None
     except (OSError, ValueError, EOFError, TypeError) as err:
         log.warning("ignoring planning-state cache %s (%s); recomputing", path, err)
-        return False
+        return None
     try:
         g, costs, inv, enc = _decode(data, key, household, actors)
     except (ValueError, KeyError, TypeError, IndexError) as err:
         log.warning("ignoring planning-state cache %s (%s); recomputing", path, err)
-        return False
+        return None
     ops = tuple(GroundOperator(a.name, a.pre_pos, a.pre_neg, a.add, a.delete, c) for a, c in zip(g.actions, costs))
     remember_grounding(household, g)
-    model = deferred_cost_model(household, setting)
-    _OPERATORS[(household.fingerprint, actors, setting)] = (ops, model)
-    remember_durations(model, [a.name for a in g.actions], costs)
+    durations.remember(household, durations.Durations(g, setting, costs))
     plan_search.remember_invariants(household, actors, inv)
     if enc is not None:
         remember(GroundTask(g.facts, frozenset(), (), (), ops), inv[0], inv[2], enc)
     _ON_DISK.add((household.fingerprint, actors, setting))
-    return True
+    return ops
 
 
 def _ids(data: Any) -> tuple[tuple[int, ...], ...]:
@@ -197,10 +172,11 @@ def _name(text: str) -> str:
     return intern(str(text))
 
 
-def store(household: Household, actors: tuple[str, ...], setting: str, *, multi_valued: bool = True) -> None:
-    """Write the planning state of this household, actors and setting if this process has not read or
-    written it yet (everything comes from the in-memory caches; the mutex groups must be known when
-    ``multi_valued``).  A failure to write only logs a warning."""
+def store(household: Household, actors: tuple[str, ...], setting: str, ops: tuple[GroundOperator, ...], *,
+          multi_valued: bool = True) -> None:
+    """Write the planning state of this household, actors and setting (``ops``: its costed operators) if
+    this process has not read or written it yet (the rest comes from the in-memory caches; the mutex
+    groups must be known when ``multi_valued``).  A failure to write only logs a warning."""
     mkey = (household.fingerprint, actors, setting)
     if mkey in _ON_DISK:
         return
@@ -208,7 +184,6 @@ def store(household: Household, actors: tuple[str, ...], setting: str, *, multi_
     g = grounding_of(household, actors)
     if not g.domain_text or g.domain_text != paths.domain_path().read_text():
         return  # grounded from another domain: not what the key would say
-    ops, _model = costed_operators(household, actors, setting)
     inv = plan_search.known_invariants(household, actors)
     if inv is None or not inv[0]:
         return  # no mutex groups (the translator failed): nothing worth keeping beyond the other caches

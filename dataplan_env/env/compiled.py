@@ -17,9 +17,9 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from dataplan_env.costs import cost_model_for
 from dataplan_env.household import Household
 from dataplan_env.symbolic.domain import load_domain
+from dataplan_env.symbolic.durations import durations_for
 from dataplan_env.symbolic.ground import GroundAction, Grounding, grounding_of
 from dataplan_env.symbolic.interference import InterferenceIndex, interferes, lockable_objects
 
@@ -35,7 +35,7 @@ class Compiled:
     actions: tuple[GroundAction, ...]  # internal order
     offset: Mapping[str, int]
     count: Mapping[str, int]
-    duration: np.ndarray  # [s] per internal action, exactly the planner's tenths / 10
+    duration: np.ndarray  # [s] per internal action, from the durations table the planner reads
     pos_flat: np.ndarray  # (fact id, action id) pairs of positive preconditions, as two arrays
     pos_owner: np.ndarray
     neg_flat: np.ndarray
@@ -99,7 +99,7 @@ def _users(pairs_fact: list[int], pairs_action: list[int], n_facts: int) -> tupl
 
 
 def compile_household(household: Household, grounding: Grounding, setting: str) -> Compiled:
-    model = cost_model_for(household, setting)
+    table = durations_for(household, grounding, setting)
     by_actor = {agent: [a for a in grounding.actions if a.actor == agent] for agent in AGENTS}
     actions = tuple(by_actor["robot"] + by_actor["human"])
     offset = {"robot": 0, "human": len(by_actor["robot"])}
@@ -131,7 +131,7 @@ def compile_household(household: Household, grounding: Grounding, setting: str) 
     names = {agent: {a.name: k + 1 for k, a in enumerate(by_actor[agent])} for agent in AGENTS}
     return Compiled(
         household=household, setting=setting, grounding=grounding, actions=actions, offset=offset, count=count,
-        duration=np.array([model.seconds(a.schema, a.args) for a in actions], dtype=np.float64),
+        duration=np.array(table.seconds_of(actions), dtype=np.float64),
         pos_flat=np.asarray(pos_f, dtype=np.intp), pos_owner=np.asarray(pos_a, dtype=np.intp),
         neg_flat=np.asarray(neg_f, dtype=np.intp), neg_owner=np.asarray(neg_a, dtype=np.intp),
         pos_users=_users(pos_f, pos_a, n_facts), neg_users=_users(neg_f, neg_a, n_facts),

@@ -5,7 +5,7 @@ in memory, and on disk as JSON keyed by the domain text, the household fingerpri
 (:mod:`dataplan_env.symbolic.ground_cache`), so a fresh process skips both the PDDL parse and the
 grounding.  Static preconditions are checked while parameters are bound (so the join stays small) and
 then compiled away.  The result lists every operator with its fact indices; costs are attached
-separately (they depend on the speed setting): see ``dataplan_agent.planning.state.costed_operators``.
+separately (they depend on the speed setting): the durations table, :mod:`dataplan_env.symbolic.durations`.
 
 Grounding is bounded: more than ``max_operators`` operators, or past ``deadline_s`` seconds, raises
 :class:`GroundingLimitError` (a household with 20,000 objects fails in seconds, not gigabytes).
