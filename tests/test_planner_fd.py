@@ -17,7 +17,7 @@ from pathlib import Path
 
 import pytest
 
-from dataplan_agent.fast_downward import fast_downward as fdmod
+from dataplan_agent.fast_downward import driver as fdmod
 from dataplan_agent.fast_downward import outcomes
 from dataplan_agent.fast_downward.driver import (
     LAMA_FIRST_OPTIONS,
