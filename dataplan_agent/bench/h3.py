@@ -51,7 +51,7 @@ from dataplan_agent.bench.records import (
     table,
 )
 from dataplan_agent.bench.runner import RunOptions, run_sweep
-from dataplan_agent.planner.fast_downward import Alias
+from dataplan_agent.fast_downward.driver import Alias
 from dataplan_env.constants import ACTORS, SETTINGS
 
 __all__ = ["H3Config", "H3Summary", "H3Trial", "format_h3", "goals_h3", "run_h3", "summarise_h3"]
@@ -173,12 +173,12 @@ class _Baselines:
     """Each actor's own plans (per start room and task subset) and the assignments built from them."""
 
     def __init__(self, household: Any, unit: _Unit, goal: Any) -> None:
-        from dataplan_agent.planning import cost_model, grounding
+        from dataplan_agent.planning import durations_table, grounding
 
         self.household, self.unit, self.goal = household, unit, goal
         self.literals = dict(goal.per_task)
         self.g = grounding(household, ACTORS)
-        self.model = cost_model(household, ACTORS, unit.setting)
+        self.durations = durations_table(household, ACTORS, unit.setting)
         self.cache: dict[tuple[str, str, tuple[str, ...]], tuple[Any, ...] | None] = {}
         self.planning_s = 0.0
 
@@ -197,7 +197,7 @@ class _Baselines:
     def parallel(self, rooms: dict[str, str], share: dict[str, tuple[str, ...]]
                  ) -> tuple[float, float] | None:
         """(makespan, cost) [s] of the two own plans run in parallel, or None if they cannot both run."""
-        from dataplan_agent.schedule import schedule
+        from dataplan_agent.planning.schedule import schedule
         from dataplan_env.symbolic.facts import initial_fluents
         from dataplan_env.symbolic.replay import replay
 
@@ -212,7 +212,7 @@ class _Baselines:
         for first, second in (ACTORS, ACTORS[::-1]):
             steps = plans[first] + plans[second]
             if replay(self.g, init, steps, goal_ids).valid:
-                durations = [self.model.seconds(a.schema, a.args) for a in steps]
+                durations = self.durations.seconds_of(steps)
                 return round(schedule(steps, durations, self.g.is_place).makespan, 1), round(sum(durations), 1)
         return None
 

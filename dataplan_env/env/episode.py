@@ -13,7 +13,7 @@ failed pick-up, releases its locks, due interrupts fire, and goal tasks are chec
 The bodies and the durations belong to the *executor* (:mod:`dataplan_env.sim`): the episode tells
 it what starts, with the cost model's duration and the outcome the human-side outcome model intends,
 and applies what it reports.  The symbolic executor ends every action exactly at its nominal end, so
-plan-following actors reproduce :func:`dataplan_agent.schedule.schedule`'s schedule to the bit.
+plan-following actors reproduce :func:`dataplan_agent.planning.schedule.schedule`'s schedule to the bit.
 Observations and infos are built by :class:`~dataplan_env.env.observer.Observer`.
 """
 
