@@ -52,7 +52,7 @@ def simulate(household: Household | str, tasks: Sequence[str], human: Any = "pla
         "both_busy_s": round(record.both_busy_s, 1),
         "human_pickups": record.human_pickups,
         "pickup_failures": record.pickup_failures,
-        "events": [dict(e) for e in record.events],
+        "events": [e.to_dict() for e in record.events],
         "timeline": [e.as_dict() for e in record.timeline],
     }
     sim_stats = env.unwrapped.episode.info("robot").get("sim")

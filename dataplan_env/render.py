@@ -11,6 +11,7 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
+from dataplan_env.env.events import Utterance
 from dataplan_env.household import Household
 from dataplan_env.layout import approach_points
 
@@ -188,6 +189,6 @@ def timeline_text(episode: Episode, last: int = 20) -> str:
         lines.append(f"    {e.start:8.1f} - {e.end:8.1f} s  {e.actor:5s}  {e.action}"
                      + ("" if e.outcome == "done" else f"  ({e.outcome})"))
     for ev in episode.history[-5:]:
-        what = ev.get("text") or ev.get("action", "")
-        lines.append(f"  event {ev['type']} at {ev['time']:.1f} s: {ev.get('actor', '')} {what}".rstrip())
+        who, what = ("", ev.text) if isinstance(ev, Utterance) else (ev.actor, ev.action)
+        lines.append(f"  event {ev.kind} at {ev.time:.1f} s: {who} {what}".rstrip())
     return "\n".join(lines)

@@ -10,6 +10,7 @@ import pytest
 import dataplan_env
 from dataplan_agent.planning import plan_joint
 from dataplan_agent.policies.open_loop import OpenLoopRobot
+from dataplan_env.env.events import Utterance
 from dataplan_env.env.runner import run_episode
 from dataplan_env.household import load_household
 from dataplan_env.humans import make_human
@@ -57,8 +58,8 @@ def test_scenario_interrupt_fires_after_the_first_tasks_are_done() -> None:
                             interrupts=[(900.0, "Guests are coming over", ["decorate"])])
     record = run_episode(env, {"robot": OpenLoopRobot(["serve_drink/juice"]),
                                "human": make_human("plan-following")}, seed=0)
-    said = [e for e in record.events if e["type"] == "utterance"]
-    assert [e["time"] for e in said] == [900.0]
+    said = [e for e in record.events if isinstance(e, Utterance)]
+    assert [e.time for e in said] == [900.0]
     assert record.tasks == ("decorate",)  # the human's true tasks changed
     assert not record.success  # the open-loop robot never learns about the decorations
 

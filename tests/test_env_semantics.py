@@ -12,6 +12,7 @@ import pytest
 import dataplan_env
 from dataplan_env.costs import cost_model_for
 from dataplan_env.env.aec import IllegalActionError
+from dataplan_env.env.events import Utterance
 from dataplan_env.env.runner import run_episode
 from dataplan_env.household import HouseholdError, load_household
 from dataplan_env.humans.plan_following import PlanFollowingHuman
@@ -303,7 +304,7 @@ def test_interrupt_emits_its_utterance_at_its_time_and_changes_the_tasks() -> No
     slot = env.unwrapped.observation_layout()["utterance"]
     assert env.unwrapped.observe("robot")["observation"][slot].tolist() == [1.0]
     history = env.unwrapped.episode.history
-    assert history[-1]["tasks"] == ["decorate"]  # the record (not the robot) keeps the new tasks
+    assert history[-1] == Utterance(10.0, text, ("decorate",))  # the record (not the robot) keeps the new tasks
 
 
 def test_interrupt_tasks_become_the_goal() -> None:

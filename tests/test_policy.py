@@ -10,6 +10,7 @@ import pytest
 import dataplan_env
 from dataplan_agent.anticipation import AnticipationResult, make_anticipator
 from dataplan_agent.policies.dataplan import DaTAPlanRobot, PolicyRecord
+from dataplan_env.env.events import PickupFailed
 from dataplan_env.env.runner import EpisodeRecord, run_episode
 from dataplan_env.household import load_household
 from dataplan_env.humans.plan_following import PlanFollowingHuman
@@ -46,7 +47,7 @@ def test_a_failed_pickup_is_replanned_once_and_the_goal_is_reached(failed_pickup
     assert record.pickup_failures == 1
     assert record.success
     assert log.n_replans == 1 and [p.reason for p in log.replans] == ["pickup_failed"]
-    failed_at = next(e["time"] for e in record.events if e["type"] == "pickup_failed")
+    failed_at = next(e.time for e in record.events if isinstance(e, PickupFailed))
     replan = log.replans[0]
     assert replan.time >= failed_at and replan.revision == 1 and replan.status == "solved"
     assert replan.tasks == log.anticipated  # the same anticipated tasks, from the state after the failure

@@ -45,6 +45,7 @@ from dataplan_agent.bench.records import SEP, TrialLog, mean_std, provenance, ta
 from dataplan_agent.bench.runner import RunOptions, run_sweep
 from dataplan_agent.planner.fast_downward import Alias
 from dataplan_agent.policies.dataplan import DaTAPlanRobot
+from dataplan_env.env.events import ActionStarted, events_of
 
 __all__ = ["GoalAnticipator", "H4Config", "H4Summary", "H4Trial", "LateReplanningRobot", "failure_attempts",
            "format_h4", "goals_h4", "run_h4", "summarise_h4"]
@@ -90,7 +91,7 @@ class LateReplanningRobot(DaTAPlanRobot):
     def act(self, observation: dict[str, np.ndarray], info: dict[str, Any]) -> int:
         current = info["current_actions"]
         idle = current["robot"] is None and current.get("human") is None
-        started = any(e["type"] == "start" for e in info["events"])
+        started = any(isinstance(e, ActionStarted) for e in events_of(info))
         cycle = int(info["cycle"])
         if not idle or started:
             self._idle_cycle = None

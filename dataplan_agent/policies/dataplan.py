@@ -69,6 +69,7 @@ from dataplan_agent.planner.fast_downward import Alias
 from dataplan_agent.policies import evidence
 from dataplan_agent.policies.evidence import state_after
 from dataplan_agent.policies.record import REASONS, AnticipationRecord, PlanRecord, PolicyRecord
+from dataplan_env.env.events import ActionEnded, ActionStarted, PickupFailed, Utterance, events_of
 from dataplan_env.humans.plan_following import PlanFollowingHuman, PlanTracker, is_pickup
 from dataplan_env.plan_channel import SharedPlan
 from dataplan_env.symbolic.facts import hands_empty
@@ -314,29 +315,28 @@ class DaTAPlanRobot:
     # ----------------------------------------------------------------------------------- monitoring
     def _monitor(self, info: dict[str, Any]) -> None:
         now = float(info["time"])
-        for ev in info["events"]:
-            kind = ev["type"]
-            if kind == "utterance":
-                self._utterance, self._excluded, self._variants = str(ev["text"]), set(), set()
+        for ev in events_of(info):
+            if isinstance(ev, Utterance):
+                self._utterance, self._excluded, self._variants = ev.text, set(), set()
                 self._reanticipations = 0
                 self.tasks = self._anticipate(now, self._utterance)
                 self._want_replan("utterance", now, replace_reason=True)
                 continue
-            if ev.get("actor") != "human" or self._human is None:
+            if ev.actor != "human" or self._human is None:
                 continue
             tracker = self._human
-            if kind == "start":
+            if isinstance(ev, ActionStarted):
                 expected = tracker.next_step()
-                if self._human_running is None and (expected is None or expected.action != ev["action"]):
+                if self._human_running is None and (expected is None or expected.action != ev.action):
                     self._deviation("unexpected_action", now)
-                self._human_running = ev["action"]
-            elif kind == "end":
+                self._human_running = ev.action
+            elif isinstance(ev, ActionEnded):
                 tracker.observe((ev,))
                 self._human_running = None
-            elif kind == "pickup_failed":
+            elif isinstance(ev, PickupFailed):
                 self._human_running = None
-                if is_pickup(ev["action"]) and any(s.action == ev["action"] and s.index not in tracker.ended
-                                                    for s in tracker.mine):
+                if is_pickup(ev.action) and any(s.action == ev.action and s.index not in tracker.ended
+                                                for s in tracker.mine):
                     self._deviation("pickup_failed", now)
         self._check_anticipation(info, now)
         self._check_human_idle(info, now)

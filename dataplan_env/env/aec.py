@@ -24,6 +24,7 @@ from pettingzoo.utils.wrappers import OrderEnforcingWrapper
 from dataplan_env.env.compiled import AGENTS, Compiled
 from dataplan_env.env.config import EnvConfig
 from dataplan_env.env.episode import OTHER, Episode
+from dataplan_env.env.events import Illegal
 from dataplan_env.env.view import EnvView, action_index, action_name
 
 
@@ -59,7 +60,7 @@ class HouseholdAEC(AECEnv):
         self.state_space = spaces.Box(0.0, 1.0, (len(self._state_index()),), dtype=np.float32)
         self._seeder = np.random.default_rng()
         self._pending: dict[str, int] = {}
-        self._extra_events: list[dict[str, Any]] = []
+        self._extra_events: list[Illegal] = []
         self._renderer: Any = None
 
     # ------------------------------------------------------------------------------ spaces
@@ -127,8 +128,7 @@ class HouseholdAEC(AECEnv):
         if self.episode.mask(agent)[k]:
             return k
         if self.config.illegal_action == "wait":
-            self._extra_events.append({"type": "illegal", "time": self.episode.t, "actor": agent,
-                                       "action": action_name(self.episode, agent, k)})
+            self._extra_events.append(Illegal(self.episode.t, agent, action_name(self.episode, agent, k)))
             return 0
         raise IllegalActionError(self.why_illegal(agent, k) + "; pass illegal_action='wait' to make() to treat "
                                  "illegal actions as wait")

@@ -28,6 +28,7 @@ import numpy as np
 
 from dataplan_env.env.compiled import AGENTS, Compiled
 from dataplan_env.env.config import EnvConfig
+from dataplan_env.env.events import ActionEnded, ActionStarted, Conflict, Event, PickupFailed, Utterance
 from dataplan_env.env.observer import Observer
 from dataplan_env.household import Household
 from dataplan_env.plan_channel import SharedPlan
@@ -136,19 +137,19 @@ class Episode:
         self.outcomes.reset()
         self.pickup_failures = 0
         self.timeline: list[Executed] = []
-        self.history: list[dict[str, Any]] = []  # every event except routine starts and ends
-        self.events: tuple[dict[str, Any], ...] = ()
+        self.history: list[Event] = []  # every event except routine starts and ends
+        self.events: tuple[dict[str, Any], ...] = ()  # this cycle's, as info["events"] shows them
         self.goal_time: float | None = None
         self.shared_plan = None
         self._facts_cache: tuple[str, ...] | None = None
         self._goal_dirty = True
         self.executor.reset(seed, self.fluents(), dict(self._starts))
-        events: list[dict[str, Any]] = []
+        events: list[Event] = []
         self._fire_interrupts(events)
         self._check_tasks()  # tasks that already hold count as done from the start (no reward)
         if self.all_done and self._next_interrupt >= len(self.config.interrupts):
             self.goal_time = 0.0
-        self.events = tuple(events)
+        self.events = tuple(e.to_dict() for e in events)
         self.observer.reset()
         self._begin_cycle()
 
@@ -163,7 +164,7 @@ class Episode:
             raise TypeError(f"publish_plan expects a dataplan_env.plan_channel.SharedPlan, got {type(plan).__name__}")
         self.shared_plan = plan
 
-    def advance(self, choices: Mapping[str, int], notes: tuple[dict[str, Any], ...] = ()
+    def advance(self, choices: Mapping[str, int], notes: tuple[Event, ...] = ()
                 ) -> tuple[float, bool, bool]:
         """Start the chosen actions (agent action indices, 0 = wait) and run the clock to the next event.
 
@@ -172,7 +173,7 @@ class Episode:
         cycle (illegal actions turned into waits).
         """
         t = self.t
-        events: list[dict[str, Any]] = list(notes)
+        events: list[Event] = list(notes)
         self.history.extend(notes)
         self._start_chosen(choices, events)
         nxt = self._next_time()
@@ -193,7 +194,7 @@ class Episode:
             self.goal_time = nxt
         if terminated or truncated:
             self._cut_running()
-        self.events = tuple(events)
+        self.events = tuple(e.to_dict() for e in events)
         self._begin_cycle()
         return reward, terminated, truncated
 
@@ -253,7 +254,7 @@ class Episode:
         if f in self._goal_facts:
             self._goal_dirty = True
 
-    def _start_chosen(self, choices: Mapping[str, int], events: list[dict[str, Any]]) -> None:
+    def _start_chosen(self, choices: Mapping[str, int], events: list[Event]) -> None:
         c, t = self.compiled, self.t
         robot_new = -1
         for agent in AGENTS:
@@ -262,8 +263,7 @@ class Episode:
                 continue
             i = c.offset[agent] + k - 1
             if agent == "human" and robot_new >= 0 and c.conflict(robot_new, i):
-                ev = {"type": "conflict", "time": t, "actor": "human", "action": c.actions[i].name,
-                      "with": c.actions[robot_new].name}
+                ev = Conflict(t, "human", c.actions[i].name, c.actions[robot_new].name)
                 events.append(ev)
                 self.history.append(ev)
                 continue
@@ -275,7 +275,7 @@ class Episode:
             if r is not None:
                 r.end = self.executor.end_of(agent)
 
-    def _start(self, agent: str, i: int, events: list[dict[str, Any]]) -> None:
+    def _start(self, agent: str, i: int, events: list[Event]) -> None:
         c = self.compiled
         intended = Outcome.DONE
         if agent == "human" and c.pickup[i]:
@@ -283,7 +283,7 @@ class Episode:
         end = self.t + float(c.duration[i])
         self.running[agent] = Running(i, self.t, end, end, intended)
         self.executor.start(ActionStart(agent, c.actions[i], self.t, end, intended))
-        events.append({"type": "start", "time": self.t, "actor": agent, "action": c.actions[i].name, "end": end})
+        events.append(ActionStarted(self.t, agent, c.actions[i].name, end))
 
     def _next_time(self) -> float:
         nxt = self.executor.next_end()
@@ -297,7 +297,7 @@ class Episode:
             nxt = min(nxt, interrupts[self._next_interrupt].time_s)
         return min(nxt, self.config.max_time)
 
-    def _complete(self, ended: ActionEnd, events: list[dict[str, Any]]) -> None:
+    def _complete(self, ended: ActionEnd, events: list[Event]) -> None:
         c, agent = self.compiled, ended.actor
         r = self.running[agent]
         assert r is not None, f"the executor ended an action of idle {agent}"
@@ -308,15 +308,15 @@ class Episode:
                                        "to let the simulator decide")
         if ended.outcome is Outcome.PICKUP_FAILED:
             self.pickup_failures += 1
-            ev = {"type": "pickup_failed", "time": self.t, "actor": agent, "action": name}
-            events.append(ev)
-            self.history.append(ev)
+            failed = PickupFailed(self.t, agent, name)
+            events.append(failed)
+            self.history.append(failed)
         else:
             for f in c.deletes[r.action]:
                 self._set(f, False)
             for f in c.adds[r.action]:
                 self._set(f, True)
-            events.append({"type": "end", "time": self.t, "actor": agent, "action": name})
+            events.append(ActionEnded(self.t, agent, name))
         self.timeline.append(Executed(agent, name, r.start, ended.end, ended.outcome.value))
         self.running[agent] = None
 
@@ -328,7 +328,7 @@ class Episode:
                 self.timeline.append(Executed(agent, self.compiled.actions[r.action].name, r.start, self.t, "cut"))
                 self.running[agent] = None  # the episode is over: release its locks
 
-    def _fire_interrupts(self, events: list[dict[str, Any]]) -> None:
+    def _fire_interrupts(self, events: list[Event]) -> None:
         interrupts = self.config.interrupts
         while self._next_interrupt < len(interrupts) and interrupts[self._next_interrupt].time_s <= self.t:
             n = self._next_interrupt
@@ -343,9 +343,8 @@ class Episode:
             self._goal_facts = _fact_set(self._goal)
             self._goal_dirty = True
             self.utterance, self.utterance_slot = interrupts[n].utterance, n
-            ev = {"type": "utterance", "time": self.t, "text": interrupts[n].utterance}
-            events.append(ev)
-            self.history.append(dict(ev, tasks=list(self.tasks)))  # the record keeps the new tasks
+            events.append(Utterance(self.t, interrupts[n].utterance))
+            self.history.append(Utterance(self.t, interrupts[n].utterance, self.tasks))  # the record keeps the new tasks
 
     def _check_tasks(self) -> float:
         truth = self.truth

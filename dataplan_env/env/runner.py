@@ -10,6 +10,7 @@ import numpy as np
 
 from dataplan_env.env.compiled import AGENTS
 from dataplan_env.env.episode import Episode, Executed
+from dataplan_env.env.events import Event
 
 
 @dataclass(frozen=True)
@@ -22,7 +23,7 @@ class EpisodeRecord:
     both_busy_s: float  # [s] time both actors were executing an action at once
     human_pickups: int  # pick-up attempts the human started
     pickup_failures: int  # of which failed (outcome model)
-    events: tuple[dict[str, Any], ...]  # failures, conflicts, illegal actions, utterances
+    events: tuple[Event, ...]  # failures, conflicts, illegal actions, utterances
     timeline: tuple[Executed, ...]
     time: float  # [s] the clock at the end
     cycles: int
@@ -40,7 +41,7 @@ class EpisodeRecord:
         return {
             "success": self.success, "makespan": self.makespan, "sum_cost": self.sum_cost,
             "both_busy_s": self.both_busy_s, "human_pickups": self.human_pickups,
-            "pickup_failures": self.pickup_failures, "events": [dict(e) for e in self.events],
+            "pickup_failures": self.pickup_failures, "events": [e.to_dict() for e in self.events],
             "timeline": [e.as_dict() for e in self.timeline], "time": self.time, "cycles": self.cycles,
             "tasks": list(self.tasks), "completed_tasks": list(self.completed_tasks),
             "episode_return": self.episode_return, "seed": self.seed, **dict(self.extras),

@@ -15,6 +15,7 @@ from typing import Any
 
 import numpy as np
 
+from dataplan_env.env.events import ActionEnded, PickupFailed, events_of
 from dataplan_env.household import Household
 
 Planner = Callable[[Household, Sequence[str], Sequence[str], str], list[str]]  # (house, facts, tasks, actor)
@@ -68,10 +69,9 @@ class IndependentHuman:
         agent = self._view.agent
         if info["cycle"] != self._cycle:
             self._cycle = info["cycle"]
-            for ev in info["events"]:
-                if ev.get("actor") == agent and ev["action"] == self._running and ev["type"] in ("end",
-                                                                                              "pickup_failed"):
-                    if ev["type"] == "end" and self._plan and self._plan[0] == self._running:
+            for ev in events_of(info):
+                if isinstance(ev, ActionEnded | PickupFailed) and ev.actor == agent and ev.action == self._running:
+                    if isinstance(ev, ActionEnded) and self._plan and self._plan[0] == self._running:
                         self._plan.pop(0)
                     self._running = None
         if info["current_actions"][agent] is not None:

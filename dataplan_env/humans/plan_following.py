@@ -18,11 +18,13 @@ Deviations (the paper's failed pick-ups), all seeded:
 
 from __future__ import annotations
 
+from collections.abc import Iterable
 from typing import Any
 
 import numpy as np
 
 from dataplan_env.env.compiled import PICKUP_SCHEMAS
+from dataplan_env.env.events import ActionEnded, Event, PickupFailed, events_of
 from dataplan_env.plan_channel import PlanStep, SharedPlan
 
 
@@ -39,14 +41,13 @@ class PlanTracker:
         self._pos = 0
         self._open = {a: [s for s in plan.steps if s.actor == a] for a in {s.actor for s in plan.steps}}
 
-    def observe(self, events: Any) -> None:
-        """Update from one cycle's ``info["events"]``."""
+    def observe(self, events: Iterable[Event]) -> None:
+        """Update from one cycle's events (:func:`~dataplan_env.env.events.events_of` an info)."""
         for ev in events:
-            kind = ev["type"]
-            if kind == "end":
-                self._ended(ev["actor"], ev["action"])
-            elif kind == "pickup_failed" and ev["actor"] == self.actor and self.running is not None \
-                    and self.running.action == ev["action"]:
+            if isinstance(ev, ActionEnded):
+                self._ended(ev.actor, ev.action)
+            elif isinstance(ev, PickupFailed) and ev.actor == self.actor and self.running is not None \
+                    and self.running.action == ev.action:
                 self.failed, self.running = self.running, None
 
     def _ended(self, actor: str, action: str) -> None:
@@ -128,7 +129,7 @@ class PlanFollowingHuman:
         tracker = self.tracker
         if info["cycle"] != self._cycle:
             self._cycle = info["cycle"]
-            tracker.observe(info["events"])
+            tracker.observe(events_of(info))
         if info["current_actions"][agent] is not None:
             return 0
         if tracker.failed is not None and not self.retry_failed_pickups:
