@@ -13,6 +13,7 @@ from dataplan_agent.planner.aliases import POLICY_BUDGET_S
 from dataplan_agent.planner.fast_downward import Alias
 from dataplan_agent.policies.open_loop import OpenLoopRobot
 from dataplan_env.household import Household, resolve_household
+from dataplan_env.sim.base import FrameRecorder, Records
 
 KEYS = ("success", "makespan", "sum_cost", "both_busy_s", "human_pickups", "pickup_failures", "events")
 
@@ -65,19 +66,19 @@ def simulate(household: Household | str, tasks: Sequence[str], human: Any = "pla
 VIDEO_FPS = 2.0  # frames per second of episode time (played back at 30 frames/s)
 
 
-def start_video(env: Any, video: str | None) -> Any:
+def start_video(env: Any, video: str | None) -> FrameRecorder | None:
     """A frame recorder on ``env``'s MuJoCo executor when ``video`` names a file (else None)."""
     if video is None:
         return None
     executor = env.unwrapped.episode.executor
-    if not hasattr(executor, "record"):
-        raise ValueError("--video needs the MuJoCo embodiment: add --sim mujoco")
+    if not isinstance(executor, Records):
+        raise ValueError("--video needs the MuJoCo embodiment: add --sim mujoco")  # noqa: TRY004 (bad input: exit 2)
     if not str(video).lower().endswith((".mp4", ".gif")):
         raise ValueError(f"video file '{video}' must end in .mp4 or .gif")
     return executor.record(fps=VIDEO_FPS)
 
 
-def finish_video(env: Any, recorder: Any, video: str | None) -> None:
+def finish_video(env: Any, recorder: FrameRecorder | None, video: str | None) -> None:
     if recorder is not None and video is not None:
         path = recorder.write(video, playback_fps=30.0)
         print(f"video: {path} ({len(recorder.frames)} frames)")

@@ -26,6 +26,7 @@ from dataplan_env.env.config import EnvConfig
 from dataplan_env.env.episode import OTHER, Episode
 from dataplan_env.env.events import Illegal
 from dataplan_env.env.view import EnvView, action_index, action_name
+from dataplan_env.sim.base import Renders
 
 
 class IllegalActionError(ValueError):
@@ -170,8 +171,9 @@ class HouseholdAEC(AECEnv):
         from dataplan_env import render
 
         if self.render_mode == "rgb_array":
-            if hasattr(self.episode.executor, "render"):  # sim="mujoco": offscreen MuJoCo frames
-                return self.episode.executor.render()  # type: ignore[no-any-return]
+            executor = self.episode.executor
+            if isinstance(executor, Renders):  # sim="mujoco": offscreen MuJoCo frames
+                return executor.render()
             if self._renderer is None:
                 self._renderer = render.TopDownRenderer(self.episode.household)
             return self._renderer.draw(self.episode)

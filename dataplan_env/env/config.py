@@ -16,7 +16,7 @@ from dataplan_env.names import did_you_mean
 
 DEFAULT_TASKS = ("prepare_food/breakfast/boiled_eggs", "serve_drink/juice")
 ILLEGAL_ACTION_MODES = ("raise", "wait")
-SIMS = ("symbolic", "mujoco")
+SIMS = ("symbolic", "mujoco")  # the built-in executors (dataplan_env.sim.registry has them all)
 AGENTS = ("robot", "human")
 MAX_TICKS = 1_000_000
 """The most ``wait_s`` clock ticks an episode may have (``max_time / wait_s``): bounds a waiting episode."""
@@ -98,8 +98,10 @@ class EnvConfig:
         if self.illegal_action not in ILLEGAL_ACTION_MODES:
             raise OptionError(f"illegal_action must be one of {', '.join(ILLEGAL_ACTION_MODES)}, "
                              f"got {_short(self.illegal_action)}")
-        if self.sim not in SIMS:
-            raise OptionError(f"unknown sim {_short(self.sim)}.{did_you_mean(self.sim, SIMS)}")
+        from dataplan_env.sim.registry import executor_names  # SIMS and any executor registered since
+
+        if self.sim not in executor_names():
+            raise OptionError(f"unknown sim {_short(self.sim)}.{did_you_mean(self.sim, executor_names())}")
         object.__setattr__(self, "max_time", _positive(self.max_time, "max_time"))
         object.__setattr__(self, "wait_s", _positive(self.wait_s, "wait_s"))
         if self.max_time / self.wait_s > MAX_TICKS:  # else waiting out the horizon takes forever

@@ -33,16 +33,12 @@ from dataplan_env.env.observer import Observer
 from dataplan_env.household import Household
 from dataplan_env.plan_channel import SharedPlan
 from dataplan_env.sim.base import ActionEnd, ActionStart, Executor, Outcome
-from dataplan_env.sim.outcomes import PickupOutcomes
+from dataplan_env.sim.outcomes import OutcomeMismatchError, PickupOutcomes, outcome_disagrees
 from dataplan_env.sim.symbolic import SymbolicExecutor
 from dataplan_env.symbolic.facts import initial_fluents
 from dataplan_env.tasks import goal_for, instance_by_id
 
 OTHER = {"robot": "human", "human": "robot"}
-
-
-class OutcomeMismatchError(RuntimeError):
-    """The executor reported a different outcome than the episode's outcome model intended."""
 
 
 @dataclass(slots=True)
@@ -104,7 +100,7 @@ class Episode:
         self.truth = truth.copy()
         self.need = self._need0.copy()
         self.outcomes = PickupOutcomes(config.pickup_failures, config.pickup_failure_prob, config.pickup_failure_at)
-        self._trust_intended = getattr(config, "failure_source", "episode") == "episode"
+        self._failure_source = config.failure_source
         # per-agent mask buffers and views for begin_cycle (the hot path)
         self._mask_buf = {a: np.zeros(1 + c.count[a], dtype=bool) for a in AGENTS}
         self._need_view = {a: self.need[c.offset[a]: c.offset[a] + c.count[a]] for a in AGENTS}
@@ -302,7 +298,7 @@ class Episode:
         r = self.running[agent]
         assert r is not None, f"the executor ended an action of idle {agent}"
         name = c.actions[r.action].name
-        if ended.outcome is not r.intended and self._trust_intended:
+        if outcome_disagrees(ended.outcome, r.intended, self._failure_source):
             raise OutcomeMismatchError(f"{agent} '{name}' ended {ended.outcome.value} in the simulator but the "
                                        f"episode intended {r.intended.value}; pass failure_source='physics' "
                                        "to let the simulator decide")

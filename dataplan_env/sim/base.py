@@ -12,13 +12,19 @@ by an action the other actor starts later.  Outcomes are reported, not applied: 
 effects (``done``) or not (``pickup_failed``).
 
 Implementations: :class:`dataplan_env.sim.symbolic.SymbolicExecutor` (fixed durations, no bodies) and
-the MuJoCo embodiment in :mod:`dataplan_env.sim.mujoco`.
+the MuJoCo embodiment in :mod:`dataplan_env.sim.mujoco`, registered by name in
+:mod:`dataplan_env.sim.registry`.  An executor that draws frames also implements :class:`Renders`
+(``render_mode="rgb_array"`` shows its frames) and one that films an episode :class:`Records` (videos).
 """
 
 from __future__ import annotations
 
+import os
 from enum import StrEnum
+from pathlib import Path
 from typing import Any, NamedTuple, Protocol, runtime_checkable
+
+import numpy as np
 
 from dataplan_env.symbolic.ground import GroundAction
 
@@ -83,3 +89,45 @@ class Executor(Protocol):
 
     def close(self) -> None:
         """Release simulator resources (renderers, ...)."""
+
+
+class ExecutorSettings(Protocol):
+    """What an executor factory reads of the env's settings (:class:`~dataplan_env.env.config.EnvConfig`)."""
+
+    @property
+    def sim(self) -> str: ...  # the registered executor name
+    @property
+    def mode(self) -> str: ...  # "kinematic" or "hybrid" (embodiments)
+    @property
+    def failure_source(self) -> str: ...  # "episode" or "physics" (see dataplan_env.sim.outcomes)
+    @property
+    def camera(self) -> str: ...
+    @property
+    def avoidance(self) -> bool: ...
+    @property
+    def clearance(self) -> float: ...  # [m]
+
+
+@runtime_checkable
+class Renders(Protocol):
+    """An executor with its own pictures: ``render_mode="rgb_array"`` returns its frames."""
+
+    def render(self, camera: str | None = None) -> np.ndarray:
+        """An RGB frame (H, W, 3) uint8 of the current state from ``camera`` (default: the executor's)."""
+
+
+class FrameRecorder(Protocol):
+    """Frames collected while an executor advances (see :class:`Records`)."""
+
+    frames: list[np.ndarray]
+
+    def write(self, path: str | os.PathLike[str], playback_fps: float | None = None) -> Path:
+        """Write the frames as a video (``.mp4``) or ``.gif``; returns the path written."""
+
+
+@runtime_checkable
+class Records(Protocol):
+    """An executor that films an episode: frames at ``fps`` [1/s of episode time] while advancing."""
+
+    def record(self, fps: float = 10.0, camera: str | None = None) -> FrameRecorder:
+        """Start collecting frames; returns the recorder (its first frame is taken at the next reset)."""

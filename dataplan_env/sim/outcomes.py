@@ -1,10 +1,26 @@
-"""The human-side outcome model: which of the human's pick-up attempts fail (decided when they start)."""
+"""Outcomes: which of the human's pick-up attempts fail (decided when they start), and the rule that
+says whether an executor's reported outcome stands (:func:`outcome_disagrees`)."""
 
 from __future__ import annotations
 
 import numpy as np
 
 from dataplan_env.sim.base import Outcome
+
+FAILURE_SOURCES = ("episode", "physics")
+"""Who decides an action's outcome: the episode's outcome model (the executor must act out exactly that)
+or the executor (physics; its report stands)."""
+
+
+class OutcomeMismatchError(RuntimeError):
+    """The executor reported a different outcome than the episode's outcome model intended."""
+
+
+def outcome_disagrees(reported: Outcome, intended: Outcome, failure_source: str) -> bool:
+    """The outcome rule: with ``failure_source="episode"`` an executor must report the intended outcome
+    (anything else is a bug or an embodiment that could not act it out); with ``"physics"`` its report
+    stands.  The episode and the MuJoCo executor both apply it."""
+    return failure_source == "episode" and reported is not intended
 
 
 class PickupOutcomes:

@@ -32,6 +32,7 @@ from dataplan_env.sim.mujoco.options import CAMERAS, FAILURE_SOURCES, MODES, Muj
 from dataplan_env.sim.mujoco.render import FrameRenderer, Recorder
 from dataplan_env.sim.mujoco.scene import Scene, build_scene
 from dataplan_env.sim.mujoco.world import InHand, Inside, OnSlot, Placements, compose, relative
+from dataplan_env.sim.outcomes import outcome_disagrees
 
 _ORDER = ("robot", "human")
 
@@ -305,7 +306,7 @@ class MujocoExecutor:
         if not ok:
             self.check_failures.append(f"{act.name} at {self.t:.1f} s: {why}")
             raise EmbodimentMismatch(f"MuJoCo: '{act.name}' ended at {self.t:.1f} s but {why}")
-        if outcome != intended and self.options.failure_source == "episode":
+        if outcome_disagrees(outcome, intended, self.options.failure_source):
             raise EmbodimentMismatch(
                 f"MuJoCo: '{act.name}' ended at {self.t:.1f} s with the physical outcome '{outcome}' but the "
                 f"episode intended '{intended}' ({why}); use failure_source='physics' to let physics decide")

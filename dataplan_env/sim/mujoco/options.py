@@ -5,9 +5,9 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 from dataplan_env.sim.avoidance import DEFAULT_CLEARANCE
+from dataplan_env.sim.outcomes import FAILURE_SOURCES
 
 MODES = ("kinematic", "hybrid")
-FAILURE_SOURCES = ("episode", "physics")
 CAMERAS = ("overview", "follow")
 
 
