@@ -176,7 +176,7 @@ SUMMARY_HEADER = tuple(f.name for f in fields(H4Summary))
 def _human_pickups(household: Any, tasks: Sequence[str], setting: str, alias: Alias, time_limit_s: float) -> int:
     """The human's pick-ups in the initial joint plan (0 also when there is no plan)."""
     from dataplan_agent.planning import plan_joint
-    from dataplan_env.humans.plan_following import is_pickup
+    from dataplan_env.symbolic.pickups import is_pickup
 
     plan = plan_joint(household, tasks, setting=setting, alias=alias, time_limit_s=time_limit_s)
     return sum(s.actor == "human" and is_pickup(s.action.name) for s in plan.steps) if plan.solved else 0

@@ -70,9 +70,10 @@ from dataplan_agent.policies import evidence
 from dataplan_agent.policies.evidence import state_after
 from dataplan_agent.policies.record import REASONS, AnticipationRecord, PlanRecord, PolicyRecord
 from dataplan_env.env.events import ActionEnded, ActionStarted, PickupFailed, Utterance, events_of
-from dataplan_env.humans.plan_following import PlanFollowingHuman, PlanTracker, is_pickup
+from dataplan_env.humans.plan_following import PlanFollowingHuman, PlanTracker
 from dataplan_env.plan_channel import SharedPlan
 from dataplan_env.symbolic.facts import hands_empty
+from dataplan_env.symbolic.pickups import is_pickup
 from dataplan_env.tasks import Goal
 
 __all__ = ["REASONS", "AnticipationRecord", "DaTAPlanRobot", "PlanRecord", "PolicyRecord"]

@@ -22,9 +22,9 @@ from dataplan_env.household import Household
 from dataplan_env.symbolic.domain import load_domain
 from dataplan_env.symbolic.ground import GroundAction, Grounding, grounding_of
 from dataplan_env.symbolic.interference import InterferenceIndex, interferes, lockable_objects
+from dataplan_env.symbolic.pickups import is_pickup
 
 AGENTS = ("robot", "human")
-PICKUP_SCHEMAS = ("pick", "take-out")  # actions that lift an item into the hand (subject to failure)
 
 
 @dataclass(frozen=True, eq=False)
@@ -138,7 +138,7 @@ def compile_household(household: Household, grounding: Grounding, setting: str) 
         adds=tuple(a.add for a in actions), deletes=tuple(a.delete for a in actions), locks=locks,
         objects=objects, lock_users=lock_users, schemas=schemas,
         schema_id=np.array([schema_index[a.schema] for a in actions], dtype=np.intp),
-        pickup=np.array([a.schema in PICKUP_SCHEMAS for a in actions], dtype=bool), names=names,
+        pickup=np.array([is_pickup(a.schema) for a in actions], dtype=bool), names=names,
         fact_names=np.array(grounding.facts, dtype=object),
     )
 

@@ -23,9 +23,9 @@ from typing import Any
 
 import numpy as np
 
-from dataplan_env.env.compiled import PICKUP_SCHEMAS
 from dataplan_env.env.events import ActionEnded, Event, PickupFailed, events_of
 from dataplan_env.plan_channel import PlanStep, SharedPlan
+from dataplan_env.symbolic.pickups import is_pickup
 
 
 class PlanTracker:
@@ -81,10 +81,6 @@ class PlanTracker:
     @property
     def finished(self) -> bool:
         return self.next_step() is None and self.running is None
-
-
-def is_pickup(action: str) -> bool:
-    return action.split(" ", 1)[0] in PICKUP_SCHEMAS
 
 
 class PlanFollowingHuman:

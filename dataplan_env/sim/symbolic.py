@@ -11,6 +11,7 @@ import math
 from typing import Any
 
 from dataplan_env.sim.base import ActionEnd, ActionStart
+from dataplan_env.symbolic.facts import actor_places
 
 _ORDER = ("robot", "human")
 
@@ -32,11 +33,7 @@ class SymbolicExecutor:
 
             h = self._household
             self._paths = self._paths or household_paths(h)
-            at = {a: starts.get(a) or h.actors[a].start for a in _ORDER}
-            for f in facts:
-                p = f.strip("()").split()
-                if p[0] == "at" and p[1] in at:
-                    at[p[1]] = p[2]
+            at = actor_places(facts, {a: starts.get(a) or h.actors[a].start for a in _ORDER})
             self._avoid.reset({a: approach_points(h, h.actors[a].radius)[at[a]] for a in _ORDER})
 
     def start(self, start: ActionStart) -> None:

@@ -6,6 +6,8 @@ household file, the planner's problem text, the env's state and the infos resear
 
 from __future__ import annotations
 
+from collections.abc import Iterable, Mapping
+
 from dataplan_env.household import Household, Item
 
 # Who can do the actions only one actor can: the knife (slice, peel), the iron and an open flame (light
@@ -23,8 +25,24 @@ def fact(predicate: str, *args: str) -> str:
     return f"({predicate} {' '.join(args)})" if args else f"({predicate})"
 
 
-def split_fact(f: str) -> tuple[str, ...]:
+Atom = tuple[str, ...]
+"""A fact as its tokens, predicate first: ``("on", "egg", "fridge")``."""
+
+
+def split_fact(f: str) -> Atom:
+    """``"(on egg fridge)"`` -> ``("on", "egg", "fridge")``: the one parser of fact strings."""
     return tuple(f[1:-1].split(" "))
+
+
+def actor_places(facts: Iterable[str], defaults: Mapping[str, str]) -> dict[str, str]:
+    """Where each actor of ``defaults`` (actor -> place when no ``(at a p)`` fact says) stands."""
+    at = dict(defaults)
+    for f in facts:
+        if f.startswith("(at "):
+            p = split_fact(f)
+            if p[1] in at:
+                at[p[1]] = p[2]
+    return at
 
 
 def objects(household: Household, actors: tuple[str, ...] = ("robot", "human")) -> dict[str, str]:

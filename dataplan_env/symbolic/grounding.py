@@ -5,6 +5,8 @@ from __future__ import annotations
 from collections.abc import Iterable
 from dataclasses import dataclass, field
 
+from dataplan_env.symbolic.facts import Atom, split_fact
+
 
 @dataclass(frozen=True)
 class GroundAction:
@@ -54,6 +56,15 @@ class Grounding:
         if cached is None:
             cached = {a.name: a for a in self.actions}
             object.__setattr__(self, "_names", cached)
+        return cached
+
+    @property
+    def atoms(self) -> tuple[Atom, ...]:
+        """Per fact id, its tokens (``("on", "egg", "fridge")``), split once."""
+        cached = self.__dict__.get("_atoms")
+        if cached is None:
+            cached = tuple(split_fact(f) for f in self.facts)
+            object.__setattr__(self, "_atoms", cached)
         return cached
 
     def fact_id(self, f: str) -> int:

@@ -22,6 +22,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from dataplan_env.sim.motion import ABOVE, ACT, BACK, DOWN, UP, BasePath, Keyframes, hold, sequence
+from dataplan_env.symbolic.facts import Atom
 
 APPROACH_HEIGHT = 0.15  # [m] above the grasp or release point
 GESTURE_HEIGHT = 0.3  # [m] above the surface for a gesture
@@ -43,6 +44,7 @@ class Act:
     path: BasePath | None = None
     item: str | None = None
     dest: tuple[str, str] | None = None  # ("place", p) or ("in", c)
+    pickup: bool = False  # a pick-up (dataplan_env.symbolic.pickups): the only kind of act that may fail
     fail: bool = False  # an injected pick-up failure: the hand closes beside the item
     fired: bool = False  # the physical event (close/open/drop) has happened
     start_z: float = 0.0  # [m] the item's height at the start (a pick must lift it)
@@ -61,13 +63,13 @@ class Act:
         return 0.0 if self.duration <= 0 else min(max((t - self.start) / self.duration, 0.0), 1.0)
 
 
-def effects_of(facts: tuple[str, ...], add: tuple[int, ...], delete: tuple[int, ...]
-               ) -> tuple[list[list[str]], list[list[str]]]:
-    """The action's added and deleted atoms as token lists."""
-    return ([facts[f].strip("()").split() for f in add], [facts[f].strip("()").split() for f in delete])
+def effects_of(atoms: tuple[Atom, ...], add: tuple[int, ...], delete: tuple[int, ...]
+               ) -> tuple[list[Atom], list[Atom]]:
+    """The action's added and deleted atoms (``Grounding.atoms``: predicate then arguments)."""
+    return [atoms[f] for f in add], [atoms[f] for f in delete]
 
 
-def classify(schema: str, adds: list[list[str]], dels: list[list[str]]
+def classify(schema: str, adds: list[Atom], dels: list[Atom]
              ) -> tuple[str, str | None, tuple[str, str] | None]:
     """(kind, item, destination) of an action from its effects (see the module docstring)."""
     if schema == "move":

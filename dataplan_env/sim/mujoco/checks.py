@@ -1,7 +1,8 @@
 """Physical outcome checks at the end of every action (read from the simulation, not the bookkeeping).
 
 - pick / take-out: the item is held (welded), within ``GRASP_TOLERANCE`` of the grip site and lifted at
-  least ``LIFT_MIN`` above where it was; otherwise the pick-up failed;
+  least ``LIFT_MIN`` above where it was; otherwise the pick-up failed (another grasp, unload-washer,
+  that does not hold is inconsistent: only pick-ups fail);
 - place / put-in / throw-away / scrape: the item is not held and lies on its place (inside the footprint,
   at the surface height within ``PLACE_TOLERANCE``) or within its container's rim;
 - move: the base is within ``BASE_TOLERANCE`` of the destination's approach point;
@@ -53,8 +54,9 @@ def physical_check(ex: MujocoExecutor, act: Act) -> tuple[bool, Outcome, str]:
         if held and gap <= GRASP_TOLERANCE and lifted >= LIFT_MIN:
             return True, Outcome.DONE, f"'{act.item}' held {gap:.3f} m from the hand, lifted {lifted:.2f} m"
         state = "welded to the hand" if held else "not welded"
-        return True, Outcome.PICKUP_FAILED, (f"'{act.item}' {state}, {gap:.3f} m from the hand, "
-                                             f"lifted {lifted:.2f} m")
+        why = f"'{act.item}' {state}, {gap:.3f} m from the hand, lifted {lifted:.2f} m"
+        # only a pick-up may fail (dataplan_env.symbolic.pickups); another grasp that did not hold is a fault
+        return act.pickup, Outcome.PICKUP_FAILED if act.pickup else Outcome.DONE, why
     if act.kind in ("release", "drop") and act.item is not None:
         return _resting(ex, act)
     return True, Outcome.DONE, "pose held"

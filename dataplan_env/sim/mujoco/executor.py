@@ -17,7 +17,7 @@ kinematic.  Units: metres [m], seconds [s].
 from __future__ import annotations
 
 import math
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
@@ -33,6 +33,11 @@ from dataplan_env.sim.mujoco.render import FrameRenderer, Recorder
 from dataplan_env.sim.mujoco.scene import Scene, build_scene
 from dataplan_env.sim.mujoco.world import InHand, Inside, OnSlot, Placements, compose, relative
 from dataplan_env.sim.outcomes import outcome_disagrees
+from dataplan_env.symbolic.facts import actor_places
+from dataplan_env.symbolic.pickups import is_pickup
+
+if TYPE_CHECKING:
+    from dataplan_env.env.compiled import Compiled
 
 _ORDER = ("robot", "human")
 
@@ -44,7 +49,7 @@ class EmbodimentMismatch(RuntimeError):
 class MujocoExecutor:
     """Acts a household episode out in MuJoCo (see the module docstring)."""
 
-    def __init__(self, compiled: Any, options: MujocoOptions | None = None) -> None:
+    def __init__(self, compiled: Compiled, options: MujocoOptions | None = None) -> None:
         import mujoco
 
         self._mj = mujoco
@@ -54,7 +59,7 @@ class MujocoExecutor:
         self.scene: Scene = build_scene(self.household, self.options.width, self.options.height)
         self.model = self.scene.model
         self.data = mujoco.MjData(self.model)
-        self.facts = compiled.grounding.facts
+        self.atoms = compiled.grounding.atoms
         self.paths = household_paths(self.household)
         self.ik = {a: ArmIK(a) for a in _ORDER}
         self.qmap = {a: qpos_map(self.ik[a], self.scene.actor_joints[a]) for a in _ORDER}
@@ -82,12 +87,7 @@ class MujocoExecutor:
         self.acts: dict[str, Act | None] = {a: None for a in _ORDER}
         self.checks = 0
         self.check_failures: list[str] = []
-        at = {a: starts.get(a) or self.household.actors[a].start for a in _ORDER}
-        for f in facts:
-            p = f.strip("()").split()
-            if p[0] == "at" and p[1] in at:
-                at[p[1]] = p[2]
-        self.at = at
+        self.at = at = actor_places(facts, {a: starts.get(a) or self.household.actors[a].start for a in _ORDER})
         self.base = {a: self.scene.places[at[a]].approach[a] for a in _ORDER}
         self.q = {a: self.ik[a].rest.copy() for a in _ORDER}
         self.placements.reset(tuple(facts))
@@ -105,11 +105,11 @@ class MujocoExecutor:
         a = start.action
         actor = start.actor
         duration = start.nominal_end - start.start
-        adds, dels = acting.effects_of(self.facts, a.add, a.delete)
-        kind, item, dest = acting.classify(a.schema, adds, dels)
+        kind, item, dest = acting.classify(a.schema, *acting.effects_of(self.atoms, a.add, a.delete))
         base = self.base[actor]
         act = Act(actor, a.name, kind, start.start, duration, self.at[actor], base, hold(self.q[actor]), item=item,
-                  dest=dest, fail=start.intended == Outcome.PICKUP_FAILED, nominal_end=start.nominal_end)
+                  dest=dest, pickup=is_pickup(a.schema), fail=start.intended == Outcome.PICKUP_FAILED,
+                  nominal_end=start.nominal_end)
         if kind == "move":
             target = a.args[2]
             pts = self.paths[actor][(a.args[1], target)]

@@ -13,6 +13,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from dataplan_env.sim.mujoco.scene import WALL_HALF_THICKNESS, Scene
+from dataplan_env.symbolic.facts import split_fact
 
 STACK_STEP = 0.12  # [m] height of a second layer when a place has more items than slots
 
@@ -88,7 +89,7 @@ class Placements:
         inside: dict[str, list[str]] = {}
         on: list[tuple[str, str]] = []
         for fact in facts:
-            parts = fact.strip("()").split()
+            parts = split_fact(fact)
             if parts[0] == "on" and parts[1] in self.scene.shapes and parts[2] in self.scene.places:
                 on.append((parts[1], parts[2]))
             elif parts[0] == "in" and parts[1] in self.scene.shapes:
