@@ -7,7 +7,8 @@ passes between the two actors (the paper's "no communication" setting).
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from collections.abc import Mapping
+from dataclasses import dataclass, replace
 
 
 @dataclass(frozen=True)
@@ -18,6 +19,11 @@ class PlanStep:
     predecessors: tuple[int, ...]  # steps that must have ended before this one starts
     start: float = 0.0  # planned start [s] from the plan's publication
     duration: float = 0.0  # [s]
+    action_index: int | None = None  # the actor's env action index (>= 1); set when the plan is published
+
+    @property
+    def schema(self) -> str:
+        return self.action.split(" ", 1)[0]
 
 
 @dataclass(frozen=True)
@@ -27,3 +33,9 @@ class SharedPlan:
 
     def for_actor(self, actor: str) -> tuple[PlanStep, ...]:
         return tuple(s for s in self.steps if s.actor == actor)
+
+    def indexed(self, names: Mapping[str, Mapping[str, int]]) -> SharedPlan:
+        """This plan with every step's ``action_index`` from ``names`` (actor -> action name -> index);
+        a name the env does not know keeps ``None`` (the follower then reports it when it gets there)."""
+        return SharedPlan(tuple(replace(s, action_index=names.get(s.actor, {}).get(s.action)) for s in self.steps),
+                          self.revision)

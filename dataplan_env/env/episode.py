@@ -158,7 +158,7 @@ class Episode:
         """The robot's joint plan, for a plan-following human (the only channel between the two)."""
         if not isinstance(plan, SharedPlan):
             raise TypeError(f"publish_plan expects a dataplan_env.plan_channel.SharedPlan, got {type(plan).__name__}")
-        self.shared_plan = plan
+        self.shared_plan = plan.indexed(self.compiled.names)  # followers read indices, not names
 
     def advance(self, choices: Mapping[str, int], notes: tuple[Event, ...] = ()
                 ) -> tuple[float, bool, bool]:

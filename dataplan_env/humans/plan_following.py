@@ -138,7 +138,7 @@ class PlanFollowingHuman:
                 tracker.give_up(step)
                 self.skipped.append(step.action)
                 continue
-            k = self._view.action_index(step.action)
+            k = step.action_index if step.action_index is not None else self._view.action_index(step.action)
             if mask[k]:
                 tracker.start(step)
                 return k
