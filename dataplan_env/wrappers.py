@@ -18,6 +18,8 @@ from pettingzoo.utils.conversions import aec_to_parallel
 
 from dataplan_env.env.registry import make, make_raw
 from dataplan_env.env.runner import policy_rngs
+from dataplan_env.plan_channel import SharedPlan
+from dataplan_env.policy import Policy
 
 ROBOT_ENV_ID = "dataplan_env/HouseholdRobot-v0"
 
@@ -41,11 +43,12 @@ class HouseholdRobotEnv(gymnasium.Env):
 
     metadata: dict[str, Any] = {"render_modes": ["rgb_array", "ansi"], "render_fps": 4}  # noqa: RUF012 - Env declares it
 
-    def __init__(self, env_id: str = "household-v0", human: Any = "plan-following",
+    def __init__(self, env_id: str = "household-v0", human: str | Policy = "plan-following",
                  render_mode: str | None = None, **kwargs: Any):
         kwargs.setdefault("illegal_action", "wait")
         self.aec = make_raw(env_id, human=human, render_mode=render_mode, **kwargs)
-        self.human = self.aec.human_model
+        assert self.aec.human_model is not None  # make_raw always makes one
+        self.human: Policy = self.aec.human_model
         self.render_mode = render_mode
         self.observation_space = self.aec.observation_space("robot")
         self.action_space = self.aec.action_space("robot")
@@ -72,7 +75,7 @@ class HouseholdRobotEnv(gymnasium.Env):
     def close(self) -> None:
         self.aec.close()
 
-    def publish_plan(self, plan: Any) -> None:
+    def publish_plan(self, plan: SharedPlan) -> None:
         self.aec.publish_plan(plan)
 
     def action_index(self, name: str) -> int:

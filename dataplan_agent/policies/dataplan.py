@@ -8,13 +8,11 @@
    (revision 0) on the shared-plan channel (the expected human actions) and follows its own part, each
    step once its predecessors have ended, exactly like :class:`~dataplan_agent.policies.open_loop.OpenLoopRobot`.
 
-   The anticipation prompt: with ``scenario=`` (the id the env was made with, ``make(..., scenario=S)``)
-   it is the scenario's context (:func:`~dataplan_agent.anticipation.prompts.scenario_context`; for a
-   preference-change scenario the anticipation scenario it interrupts, since the utterance has not been
-   said yet at reset); otherwise ``context=`` if given, else
-   :func:`~dataplan_agent.anticipation.prompts.context_from_state` of the env's current state (with
-   ``time_of_day`` / ``description`` if given).  The env view does not expose the scenario id, so the
-   caller passes it.
+   The anticipation prompt: with ``scenario=`` (the id the env was made with, which the env view does not
+   expose) it is the scenario's context (:func:`~dataplan_agent.anticipation.prompts.scenario_context`;
+   for a preference-change scenario the anticipation scenario it interrupts: the utterance comes later);
+   otherwise ``context=`` if given, else :func:`~dataplan_agent.anticipation.prompts.context_from_state`
+   of the env's current state (with ``time_of_day`` / ``description`` if given).
 
 2. **Monitoring** (``adapt=True``).  Every cycle it reads ``info["events"]`` against the published plan's
    human part: a ``pickup_failed`` of a human step of the plan, or the human starting an action that is
@@ -60,14 +58,14 @@ from __future__ import annotations
 import time
 from collections.abc import Callable, Sequence
 from dataclasses import replace
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
+from dataplan_agent.anticipation.base import Anticipator
 from dataplan_agent.planner.aliases import POLICY_BUDGET_S
 from dataplan_agent.planner.fast_downward import Alias
 from dataplan_agent.policies import evidence
-from dataplan_agent.policies.evidence import state_after
 from dataplan_agent.policies.record import REASONS, AnticipationRecord, PlanRecord, PolicyRecord
 from dataplan_env.env.events import ActionEnded, ActionStarted, PickupFailed, Utterance, events_of
 from dataplan_env.humans.plan_following import PlanFollowingHuman, PlanTracker
@@ -75,6 +73,9 @@ from dataplan_env.plan_channel import SharedPlan
 from dataplan_env.symbolic.facts import hands_empty
 from dataplan_env.symbolic.pickups import is_pickup
 from dataplan_env.tasks import Goal
+
+if TYPE_CHECKING:
+    from dataplan_env.env.view import EnvView
 
 __all__ = ["REASONS", "AnticipationRecord", "DaTAPlanRobot", "PlanRecord", "PolicyRecord"]
 
@@ -112,13 +113,13 @@ class DaTAPlanRobot:
 
     name = "dataplan"
 
-    def __init__(self, anticipator: Any, *, k: int = 4, scenario: str | None = None, context: Any = None,
+    def __init__(self, anticipator: Anticipator, *, k: int = 4, scenario: str | None = None, context: Any = None,
                  time_of_day: str = "", description: str = "", prompting: str = "few-shot",
                  actors: Sequence[str] = ("robot", "human"), alias: Alias = "lama", time_limit_s: float = 10.0,
                  budget_s: float = POLICY_BUDGET_S, objective: str = "cost", adapt: bool = True,
                  planner: Callable[..., Any] | None = None, max_wait_s: float = 300.0, max_reanticipations: int = 12,
                  human_idle_s: float = 120.0):
-        if not hasattr(anticipator, "anticipate"):
+        if not isinstance(anticipator, Anticipator):
             raise TypeError(f"anticipator must have anticipate(prompt, k), got {anticipator!r}")
         if not isinstance(k, int) or k < 1:
             raise ValueError(f"k must be a positive integer, got {k!r}")
@@ -167,7 +168,7 @@ class DaTAPlanRobot:
         self._deviations = 0
 
     # ----------------------------------------------------------------------------------- protocol
-    def reset(self, rng: np.random.Generator, env_view: Any) -> None:
+    def reset(self, rng: np.random.Generator, env_view: EnvView) -> None:
         self._reset_state()
         self._rng, self._view = rng, env_view
         self._base_context = self._initial_context(env_view)
@@ -184,7 +185,7 @@ class DaTAPlanRobot:
             busy = current["robot"] is not None or current.get("human") is not None
             if busy and float(info["time"]) - self._pending_since < self.max_wait_s:
                 return 0  # start nothing new; replan once nothing runs (see the module docstring)
-            state = state_after(self._view.household, self._view.fluents(), current.values()) if busy else None
+            state = evidence.state_after(self._view.household, self._view.fluents(), current.values()) if busy else None
             self._replan(float(info["time"]), self._pending, info, state)
         return 0 if self._follower is None else int(self._follower.act(observation, info))
 
@@ -206,7 +207,7 @@ class DaTAPlanRobot:
         return None if self._follower is None else self._follower.tracker
 
     # ----------------------------------------------------------------------------------- anticipation
-    def _initial_context(self, env_view: Any) -> Any:
+    def _initial_context(self, env_view: EnvView) -> Any:
         from dataplan_agent.anticipation import context_from_state, scenario_context
 
         if self.context is not None:

@@ -16,10 +16,13 @@ running actions will leave, which a replan that cannot wait for both actors to b
 from __future__ import annotations
 
 from collections.abc import Iterable, Mapping, Sequence
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 from dataplan_env.household import Household
 from dataplan_env.tasks import Goal
+
+if TYPE_CHECKING:
+    from dataplan_env.humans.plan_following import PlanTracker
 
 __all__ = ["alternatives", "misses", "plan_done", "state_after", "surprises"]
 
@@ -38,7 +41,7 @@ def misses(plan: Any, facts: Iterable[str], completed: Iterable[str]) -> tuple[s
                  if task not in done and literals and all(lit in true for lit in literals))
 
 
-def plan_done(current: dict[str, str | None], robot: Any, human: Any) -> bool:
+def plan_done(current: dict[str, str | None], robot: PlanTracker | None, human: PlanTracker | None) -> bool:
     """Nothing runs and both actors' parts of the plan (``PlanTracker``s; ``human`` may be ``None``) ended."""
     return (current.get("robot") is None and current.get("human") is None and robot is not None
             and robot.finished and (human is None or human.finished))

@@ -11,13 +11,16 @@ replanning policy improves on.
 from __future__ import annotations
 
 from collections.abc import Callable, Sequence
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
 from dataplan_agent.planner.aliases import POLICY_BUDGET_S
 from dataplan_agent.planner.fast_downward import Alias
 from dataplan_env.humans.plan_following import PlanFollowingHuman, PlanTracker
+
+if TYPE_CHECKING:
+    from dataplan_env.env.view import EnvView
 
 
 class OpenLoopRobot:
@@ -42,7 +45,7 @@ class OpenLoopRobot:
         self.plan: Any = None  # the last JointPlan
         self._follower: PlanFollowingHuman | None = None
 
-    def reset(self, rng: np.random.Generator, env_view: Any) -> None:
+    def reset(self, rng: np.random.Generator, env_view: EnvView) -> None:
         from dataplan_agent.planning import plan_joint
 
         planner = self._planner or plan_joint

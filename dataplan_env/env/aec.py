@@ -26,7 +26,10 @@ from dataplan_env.env.config import EnvConfig
 from dataplan_env.env.episode import OTHER, Episode
 from dataplan_env.env.events import Illegal
 from dataplan_env.env.view import EnvView, action_index, action_name
-from dataplan_env.sim.base import Renders
+from dataplan_env.household import Household
+from dataplan_env.plan_channel import SharedPlan
+from dataplan_env.policy import Policy
+from dataplan_env.sim.base import Executor, Renders
 
 
 class IllegalActionError(ValueError):
@@ -39,9 +42,9 @@ class HouseholdAEC(AECEnv):
     metadata: ClassVar[dict[str, Any]] = {"render_modes": ["rgb_array", "ansi", "human"], "name": "household_v0",
                 "is_parallelizable": True, "render_fps": 4}
 
-    def __init__(self, compiled: Compiled, config: EnvConfig, *, human: Any = None,
-                 render_mode: str | None = None, env_id: str = "household-v0", executor: Any = None,
-                 base_household: Any = None):
+    def __init__(self, compiled: Compiled, config: EnvConfig, *, human: Policy | None = None,
+                 render_mode: str | None = None, env_id: str = "household-v0", executor: Executor | None = None,
+                 base_household: Household | None = None):
         super().__init__()
         if render_mode is not None and render_mode not in self.metadata["render_modes"]:
             raise ValueError(f"unknown render_mode '{render_mode}'; valid: None, "
@@ -199,7 +202,7 @@ class HouseholdAEC(AECEnv):
         """The handle a policy gets at reset: static description, action vocabulary, shared plan."""
         return EnvView(self.episode, agent)
 
-    def publish_plan(self, plan: Any) -> None:
+    def publish_plan(self, plan: SharedPlan) -> None:
         """Publish the robot's joint plan (:class:`~dataplan_env.plan_channel.SharedPlan`) to the human."""
         self.episode.publish_plan(plan)
 

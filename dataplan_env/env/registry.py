@@ -55,7 +55,7 @@ def env_id_for(household: str) -> str:
     raise ValueError(f"no env id for household '{household}'.{did_you_mean(household, ENV_IDS.values())}")
 
 
-def default_tasks(household: Any, wanted: tuple[str, ...]) -> tuple[str, ...]:
+def default_tasks(household: Household, wanted: tuple[str, ...]) -> tuple[str, ...]:
     """``wanted`` where the household offers them, otherwise the same family's default instance."""
     from dataplan_env.tasks.catalogue import default_instance, instances
 

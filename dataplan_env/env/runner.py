@@ -11,6 +11,7 @@ import numpy as np
 from dataplan_env.env.compiled import AGENTS
 from dataplan_env.env.episode import Episode, Executed
 from dataplan_env.env.events import Event
+from dataplan_env.policy import Policy
 
 
 @dataclass(frozen=True)
@@ -78,7 +79,7 @@ def record_of(episode: Episode, episode_return: float = 0.0, seed: int | None = 
         extras=dict(extras or {}))
 
 
-def run_episode(env: Any, policies: Mapping[str, Any] | None = None, seed: int | None = 0,
+def run_episode(env: Any, policies: Mapping[str, Policy] | None = None, seed: int | None = 0,
                 max_cycles: int | None = None) -> EpisodeRecord:
     """Reset ``env`` (a ``dataplan_env.make`` AEC env) with ``seed`` and run it to its end.
 
@@ -91,8 +92,8 @@ def run_episode(env: Any, policies: Mapping[str, Any] | None = None, seed: int |
     if seed is not None and (isinstance(seed, bool) or not isinstance(seed, int | np.integer) or seed < 0):
         raise ValueError(f"seed must be an integer >= 0 or None, got {seed!r}")
     raw = env.unwrapped
-    chosen = dict(policies or {})
-    chosen.setdefault("human", raw.human_model)
+    chosen: dict[str, Policy] = dict(policies or {})
+    chosen.setdefault("human", raw.human_model if raw.human_model is not None else IdleHuman())
     chosen.setdefault("robot", IdleHuman())
     unknown = set(chosen) - set(AGENTS)
     if unknown:

@@ -11,12 +11,15 @@ from __future__ import annotations
 
 import importlib
 from collections.abc import Callable, Sequence
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
 from dataplan_env.env.events import ActionEnded, PickupFailed, events_of
 from dataplan_env.household import Household
+
+if TYPE_CHECKING:
+    from dataplan_env.env.view import EnvView
 
 Planner = Callable[[Household, Sequence[str], Sequence[str], str], list[str]]  # (house, facts, tasks, actor)
 DEFAULT_PLANNER = "dataplan_agent.planning:plan_single_actor"
@@ -39,9 +42,8 @@ class IndependentHuman:
         self.planner: Planner = load_planner(planner or DEFAULT_PLANNER) if not callable(planner) else planner
         self.setting = setting  # speed setting for the default planner (default: the env's)
         self.plans_made = 0
-        self._view: Any = None
 
-    def reset(self, rng: np.random.Generator, env_view: Any) -> None:
+    def reset(self, rng: np.random.Generator, env_view: EnvView) -> None:
         self._view = env_view
         self._plan: list[str] = []
         self._tasks: tuple[str, ...] | None = None

@@ -19,13 +19,16 @@ Deviations (the paper's failed pick-ups), all seeded:
 from __future__ import annotations
 
 from collections.abc import Iterable
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
 from dataplan_env.env.events import ActionEnded, Event, PickupFailed, events_of
 from dataplan_env.plan_channel import PlanStep, SharedPlan
 from dataplan_env.symbolic.pickups import is_pickup
+
+if TYPE_CHECKING:
+    from dataplan_env.env.view import EnvView
 
 
 class PlanTracker:
@@ -87,6 +90,7 @@ class PlanFollowingHuman:
     """Follows ``env_view.shared_plan`` (or a fixed ``plan``) for the agent it is reset for."""
 
     name = "plan-following"
+    _view: EnvView  # set by reset
 
     def __init__(self, *, skip_pickups: int = 0, skip_pickup_prob: float = 0.0,
                  retry_failed_pickups: bool = True, plan: SharedPlan | None = None):
@@ -99,10 +103,9 @@ class PlanFollowingHuman:
         self.fixed_plan = plan
         self.skipped: list[str] = []  # planned pick-ups this human skipped, in order
         self._rng = np.random.default_rng(0)
-        self._view: Any = None
         self.tracker: PlanTracker | None = None
 
-    def reset(self, rng: np.random.Generator, env_view: Any) -> None:
+    def reset(self, rng: np.random.Generator, env_view: EnvView) -> None:
         self._rng, self._view = rng, env_view
         self.tracker = None
         self.skipped = []

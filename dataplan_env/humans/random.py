@@ -2,9 +2,12 @@
 
 from __future__ import annotations
 
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
+
+if TYPE_CHECKING:
+    from dataplan_env.env.view import EnvView
 
 
 class RandomHuman:
@@ -13,7 +16,7 @@ class RandomHuman:
     def __init__(self) -> None:
         self._rng = np.random.default_rng(0)
 
-    def reset(self, rng: np.random.Generator, env_view: Any) -> None:
+    def reset(self, rng: np.random.Generator, env_view: EnvView) -> None:
         self._rng = rng
 
     def act(self, observation: dict[str, np.ndarray], info: dict[str, Any]) -> int:

@@ -18,9 +18,12 @@ from __future__ import annotations
 import math
 from collections.abc import Mapping
 from dataclasses import dataclass, field
-from typing import Any
+from typing import TYPE_CHECKING
 
 from dataplan_env.sim.motion import BasePath
+
+if TYPE_CHECKING:
+    from dataplan_env.household import Household
 
 TICK = 0.1  # [s] grid of the avoidance schedule
 DEFAULT_CLEARANCE = 0.8  # [m] centre-to-centre separation the robot keeps from a moving human
@@ -180,7 +183,7 @@ class Avoidance:
 _PATHS: dict[tuple[str, str], dict[str, dict[tuple[str, str], tuple[Point, ...]]]] = {}
 
 
-def household_paths(household: Any, seed: int = 0) -> dict[str, dict[tuple[str, str], tuple[Point, ...]]]:
+def household_paths(household: Household, seed: int = 0) -> dict[str, dict[tuple[str, str], tuple[Point, ...]]]:
     """``{actor: {(from, to): polyline}}`` between approach points: the paths behind the travel costs."""
     from dataplan_env import geometry
     from dataplan_env.layout import approach_points, floor_plan

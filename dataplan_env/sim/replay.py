@@ -7,10 +7,15 @@ the episode does, and compares the executor's ends and outcomes with the timelin
 from __future__ import annotations
 
 import math
+from collections.abc import Sequence
 from dataclasses import dataclass
-from typing import Any
+from typing import TYPE_CHECKING
 
 from dataplan_env.sim.base import ActionStart, Executor, Outcome
+
+if TYPE_CHECKING:
+    from dataplan_env.env.compiled import Compiled
+    from dataplan_env.env.episode import Executed
 
 
 @dataclass(frozen=True)
@@ -22,14 +27,15 @@ class ReplayResult:
     stats: dict[str, float]
 
 
-def replay(executor: Executor, compiled: Any, timeline: Any, facts: tuple[str, ...], starts: dict[str, str],
+def replay(executor: Executor, compiled: Compiled, timeline: Sequence[Executed], facts: tuple[str, ...],
+           starts: dict[str, str],
            seed: int | None = 0) -> ReplayResult:
     """Drive ``executor`` through ``timeline`` (a sequence of engine ``Executed`` entries)."""
     by_name = {a.name: a for a in compiled.actions}
     pending = sorted((e for e in timeline if e.outcome != "cut"), key=lambda e: (e.start, e.actor != "robot"))
     executor.reset(seed, facts, starts)
     mismatches: list[str] = []
-    expected: dict[str, Any] = {}
+    expected: dict[str, Executed] = {}
     i = 0
     t = 0.0
     while i < len(pending) or math.isfinite(executor.next_end()):

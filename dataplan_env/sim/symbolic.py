@@ -8,10 +8,14 @@ for a passing human, exactly as there.  Without one (the default) nothing change
 from __future__ import annotations
 
 import math
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 from dataplan_env.sim.base import ActionEnd, ActionStart
 from dataplan_env.symbolic.facts import actor_places
+
+if TYPE_CHECKING:
+    from dataplan_env.household import Household
+    from dataplan_env.sim.avoidance import Avoidance, Point
 
 _ORDER = ("robot", "human")
 
@@ -19,11 +23,13 @@ _ORDER = ("robot", "human")
 class SymbolicExecutor:
     """No bodies: an action lasts its cost-model duration and ends with the outcome the episode intended."""
 
-    def __init__(self, avoidance: Any = None, household: Any = None) -> None:
+    def __init__(self, avoidance: Avoidance | None = None, household: Household | None = None) -> None:
+        if avoidance is not None and household is None:
+            raise ValueError("SymbolicExecutor(avoidance, household): avoidance needs the household's paths")
         self._running: dict[str, ActionStart | None] = {a: None for a in _ORDER}
         self._avoid = avoidance
         self._household = household
-        self._paths: Any = None
+        self._paths: dict[str, dict[tuple[str, str], tuple[Point, ...]]] | None = None
 
     def reset(self, seed: int | None, facts: tuple[str, ...], starts: dict[str, str]) -> None:
         self._running = {a: None for a in _ORDER}
@@ -32,6 +38,7 @@ class SymbolicExecutor:
             from dataplan_env.sim.avoidance import household_paths
 
             h = self._household
+            assert h is not None  # checked in __init__
             self._paths = self._paths or household_paths(h)
             at = actor_places(facts, {a: starts.get(a) or h.actors[a].start for a in _ORDER})
             self._avoid.reset({a: approach_points(h, h.actors[a].radius)[at[a]] for a in _ORDER})
@@ -44,6 +51,7 @@ class SymbolicExecutor:
             a = start.action
             path = None
             if a.schema == "move":
+                assert self._paths is not None  # read at reset
                 path = BasePath(self._paths[start.actor][(a.args[1], a.args[2])], 0.0, 0.0)
             self._avoid.start(start.actor, start.start, path, start.nominal_end - start.start)
 
