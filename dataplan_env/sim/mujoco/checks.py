@@ -14,16 +14,16 @@ Units: metres [m].
 from __future__ import annotations
 
 import math
-from typing import TYPE_CHECKING
+from typing import TYPE_CHECKING, Any, Protocol
 
 import numpy as np
 
 from dataplan_env.sim.base import Outcome
-from dataplan_env.sim.mujoco.world import InHand
+from dataplan_env.sim.mujoco.world import InHand, Placements
 
 if TYPE_CHECKING:
     from dataplan_env.sim.mujoco.acting import Act
-    from dataplan_env.sim.mujoco.executor import MujocoExecutor
+    from dataplan_env.sim.mujoco.scene import Scene
 
 GRASP_TOLERANCE = 0.03  # [m] hand-to-item distance for a grasp to close and for a held item
 LIFT_MIN = 0.02  # [m] a pick must raise the item at least this much
@@ -31,7 +31,18 @@ PLACE_TOLERANCE = 0.03  # [m] height tolerance of a placed item
 BASE_TOLERANCE = 0.01  # [m] a moved base must end this close to its destination
 
 
-def physical_check(ex: MujocoExecutor, act: Act) -> tuple[bool, Outcome, str]:
+class Embodiment(Protocol):
+    """What the checks read of the executor (a protocol, so that they do not import it back)."""
+
+    @property
+    def data(self) -> Any: ...  # mujoco.MjData
+    @property
+    def scene(self) -> Scene: ...
+    @property
+    def placements(self) -> Placements: ...
+
+
+def physical_check(ex: Embodiment, act: Act) -> tuple[bool, Outcome, str]:
     """``(consistent, outcome, explanation)`` for ``act`` at the current time."""
     d, sc = ex.data, ex.scene
     grip = d.site_xpos[sc.grip_site[act.actor]]
@@ -62,7 +73,7 @@ def physical_check(ex: MujocoExecutor, act: Act) -> tuple[bool, Outcome, str]:
     return True, Outcome.DONE, "pose held"
 
 
-def _resting(ex: MujocoExecutor, act: Act) -> tuple[bool, Outcome, str]:
+def _resting(ex: Embodiment, act: Act) -> tuple[bool, Outcome, str]:
     assert act.item is not None
     d, sc = ex.data, ex.scene
     pos = d.xpos[sc.item_body[act.item]]
