@@ -23,7 +23,7 @@ ERROR_ROOT = "DataplanError"
 # OutcomeMismatchError's base): the lead empties these after the merge; the rules fail once an entry is
 # no longer needed, so they cannot go stale.
 CYCLES_PENDING = [["dataplan_env.env.episode", "dataplan_env.env.observer"]]
-OFF_ROOT_PENDING = {"OutcomeMismatchError"}
+OFF_ROOT_PENDING: set[str] = set()
 SPELLED_ONCE = {("robot", "human"): "ACTORS", ("HFAS", "AFHS"): "SETTINGS"}
 SPELLING_HOME = "dataplan_env.constants"
 SPELLING_PENDING = {"dataplan_env.env.observer"}

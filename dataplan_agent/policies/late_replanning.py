@@ -6,7 +6,9 @@ from typing import Any
 
 import numpy as np
 
+from dataplan_agent.anticipation.base import Anticipator
 from dataplan_agent.policies.dataplan import DaTAPlanRobot
+from dataplan_env.env.events import ActionStarted, events_of
 
 __all__ = ["LateReplanningRobot"]
 
@@ -20,7 +22,7 @@ class LateReplanningRobot(DaTAPlanRobot):
     the observed state, at most ``max_replans`` times.
     """
 
-    def __init__(self, anticipator: Any, *, max_replans: int = 20, **kwargs: Any) -> None:
+    def __init__(self, anticipator: Anticipator, *, max_replans: int = 20, **kwargs: Any) -> None:
         self.max_replans = max_replans
         super().__init__(anticipator, adapt=False, **kwargs)
 
@@ -32,7 +34,7 @@ class LateReplanningRobot(DaTAPlanRobot):
     def act(self, observation: dict[str, np.ndarray], info: dict[str, Any]) -> int:
         current = info["current_actions"]
         idle = current["robot"] is None and current.get("human") is None
-        started = any(e["type"] == "start" for e in info["events"])
+        started = any(isinstance(e, ActionStarted) for e in events_of(info))
         cycle = int(info["cycle"])
         if not idle or started:
             self._idle_cycle = None

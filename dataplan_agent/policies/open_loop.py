@@ -11,7 +11,7 @@ replanning policy improves on.
 from __future__ import annotations
 
 from collections.abc import Callable, Sequence
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
@@ -19,6 +19,9 @@ from dataplan_agent.fast_downward.aliases import POLICY_BUDGET_S
 from dataplan_agent.fast_downward.driver import Alias
 from dataplan_env.constants import ACTORS
 from dataplan_env.humans.plan_following import PlanFollowingHuman, PlanTracker
+
+if TYPE_CHECKING:
+    from dataplan_env.env.view import EnvView
 
 
 class OpenLoopRobot:
@@ -43,7 +46,7 @@ class OpenLoopRobot:
         self.plan: Any = None  # the last JointPlan
         self._follower: PlanFollowingHuman | None = None
 
-    def reset(self, rng: np.random.Generator, env_view: Any) -> None:
+    def reset(self, rng: np.random.Generator, env_view: EnvView) -> None:
         from dataplan_agent.planning import plan_joint
 
         planner = self._planner or plan_joint

@@ -24,8 +24,13 @@ from pettingzoo.utils.wrappers import OrderEnforcingWrapper
 from dataplan_env.env.compiled import AGENTS, Compiled
 from dataplan_env.env.config import EnvConfig
 from dataplan_env.env.episode import OTHER, Episode
+from dataplan_env.env.events import Illegal
 from dataplan_env.env.view import EnvView, action_index, action_name
 from dataplan_env.errors import BadInputError
+from dataplan_env.household import Household
+from dataplan_env.plan_channel import SharedPlan
+from dataplan_env.policy import Policy
+from dataplan_env.sim.base import Executor, Renders
 
 
 class IllegalActionError(BadInputError, ValueError):
@@ -38,9 +43,9 @@ class HouseholdAEC(AECEnv):
     metadata: ClassVar[dict[str, Any]] = {"render_modes": ["rgb_array", "ansi", "human"], "name": "household_v0",
                 "is_parallelizable": True, "render_fps": 4}
 
-    def __init__(self, compiled: Compiled, config: EnvConfig, *, human: Any = None,
-                 render_mode: str | None = None, env_id: str = "household-v0", executor: Any = None,
-                 base_household: Any = None):
+    def __init__(self, compiled: Compiled, config: EnvConfig, *, human: Policy | None = None,
+                 render_mode: str | None = None, env_id: str = "household-v0", executor: Executor | None = None,
+                 base_household: Household | None = None):
         super().__init__()
         if render_mode is not None and render_mode not in self.metadata["render_modes"]:
             raise ValueError(f"unknown render_mode '{render_mode}'; valid: None, "
@@ -60,7 +65,7 @@ class HouseholdAEC(AECEnv):
         self.state_space = spaces.Box(0.0, 1.0, (len(self._state_index()),), dtype=np.float32)
         self._seeder = np.random.default_rng()
         self._pending: dict[str, int] = {}
-        self._extra_events: list[dict[str, Any]] = []
+        self._extra_events: list[Illegal] = []
         self._renderer: Any = None
 
     # ------------------------------------------------------------------------------ spaces
@@ -128,8 +133,7 @@ class HouseholdAEC(AECEnv):
         if self.episode.mask(agent)[k]:
             return k
         if self.config.illegal_action == "wait":
-            self._extra_events.append({"type": "illegal", "time": self.episode.t, "actor": agent,
-                                       "action": action_name(self.episode, agent, k)})
+            self._extra_events.append(Illegal(self.episode.t, agent, action_name(self.episode, agent, k)))
             return 0
         raise IllegalActionError(self.why_illegal(agent, k) + "; pass illegal_action='wait' to make() to treat "
                                  "illegal actions as wait")
@@ -171,8 +175,9 @@ class HouseholdAEC(AECEnv):
         from dataplan_env import render
 
         if self.render_mode == "rgb_array":
-            if hasattr(self.episode.executor, "render"):  # sim="mujoco": offscreen MuJoCo frames
-                return self.episode.executor.render()  # type: ignore[no-any-return]
+            executor = self.episode.executor
+            if isinstance(executor, Renders):  # sim="mujoco": offscreen MuJoCo frames
+                return executor.render()
             if self._renderer is None:
                 self._renderer = render.TopDownRenderer(self.episode.household)
             return self._renderer.draw(self.episode)
@@ -198,7 +203,7 @@ class HouseholdAEC(AECEnv):
         """The handle a policy gets at reset: static description, action vocabulary, shared plan."""
         return EnvView(self.episode, agent)
 
-    def publish_plan(self, plan: Any) -> None:
+    def publish_plan(self, plan: SharedPlan) -> None:
         """Publish the robot's joint plan (:class:`~dataplan_env.plan_channel.SharedPlan`) to the human."""
         self.episode.publish_plan(plan)
 

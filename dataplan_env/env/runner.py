@@ -10,6 +10,8 @@ import numpy as np
 
 from dataplan_env.env.compiled import AGENTS
 from dataplan_env.env.episode import Episode, Executed
+from dataplan_env.env.events import Event
+from dataplan_env.policy import Policy
 
 
 @dataclass(frozen=True)
@@ -22,7 +24,7 @@ class EpisodeRecord:
     both_busy_s: float  # [s] time both actors were executing an action at once
     human_pickups: int  # pick-up attempts the human started
     pickup_failures: int  # of which failed (outcome model)
-    events: tuple[dict[str, Any], ...]  # failures, conflicts, illegal actions, utterances
+    events: tuple[Event, ...]  # failures, conflicts, illegal actions, utterances
     timeline: tuple[Executed, ...]
     time: float  # [s] the clock at the end
     cycles: int
@@ -40,7 +42,7 @@ class EpisodeRecord:
         return {
             "success": self.success, "makespan": self.makespan, "sum_cost": self.sum_cost,
             "both_busy_s": self.both_busy_s, "human_pickups": self.human_pickups,
-            "pickup_failures": self.pickup_failures, "events": [dict(e) for e in self.events],
+            "pickup_failures": self.pickup_failures, "events": [e.to_dict() for e in self.events],
             "timeline": [e.as_dict() for e in self.timeline], "time": self.time, "cycles": self.cycles,
             "tasks": list(self.tasks), "completed_tasks": list(self.completed_tasks),
             "episode_return": self.episode_return, "seed": self.seed, **dict(self.extras),
@@ -77,7 +79,7 @@ def record_of(episode: Episode, episode_return: float = 0.0, seed: int | None = 
         extras=dict(extras or {}))
 
 
-def run_episode(env: Any, policies: Mapping[str, Any] | None = None, seed: int | None = 0,
+def run_episode(env: Any, policies: Mapping[str, Policy] | None = None, seed: int | None = 0,
                 max_cycles: int | None = None) -> EpisodeRecord:
     """Reset ``env`` (a ``dataplan_env.make`` AEC env) with ``seed`` and run it to its end.
 
@@ -90,8 +92,8 @@ def run_episode(env: Any, policies: Mapping[str, Any] | None = None, seed: int |
     if seed is not None and (isinstance(seed, bool) or not isinstance(seed, int | np.integer) or seed < 0):
         raise ValueError(f"seed must be an integer >= 0 or None, got {seed!r}")
     raw = env.unwrapped
-    chosen = dict(policies or {})
-    chosen.setdefault("human", raw.human_model)
+    chosen: dict[str, Policy] = dict(policies or {})
+    chosen.setdefault("human", raw.human_model if raw.human_model is not None else IdleHuman())
     chosen.setdefault("robot", IdleHuman())
     unknown = set(chosen) - set(AGENTS)
     if unknown:

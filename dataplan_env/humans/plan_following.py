@@ -18,12 +18,17 @@ Deviations (the paper's failed pick-ups), all seeded:
 
 from __future__ import annotations
 
-from typing import Any
+from collections.abc import Iterable
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
-from dataplan_env.env.compiled import PICKUP_SCHEMAS
+from dataplan_env.env.events import ActionEnded, Event, PickupFailed, events_of
 from dataplan_env.plan_channel import PlanStep, SharedPlan
+from dataplan_env.symbolic.pickups import is_pickup
+
+if TYPE_CHECKING:
+    from dataplan_env.env.view import EnvView
 
 
 class PlanTracker:
@@ -39,14 +44,13 @@ class PlanTracker:
         self._pos = 0
         self._open = {a: [s for s in plan.steps if s.actor == a] for a in {s.actor for s in plan.steps}}
 
-    def observe(self, events: Any) -> None:
-        """Update from one cycle's ``info["events"]``."""
+    def observe(self, events: Iterable[Event]) -> None:
+        """Update from one cycle's events (:func:`~dataplan_env.env.events.events_of` an info)."""
         for ev in events:
-            kind = ev["type"]
-            if kind == "end":
-                self._ended(ev["actor"], ev["action"])
-            elif kind == "pickup_failed" and ev["actor"] == self.actor and self.running is not None \
-                    and self.running.action == ev["action"]:
+            if isinstance(ev, ActionEnded):
+                self._ended(ev.actor, ev.action)
+            elif isinstance(ev, PickupFailed) and ev.actor == self.actor and self.running is not None \
+                    and self.running.action == ev.action:
                 self.failed, self.running = self.running, None
 
     def _ended(self, actor: str, action: str) -> None:
@@ -82,14 +86,11 @@ class PlanTracker:
         return self.next_step() is None and self.running is None
 
 
-def is_pickup(action: str) -> bool:
-    return action.split(" ", 1)[0] in PICKUP_SCHEMAS
-
-
 class PlanFollowingHuman:
     """Follows ``env_view.shared_plan`` (or a fixed ``plan``) for the agent it is reset for."""
 
     name = "plan-following"
+    _view: EnvView  # set by reset
 
     def __init__(self, *, skip_pickups: int = 0, skip_pickup_prob: float = 0.0,
                  retry_failed_pickups: bool = True, plan: SharedPlan | None = None):
@@ -102,10 +103,9 @@ class PlanFollowingHuman:
         self.fixed_plan = plan
         self.skipped: list[str] = []  # planned pick-ups this human skipped, in order
         self._rng = np.random.default_rng(0)
-        self._view: Any = None
         self.tracker: PlanTracker | None = None
 
-    def reset(self, rng: np.random.Generator, env_view: Any) -> None:
+    def reset(self, rng: np.random.Generator, env_view: EnvView) -> None:
         self._rng, self._view = rng, env_view
         self.tracker = None
         self.skipped = []
@@ -128,7 +128,7 @@ class PlanFollowingHuman:
         tracker = self.tracker
         if info["cycle"] != self._cycle:
             self._cycle = info["cycle"]
-            tracker.observe(info["events"])
+            tracker.observe(events_of(info))
         if info["current_actions"][agent] is not None:
             return 0
         if tracker.failed is not None and not self.retry_failed_pickups:
@@ -141,7 +141,7 @@ class PlanFollowingHuman:
                 tracker.give_up(step)
                 self.skipped.append(step.action)
                 continue
-            k = self._view.action_index(step.action)
+            k = step.action_index if step.action_index is not None else self._view.action_index(step.action)
             if mask[k]:
                 tracker.start(step)
                 return k

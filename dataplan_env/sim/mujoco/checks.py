@@ -1,7 +1,8 @@
 """Physical outcome checks at the end of every action (read from the simulation, not the bookkeeping).
 
 - pick / take-out: the item is held (welded), within ``GRASP_TOLERANCE`` of the grip site and lifted at
-  least ``LIFT_MIN`` above where it was; otherwise the pick-up failed;
+  least ``LIFT_MIN`` above where it was; otherwise the pick-up failed (another grasp, unload-washer,
+  that does not hold is inconsistent: only pick-ups fail);
 - place / put-in / throw-away / scrape: the item is not held and lies on its place (inside the footprint,
   at the surface height within ``PLACE_TOLERANCE``) or within its container's rim;
 - move: the base is within ``BASE_TOLERANCE`` of the destination's approach point;
@@ -18,11 +19,11 @@ from typing import TYPE_CHECKING, Any, Protocol
 import numpy as np
 
 from dataplan_env.sim.base import Outcome
-from dataplan_env.sim.mujoco.scene import Scene
 from dataplan_env.sim.mujoco.world import InHand, Placements
 
 if TYPE_CHECKING:
     from dataplan_env.sim.mujoco.acting import Act
+    from dataplan_env.sim.mujoco.scene import Scene
 
 GRASP_TOLERANCE = 0.03  # [m] hand-to-item distance for a grasp to close and for a held item
 LIFT_MIN = 0.02  # [m] a pick must raise the item at least this much
@@ -30,15 +31,18 @@ PLACE_TOLERANCE = 0.03  # [m] height tolerance of a placed item
 BASE_TOLERANCE = 0.01  # [m] a moved base must end this close to its destination
 
 
-class Simulation(Protocol):
-    """What the checks read of the executor (a protocol, so this module need not import the executor)."""
+class Embodiment(Protocol):
+    """What the checks read of the executor (a protocol, so that they do not import it back)."""
 
-    data: Any  # mujoco.MjData
-    scene: Scene
-    placements: Placements
+    @property
+    def data(self) -> Any: ...  # mujoco.MjData
+    @property
+    def scene(self) -> Scene: ...
+    @property
+    def placements(self) -> Placements: ...
 
 
-def physical_check(ex: Simulation, act: Act) -> tuple[bool, Outcome, str]:
+def physical_check(ex: Embodiment, act: Act) -> tuple[bool, Outcome, str]:
     """``(consistent, outcome, explanation)`` for ``act`` at the current time."""
     d, sc = ex.data, ex.scene
     grip = d.site_xpos[sc.grip_site[act.actor]]
@@ -61,14 +65,15 @@ def physical_check(ex: Simulation, act: Act) -> tuple[bool, Outcome, str]:
         if held and gap <= GRASP_TOLERANCE and lifted >= LIFT_MIN:
             return True, Outcome.DONE, f"'{act.item}' held {gap:.3f} m from the hand, lifted {lifted:.2f} m"
         state = "welded to the hand" if held else "not welded"
-        return True, Outcome.PICKUP_FAILED, (f"'{act.item}' {state}, {gap:.3f} m from the hand, "
-                                             f"lifted {lifted:.2f} m")
+        why = f"'{act.item}' {state}, {gap:.3f} m from the hand, lifted {lifted:.2f} m"
+        # only a pick-up may fail (dataplan_env.symbolic.pickups); another grasp that did not hold is a fault
+        return act.pickup, Outcome.PICKUP_FAILED if act.pickup else Outcome.DONE, why
     if act.kind in ("release", "drop") and act.item is not None:
         return _resting(ex, act)
     return True, Outcome.DONE, "pose held"
 
 
-def _resting(ex: Simulation, act: Act) -> tuple[bool, Outcome, str]:
+def _resting(ex: Embodiment, act: Act) -> tuple[bool, Outcome, str]:
     assert act.item is not None
     d, sc = ex.data, ex.scene
     pos = d.xpos[sc.item_body[act.item]]

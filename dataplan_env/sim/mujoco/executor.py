@@ -17,7 +17,7 @@ kinematic.  Units: metres [m], seconds [s].
 from __future__ import annotations
 
 import math
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
@@ -34,8 +34,12 @@ from dataplan_env.sim.mujoco.options import CAMERAS, FAILURE_SOURCES, MODES, Muj
 from dataplan_env.sim.mujoco.render import FrameRenderer, Recorder
 from dataplan_env.sim.mujoco.scene import Scene, build_scene
 from dataplan_env.sim.mujoco.world import InHand, Inside, OnSlot, Placements, compose, relative
+from dataplan_env.sim.outcomes import outcome_disagrees
+from dataplan_env.symbolic.facts import actor_places
+from dataplan_env.symbolic.pickups import is_pickup
 
-_ORDER = ACTORS
+if TYPE_CHECKING:
+    from dataplan_env.env.compiled import Compiled
 
 
 class EmbodimentMismatch(InternalError, RuntimeError):
@@ -45,7 +49,7 @@ class EmbodimentMismatch(InternalError, RuntimeError):
 class MujocoExecutor:
     """Acts a household episode out in MuJoCo (see the module docstring)."""
 
-    def __init__(self, compiled: Any, options: MujocoOptions | None = None) -> None:
+    def __init__(self, compiled: Compiled, options: MujocoOptions | None = None) -> None:
         import mujoco
 
         self._mj = mujoco
@@ -55,17 +59,17 @@ class MujocoExecutor:
         self.scene: Scene = build_scene(self.household, self.options.width, self.options.height)
         self.model = self.scene.model
         self.data = mujoco.MjData(self.model)
-        self.facts = compiled.grounding.facts
+        self.atoms = compiled.grounding.atoms
         self.paths = household_paths(self.household)
-        self.ik = {a: ArmIK(a) for a in _ORDER}
-        self.qmap = {a: qpos_map(self.ik[a], self.scene.actor_joints[a]) for a in _ORDER}
+        self.ik = {a: ArmIK(a) for a in ACTORS}
+        self.qmap = {a: qpos_map(self.ik[a], self.scene.actor_joints[a]) for a in ACTORS}
         self.placements = Placements(self.scene)
         self.avoidance = Avoidance(self.options.avoidance, self.options.clearance)
         self.hybrid = self.options.mode == "hybrid"
         self._dt = float(self.model.opt.timestep)
         m = self.model
         self._item_tree = {i: int(m.body_treeid[b]) for i, b in self.scene.item_body.items()}
-        self._actor_dofs = np.array([m.jnt_dofadr[m.joint(j).id] for a in _ORDER for j in self.scene.actor_joints[a]],
+        self._actor_dofs = np.array([m.jnt_dofadr[m.joint(j).id] for a in ACTORS for j in self.scene.actor_joints[a]],
                                     dtype=np.intp)
         self.recorder: Recorder | None = None  # collects frames while advancing (see record())
         self._frames: FrameRenderer | None = None
@@ -80,19 +84,14 @@ class MujocoExecutor:
         self.model.geom_conaffinity[list(self.scene.item_geom.values())] = 1
         self.t = 0.0
         self._tick = 0
-        self.acts: dict[str, Act | None] = {a: None for a in _ORDER}
+        self.acts: dict[str, Act | None] = {a: None for a in ACTORS}
         self.checks = 0
         self.check_failures: list[str] = []
-        at = {a: starts.get(a) or self.household.actors[a].start for a in _ORDER}
-        for f in facts:
-            p = f.strip("()").split()
-            if p[0] == "at" and p[1] in at:
-                at[p[1]] = p[2]
-        self.at = at
-        self.base = {a: self.scene.places[at[a]].approach[a] for a in _ORDER}
-        self.q = {a: self.ik[a].rest.copy() for a in _ORDER}
+        self.at = at = actor_places(facts, {a: starts.get(a) or self.household.actors[a].start for a in ACTORS})
+        self.base = {a: self.scene.places[at[a]].approach[a] for a in ACTORS}
+        self.q = {a: self.ik[a].rest.copy() for a in ACTORS}
         self.placements.reset(tuple(facts))
-        self.avoidance.reset({a: self.base[a][:2] for a in _ORDER})
+        self.avoidance.reset({a: self.base[a][:2] for a in ACTORS})
         self._write_actors(0.0)
         mj.mj_kinematics(self.model, self.data)
         for item in self.scene.shapes:
@@ -106,11 +105,11 @@ class MujocoExecutor:
         a = start.action
         actor = start.actor
         duration = start.nominal_end - start.start
-        adds, dels = acting.effects_of(self.facts, a.add, a.delete)
-        kind, item, dest = acting.classify(a.schema, adds, dels)
+        kind, item, dest = acting.classify(a.schema, *acting.effects_of(self.atoms, a.add, a.delete))
         base = self.base[actor]
         act = Act(actor, a.name, kind, start.start, duration, self.at[actor], base, hold(self.q[actor]), item=item,
-                  dest=dest, fail=start.intended == Outcome.PICKUP_FAILED, nominal_end=start.nominal_end)
+                  dest=dest, pickup=is_pickup(a.schema), fail=start.intended == Outcome.PICKUP_FAILED,
+                  nominal_end=start.nominal_end)
         if kind == "move":
             target = a.args[2]
             pts = self.paths[actor][(a.args[1], target)]
@@ -123,7 +122,7 @@ class MujocoExecutor:
         self.acts[actor] = act
 
     def next_end(self) -> float:
-        ends = [self.end_of(a) for a in _ORDER]
+        ends = [self.end_of(a) for a in ACTORS]
         return min(ends)
 
     def end_of(self, actor: str) -> float:
@@ -146,7 +145,7 @@ class MujocoExecutor:
                 self.recorder.capture(self, tt)
         self.avoidance.advance(t)
         ended = []
-        for actor in _ORDER:
+        for actor in ACTORS:
             act = self.acts[actor]
             if act is not None and self.end_of(actor) <= t:  # exactly as the symbolic executor
                 nominal = act.nominal_end
@@ -158,14 +157,14 @@ class MujocoExecutor:
 
     def cut(self, t: float) -> None:
         self._go_to(t)
-        for actor in _ORDER:
+        for actor in ACTORS:
             self.avoidance.finish(actor)
-        self.acts = {a: None for a in _ORDER}
+        self.acts = {a: None for a in ACTORS}
 
     def poses(self) -> dict[str, Any]:
         d = self.data
         out: dict[str, Any] = {}
-        for actor in _ORDER:
+        for actor in ACTORS:
             x, y, yaw = self._base_at(actor, self.t)
             out[actor] = {"base": (round(x, 4), round(y, 4), round(yaw, 4)),
                           "hand": tuple(round(float(v), 4) for v in d.site_xpos[self.scene.grip_site[actor]]),
@@ -307,7 +306,7 @@ class MujocoExecutor:
         if not ok:
             self.check_failures.append(f"{act.name} at {self.t:.1f} s: {why}")
             raise EmbodimentMismatch(f"MuJoCo: '{act.name}' ended at {self.t:.1f} s but {why}")
-        if outcome != intended and self.options.failure_source == "episode":
+        if outcome_disagrees(outcome, intended, self.options.failure_source):
             raise EmbodimentMismatch(
                 f"MuJoCo: '{act.name}' ended at {self.t:.1f} s with the physical outcome '{outcome}' but the "
                 f"episode intended '{intended}' ({why}); use failure_source='physics' to let physics decide")
@@ -322,7 +321,7 @@ class MujocoExecutor:
 
     def _write_actors(self, t: float) -> None:
         qpos = self.data.qpos
-        for actor in _ORDER:
+        for actor in ACTORS:
             act = self.acts[actor]
             q = self.q[actor] if act is None else act.keys.at(act.fraction(t))
             full = q.copy()
