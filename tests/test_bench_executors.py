@@ -10,6 +10,7 @@ import pytest
 from dataplan_agent.bench import h3, h4
 from dataplan_agent.bench.runner import RunOptions, run_units
 from dataplan_agent.cli import main
+from dataplan_env.household import load_household
 
 # a generous planner budget: on a loaded machine a 5 s search limit can expire in one run and not in the
 # other, and a timed-out plan is a different (honest) row; lama-first needs about 0.2 s here
@@ -43,8 +44,8 @@ def test_processes_give_the_serial_rows(tmp_path: Path) -> None:
 
 def test_ray_gives_the_serial_rows(tmp_path: Path) -> None:
     ray = pytest.importorskip("ray")
-    config = h4.H4Config(goals=(("do_laundry",), ("serve_drink/juice", "do_laundry")), errors=(1, 2),
-                         time_limit_s=60.0)
+    config = h4.H4Config((load_household("household-1"),), goals=(("do_laundry",), ("serve_drink/juice", "do_laundry")),
+                         errors=(1, 2), time_limit_s=60.0)
     h4.run_h4(config, tmp_path / "serial", RunOptions(executor="serial", progress=False))
     ray.init(num_cpus=2, include_dashboard=False, log_to_driver=False,  # the local instance the runner uses
              _node_ip_address="127.0.0.1")

@@ -12,6 +12,9 @@ import pytest
 from dataplan_agent.bench import h2, h3, h4
 from dataplan_agent.bench.records import PROVENANCE
 from dataplan_agent.cli import main
+from dataplan_env.household import load_household
+
+HOUSEHOLD_1 = (load_household("household-1"),)
 
 
 def rows(path: Path) -> tuple[list[str], list[dict[str, str]]]:
@@ -132,7 +135,7 @@ def test_h4_hand_checked(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> 
 
 
 def test_h4_seeded_goals_are_eligible_and_reproducible() -> None:
-    config = h4.H4Config(task_counts=(2,), goals_per_count=2)
+    config = h4.H4Config(HOUSEHOLD_1, task_counts=(2,), goals_per_count=2)
     goals = h4.goals_h4(config)
     assert goals == h4.goals_h4(config) and [(n, j) for n, j, _, _ in goals] == [(2, 0), (2, 1)]
     assert all(len(set(t)) == 2 and pickups >= 1 for _, _, t, pickups in goals)
@@ -148,7 +151,7 @@ def test_failing_attempts_are_random_seeded_and_distinct() -> None:
 
 
 def test_the_non_adaptive_robot_never_replans_without_errors(tmp_path: Path) -> None:
-    h4.run_h4(h4.H4Config(goals=(("serve_drink/juice", "do_laundry"),), errors=(0,)), tmp_path)
+    h4.run_h4(h4.H4Config(HOUSEHOLD_1, goals=(("serve_drink/juice", "do_laundry"),), errors=(0,)), tmp_path)
     (row,) = rows(tmp_path / "trials.csv")[1]
     assert row["adaptive_success"] == "True" and row["baseline_success"] == "True"
     assert row["baseline_replans"] == "0" and row["adaptive_replans"] == "0" and row["fraction"] == "1"
@@ -157,7 +160,7 @@ def test_the_non_adaptive_robot_never_replans_without_errors(tmp_path: Path) -> 
 def test_a_trials_file_of_another_benchmark_is_refused(tmp_path: Path) -> None:
     (tmp_path / "trials.csv").write_text("a,b\n1,2\n")
     with pytest.raises(ValueError, match="another header"):
-        h4.run_h4(h4.H4Config(goals=(("do_laundry",),), errors=(1,)), tmp_path)
+        h4.run_h4(h4.H4Config(HOUSEHOLD_1, goals=(("do_laundry",),), errors=(1,)), tmp_path)
 
 
 def test_h4_resume_keys_on_the_goal_tasks(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:

@@ -14,6 +14,7 @@ paper's version of this question; this sweep covers every family pair once, from
 
 from __future__ import annotations
 
+import argparse
 import itertools
 import statistics
 from collections.abc import Sequence
@@ -21,11 +22,13 @@ from dataclasses import dataclass, fields
 from pathlib import Path
 from typing import Any
 
+from dataplan_agent.bench.protocol import Benchmark, SuiteContext, add_sweep_arguments
 from dataplan_agent.bench.records import SEP, TrialLog, provenance, ratio, table
 from dataplan_agent.bench.runner import RunOptions, run_sweep
 from dataplan_agent.planner.fast_downward import Alias
+from dataplan_env.household import Household
 
-__all__ = ["CollabConfig", "CollabSummary", "CollabTrial", "format_collaboration", "run_collaboration",
+__all__ = ["BENCHMARK", "CollabConfig", "CollabSummary", "CollabTrial", "format_collaboration", "run_collaboration",
            "summarise_collaboration"]
 
 KEY = ("household", "setting", "tasks", "alias", "objective", "time_limit_s")
@@ -34,7 +37,7 @@ TIMING_COLUMNS = ("planning_s",)
 
 @dataclass(frozen=True)
 class CollabConfig:
-    households: tuple[str, ...] = ("household-1", "household-2")
+    households: tuple[Household, ...]
     settings: tuple[str, ...] = ("HFAS", "AFHS")
     objectives: tuple[str, ...] = ("cost", "makespan")
     alias: Alias = "lama-first"
@@ -85,7 +88,7 @@ SUMMARY_HEADER = tuple(f.name for f in fields(CollabSummary))
 @dataclass(frozen=True)
 class _Unit:
     config: CollabConfig
-    household: str
+    household: Household
     setting: str
     objective: str
     goal: tuple[str, str]
@@ -95,9 +98,8 @@ def _run_unit(unit: _Unit) -> CollabTrial:
     import time
 
     from dataplan_agent.planning import plan_joint
-    from dataplan_env.household import load_household
 
-    h, c = load_household(unit.household), unit.config
+    h, c = unit.household, unit.config
     t0 = time.perf_counter()
     opts: dict[str, Any] = {"setting": unit.setting, "alias": c.alias, "time_limit_s": c.time_limit_s}
     joint = plan_joint(h, unit.goal, objective=unit.objective, **opts)
@@ -116,20 +118,18 @@ def _run_unit(unit: _Unit) -> CollabTrial:
 def run_collaboration(config: CollabConfig, out_dir: str | Path, options: RunOptions | None = None
                       ) -> list[CollabSummary]:
     """Run the missing goals into ``out_dir/trials.csv``, write ``summary.csv``, return the summary."""
-    from dataplan_env.household import load_household
     from dataplan_env.tasks import default_instance, family_ids
 
     out = Path(out_dir)
     log = TrialLog(out / "trials.csv", CollabTrial, KEY)
     units = []
-    for name in config.households:
-        h = load_household(name)
+    for h in config.households:
         defaults = [default_instance(h, f).instance for f in family_ids()]
         pairs = list(itertools.combinations(defaults, 2))[:config.limit]
         for setting, objective, goal in itertools.product(config.settings, config.objectives, pairs):
             if not log.has(household=h.name, setting=setting, tasks=SEP.join(goal), alias=config.alias,
                            objective=objective, time_limit_s=config.time_limit_s):
-                units.append(_Unit(config, name, setting, objective, goal))
+                units.append(_Unit(config, h, setting, objective, goal))
     return run_sweep(_run_unit, units, options, "collaboration", log, summarise_collaboration, SUMMARY_HEADER)
 
 
@@ -152,3 +152,30 @@ def summarise_collaboration(rows: Sequence[dict[str, str]]) -> list[CollabSummar
 
 def format_collaboration(summary: Sequence[CollabSummary], title: str = "") -> str:
     return table(SUMMARY_HEADER, summary, title)
+
+
+# ----------------------------------------------------------------------------------- the benchmark's hooks
+
+
+def add_arguments(p: argparse.ArgumentParser) -> None:
+    add_sweep_arguments(p, 2.0)
+    p.add_argument("--objectives", nargs="+", choices=("cost", "makespan"), default=["cost", "makespan"])
+    p.add_argument("--limit", type=int, help="only the first N pairs per household (a quick look)")
+
+
+def from_args(args: argparse.Namespace, households: tuple[Household, ...]) -> CollabConfig:
+    return CollabConfig(households=households, objectives=tuple(args.objectives), alias=args.alias,
+                        time_limit_s=args.time_limit, limit=args.limit)
+
+
+def suite(context: SuiteContext, out: Path) -> None:
+    """``bench all`` with ``extras=("collaboration",)``: every pair (``--quick``: the first 3 per household)."""
+    run_collaboration(CollabConfig(households=context.households, alias=context.alias,
+                                   limit=3 if context.quick else None), out, context.options)
+
+
+BENCHMARK = Benchmark(
+    name="collaboration", run=run_collaboration, summary_header=SUMMARY_HEADER, add_arguments=add_arguments,
+    from_args=from_args,
+    title=lambda args: f"zeta = joint makespan / best single actor, every pair of default task instances ({args.alias})",
+    default_households=("household-1", "household-2"), suite=suite, extra=True)

@@ -21,6 +21,7 @@ from dataclasses import dataclass, fields
 from pathlib import Path
 from typing import Any
 
+from dataplan_agent.bench.protocol import Benchmark, Rows, SuiteContext, Table, num
 from dataplan_agent.bench.records import (
     SEP,
     TrialLog,
@@ -31,8 +32,9 @@ from dataplan_agent.bench.records import (
 )
 from dataplan_agent.bench.runner import RunOptions, run_sweep
 from dataplan_agent.planner.fast_downward import Alias
+from dataplan_env.household import Household
 
-__all__ = ["CollisionConfig", "CollisionSummary", "CollisionTrial", "format_collision", "run_collision",
+__all__ = ["BENCHMARK", "CollisionConfig", "CollisionSummary", "CollisionTrial", "format_collision", "run_collision",
            "summarise_collision"]
 
 KEY = ("household", "setting", "trial", "seed", "clearance_m", "alias", "time_limit_s")
@@ -41,7 +43,7 @@ WATCH_CLEARANCE = 0.01  # [m] "watching only": yields only for near-contact
 
 @dataclass(frozen=True)
 class CollisionConfig:
-    households: tuple[str, ...] = ("household-1", "household-2")
+    households: tuple[Household, ...]
     settings: tuple[str, ...] = ("HFAS", "AFHS")
     trials: int = 20
     seed: int = 0
@@ -93,7 +95,7 @@ TIMING_COLUMNS: tuple[str, ...] = ()
 @dataclass(frozen=True)
 class _Unit:
     config: CollisionConfig
-    household: str
+    household: Household
     setting: str
     trial: int
     goal: tuple[str, ...]
@@ -118,14 +120,12 @@ def _finite(value: float | None) -> float | None:
 
 
 def _run_unit(unit: _Unit) -> CollisionTrial:
-    from dataplan_env.household import load_household
-
     c = unit.config
     watch, watch_stats = _episode(unit, WATCH_CLEARANCE)
     avoid, avoid_stats = _episode(unit, c.clearance_m)
     w_sep, a_sep = _finite(watch_stats.get("min_separation")), _finite(avoid_stats.get("min_separation"))
     return CollisionTrial(
-        load_household(unit.household).name, unit.setting, unit.trial, SEP.join(unit.goal), c.clearance_m,
+        unit.household.name, unit.setting, unit.trial, SEP.join(unit.goal), c.clearance_m,
         c.alias, c.time_limit_s, w_sep, w_sep is not None and w_sep < c.clearance_m, a_sep,
         a_sep is None or a_sep >= c.clearance_m - 1e-6, round(float(avoid_stats.get("robot_yield_s", 0.0)), 3),
         watch.makespan, avoid.makespan, ratio(avoid.makespan, watch.makespan), watch.success and avoid.success,
@@ -136,18 +136,16 @@ def run_collision(config: CollisionConfig, out_dir: str | Path, options: RunOpti
                   ) -> list[CollisionSummary]:
     """Run the missing trials into ``out_dir/trials.csv``, write ``summary.csv``, return the summary."""
     from dataplan_agent.bench.h3 import goals_h3
-    from dataplan_env.household import load_household
 
     out = Path(out_dir)
     log = TrialLog(out / "trials.csv", CollisionTrial, KEY)
     units = []
-    for name in config.households:
-        household = load_household(name)
+    for household in config.households:
         for setting in config.settings:
             for trial, goal in enumerate(goals_h3(household, config.trials, config.seed, 2)):
                 if not log.has(household=household.name, setting=setting, trial=trial, seed=config.seed,
                                clearance_m=config.clearance_m, alias=config.alias, time_limit_s=config.time_limit_s):
-                    units.append(_Unit(config, name, setting, trial, goal))
+                    units.append(_Unit(config, household, setting, trial, goal))
     return run_sweep(_run_unit, units, options, "collision", log, summarise_collision, SUMMARY_HEADER)
 
 
@@ -171,3 +169,28 @@ def summarise_collision(rows: Sequence[dict[str, str]]) -> list[CollisionSummary
 
 def format_collision(summary: Sequence[CollisionSummary], title: str = "") -> str:
     return table(SUMMARY_HEADER, summary, title)
+
+
+# ----------------------------------------------------------------------------------- the benchmark's hooks
+
+
+def suite(context: SuiteContext, out: Path) -> None:
+    """``bench all``: 20 goals in both settings (``--quick``: 2 goals, HFAS)."""
+    q = context.quick
+    run_collision(CollisionConfig(households=context.households, settings=("HFAS",) if q else ("HFAS", "AFHS"),
+                                  trials=2 if q else 20, alias=context.alias,
+                                  time_limit_s=2 * context.time_limit_s), out, context.options)
+
+
+def section(rows: Rows) -> Table:
+    out = [[r["household"], r["setting"], r["n"], r["potential_collisions"], r["kept_clearance"],
+            num(r["watch_min_separation_m"]), num(r["avoid_min_separation_m"]), num(r["robot_yield_s"]),
+            num(r["makespan_ratio"])] for r in rows]
+    return ("Collision avoidance: potential collisions (separation below the clearance) and the robot yielding",
+            ["household", "setting", "n", "potential collisions", "of which kept clearance",
+             "min separation watching [m]", "min separation avoiding [m]", "robot yield [s]",
+             "makespan ratio"], out)
+
+
+BENCHMARK = Benchmark(name="collision", run=run_collision, summary_header=SUMMARY_HEADER, suite=suite,
+                      section=section)

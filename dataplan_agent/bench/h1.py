@@ -51,8 +51,7 @@ from dataplan_agent.bench.h1_records import (
 )
 from dataplan_agent.bench.h1_responses import score_responses
 from dataplan_agent.bench.provenance import git_revision, package_version
-from dataplan_env import paths
-from dataplan_env.household import Household, Scenario, load_household
+from dataplan_env.household import Household, Scenario
 from dataplan_env.names import did_you_mean
 
 __all__ = [
@@ -75,16 +74,13 @@ _SEP = "; "
 # ----------------------------------------------------------------------------------------------- the sweep
 
 
-def project_scenarios(
-    kind: str = "anticipation", households: Sequence[str] = ()
-) -> list[tuple[Household, Scenario]]:
-    """(household, scenario) pairs of one kind, households in name order; ids must be unique."""
+def project_scenarios(kind: str, households: Sequence[Household]) -> list[tuple[Household, Scenario]]:
+    """(household, scenario) pairs of one kind, households in the given order; ids must be unique."""
     if kind not in KINDS:
         raise ValueError(f"unknown scenario kind '{kind}'.{did_you_mean(kind, KINDS)}")
     out: list[tuple[Household, Scenario]] = []
     seen: dict[str, str] = {}
-    for name in households or paths.household_names():
-        household = load_household(name)
+    for household in households:
         for table in scenarios_of(household, kind):
             sid = table.id
             if sid in seen:
@@ -95,7 +91,7 @@ def project_scenarios(
             seen[sid] = household.name
             out.append((household, table))
     if not out:
-        raise ValueError(f"no {kind} scenarios in {', '.join(households or paths.household_names())}")
+        raise ValueError(f"no {kind} scenarios in {', '.join(h.name for h in households) or 'no household'}")
     return out
 
 

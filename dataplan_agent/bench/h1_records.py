@@ -12,6 +12,7 @@ from dataplan_agent.anticipation.base import DEFAULT_MODEL, check_k
 from dataplan_agent.anticipation.factory import LLM_CHOICES
 from dataplan_agent.anticipation.prompts import PROMPTING_MODES
 from dataplan_agent.anticipation.scoring import SUMMARY_HEADER, OverlapSummary, ScoreReport
+from dataplan_env.household import Household
 from dataplan_env.names import did_you_mean
 
 __all__ = [
@@ -45,7 +46,7 @@ class H1Config:
         repetitions: anticipation calls per scenario (the paper used 25).
         k: tasks per answer (the paper used 4).
         kind: ``anticipation`` (H1) or ``preference-change`` (H4's re-anticipation).
-        households: the households to use (default: every household file).
+        households: the households whose scenarios to use (resolved at the CLI entry).
         model: the Claude model id (claude and replay).
         recordings_dir: where claude records and replay reads (default: see the anticipation factory).
         base_url: the Anthropic API root (default: ``$ANTHROPIC_BASE_URL`` or the SDK's).
@@ -57,7 +58,7 @@ class H1Config:
     repetitions: int = 1
     k: int = 4
     kind: str = "anticipation"
-    households: tuple[str, ...] = ()
+    households: tuple[Household, ...] = ()
     model: str = DEFAULT_MODEL
     recordings_dir: Path | None = None
     base_url: str | None = None

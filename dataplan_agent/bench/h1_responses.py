@@ -12,8 +12,7 @@ from dataplan_agent.anticipation.normalize import assess, conclude
 from dataplan_agent.anticipation.prompts import scenario_context
 from dataplan_agent.anticipation.scoring import Prediction, score_per_respondent, score_top4, write_score_csvs
 from dataplan_agent.bench.h1_records import ResponsesRun
-from dataplan_env import paths
-from dataplan_env.household import Household, load_household
+from dataplan_env.household import Household
 
 __all__ = ["score_responses"]
 
@@ -67,13 +66,15 @@ def score_responses(
     ground_truth_file: str | Path,
     out_dir: str | Path,
     *,
-    household: str = "household-1",
+    household: Household,
+    households: Sequence[Household],
     k: int = 4,
 ) -> ResponsesRun:
     """Score raw response texts against a respondents' ground truth; write the CSVs to ``out_dir``.
 
-    A scenario key that is a project scenario id (``h1-evening``, ``h2-lunch``) resolves tasks in that
-    scenario's household (its situation applied, as in its prompt); any other key in ``household``.
+    A scenario key that is a scenario id of one of ``households`` (``h1-evening``, ``h2-lunch``) resolves
+    tasks in that scenario's household (its situation applied, as in its prompt); any other key in
+    ``household``.
     Ground-truth strings that name no task of the household are dropped and listed in ``unresolved``.
     """
     check_k(k)
@@ -85,8 +86,8 @@ def score_responses(
             f"no ground truth for scenario(s) {', '.join(missing)} in {ground_truth_file}; "
             f"scenarios with ground truth: {', '.join(sorted(truth_text)) or 'none'}"
         )
-    default = load_household(household)
-    project = _project_households()
+    default = household
+    project = {s.id: h for h in households for s in h.scenarios}
     truth: dict[str, list[list[TaskRef]]] = {}
     unresolved: list[tuple[str, str, str]] = []
     predictions: list[Prediction] = []
@@ -103,15 +104,6 @@ def score_responses(
     reports = (score_top4(predictions, truth, k=k), score_per_respondent(predictions, truth, k=k))
     written = write_score_csvs(Path(out_dir), *reports)
     return ResponsesRun(reports, written, tuple(unresolved))
-
-
-def _project_households() -> dict[str, Household]:
-    """The household of each project scenario id."""
-    project: dict[str, Household] = {}
-    for name in paths.household_names():
-        h = load_household(name)
-        project.update({s.id: h for s in h.scenarios})
-    return project
 
 
 def _resolve_truth(

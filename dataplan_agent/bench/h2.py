@@ -27,12 +27,15 @@ level) with the mean and std of the ratios over the scenarios with a solved plan
 
 from __future__ import annotations
 
+import argparse
 import time
 from collections.abc import Sequence
 from dataclasses import dataclass, fields
 from pathlib import Path
 from typing import Any
 
+from dataplan_agent.bench import paper
+from dataplan_agent.bench.protocol import Benchmark, Rows, SuiteContext, Table, add_sweep_arguments, num, pm
 from dataplan_agent.bench.records import (
     SEP,
     TrialLog,
@@ -44,8 +47,9 @@ from dataplan_agent.bench.records import (
 )
 from dataplan_agent.bench.runner import RunOptions, run_sweep
 from dataplan_agent.planner.fast_downward import Alias
+from dataplan_env.household import Household
 
-__all__ = ["H2Config", "H2Summary", "H2Trial", "format_h2", "run_h2", "summarise_h2"]
+__all__ = ["BENCHMARK", "H2Config", "H2Summary", "H2Trial", "format_h2", "run_h2", "summarise_h2"]
 
 TASK_SOURCES = ("anticipated", "expected")
 KEY = ("household", "scenario", "tasks_source", "level", "setting", "alias", "objective", "budget_s")
@@ -54,7 +58,7 @@ TIMING_COLUMNS = ("planning_s", "baseline_planning_s", "planning_ratio")
 
 @dataclass(frozen=True)
 class H2Config:
-    households: tuple[str, ...] = ()  # default: every household file
+    households: tuple[Household, ...]
     scenarios: tuple[str, ...] = ()  # default: every anticipation scenario
     tasks: str = "anticipated"  # or "expected"
     levels: tuple[int, ...] = (0, 1, 2, 3, 4)
@@ -65,6 +69,8 @@ class H2Config:
     time_increment_s: float = 5.0
 
     def __post_init__(self) -> None:
+        if not self.households:
+            raise ValueError("households must hold at least one Household")
         if self.tasks not in TASK_SOURCES:
             raise ValueError(f"tasks must be one of {', '.join(TASK_SOURCES)}, got {self.tasks!r}")
         if not self.levels or any(not 0 <= n <= 4 for n in self.levels):
@@ -205,7 +211,7 @@ def _level(config: H2Config, household: Any, tasks: tuple[str, ...], level: int)
 @dataclass(frozen=True)
 class _Unit:
     config: H2Config
-    household: str
+    household: Household
     scenario: str
     levels: tuple[int, ...]  # still to run
 
@@ -254,7 +260,7 @@ def run_h2(config: H2Config, out_dir: str | Path, options: RunOptions | None = N
                                   "objective": config.objective, "budget_s": config.budget_s}
         todo = tuple(n for n in config.levels if not log.has(level=n, **common))
         if todo:
-            units.append(_Unit(config, household.name, sid, todo))
+            units.append(_Unit(config, household, sid, todo))
     return run_sweep(_run_unit, units, options, "H2", log, summarise_h2, SUMMARY_HEADER)
 
 
@@ -279,3 +285,82 @@ def summarise_h2(rows: Sequence[dict[str, str]]) -> list[H2Summary]:
 
 def format_h2(summary: Sequence[H2Summary], title: str = "") -> str:
     return table(SUMMARY_HEADER, summary, title)
+
+
+# ----------------------------------------------------------------------------------- the benchmark's hooks
+
+
+def add_arguments(p: argparse.ArgumentParser) -> None:
+    add_sweep_arguments(p, None)
+    p.add_argument("--scenario", action="append", help="an anticipation scenario id (repeatable; default: all)")
+    p.add_argument("--tasks", choices=("anticipated", "expected"), default="anticipated",
+                   help="the routine: the offline anticipator's 4 tasks (default) or the scenario's expected")
+    p.add_argument("--levels", type=int, nargs="+", default=[0, 1, 2, 3, 4], help="anticipation levels")
+    p.add_argument("--setting", choices=("HFAS", "AFHS"), default="HFAS")
+    p.add_argument("--objective", choices=("cost", "makespan"), default="cost")
+    p.add_argument("--budget", type=float, default=20.0,
+                   help="total planner budget of each level [s], the same for every level (default 20)")
+    p.add_argument("--time-increment", type=float, default=5.0,
+                   help="added to a chunk's limit after a timeout, within the budget [s]")
+
+
+def from_args(args: argparse.Namespace, households: tuple[Household, ...]) -> H2Config:
+    return H2Config(households=households, scenarios=tuple(args.scenario or ()), tasks=args.tasks,
+                    levels=tuple(args.levels), setting=args.setting, alias=args.alias, objective=args.objective,
+                    budget_s=args.budget, time_increment_s=args.time_increment)
+
+
+def title(args: argparse.Namespace) -> str:
+    return (f"H2 ratios to one task at a time ({args.tasks} tasks, {args.setting}, {args.alias}, objective "
+            f"{args.objective}, {args.budget:g} s planning budget per level)")
+
+
+def suite(context: SuiteContext, out: Path) -> None:
+    """``bench all``: every scenario (``--quick``: each household's first, levels 0, 1 and 4)."""
+    from dataplan_agent.bench.h1 import project_scenarios
+
+    first: dict[str, str] = {}
+    for household, table_ in project_scenarios("anticipation", context.households):
+        first.setdefault(household.name, table_.id)
+    q = context.quick
+    run_h2(H2Config(households=context.households, scenarios=tuple(first.values()) if q else (),
+                    levels=(0, 1, 4) if q else (0, 1, 2, 3, 4), alias=context.alias,
+                    budget_s=4 * context.time_limit_s), out, context.options)
+
+
+def section(rows: Rows) -> Table:
+    out = []
+    for r in rows:
+        at4 = r["level"] == "4" and r["household"] in paper.H2_COST_DROP
+        out.append([r["household"], r["level"], r["n"], pm(r["cost_ratio"], r["cost_ratio_std"]),
+                    pm(r["length_ratio"], r["length_ratio_std"]), pm(r["makespan_ratio"], r["makespan_ratio_std"]),
+                    pm(r["planning_ratio"], r["planning_ratio_std"]), r["cost_above_baseline"],
+                    num(1 - paper.H2_COST_DROP[r["household"]]) if at4 else "-",
+                    num(1 - paper.H2_LENGTH_DROP[r["household"]]) if at4 else "-"])
+    return ("H2: ratios to one task at a time (mean ± std over scenarios)",
+            ["household", "level", "n", "cost", "plan length", "makespan", "planning time",
+             "cost > chained", "paper cost", "paper length"], out)
+
+
+def differences(rows: Rows) -> list[str]:
+    out = []
+    for r in rows:
+        if r["level"] == "4" and r["cost_ratio"]:
+            change = float(r["cost_ratio"]) - 1
+            ref = paper.H2_COST_DROP.get(r["household"])
+            out.append(f"H2 {r['household']}: level-4 cost ratio {float(r['cost_ratio']):.3f} "
+                       f"({100 * abs(change):.1f} % {'lower' if change < 0 else 'higher'} than one task at a time; "
+                       f"paper: {'-' if ref is None else f'{100 * ref:.1f} % lower'}); "
+                       f"{r['cost_above_baseline']} of {r['n']} scenario(s) cost more than the chained plans.")
+    return out
+
+
+def figure(rows: Rows, folder: Path) -> Path | None:
+    from dataplan_agent.bench import plots
+
+    return plots.h2_curves(rows, folder / "h2_ratios.png")
+
+
+BENCHMARK = Benchmark(name="h2", run=run_h2, summary_header=SUMMARY_HEADER, add_arguments=add_arguments,
+                      from_args=from_args, title=title, suite=suite, section=section, differences=differences,
+                      figures=(figure,))

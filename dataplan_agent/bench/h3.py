@@ -33,15 +33,18 @@ Cost: each actor's own plans are computed once per start room, setting and task 
 
 from __future__ import annotations
 
+import argparse
 import time
-from collections.abc import Iterator, Sequence
+from collections.abc import Sequence
 from dataclasses import dataclass, fields
-from itertools import product
 from pathlib import Path
 from typing import Any
 
 import numpy as np
 
+from dataplan_agent.bench import paper
+from dataplan_agent.bench.h3_baselines import Baselines, baseline_cells
+from dataplan_agent.bench.protocol import Benchmark, Rows, SuiteContext, Table, add_sweep_arguments, num, pm
 from dataplan_agent.bench.records import (
     SEP,
     TrialLog,
@@ -52,8 +55,9 @@ from dataplan_agent.bench.records import (
 )
 from dataplan_agent.bench.runner import RunOptions, run_sweep
 from dataplan_agent.planner.fast_downward import Alias
+from dataplan_env.household import Household
 
-__all__ = ["H3Config", "H3Summary", "H3Trial", "format_h3", "goals_h3", "run_h3", "summarise_h3"]
+__all__ = ["BENCHMARK", "H3Config", "H3Summary", "H3Trial", "format_h3", "goals_h3", "run_h3", "summarise_h3"]
 
 KEY = ("household", "setting", "robot_room", "human_room", "trial", "seed", "tasks_per_goal", "objective",
        "alias", "time_limit_s")
@@ -63,7 +67,7 @@ ZETAS = ("zeta_best", "zeta_fixed", "zeta_single", "zeta_cost_best", "zeta_cost_
 
 @dataclass(frozen=True)
 class H3Config:
-    households: tuple[str, ...] = ("household-1",)
+    households: tuple[Household, ...]
     trials: int = 50  # goals per initial condition and setting (the paper's 50)
     seed: int = 0
     tasks_per_goal: int = 2
@@ -78,7 +82,7 @@ class H3Config:
         if self.trials < 1 or self.tasks_per_goal < 1:
             raise ValueError("trials and tasks_per_goal must be >= 1")
         if not self.households:
-            raise ValueError("households must name at least one household")
+            raise ValueError("households must hold at least one Household")
         for s in self.settings:
             if s not in SETTINGS:
                 raise ValueError(f"unknown setting {s!r}; valid: {', '.join(SETTINGS)}")
@@ -162,129 +166,28 @@ def goals_h3(household: Any, trials: int, seed: int, k: int) -> list[tuple[str, 
 @dataclass(frozen=True)
 class _Unit:
     config: H3Config
-    household: str
+    household: Household
     setting: str
     trial: int
     goal: tuple[str, ...]
     pairs: tuple[tuple[str, str], ...]  # (robot room, human room) still to run
 
 
-class _Baselines:
-    """Each actor's own plans (per start room and task subset) and the assignments built from them."""
-
-    def __init__(self, household: Any, unit: _Unit, goal: Any) -> None:
-        from dataplan_agent.planning import cost_model, grounding
-
-        self.household, self.unit, self.goal = household, unit, goal
-        self.literals = dict(goal.per_task)
-        self.g = grounding(household, ("robot", "human"))
-        self.model = cost_model(household, ("robot", "human"), unit.setting)
-        self.cache: dict[tuple[str, str, tuple[str, ...]], tuple[Any, ...] | None] = {}
-        self.planning_s = 0.0
-
-    def own_plan(self, actor: str, room: str, tasks: tuple[str, ...]) -> tuple[Any, ...] | None:
-        """``actor``'s plan alone (its actions only) from its start in ``room`` for ``tasks``' literals."""
-        key = (actor, room, tasks)
-        if key not in self.cache:
-            if not tasks:
-                self.cache[key] = ()
-            else:
-                lits = tuple(dict.fromkeys(f for t in tasks for f in self.literals[t]))
-                names = _own_plan_names(self, actor, room, tasks, lits)
-                self.cache[key] = None if names is None else tuple(self.g.action(n) for n in names)
-        return self.cache[key]
-
-    def parallel(self, rooms: dict[str, str], share: dict[str, tuple[str, ...]]
-                 ) -> tuple[float, float] | None:
-        """(makespan, cost) [s] of the two own plans run in parallel, or None if they cannot both run."""
-        from dataplan_agent.schedule import schedule
-        from dataplan_env.symbolic.facts import initial_fluents
-        from dataplan_env.symbolic.replay import replay
-
-        robot, human = (self.own_plan(a, rooms[a], share[a]) for a in ("robot", "human"))
-        if robot is None or human is None:
-            return None
-        plans = {"robot": robot, "human": human}
-        starts = {a: self.household.places_in(rooms[a])[0].name for a in rooms}
-        init = self.g.state_of(initial_fluents(self.household, ("robot", "human"), starts)
-                               | set(self.goal.incidents))
-        goal_ids = tuple(self.g.index[f] for f in self.goal.facts)
-        for first, second in (("robot", "human"), ("human", "robot")):
-            steps = plans[first] + plans[second]
-            if replay(self.g, init, steps, goal_ids).valid:
-                durations = [self.model.seconds(a.schema, a.args) for a in steps]
-                return round(schedule(steps, durations, self.g.is_place).makespan, 1), round(sum(durations), 1)
-        return None
-
-
-_OWN_PLANS: dict[tuple[Any, ...], tuple[str, ...] | None] = {}
-"""Own plans by everything they depend on, shared by the units one process runs: a task drawn for
-several goals is planned once per actor, start room and setting (the rows do not change)."""
-
-
-def _own_plan_names(base: _Baselines, actor: str, room: str, tasks: tuple[str, ...], lits: tuple[str, ...]
-                    ) -> tuple[str, ...] | None:
-    from dataplan_agent.planning import plan_joint
-    from dataplan_env.tasks import Goal
-
-    config = base.unit.config
-    key = (base.household.fingerprint, base.unit.setting, actor, room, tasks, lits, base.goal.incidents,
-           config.alias, config.time_limit_s)
-    if key not in _OWN_PLANS:
-        goal = Goal(lits, base.goal.incidents, tuple((t, base.literals[t]) for t in tasks))
-        t0 = time.perf_counter()
-        plan = plan_joint(base.household, tasks, actors=(actor,), setting=base.unit.setting,
-                          starts={actor: base.household.places_in(room)[0].name}, goal=goal,
-                          alias=config.alias, time_limit_s=config.time_limit_s)
-        base.planning_s += time.perf_counter() - t0
-        _OWN_PLANS[key] = tuple(s.action.name for s in plan.steps) if plan.solved else None
-    return _OWN_PLANS[key]
-
-
-def _assignments(goal: tuple[str, ...]) -> Iterator[dict[str, tuple[str, ...]]]:
-    for owners in product(("robot", "human"), repeat=len(goal)):
-        yield {a: tuple(t for t, o in zip(goal, owners, strict=True) if o == a) for a in ("robot", "human")}
-
-
-def _label(share: dict[str, tuple[str, ...]]) -> str:
-    return "; ".join(f"{a}: {', '.join(share[a]) or '-'}" for a in ("robot", "human"))
-
-
-def _baseline_cells(base: _Baselines, rooms: dict[str, str], goal: tuple[str, ...]) -> dict[str, Any]:
-    """The paper's baseline (best and fixed assignment) and the single-actor one for one start pair."""
-    results = [(share, base.parallel(rooms, share)) for share in _assignments(goal)]
-    feasible = [(s, r) for s, r in results if r is not None]
-    best = min(feasible, key=lambda sr: sr[1][0]) if feasible else None
-    fixed_share = {"human": goal[0::2], "robot": goal[1::2]}
-    fixed = base.parallel(rooms, fixed_share)
-    singles = [(a, r) for s, r in feasible for a in ("robot", "human") if len(s[a]) == len(goal)]
-    single = min(singles, key=lambda ar: ar[1][0]) if singles else None
-    cheapest = min((r[1] for _, r in feasible), default=None)
-    return {"best_assignment": _label(best[0]) if best else "",
-            "best_makespan_s": best[1][0] if best else None, "best_cost_s": best[1][1] if best else None,
-            "fixed_assignment": _label(fixed_share), "fixed_makespan_s": fixed[0] if fixed else None,
-            "fixed_cost_s": fixed[1] if fixed else None, "single_actor": single[0] if single else "",
-            "single_makespan_s": single[1][0] if single else None,
-            "single_cost_s": single[1][1] if single else None, "min_cost_s": cheapest}
-
-
 def _run_unit(unit: _Unit) -> list[H3Trial]:
     """All rows of one goal in one setting: every start pair still to run, every objective."""
     from dataplan_agent.planning import plan_joint, resolve_tasks
-    from dataplan_env.household import load_household
     from dataplan_env.symbolic.facts import initial_fluents
     from dataplan_env.tasks import goal_for
 
-    config, prov = unit.config, provenance()
-    household = load_household(unit.household)
+    config, prov, household = unit.config, provenance(), unit.household
     goal = goal_for(household, resolve_tasks(household, unit.goal), initial_fluents(household))
-    base = _Baselines(household, unit, goal)
+    base = Baselines(household, unit, goal)
     rows = []
     for robot_room, human_room in unit.pairs:
         rooms = {"robot": robot_room, "human": human_room}
         starts = {a: household.places_in(r)[0].name for a, r in rooms.items()}
         before = base.planning_s
-        cells = _baseline_cells(base, rooms, unit.goal)
+        cells = baseline_cells(base, rooms, unit.goal)
         shared_s = (base.planning_s - before) / len(config.objectives)
         for objective in config.objectives:
             t0 = time.perf_counter()
@@ -307,11 +210,8 @@ def _run_unit(unit: _Unit) -> list[H3Trial]:
 
 
 def _units(config: H3Config, log: TrialLog) -> list[_Unit]:
-    from dataplan_env.household import load_household
-
     units = []
-    for name in config.households:
-        household = load_household(name)
+    for household in config.households:
         goals = goals_h3(household, config.trials, config.seed, config.tasks_per_goal)
         rooms_r = config.robot_rooms or household.room_names
         rooms_h = config.human_rooms or household.room_names
@@ -324,7 +224,7 @@ def _units(config: H3Config, log: TrialLog) -> list[_Unit]:
                               if not all(log.has(robot_room=r, human_room=h, objective=o, **common)
                                          for o in config.objectives))
                 if pairs:
-                    units.append(_Unit(config, name, setting, trial, goal, pairs))
+                    units.append(_Unit(config, household, setting, trial, goal, pairs))
     return units
 
 
@@ -369,3 +269,79 @@ def format_h3(summary: Sequence[H3Summary], title: str = "") -> str:
         parts.append(table(head, rows, f"{household}: mean zeta_best (paper's baseline, best assignment), "
                                        f"joint objective {objective}:"))
     return "\n\n".join(parts)
+
+
+# ----------------------------------------------------------------------------------- the benchmark's hooks
+
+
+def add_arguments(p: argparse.ArgumentParser) -> None:
+    from dataplan_agent.commands.common import seed_arg
+
+    add_sweep_arguments(p, 5.0)
+    p.add_argument("--trials", type=int, default=50, help="goals per initial condition (default 50, the paper's)")
+    p.add_argument("--seed", type=seed_arg, default=0)
+    p.add_argument("--tasks-per-goal", type=int, default=2)
+    p.add_argument("--settings", nargs="+", choices=("HFAS", "AFHS"), default=["HFAS", "AFHS"])
+    p.add_argument("--robot-rooms", nargs="+", help="robot start rooms (default: all four)")
+    p.add_argument("--human-rooms", nargs="+", help="human start rooms (default: all four)")
+    p.add_argument("--objectives", nargs="+", choices=("cost", "makespan"), default=["cost"],
+                   help="joint-plan objectives to record (default cost, the paper's)")
+
+
+def from_args(args: argparse.Namespace, households: tuple[Household, ...]) -> H3Config:
+    return H3Config(households=households, trials=args.trials, seed=args.seed, tasks_per_goal=args.tasks_per_goal,
+                    settings=tuple(args.settings), robot_rooms=tuple(args.robot_rooms or ()),
+                    human_rooms=tuple(args.human_rooms or ()), objectives=tuple(args.objectives), alias=args.alias,
+                    time_limit_s=args.time_limit)
+
+
+def title(args: argparse.Namespace) -> str:
+    return (f"H3 zeta = makespan joint / without collaboration ({args.trials} goals of {args.tasks_per_goal} "
+            f"tasks per cell, seed {args.seed}, {args.alias})")
+
+
+def suite(context: SuiteContext, out: Path) -> None:
+    """``bench all``: 50 goals per cell (``--quick``: one goal, two robot and two human start rooms)."""
+    q = context.quick
+    run_h3(H3Config(households=context.households, trials=1 if q else 50, alias=context.alias,
+                    time_limit_s=context.time_limit_s, robot_rooms=("kitchen", "bathroom") if q else (),
+                    human_rooms=("livingroom", "storeroom") if q else ()), out, context.options)
+
+
+def section(rows: Rows) -> Table:
+    out = []
+    for r in rows:
+        ref = paper.H3.get((r["human_room"], r["robot_room"], r["setting"]))
+        out.append([r["household"], r["objective"], r["setting"], r["robot_room"], r["human_room"], r["n"],
+                    pm(r["zeta_best"], r["zeta_best_std"]), num(r["zeta_best_below_1"]), r["n_fixed"],
+                    pm(r["zeta_fixed"], r["zeta_fixed_std"]), pm(r["zeta_single"], r["zeta_single_std"]),
+                    pm(r["zeta_cost_best"], r["zeta_cost_best_std"]), pm(r["zeta_cost_fixed"], r["zeta_cost_fixed_std"]),
+                    num(ref)])
+    return ("H3: zeta = makespan with collaboration / without (mean ± std over goals)",
+            ["household", "objective", "setting", "robot room", "human room", "n", "zeta best assignment",
+             "share < 1", "n fixed", "zeta fixed assignment", "zeta single actor", "cost zeta best",
+             "cost zeta fixed", "paper zeta"], out)
+
+
+def differences(rows: Rows) -> list[str]:
+    out = []
+    for household, objective in dict.fromkeys((r["household"], r["objective"]) for r in rows):
+        mine = [r for r in rows if (r["household"], r["objective"]) == (household, objective)]
+        below = sum(r["zeta_best"] != "" and float(r["zeta_best"]) < 1 for r in mine)
+        fixed = sum(r["zeta_fixed"] != "" and float(r["zeta_fixed"]) < 1 for r in mine)
+        cost = sum(r["zeta_cost_fixed"] != "" and float(r["zeta_cost_fixed"]) < 1 for r in mine)
+        out.append(f"H3 {household} (objective {objective}): mean makespan zeta < 1 in {below} of {len(mine)} cells "
+                   f"against the best assignment and {fixed} of {len(mine)} against the fixed one; the cost zeta "
+                   f"(fixed assignment) < 1 in {cost} of {len(mine)} (paper: 32 of 32).")
+    return out
+
+
+def figure(rows: Rows, folder: Path) -> Path | None:
+    from dataplan_agent.bench import plots
+
+    return plots.h3_heatmaps(rows, folder / "h3_zeta.png")
+
+
+BENCHMARK = Benchmark(name="h3", run=run_h3, summary_header=SUMMARY_HEADER, add_arguments=add_arguments,
+                      from_args=from_args, title=title, format=format_h3, default_households=("household-1",),
+                      suite=suite, section=section, differences=differences, figures=(figure,))

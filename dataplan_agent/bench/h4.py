@@ -34,6 +34,8 @@ success rate over all trials.
 
 from __future__ import annotations
 
+import argparse
+import itertools
 from collections.abc import Sequence
 from dataclasses import dataclass, fields
 from pathlib import Path
@@ -41,12 +43,15 @@ from typing import Any
 
 import numpy as np
 
+from dataplan_agent.bench import paper
+from dataplan_agent.bench.protocol import Benchmark, Rows, SuiteContext, Table, add_sweep_arguments, num, pm
 from dataplan_agent.bench.records import SEP, TrialLog, mean_std, provenance, table
 from dataplan_agent.bench.runner import RunOptions, run_sweep
 from dataplan_agent.planner.fast_downward import Alias
 from dataplan_agent.policies.dataplan import DaTAPlanRobot
+from dataplan_env.household import Household
 
-__all__ = ["GoalAnticipator", "H4Config", "H4Summary", "H4Trial", "LateReplanningRobot", "failure_attempts",
+__all__ = ["BENCHMARK", "GoalAnticipator", "H4Config", "H4Summary", "H4Trial", "LateReplanningRobot", "failure_attempts",
            "format_h4", "goals_h4", "run_h4", "summarise_h4"]
 
 KEY = ("household", "setting", "n_tasks", "goal", "tasks", "errors", "seed", "alias", "time_limit_s")
@@ -105,7 +110,7 @@ class LateReplanningRobot(DaTAPlanRobot):
 
 @dataclass(frozen=True)
 class H4Config:
-    households: tuple[str, ...] = ("household-1",)
+    households: tuple[Household, ...]
     task_counts: tuple[int, ...] = (1, 2, 3, 4)
     goals_per_count: int = 4
     errors: tuple[int, ...] = (1, 2, 3)
@@ -120,7 +125,7 @@ class H4Config:
         if any(n < 1 for n in self.task_counts) or self.goals_per_count < 1 or any(k < 0 for k in self.errors):
             raise ValueError("task_counts and goals_per_count must be >= 1, errors >= 0")
         if not self.households:
-            raise ValueError("households must name at least one household")
+            raise ValueError("households must hold at least one Household")
 
 
 @dataclass(frozen=True)
@@ -190,12 +195,11 @@ def failure_attempts(seed: int, n_tasks: int, goal: int, errors: int, pickups: i
     return tuple(sorted(int(a) + 1 for a in rng.choice(pool, size=errors, replace=False)))
 
 
-def goals_h4(config: H4Config, household_name: str | None = None) -> list[tuple[int, int, tuple[str, ...], int]]:
+def goals_h4(config: H4Config, household: Household | None = None) -> list[tuple[int, int, tuple[str, ...], int]]:
     """(n_tasks, index, tasks, human pick-ups of the initial plan) of every goal: explicit or seeded draws."""
-    from dataplan_env.household import load_household
     from dataplan_env.tasks.catalogue import instances
 
-    household = load_household(household_name or config.households[0])
+    household = household or config.households[0]
     opts = (config.setting, config.alias, config.time_limit_s)
     if config.goals:
         seen: dict[int, int] = {}
@@ -221,7 +225,7 @@ def goals_h4(config: H4Config, household_name: str | None = None) -> list[tuple[
 @dataclass(frozen=True)
 class _Unit:
     config: H4Config
-    household: str
+    household: Household
     n_tasks: int
     goal: int
     tasks: tuple[str, ...]
@@ -247,15 +251,13 @@ def _episode(unit: _Unit, adapt: bool, max_time: float) -> tuple[Any, Any]:
 
 
 def _run_unit(unit: _Unit) -> H4Trial:
-    from dataplan_env.household import load_household
-
     config, tasks = unit.config, unit.tasks
     adaptive, a_log = _episode(unit, True, config.max_time)
     limit = adaptive.makespan if adaptive.success and adaptive.makespan else config.max_time
     baseline, b_log = _episode(unit, False, limit)
     done = [t for t in baseline.completed_tasks if t in tasks]
     return H4Trial(
-        household=load_household(unit.household).name, setting=config.setting, n_tasks=unit.n_tasks,
+        household=unit.household.name, setting=config.setting, n_tasks=unit.n_tasks,
         goal=unit.goal, tasks=SEP.join(tasks), errors=unit.errors, failure_attempts=SEP.join(map(str, unit.attempts)),
         seed=config.seed, alias=config.alias, time_limit_s=config.time_limit_s,
         adaptive_success=adaptive.success,
@@ -271,19 +273,17 @@ def _run_unit(unit: _Unit) -> H4Trial:
 
 def run_h4(config: H4Config, out_dir: str | Path, options: RunOptions | None = None) -> list[H4Summary]:
     """Run the missing trials into ``out_dir/trials.csv``, write ``summary.csv``, return the summary."""
-    from dataplan_env.household import load_household
-
     out = Path(out_dir)
     log = TrialLog(out / "trials.csv", H4Trial, KEY)
     units = []
-    for name in config.households:
-        hname = load_household(name).name
-        for n, j, tasks, pickups in goals_h4(config, name):
+    for household in config.households:
+        hname = household.name
+        for n, j, tasks, pickups in goals_h4(config, household):
             for errors in config.errors:
                 if log.has(household=hname, setting=config.setting, n_tasks=n, goal=j, tasks=SEP.join(tasks),
                            errors=errors, seed=config.seed, alias=config.alias, time_limit_s=config.time_limit_s):
                     continue
-                units.append(_Unit(config, name, n, j, tasks, errors,
+                units.append(_Unit(config, household, n, j, tasks, errors,
                                    failure_attempts(config.seed, n, j, errors, pickups)))
     return run_sweep(_run_unit, units, options, "H4", log, summarise_h4, SUMMARY_HEADER)
 
@@ -316,3 +316,80 @@ def format_h4(summary: Sequence[H4Summary], title: str = "") -> str:
     return table(SUMMARY_HEADER, summary, title)
 
 
+
+
+# ----------------------------------------------------------------------------------- the benchmark's hooks
+
+
+def add_arguments(p: argparse.ArgumentParser) -> None:
+    from dataplan_agent.commands.common import seed_arg
+
+    add_sweep_arguments(p, 10.0)
+    p.add_argument("--task-counts", type=int, nargs="+", default=[1, 2, 3, 4], help="tasks per goal")
+    p.add_argument("--goals-per-count", type=int, default=4, help="goals per task count (default 4)")
+    p.add_argument("--errors", type=int, nargs="+", default=[1, 2, 3], help="failed human pick-ups K")
+    p.add_argument("--goal", action="append",
+                   help="an explicit goal, comma-separated task ids (repeatable; replaces the seeded draw)")
+    p.add_argument("--seed", type=seed_arg, default=0)
+    p.add_argument("--setting", choices=("HFAS", "AFHS"), default="HFAS")
+    p.add_argument("--max-time", type=float, default=3600.0, help="episode truncation [s] of adaptive runs")
+
+
+def from_args(args: argparse.Namespace, households: tuple[Household, ...]) -> H4Config:
+    goals = tuple(tuple(t.strip() for t in g.split(",") if t.strip()) for g in args.goal or ())
+    return H4Config(households=households, task_counts=tuple(args.task_counts), goals_per_count=args.goals_per_count,
+                    errors=tuple(args.errors), goals=goals, seed=args.seed, setting=args.setting, alias=args.alias,
+                    time_limit_s=args.time_limit, max_time=args.max_time)
+
+
+def suite(context: SuiteContext, out: Path) -> None:
+    """``bench all``: 4 goals of 1-4 tasks, 1-3 errors (``--quick``: 1 goal of 1-2 tasks, 1-2 errors)."""
+    q = context.quick
+    run_h4(H4Config(households=context.households, task_counts=(1, 2) if q else (1, 2, 3, 4),
+                    goals_per_count=1 if q else 4, errors=(1, 2) if q else (1, 2, 3),
+                    alias=context.alias, time_limit_s=2 * context.time_limit_s), out,
+           context.options)
+
+
+def section(rows: Rows) -> Table:
+    out = []
+    for r in rows:
+        if r["errors"] == "all":
+            ref = paper.H4_ALL.get(int(r["n_tasks"]))
+            paper_cell = "-" if ref is None else f"{ref[0] / 100:.3f} ± {ref[1] / 100:.3f}"
+        else:
+            ref = paper.H4.get((int(r["n_tasks"]), int(r["errors"])))
+            paper_cell = "-" if ref is None else f"{ref[0]:.3f} ± {ref[1]:.3f}"
+        out.append([r["household"], r["n_tasks"], r["errors"], r["n"], r["adaptive_failed"],
+                    pm(r["fraction"], r["fraction_std"]), paper_cell, num(r["adaptive_success"]), num(r["replans"]),
+                    num(r["baseline_replans"])])
+    return ("H4: fraction of the goal's tasks done without adaptation, in the adaptive run's time",
+            ["household", "tasks", "errors", "n", "adaptive failed", "fraction (ours)", "paper",
+             "adaptive success", "adaptive replans", "baseline replans"], out)
+
+
+def differences(rows: Rows) -> list[str]:
+    out = []
+    for household in dict.fromkeys(r["household"] for r in rows):
+        for n in sorted({int(r["n_tasks"]) for r in rows if r["household"] == household}):
+            series = [(int(r["errors"]), float(r["fraction"])) for r in rows
+                      if r["household"] == household and int(r["n_tasks"]) == n and r["errors"] != "all"
+                      and r["fraction"] != ""]
+            values = [f for _, f in sorted(series)]
+            falls = all(a >= b for a, b in itertools.pairwise(values))
+            out.append(f"H4 {household}, {n} task(s): fraction by errors {', '.join(f'{v:.2f}' for v in values)}: "
+                       f"{'does not rise' if falls else 'does NOT fall monotonically'} as errors increase.")
+    return out
+
+
+def figure(rows: Rows, folder: Path) -> Path | None:
+    from dataplan_agent.bench import plots
+
+    return plots.h4_bars(rows, folder / "h4_fraction.png")
+
+
+BENCHMARK = Benchmark(
+    name="h4", run=run_h4, summary_header=SUMMARY_HEADER, add_arguments=add_arguments, from_args=from_args,
+    title=lambda args: (f"H4 fraction of goal tasks done without adaptation in the adaptive run's time "
+                        f"({args.setting}, seed {args.seed}, {args.alias})"),
+    default_households=("household-1",), suite=suite, section=section, differences=differences, figures=(figure,))

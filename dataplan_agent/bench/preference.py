@@ -19,11 +19,14 @@ from collections.abc import Sequence
 from dataclasses import dataclass, fields
 from pathlib import Path
 
-from dataplan_agent.bench.records import SEP, TrialLog, mean_std, provenance, table
+from dataplan_agent.bench import paper
+from dataplan_agent.bench.protocol import Benchmark, Rows, SuiteContext, Table, num, pm, read_summary
+from dataplan_agent.bench.records import SEP, TrialLog, mean_std, provenance, read_rows, table
 from dataplan_agent.bench.runner import RunOptions, run_sweep
 from dataplan_agent.planner.fast_downward import Alias
+from dataplan_env.household import Household
 
-__all__ = ["PrefConfig", "PrefSummary", "PrefTrial", "format_preference", "run_preference", "summarise_preference"]
+__all__ = ["ANTICIPATION", "BENCHMARK", "PrefConfig", "PrefSummary", "PrefTrial", "format_preference", "run_preference", "summarise_preference"]
 
 KEY = ("household", "scenario", "llm", "seed", "alias", "time_limit_s")
 TIMING_COLUMNS = ("planning_s", "wall_s")
@@ -31,7 +34,7 @@ TIMING_COLUMNS = ("planning_s", "wall_s")
 
 @dataclass(frozen=True)
 class PrefConfig:
-    households: tuple[str, ...] = ()  # default: every household file
+    households: tuple[Household, ...]
     llm: str = "offline"
     seed: int = 0
     alias: Alias = "lama-first"
@@ -78,7 +81,7 @@ SUMMARY_HEADER = tuple(f.name for f in fields(PrefSummary))
 @dataclass(frozen=True)
 class _Unit:
     config: PrefConfig
-    household: str
+    household: Household
     scenario: str
 
 
@@ -119,17 +122,16 @@ def _run_unit(unit: _Unit) -> PrefTrial:
 def run_preference(config: PrefConfig, out_dir: str | Path, options: RunOptions | None = None) -> list[PrefSummary]:
     """Run the missing scenarios into ``out_dir/trials.csv``, write ``summary.csv``, return the summary."""
     from dataplan_agent.bench.h1 import project_scenarios
-    from dataplan_env import paths
 
     out = Path(out_dir)
     log = TrialLog(out / "trials.csv", PrefTrial, KEY)
     units: list[_Unit] = []
-    for name in config.households or paths.household_names():
-        for household, table_ in project_scenarios("preference-change", (name,))[:config.limit]:
+    for home in config.households:
+        for household, table_ in project_scenarios("preference-change", (home,))[:config.limit]:
             sid = table_.id
             if not log.has(household=household.name, scenario=sid, llm=config.llm, seed=config.seed,
                            alias=config.alias, time_limit_s=config.time_limit_s):
-                units.append(_Unit(config, name, sid))
+                units.append(_Unit(config, household, sid))
     return run_sweep(_run_unit, units, options, "preference", log, summarise_preference, SUMMARY_HEADER)
 
 
@@ -147,3 +149,42 @@ def summarise_preference(rows: Sequence[dict[str, str]]) -> list[PrefSummary]:
 
 def format_preference(summary: Sequence[PrefSummary], title: str = "") -> str:
     return table(SUMMARY_HEADER, summary, title)
+
+
+# ----------------------------------------------------------------------------------- the benchmark's hooks
+
+
+def suite(context: SuiteContext, out: Path) -> None:
+    """``bench all``: every preference-change scenario (``--quick``: each household's first)."""
+    run_preference(PrefConfig(households=context.households, llm=context.llm, alias=context.alias,
+                              time_limit_s=2 * context.time_limit_s, limit=1 if context.quick else None),
+                   out, context.options)
+
+
+def _load(folder: Path) -> Rows:
+    """The episodes' summary, then the re-anticipation rows (tagged ``part``) of :data:`ANTICIPATION`."""
+    anticipation = folder.parent / ANTICIPATION.directory / "summary_by_household.csv"
+    return (read_summary(folder / "summary.csv", SUMMARY_HEADER)
+            + [{**r, "part": ANTICIPATION.name} for r in read_rows(anticipation)])
+
+
+def section(rows: Rows) -> Table:
+    claude = num(paper.REPROMPT_OVERLAP["claude"])
+    out = [[r["household"], r["llm"], r["n"], pm(r["overlap"], r["overlap_std"]), num(r["revised_goal_reached"]),
+            claude] for r in rows if "part" not in r]
+    out += [[r["household"], f"{r['llm']} ({r['prompting']}, anticipation only)", r["n"], num(r["mean_overlap"]),
+             "-", claude] for r in rows if "part" in r]
+    return ("Preference change: re-anticipation overlap and episodes reaching the revised goal",
+            ["household", "anticipator", "n", "overlap", "revised goal reached", "paper overlap (Claude)"], out)
+
+
+def _suite_anticipation(context: SuiteContext, out: Path) -> None:
+    from dataplan_agent.bench.h1_cli import run_promptings
+
+    run_promptings(context, out, "preference-change", ("cot",))
+
+
+BENCHMARK = Benchmark(name="preference", run=run_preference, summary_header=SUMMARY_HEADER, suite=suite,
+                      load=_load, section=section)
+ANTICIPATION = Benchmark(name="preference_anticipation", suite=_suite_anticipation, folder="preference/anticipation")
+"""H1's sweep over the preference-change scenarios (re-anticipation only); shown in the preference section."""

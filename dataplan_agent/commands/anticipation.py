@@ -1,4 +1,4 @@
-"""`dataplan scenarios`, `dataplan anticipate` and `dataplan bench h1`.
+"""`dataplan scenarios` and `dataplan anticipate` (`dataplan bench h1` is :mod:`dataplan_agent.bench.h1_cli`).
 
 Exit codes: 0 success; 1 the anticipator gave no usable answer; 2 bad input (unknown household or
 scenario, missing files), reported by :func:`dataplan_agent.cli.main`.
@@ -10,10 +10,9 @@ import argparse
 import logging
 import sys
 import warnings
-from pathlib import Path
 from typing import Any
 
-from dataplan_agent.commands.common import DEFAULT_HOUSEHOLD, bench_subparsers, emit
+from dataplan_agent.commands.common import emit
 
 LLMS = ("offline", "claude", "replay")
 PROMPTINGS = ("few-shot", "cot")
@@ -135,98 +134,6 @@ def cmd_anticipate(args: argparse.Namespace) -> int:
     return 0 if result.usable else 1
 
 
-# ------------------------------------------------------------------------------------ bench h1
-def _load_h1() -> Any:
-    from dataplan_agent.bench import h1
-
-    return h1
-
-
-def cmd_bench_h1(args: argparse.Namespace) -> int:
-    h1 = _load_h1()
-    _quiet_library_logging()
-    if args.responses or args.ground_truth:
-        run, title, by_household = _score_recorded(h1, args)
-    else:
-        run, title, by_household = _sweep_h1(h1, args)
-    if args.json:
-        emit(
-            {
-                "summary": [_summary_json(r.summary) for r in run.reports],
-                "by_household": [_dc(h) for h in by_household],
-                "files": [str(p) for p in run.paths],
-            }
-        )
-    else:
-        print(h1.format_summary(run.reports, by_household, title=title))
-        print(f"wrote {', '.join(str(p) for p in run.paths)}")
-    failed = [t for t in getattr(run, "trials", ()) if t.status == "error"]
-    if failed:
-        print(f"dataplan: {len(failed)} anticipation call(s) failed (status error, see trials.csv); "
-              "they count as zero overlap", file=sys.stderr)
-        return 1
-    return 0
-
-
-def _score_recorded(h1: Any, args: argparse.Namespace) -> tuple[Any, str, tuple[Any, ...]]:
-    """``bench h1 --responses DIR --ground-truth FILE``: the run, its title and (no) household rows."""
-    if not (args.responses and args.ground_truth):
-        raise ValueError("score recorded responses with both --responses DIR and --ground-truth FILE")
-    run = h1.score_responses(
-        args.responses,
-        args.ground_truth,
-        args.out,
-        household=args.household or DEFAULT_HOUSEHOLD,
-        k=args.k,
-    )
-    for scenario, respondent, text in run.unresolved:
-        print(
-            f"dataplan: warning: ground truth {scenario}/{respondent}: '{text}' is not a task; dropped",
-            file=sys.stderr,
-        )
-    title = f"H1 scores of recorded responses in {args.responses} (ground truth {args.ground_truth})"
-    return run, title, ()
-
-
-def _sweep_h1(h1: Any, args: argparse.Namespace) -> tuple[Any, str, tuple[Any, ...]]:
-    """``bench h1`` over the project's scenarios: the run, its title and the per-household rows."""
-    households = (args.household,) if args.household else ()
-    config = h1.H1Config(
-        llm=args.llm,
-        prompting=args.prompting,
-        repetitions=args.repetitions,
-        k=args.k,
-        kind=args.kind,
-        households=households,
-        model=args.model,
-        recordings_dir=Path(args.recordings) if args.recordings else None,
-        base_url=args.base_url,
-        timeout_s=args.timeout,
-    )
-    with warnings.catch_warnings(record=True) as caught:
-        warnings.simplefilter("always")
-        run = h1.run_h1(config, args.out)
-    _report_warnings(caught)
-    models = sorted({t.model for t in run.trials})
-    title = (
-        f"H1 {args.kind} scenarios: llm {args.llm} (model {', '.join(models)}), prompting "
-        f"{args.prompting}, k {args.k}, repetitions {args.repetitions}; ground truth: authored"
-    )
-    return run, title, run.by_household
-
-
-def _dc(obj: Any) -> dict[str, Any]:
-    from dataclasses import asdict
-
-    return asdict(obj)
-
-
-def _summary_json(summary: Any) -> dict[str, Any]:
-    data = _dc(summary)
-    data["mode"] = summary.mode.value
-    return data
-
-
 # ------------------------------------------------------------------------------------ registration
 def _add_llm_options(p: argparse.ArgumentParser) -> None:
     from dataplan_agent.anticipation.base import DEFAULT_MODEL
@@ -272,29 +179,3 @@ def register(sub: Any) -> None:
     a.add_argument("--show-prompt", action="store_true", help="print the prompt to stderr")
     _add_llm_options(a)
     a.set_defaults(func=cmd_anticipate)
-
-    h = bench_subparsers(sub).add_parser(
-        "h1", help="H1: anticipation overlap with the expected tasks (or score recorded responses)"
-    )
-    h.add_argument("--out", required=True, help="directory for responses.csv, summary.csv, ...")
-    h.add_argument(
-        "--repetitions", type=int, default=1, help="calls per scenario (default 1; the paper used 25)"
-    )
-    h.add_argument(
-        "--kind",
-        choices=KINDS,
-        default="anticipation",
-        help="anticipation (H1) or preference-change (re-anticipation, H4's LLM part)",
-    )
-    h.add_argument(
-        "--household",
-        default=None,
-        help="only this household's scenarios; with --responses, the household that resolves "
-        f"scenario keys that are not project scenario ids (default {DEFAULT_HOUSEHOLD})",
-    )
-    h.add_argument(
-        "--responses", default=None, help="score recorded responses DIR/<scenario>/<repetition>.txt"
-    )
-    h.add_argument("--ground-truth", default=None, help="JSON {scenario: {respondent: [task strings]}}")
-    _add_llm_options(h)
-    h.set_defaults(func=cmd_bench_h1)

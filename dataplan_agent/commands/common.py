@@ -14,18 +14,6 @@ def emit(obj: Any) -> None:
     print(json.dumps(obj, indent=2))
 
 
-def bench_subparsers(sub: Any) -> Any:
-    """The ``bench`` command's sub-commands (created on first use, so several modules can add theirs)."""
-    bench = sub.choices.get("bench")
-    if bench is None:
-        bench = sub.add_parser("bench", help="run a benchmark of the paper's hypotheses")
-        bench.add_subparsers(dest="benchmark", required=True)
-    for action in bench._actions:
-        if isinstance(action, argparse._SubParsersAction):
-            return action
-    raise RuntimeError("the bench parser has no sub-commands")  # pragma: no cover - internal invariant
-
-
 def seed_arg(text: str) -> int:
     """An argparse type: a seed, an integer >= 0."""
     try:
