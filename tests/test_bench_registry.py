@@ -127,7 +127,7 @@ def test_an_unknown_household_is_a_one_line_error_at_the_entry(capsys: pytest.Ca
 
 def doc_example() -> str:
     text = (ROOT / "docs" / "benchmarks.md").read_text()
-    (block,) = re.findall(r"```python\n(.*?)```", text, flags=re.S)
+    (block,) = re.findall(r"```python\n(.*?)```", text, flags=re.DOTALL)
     return block
 
 
