@@ -103,7 +103,7 @@ def weighted(solve: Solve, goal: Goal, fluents: frozenset[str], in_time: Callabl
 
 def restrict_to(state: Iterable[str], actors: tuple[str, ...]) -> frozenset[str]:
     """Drop facts about an actor that is not part of this plan."""
-    absent = {"robot", "human"} - set(actors)
+    absent = set(ACTORS) - set(actors)
     return frozenset(f for f in state if not absent & set(split_fact(f)[1:]))
 
 
