@@ -137,7 +137,7 @@ def plan_joint(household: Household | str, tasks: Iterable[str | TaskInstance], 
     budget = min(DEFAULT_BUDGET_S if budget_s is None else budget_s, time_limit_s)
     focus = default_focus(alias, focus)
     instances = resolve_tasks(household, tasks)
-    ops, model = costed_operators(household, actors, setting, deadline_s=time_limit_s)  # primes the grounding
+    ops, model = costed_operators(household, actors, setting)  # primes the grounding
     g = grounding_of(household, actors)
     planner = planner or default_planner()
 

@@ -75,7 +75,7 @@ def test_operator_cap_fails_fast_with_a_fix() -> None:
 
 def test_deadline_fails_fast_with_a_fix() -> None:
     h = load_household("household-1")
-    with pytest.raises(G.GroundingLimitError, match=r"took more than 0\.001 s.*--time-limit"):
+    with pytest.raises(G.GroundingLimitError, match=r"took more than 0\.001 s.*DATAPLAN_GROUNDING_LIMIT_S"):
         G.ground(h, ("robot", "human"), deadline_s=0.001)
 
 

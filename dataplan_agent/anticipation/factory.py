@@ -8,8 +8,9 @@
 * ``replay``: :class:`~.replay.ReplayAnticipator` answering from the recordings directory, offline.
 
 The recordings directory is ``recordings_dir`` if given, else ``$DATAPLAN_RECORDINGS``, else
-``./recordings/anticipation`` (relative to the working directory, so a project's recordings can be
-committed next to its results). Replay finds a recording by (model, system prompt, user prompt), so
+``recordings/anticipation`` in the user's data folder (:func:`dataplan_env.paths.data_dir`, e.g.
+``~/.local/share/dataplan``), never the working directory unless asked (pass ``--recordings DIR`` to keep
+a project's recordings next to its results). Replay finds a recording by (model, system prompt, user prompt), so
 replay with the ``model`` the recordings were made with.
 """
 
@@ -20,6 +21,7 @@ from pathlib import Path
 
 from dataplan_env.household import Household
 from dataplan_env.names import did_you_mean
+from dataplan_env.paths import data_dir
 
 from .base import DEFAULT_MODEL, Anticipator
 from .catalogue import resolver_for
@@ -37,9 +39,9 @@ RECORDINGS_ENV = "DATAPLAN_RECORDINGS"
 
 
 def default_recordings_dir() -> Path:
-    """``$DATAPLAN_RECORDINGS`` if set, else ``./recordings/anticipation``."""
+    """``$DATAPLAN_RECORDINGS`` if set, else ``recordings/anticipation`` in the user's data folder."""
     configured = os.environ.get(RECORDINGS_ENV)
-    return Path(configured) if configured else Path.cwd() / "recordings" / "anticipation"
+    return Path(configured) if configured else data_dir() / "recordings" / "anticipation"
 
 
 def make_anticipator(

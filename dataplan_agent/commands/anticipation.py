@@ -247,7 +247,7 @@ def _add_llm_options(p: argparse.ArgumentParser) -> None:
         "--recordings",
         default=None,
         help="recordings directory for claude/replay (default $DATAPLAN_RECORDINGS or "
-        "./recordings/anticipation)",
+        "recordings/anticipation in the user's data folder)",
     )
     p.add_argument(
         "--base-url", default=None, help="Anthropic API root (default $ANTHROPIC_BASE_URL or the SDK's)"

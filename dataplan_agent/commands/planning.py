@@ -43,8 +43,6 @@ def _timeline(plan: Any) -> str:
 
 
 def cmd_plan(args: argparse.Namespace) -> int:
-    import atexit
-    import gc
     from pathlib import Path
 
     from dataplan_agent.planning import ACTOR_SETS, plan_joint
@@ -61,9 +59,6 @@ def cmd_plan(args: argparse.Namespace) -> int:
         emit(plan.to_json())
     else:
         print(_timeline(plan))
-    # At exit, skip the interpreter's last full garbage collection: it would only traverse the planner's
-    # caches, which live until then anyway (about 0.1 s of a 0.4 s command).
-    atexit.register(gc.freeze)
     return 0 if plan.solved else 1
 
 

@@ -7,7 +7,7 @@ invariants depend on the domain and the objects, not on the goal, so they are co
 (domain text, household fingerprint, actor set) by running the translator **as a separate process**
 (Fast Downward is GPL; it is executed, never imported) on a representative problem (the household's
 initial state), reading the multi-valued variables of its ``output.sas``, and storing them as JSON
-under the cache directory (``$DATAPLAN_CACHE_DIR``, else ``~/.cache/dataplan``).
+under the cache directory (:func:`dataplan_env.paths.cache_dir`).
 
 The groups are only as good as that initial state: :mod:`dataplan_agent.planner.encoding` checks
 each new initial state against them and encodes a violated group (two atoms true) as binary
@@ -30,6 +30,7 @@ from dataclasses import dataclass
 from pathlib import Path
 
 from dataplan_agent.planner.install import locate_fast_downward
+from dataplan_env.progress import first_run_notice
 
 __all__ = ["CACHE_FORMAT", "InvariantError", "Invariants", "mutex_groups", "parse_groups", "translate_groups"]
 
@@ -183,7 +184,8 @@ def mutex_groups(domain_text: str, problem: Callable[[], str], fingerprint: str,
     groups = _read(path, key) if path is not None else None
     if groups is None:
         t0 = time.perf_counter()
-        groups = translate_groups(domain_text, problem())
+        with first_run_notice("running the Fast Downward translator for the mutex groups"):
+            groups = translate_groups(domain_text, problem())
         if path is not None:
             _write(path, key, groups, time.perf_counter() - t0)
     _MEMORY[key] = groups

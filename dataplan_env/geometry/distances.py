@@ -34,6 +34,8 @@ from dataplan_env.geometry.planning import (
     plan_path,
 )
 from dataplan_env.geometry.shapes import FloorPlan
+from dataplan_env.paths import cache_dir as user_cache_dir
+from dataplan_env.progress import first_run_notice
 
 log = logging.getLogger(__name__)
 
@@ -44,12 +46,8 @@ Point = tuple[float, float]
 
 
 def default_cache_dir() -> FsPath:
-    """``$DATAPLAN_CACHE_DIR``, else ``$XDG_CACHE_HOME/dataplan``, else ``~/.cache/dataplan``."""
-    env = os.environ.get("DATAPLAN_CACHE_DIR")
-    if env:
-        return FsPath(env).expanduser()
-    xdg = os.environ.get("XDG_CACHE_HOME")
-    return (FsPath(xdg).expanduser() if xdg else FsPath.home() / ".cache") / "dataplan"
+    """The cache folder, :func:`dataplan_env.paths.cache_dir`."""
+    return user_cache_dir()
 
 
 def cache_key(plan: FloorPlan, points: Mapping[str, Point], radius: float, seed: int,
@@ -243,7 +241,8 @@ def _table(plan: FloorPlan, names: list[str], pts: dict[str, Point], radius: flo
         return _READ[memo]
     loaded = _load(path, key, names) if use_cache else None
     if loaded is None:
-        loaded = _compute(plan, names, pts, radius, int(seed), time_limit_s, restarts, what)
+        with first_run_notice("computing the travel distances with OMPL"):
+            loaded = _compute(plan, names, pts, radius, int(seed), time_limit_s, restarts, what)
         if use_cache:
             _store(path, key, names, *loaded, {"radius": radius, "seed": int(seed)})
     if use_cache:

@@ -8,15 +8,22 @@ then compiled away.  The result lists every operator with its fact indices; cost
 separately (they depend on the speed setting): see ``dataplan_agent.plan_state.costed_operators``.
 
 Grounding is bounded: more than ``max_operators`` operators, or past ``deadline_s`` seconds, raises
-:class:`GroundingLimitError` (a household with 20,000 objects fails in seconds, not gigabytes).
+:class:`GroundingLimitError` (a household with 20,000 objects fails in seconds, not gigabytes).  The
+time bound is its own setting, never the planner's search limit (:func:`grounding_limit_s`): none for
+the bundled households, which always ground; for a user's file ``$DATAPLAN_GROUNDING_LIMIT_S``, else
+10 s + 0.5 s per item (at most 600 s), an order of magnitude above what grounding needs on 2 cores.
 """
 
 from __future__ import annotations
 
+import math
+import os
 import time
 from collections.abc import Iterable
 
+from dataplan_env import paths
 from dataplan_env.household import Household, load_household
+from dataplan_env.progress import first_run_notice
 from dataplan_env.symbolic import facts as F
 from dataplan_env.symbolic import ground_cache
 from dataplan_env.symbolic.domain import Domain, Schema, load_domain
@@ -24,6 +31,12 @@ from dataplan_env.symbolic.grounding import GroundAction, Grounding
 
 MAX_OPERATORS = 200_000
 """Default cap on ground operators (household-1 with both actors has about 7,000)."""
+GROUNDING_LIMIT_ENV = "DATAPLAN_GROUNDING_LIMIT_S"
+"""Environment variable: the time bound [s] on grounding a user's household file (0: none)."""
+LIMIT_BASE_S = 10.0
+"""The default bound on grounding a user's household [s], plus :data:`LIMIT_PER_ITEM_S` per item."""
+LIMIT_PER_ITEM_S = 0.5
+LIMIT_MAX_S = 600.0
 
 
 class GroundingLimitError(ValueError):
@@ -70,7 +83,34 @@ def _ground_schema(schema: Schema, domain: Domain, by_type: dict[str, list[str]]
 def _limit_error(household: Household, what: str) -> GroundingLimitError:
     return GroundingLimitError(
         f"grounding {household.name} {what}; the household has {len(household.items)} items. Fix: use "
-        "fewer objects or places in the household file, or raise the planner's time limit (--time-limit)")
+        f"fewer objects or places in the household file, or raise the bound with ${GROUNDING_LIMIT_ENV} "
+        "(seconds, 0 for none)")
+
+
+def is_bundled(household: Household) -> bool:
+    """Whether ``household`` was read from the package's own households folder."""
+    if household.source is None:
+        return False
+    return household.source.resolve().parent == (paths.assets_dir() / "households").resolve()
+
+
+def grounding_limit_s(household: Household) -> float | None:
+    """The wall-clock bound [s] on grounding ``household`` afresh, ``None`` for no bound: none for a
+    bundled household; else ``$DATAPLAN_GROUNDING_LIMIT_S`` (0 for none) if set, else
+    :data:`LIMIT_BASE_S` + :data:`LIMIT_PER_ITEM_S` per item, at most :data:`LIMIT_MAX_S`."""
+    if is_bundled(household):
+        return None
+    configured = os.environ.get(GROUNDING_LIMIT_ENV, "").strip()
+    if configured:
+        try:
+            value = float(configured)
+        except ValueError:
+            value = math.nan
+        if not math.isfinite(value) or value < 0:
+            raise ValueError(f"${GROUNDING_LIMIT_ENV}={configured!r} is not a number of seconds >= 0; "
+                             "set it to e.g. 120, or 0 for no bound")
+        return value or None
+    return min(LIMIT_MAX_S, LIMIT_BASE_S + LIMIT_PER_ITEM_S * len(household.items))
 
 
 def ground(household: Household, actors: tuple[str, ...] = ("robot", "human"),
@@ -127,14 +167,16 @@ def grounding_of(household: Household, actors: tuple[str, ...] = ("robot", "huma
                  deadline_s: float | None = None) -> Grounding:
     """The household grounded for ``actors``: from memory, else the disk cache, else grounded now (and
     stored).  Keyed by the household's fingerprint, so a scenario's situated household gets its own
-    grounding; ``deadline_s`` bounds a fresh grounding (see :func:`ground`)."""
+    grounding; ``deadline_s`` [s] bounds a fresh grounding (default :func:`grounding_limit_s`)."""
 
     key = (household.fingerprint, tuple(actors))
     if key not in _CACHE:
         found = ground_cache.load(household, tuple(actors))
         if found is None:
-            found = ground(household, tuple(actors), deadline_s=deadline_s)
-            ground_cache.store(household, found)
+            limit = grounding_limit_s(household) if deadline_s is None else deadline_s
+            with first_run_notice(f"building the grounding cache for {household.name}"):
+                found = ground(household, tuple(actors), deadline_s=limit)
+                ground_cache.store(household, found)
         _CACHE[key] = found
     return _CACHE[key]
 

@@ -26,12 +26,8 @@ FORMAT = 1
 
 
 def cache_dir() -> Path:
-    """``$DATAPLAN_CACHE_DIR``, else ``$XDG_CACHE_HOME/dataplan``, else ``~/.cache/dataplan``."""
-    env = os.environ.get("DATAPLAN_CACHE_DIR")
-    if env:
-        return Path(env).expanduser()
-    xdg = os.environ.get("XDG_CACHE_HOME")
-    return (Path(xdg).expanduser() if xdg else Path.home() / ".cache") / "dataplan"
+    """The cache folder, :func:`dataplan_env.paths.cache_dir`."""
+    return paths.cache_dir()
 
 
 def _key(domain_text: str, fingerprint: str, actors: tuple[str, ...]) -> str:

@@ -21,6 +21,7 @@ from typing import Any
 
 import numpy as np
 
+from dataplan_env.progress import first_run_notice
 from dataplan_env.sim.avoidance import Avoidance, household_paths
 from dataplan_env.sim.base import ActionEnd, ActionStart, Outcome
 from dataplan_env.sim.motion import BasePath, hold
@@ -50,7 +51,8 @@ class MujocoExecutor:
         self.options = options or MujocoOptions()
         self.compiled = compiled
         self.household = compiled.household
-        self.scene: Scene = build_scene(self.household, self.options.width, self.options.height)
+        with first_run_notice(f"building the MuJoCo scene for {self.household.name}"):
+            self.scene: Scene = build_scene(self.household, self.options.width, self.options.height)
         self.model = self.scene.model
         self.data = mujoco.MjData(self.model)
         self.facts = compiled.grounding.facts
