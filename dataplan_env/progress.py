@@ -5,18 +5,20 @@ runs the translator for the mutex groups and builds the MuJoCo scene: seconds ea
 takes milliseconds.  Such work runs inside :func:`first_run_notice`; if it is still running after
 :data:`NOTICE_AFTER_S`, one line (``dataplan: building ... (first run, a few seconds)...``) says what it
 is doing, so the command does not look hung.  Quick work prints nothing, and each line at most once
-per process.
+per process.  ``$DATAPLAN_NOTICE_AFTER_S`` changes the threshold (0: announce all first-run work).
 """
 
 from __future__ import annotations
 
+import os
 import sys
 import threading
 from collections.abc import Iterator
 from contextlib import contextmanager
 
 NOTICE_AFTER_S = 1.0
-"""How long [s] first-run work runs before it is announced."""
+"""How long [s] first-run work runs before it is announced (unless ``$DATAPLAN_NOTICE_AFTER_S`` says)."""
+NOTICE_AFTER_ENV = "DATAPLAN_NOTICE_AFTER_S"
 
 _said: set[str] = set()
 _lock = threading.Lock()
@@ -30,11 +32,25 @@ def _say(what: str) -> None:
     print(f"dataplan: {what} (first run, a few seconds)...", file=sys.stderr, flush=True)
 
 
+def notice_after_s() -> float:
+    """``$DATAPLAN_NOTICE_AFTER_S`` [s] if it is a number >= 0, else :data:`NOTICE_AFTER_S`."""
+    try:
+        value = float(os.environ.get(NOTICE_AFTER_ENV, ""))
+    except ValueError:
+        return NOTICE_AFTER_S
+    return value if 0 <= value < 1e6 else NOTICE_AFTER_S  # also rejects nan and inf
+
+
 @contextmanager
-def first_run_notice(what: str, after_s: float = NOTICE_AFTER_S) -> Iterator[None]:
+def first_run_notice(what: str, after_s: float | None = None) -> Iterator[None]:
     """Announce ``what`` (e.g. ``"building the grounding cache for household-1"``) on stderr if the
-    block is still running after ``after_s`` [s]."""
-    timer = threading.Timer(after_s, _say, (what,))
+    block is still running after ``after_s`` [s] (default :func:`notice_after_s`)."""
+    delay = notice_after_s() if after_s is None else after_s
+    if delay <= 0:
+        _say(what)
+        yield
+        return
+    timer = threading.Timer(delay, _say, (what,))
     timer.daemon = True  # never keeps a process alive
     timer.start()
     try:

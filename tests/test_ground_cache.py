@@ -89,3 +89,33 @@ def test_a_household_with_many_objects_fails_within_the_time_limit(fresh_cache: 
     with pytest.raises(G.GroundingLimitError):
         G.grounding_of(many, ("robot", "human"), deadline_s=1.0)
     assert time.perf_counter() - t0 < 5.0
+
+
+def test_bundled_households_ground_whatever_the_bound(fresh_cache: Path, monkeypatch: pytest.MonkeyPatch) -> None:
+    monkeypatch.setenv(G.GROUNDING_LIMIT_ENV, "0.001")
+    h = load_household("household-2")
+    assert G.is_bundled(h) and G.grounding_limit_s(h) is None
+    assert len(G.grounding_of(h, ("human",)).actions) > 1000  # a cold cache: grounded now, not refused
+
+
+def test_user_files_get_a_bound_that_scales_with_their_size(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
+    monkeypatch.delenv(G.GROUNDING_LIMIT_ENV, raising=False)
+    monkeypatch.setattr(G, "_CACHE", {})
+    monkeypatch.setenv("DATAPLAN_CACHE_DIR", str(tmp_path / "cache"))
+    source = load_household("household-1").source
+    assert source is not None
+    copy = tmp_path / "my-house.toml"
+    copy.write_text(source.read_text())
+    mine = load_household(copy)
+    assert not G.is_bundled(mine)
+    assert G.grounding_limit_s(mine) == pytest.approx(10.0 + 0.5 * len(mine.items))
+    monkeypatch.setenv(G.GROUNDING_LIMIT_ENV, "120")
+    assert G.grounding_limit_s(mine) == 120.0
+    monkeypatch.setenv(G.GROUNDING_LIMIT_ENV, "0")
+    assert G.grounding_limit_s(mine) is None
+    monkeypatch.setenv(G.GROUNDING_LIMIT_ENV, "soon")
+    with pytest.raises(ValueError, match=r"DATAPLAN_GROUNDING_LIMIT_S='soon' is not a number"):
+        G.grounding_limit_s(mine)
+    monkeypatch.setenv(G.GROUNDING_LIMIT_ENV, "0.001")
+    with pytest.raises(G.GroundingLimitError, match=r"took more than 0\.001 s.*DATAPLAN_GROUNDING_LIMIT_S"):
+        G.grounding_of(mine)
