@@ -1,11 +1,12 @@
-"""Test-wide settings: keep the geometry cache inside the checkout, never in the user's home."""
+"""Test-wide settings: keep the caches inside the checkout, never in the user's home."""
 
 from __future__ import annotations
 
 import os
 from pathlib import Path
 
-# Travel distances are computed with OMPL once per household and cached; tests reuse this folder
-# across runs (it is git-ignored) instead of writing to ~/.cache/dataplan.
+# Groundings and travel distances are computed once per household and cached; local runs reuse this
+# folder (git-ignored) instead of ~/.cache/dataplan.  A folder set from outside wins: .ci/run sets an
+# empty one, so CI tests the first-run paths.
 os.environ.setdefault("DATAPLAN_CACHE_DIR", str(Path(__file__).resolve().parent.parent / ".pytest_cache"
                                                 / "dataplan-geometry"))

@@ -97,3 +97,10 @@ def test_quick_start_demo_from_a_fresh_clone(tmp_path: Path) -> None:
     assert re.search(r"^success True  makespan \d+\.\d s", demo.stdout, re.MULTILINE), demo.stdout[-2000:]
     assert noise(demo.stderr) == []
     assert list(work.iterdir()) == []
+
+
+@pytest.mark.skipif(os.environ.get("CI") != "true", reason="checks the folders .ci/run sets")
+def test_ci_uses_its_own_empty_cache_folder() -> None:
+    cache = Path(os.environ["DATAPLAN_CACHE_DIR"])
+    assert not cache.is_relative_to(ROOT)  # not the checkout's .pytest_cache of local runs
+    assert cache.is_relative_to(os.environ["XDG_CACHE_HOME"])
