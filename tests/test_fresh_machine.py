@@ -88,8 +88,8 @@ def test_quick_start_demo_from_a_fresh_clone(tmp_path: Path) -> None:
     env = fresh_env(tmp_path, pythonpath=clone)
     work = tmp_path / "work"
     work.mkdir()
-    where = run(["-c", "import dataplan_env, dataplan_agent; print(dataplan_env.__file__); "
-                       "print(dataplan_agent.__file__)"], env, work)
+    code = "import dataplan_env, dataplan_agent; print(dataplan_env.__file__); print(dataplan_agent.__file__)"
+    where = run(["-c", code], env, work)
     assert all(Path(line).is_relative_to(clone) for line in where.stdout.split()), where.stdout
 
     demo = run(["-m", "dataplan_agent.cli", "demo"], env, work)
