@@ -51,7 +51,7 @@ def household_names() -> list[str]:
 
 
 def cache_dir() -> Path:
-    """The cache folder (groundings, costs, travel distances, planning states, MuJoCo scenes):
+    """The cache folder (groundings, costs, travel distances, mutex groups, planning states):
     ``$DATAPLAN_CACHE_DIR``, else ``$XDG_CACHE_HOME/dataplan`` (on every platform), else the platform's
     user cache folder (``~/.cache/dataplan`` on Linux, ``~/Library/Caches/dataplan`` on macOS)."""
     configured = os.environ.get(CACHE_DIR_ENV)
