@@ -5,7 +5,7 @@ runs the translator for the mutex groups and builds the MuJoCo scene: seconds ea
 takes milliseconds.  Such work runs inside :func:`first_run_notice`; if it is still running after
 :data:`NOTICE_AFTER_S`, one line (``dataplan: building ... (first run, a few seconds)...``) says what it
 is doing, so the command does not look hung.  Quick work prints nothing, and each line at most once
-per process.  ``$DATAPLAN_NOTICE_AFTER_S`` changes the threshold (0: announce all first-run work).
+per process.  (The MuJoCo scene is built in every process; it is announced only when it is slow.)  ``$DATAPLAN_NOTICE_AFTER_S`` changes the threshold (0: announce all first-run work).
 """
 
 from __future__ import annotations
@@ -24,12 +24,12 @@ _said: set[str] = set()
 _lock = threading.Lock()
 
 
-def _say(what: str) -> None:
+def _say(line: str) -> None:
     with _lock:
-        if what in _said:
+        if line in _said:
             return
-        _said.add(what)
-    print(f"dataplan: {what} (first run, a few seconds)...", file=sys.stderr, flush=True)
+        _said.add(line)
+    print(line, file=sys.stderr, flush=True)
 
 
 def notice_after_s() -> float:
@@ -42,15 +42,17 @@ def notice_after_s() -> float:
 
 
 @contextmanager
-def first_run_notice(what: str, after_s: float | None = None) -> Iterator[None]:
+def first_run_notice(what: str, after_s: float | None = None, *, first_run: bool = True) -> Iterator[None]:
     """Announce ``what`` (e.g. ``"building the grounding cache for household-1"``) on stderr if the
-    block is still running after ``after_s`` [s] (default :func:`notice_after_s`)."""
+    block is still running after ``after_s`` [s] (default :func:`notice_after_s`); ``first_run=False``
+    for work that no cache saves (the line then says only "a few seconds")."""
     delay = notice_after_s() if after_s is None else after_s
+    line = f"dataplan: {what} ({'first run, ' if first_run else ''}a few seconds)..."
     if delay <= 0:
-        _say(what)
+        _say(line)
         yield
         return
-    timer = threading.Timer(delay, _say, (what,))
+    timer = threading.Timer(delay, _say, (line,))
     timer.daemon = True  # never keeps a process alive
     timer.start()
     try:

@@ -17,7 +17,7 @@ from pathlib import Path
 import pytest
 
 ROOT = Path(__file__).resolve().parents[1]
-NOTICE = re.compile(r"^dataplan: .+ \(first run, a few seconds\)\.\.\.$")
+NOTICE = re.compile(r"^dataplan: .+ \((first run, )?a few seconds\)\.\.\.$")
 
 
 def fresh_env(tmp: Path, pythonpath: Path = ROOT) -> dict[str, str]:

@@ -41,3 +41,9 @@ def test_threshold_from_the_environment(monkeypatch: pytest.MonkeyPatch, capsys:
     with progress.first_run_notice("grounding"):
         pass
     assert capsys.readouterr().err == "dataplan: grounding (first run, a few seconds)...\n"
+
+
+def test_work_that_no_cache_saves_does_not_claim_a_first_run(capsys: pytest.CaptureFixture[str]) -> None:
+    with progress.first_run_notice("building the scene", after_s=0, first_run=False):
+        pass
+    assert capsys.readouterr().err == "dataplan: building the scene (a few seconds)...\n"

@@ -51,7 +51,7 @@ class MujocoExecutor:
         self.options = options or MujocoOptions()
         self.compiled = compiled
         self.household = compiled.household
-        with first_run_notice(f"building the MuJoCo scene for {self.household.name}"):
+        with first_run_notice(f"building the MuJoCo scene for {self.household.name}", first_run=False):
             self.scene: Scene = build_scene(self.household, self.options.width, self.options.height)
         self.model = self.scene.model
         self.data = mujoco.MjData(self.model)
