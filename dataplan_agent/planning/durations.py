@@ -23,17 +23,15 @@ _OPERATORS: dict[_Key, tuple[GroundOperator, ...]] = {}
 _WEIGHTED: dict[tuple[_Key, tuple[float, float]], tuple[GroundOperator, ...]] = {}
 
 
-def costed_operators(household: Household, actors: tuple[str, ...], setting: str, *,
-                     deadline_s: float | None = None) -> tuple[GroundOperator, ...]:
-    """The grounding's operators with their integer costs (tenths of a second) under ``setting``
-    (``deadline_s`` bounds a fresh grounding, see :func:`~dataplan_env.symbolic.ground.ground`)."""
+def costed_operators(household: Household, actors: tuple[str, ...], setting: str) -> tuple[GroundOperator, ...]:
+    """The grounding's operators with their integer costs (tenths of a second) under ``setting``."""
     key = (household.fingerprint, actors, setting)
     found = _OPERATORS.get(key)
     if found is None:
         check_setting(setting)  # before a fresh grounding
         found = state.load(household, actors, setting)
         if found is None:
-            g = grounding_of(household, actors, deadline_s=deadline_s)
+            g = grounding_of(household, actors)
             table = durations_for(household, g, setting)
             found = tuple(GroundOperator(a.name, a.pre_pos, a.pre_neg, a.add, a.delete, c)
                           for a, c in zip(g.actions, table.tenths, strict=True))

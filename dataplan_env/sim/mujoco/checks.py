@@ -18,6 +18,7 @@ from typing import TYPE_CHECKING, Any, Protocol
 
 import numpy as np
 
+from dataplan_env.errors import InternalError
 from dataplan_env.sim.base import Outcome
 from dataplan_env.sim.mujoco.world import InHand, Placements
 
@@ -29,6 +30,10 @@ GRASP_TOLERANCE = 0.03  # [m] hand-to-item distance for a grasp to close and for
 LIFT_MIN = 0.02  # [m] a pick must raise the item at least this much
 PLACE_TOLERANCE = 0.03  # [m] height tolerance of a placed item
 BASE_TOLERANCE = 0.01  # [m] a moved base must end this close to its destination
+
+
+class EmbodimentMismatch(InternalError, RuntimeError):
+    """The physical outcome of an action disagrees with the symbolic episode."""
 
 
 class Embodiment(Protocol):

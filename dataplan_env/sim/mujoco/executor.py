@@ -22,13 +22,13 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 
 from dataplan_env.constants import ACTORS
-from dataplan_env.errors import InternalError
+from dataplan_env.progress import first_run_notice
 from dataplan_env.sim.avoidance import Avoidance, household_paths
 from dataplan_env.sim.base import ActionEnd, ActionStart, Outcome
 from dataplan_env.sim.motion import BasePath, hold
 from dataplan_env.sim.mujoco import acting
 from dataplan_env.sim.mujoco.acting import Act
-from dataplan_env.sim.mujoco.checks import GRASP_TOLERANCE, physical_check
+from dataplan_env.sim.mujoco.checks import GRASP_TOLERANCE, EmbodimentMismatch, physical_check
 from dataplan_env.sim.mujoco.ik import CARRY, ArmIK, qpos_map
 from dataplan_env.sim.mujoco.options import CAMERAS, FAILURE_SOURCES, MODES, MujocoOptions
 from dataplan_env.sim.mujoco.render import FrameRenderer, Recorder
@@ -42,10 +42,6 @@ if TYPE_CHECKING:
     from dataplan_env.env.compiled import Compiled
 
 
-class EmbodimentMismatch(InternalError, RuntimeError):
-    """The physical outcome of an action disagrees with the symbolic episode."""
-
-
 class MujocoExecutor:
     """Acts a household episode out in MuJoCo (see the module docstring)."""
 
@@ -56,7 +52,8 @@ class MujocoExecutor:
         self.options = options or MujocoOptions()
         self.compiled = compiled
         self.household = compiled.household
-        self.scene: Scene = build_scene(self.household, self.options.width, self.options.height)
+        with first_run_notice(f"building the MuJoCo scene for {self.household.name}", first_run=False):
+            self.scene: Scene = build_scene(self.household, self.options.width, self.options.height)
         self.model = self.scene.model
         self.data = mujoco.MjData(self.model)
         self.atoms = compiled.grounding.atoms
