@@ -21,7 +21,7 @@ from dataplan_env.costs import cost_model_for
 from dataplan_env.household import Household
 from dataplan_env.symbolic.domain import load_domain
 from dataplan_env.symbolic.ground import GroundAction, Grounding, grounding_of
-from dataplan_env.symbolic.interference import InterferenceIndex, interferes, lockable_objects
+from dataplan_env.symbolic.interference import InterferenceIndex, lockable_sets
 
 AGENTS = ("robot", "human")
 PICKUP_SCHEMAS = ("pick", "take-out")  # actions that lift an item into the hand (subject to failure)
@@ -46,13 +46,12 @@ class Compiled:
     deletes: tuple[tuple[int, ...], ...]
     locks: tuple[tuple[int, ...], ...]  # lockable object ids per internal action
     objects: tuple[str, ...]  # lockable objects (items, containers, tools)
-    lock_users: Mapping[str, tuple[np.ndarray, ...]]  # agent -> object id -> local indices (0-based)
     schemas: tuple[str, ...]  # the domain's action schemas, in file order
     schema_id: np.ndarray  # per internal action
     pickup: np.ndarray  # bool per internal action
     names: Mapping[str, Mapping[str, int]]  # agent -> ground action name -> agent action index (>= 1)
     fact_names: np.ndarray  # the grounding's facts as an object array (fast boolean indexing)
-    interference_index: InterferenceIndex | None = field(default=None, repr=False)
+    interference_index: InterferenceIndex = field(repr=False)
     _interference: dict[tuple[int, str], np.ndarray] = field(default_factory=dict, repr=False)
 
     @property
@@ -75,20 +74,18 @@ class Compiled:
         other needs or changes: closing the fridge while the other actor takes the egg out of it)."""
         key = (running, agent)
         cached = self._interference.get(key)
-        if cached is None:
-            index = self.interference_index
-            if index is None:  # built on first use (about 50 ms for household-1)
-                index = InterferenceIndex(self.actions, self.n_facts, self.grounding.is_place)
-                object.__setattr__(self, "interference_index", index)
-            users = index.interfering(running)
-            lo, n = self.offset[agent], self.count[agent]
-            cached = users[(users >= lo) & (users < lo + n)] - lo
+        if cached is None:  # shared by every episode of this grounding, so each pair is computed once
+            cached = np.flatnonzero(self.interference_index.blocked(running, self.offset[agent], self.count[agent]))
             self._interference[key] = cached
         return cached
 
     def conflict(self, i: int, j: int) -> bool:
-        """Two actions that may not start together (the same rule as :meth:`interference`)."""
-        return interferes(self.actions[i], self.actions[j], self.grounding.is_place)
+        """Two actions of different actors that may not start together (the same rule as :meth:`interference`)."""
+        agent = self.actions[j].actor
+        local = self.interference(i, agent)
+        k = j - self.offset[agent]
+        at = int(np.searchsorted(local, k))
+        return at < local.size and int(local[at]) == k
 
 
 def _users(pairs_fact: list[int], pairs_action: list[int], n_facts: int) -> tuple[np.ndarray, ...]:
@@ -115,16 +112,10 @@ def compile_household(household: Household, grounding: Grounding, setting: str) 
             neg_f.append(f)
             neg_a.append(n)
 
-    objects = tuple(sorted({o for a in actions for o in lockable_objects(a, grounding.is_place)}))
+    held = lockable_sets(actions, grounding.is_place, grounding.objects)
+    objects = tuple(sorted({o for h in held for o in h}))
     object_id = {o: n for n, o in enumerate(objects)}
-    locks = tuple(tuple(sorted(object_id[o] for o in lockable_objects(a, grounding.is_place))) for a in actions)
-    lock_users = {}
-    for agent in AGENTS:
-        buckets: list[list[int]] = [[] for _ in objects]
-        for local, internal in enumerate(range(offset[agent], offset[agent] + count[agent])):
-            for o in locks[internal]:
-                buckets[o].append(local)
-        lock_users[agent] = tuple(np.asarray(b, dtype=np.intp) for b in buckets)
+    locks = tuple(tuple(sorted(object_id[o] for o in h)) for h in held)
 
     schemas = tuple(s.name for s in load_domain().schemas)
     schema_index = {s: n for n, s in enumerate(schemas)}
@@ -136,10 +127,11 @@ def compile_household(household: Household, grounding: Grounding, setting: str) 
         neg_flat=np.asarray(neg_f, dtype=np.intp), neg_owner=np.asarray(neg_a, dtype=np.intp),
         pos_users=_users(pos_f, pos_a, n_facts), neg_users=_users(neg_f, neg_a, n_facts),
         adds=tuple(a.add for a in actions), deletes=tuple(a.delete for a in actions), locks=locks,
-        objects=objects, lock_users=lock_users, schemas=schemas,
+        objects=objects, schemas=schemas,
         schema_id=np.array([schema_index[a.schema] for a in actions], dtype=np.intp),
         pickup=np.array([a.schema in PICKUP_SCHEMAS for a in actions], dtype=bool), names=names,
         fact_names=np.array(grounding.facts, dtype=object),
+        interference_index=InterferenceIndex(actions, n_facts, grounding.is_place, held),
     )
 
 

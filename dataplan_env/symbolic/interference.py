@@ -15,7 +15,8 @@ locks: each actor has its own ``(hands-free a n)`` facts.
 
 from __future__ import annotations
 
-from collections.abc import Callable, Sequence
+from collections.abc import Callable, Iterable, Sequence
+from itertools import chain
 from typing import TYPE_CHECKING, NamedTuple
 
 from dataplan_env.symbolic.facts import HANDS
@@ -29,6 +30,14 @@ def lockable_objects(action: GroundAction, is_place: Callable[[str], bool]) -> f
     """Its arguments except the actor, places, rooms and hand counts: items, containers, tools (locked while
     it runs)."""
     return frozenset(a for a in action.args[1:] if not is_place(a) and a not in HANDS)
+
+
+def lockable_sets(actions: Sequence[GroundAction], is_place: Callable[[str], bool],
+                  names: Iterable[str]) -> list[frozenset[str]]:
+    """:func:`lockable_objects` of every action, asking ``is_place`` once per object name (``names``:
+    every object of the grounding)."""
+    shared = {o for o in names if is_place(o)} | set(HANDS)
+    return [frozenset(x for x in a.args[1:] if x not in shared) for a in actions]
 
 
 def reads(action: GroundAction) -> frozenset[int]:
@@ -65,36 +74,69 @@ def interferes(a: GroundAction, b: GroundAction, is_place: Callable[[str], bool]
 
 class InterferenceIndex:
     """:func:`interferes` for one action against all ``actions`` at once, through per-fact and
-    per-object tables (the env asks it every cycle, so it must not loop over every pair)."""
+    per-object tables (the env asks it every cycle, so it must not loop over every pair).
 
-    def __init__(self, actions: Sequence[GroundAction], n_facts: int, is_place: Callable[[str], bool]):
-        self._actions = actions
-        self._is_place = is_place
-        self._readers = _buckets(((f, n) for n, a in enumerate(actions) for f in reads(a)), n_facts)
-        self._writers = _buckets(((f, n) for n, a in enumerate(actions) for f in writes(a)), n_facts)
-        objects = sorted({o for a in actions for o in lockable_objects(a, is_place)})
+    Each *key* is a fact's writers, a fact's readers or an object's lockers; an action *probes* the
+    writers of every fact it reads or writes, the readers of every fact it writes and the lockers of
+    every object it locks, and interferes with exactly the union of the users of its probes.  Users
+    are kept as packed bit rows per column range (one range per actor), built once per grounding.
+    """
+
+    def __init__(self, actions: Sequence[GroundAction], n_facts: int, is_place: Callable[[str], bool],
+                 locks: Sequence[frozenset[str]] | None = None):
+        import numpy as np
+
+        n = self._n_actions = len(actions)
+        locks = [lockable_objects(a, is_place) for a in actions] if locks is None else locks
+        objects = sorted({o for held in locks for o in held})
         self.object_id = {o: k for k, o in enumerate(objects)}
-        self._lockers = _buckets(((self.object_id[o], n) for n, a in enumerate(actions)
-                                  for o in lockable_objects(a, is_place)), len(objects))
+        self._n_keys = 2 * n_facts + len(objects)
+
+        def pairs(per_action: Sequence[Sequence[int]], key_base: int) -> tuple[np.ndarray, np.ndarray]:
+            sizes = np.fromiter(map(len, per_action), dtype=np.intp, count=n)
+            keys = np.fromiter(chain.from_iterable(per_action), dtype=np.intp, count=int(sizes.sum()))
+            return keys + key_base, np.repeat(np.arange(n, dtype=np.intp), sizes)
+
+        read_f, read_a = pairs([a.pre_pos + a.pre_neg for a in actions], 0)
+        write_f, write_a = pairs([a.add + a.delete for a in actions], 0)
+        lock_k, lock_a = pairs([[self.object_id[o] for o in held] for held in locks], 2 * n_facts)
+        # users: writers of f (key f), readers of f (key n_facts + f), lockers of o (key 2 n_facts + o)
+        self._user_key = np.concatenate((write_f, read_f + n_facts, lock_k))
+        self._user_action = np.concatenate((write_a, read_a, lock_a))
+        # probes: the writers of what it reads or writes, the readers of what it writes, its objects' lockers
+        probe_key = np.concatenate((read_f, write_f, write_f + n_facts, lock_k))
+        probe_action = np.concatenate((read_a, write_a, write_a, lock_a))
+        order = np.argsort(probe_action, kind="stable")
+        self._probe = probe_key[order]
+        self._probe_start = np.searchsorted(probe_action[order], np.arange(n + 1))
+        self._tables: dict[tuple[int, int], np.ndarray] = {}
+
+    def probes(self, i: int) -> np.ndarray:
+        """Key rows action ``i`` probes."""
+        return self._probe[self._probe_start[i]: self._probe_start[i + 1]]
+
+    def table(self, lo: int, n: int) -> np.ndarray:
+        """Users of every key among actions ``lo .. lo + n - 1``, as packed bit rows (built once)."""
+        import numpy as np
+
+        found = self._tables.get((lo, n))
+        if found is None:
+            inside = (self._user_action >= lo) & (self._user_action < lo + n)
+            users = np.zeros((self._n_keys, n), dtype=bool)
+            users[self._user_key[inside], self._user_action[inside] - lo] = True
+            found = np.packbits(users, axis=1)
+            self._tables[(lo, n)] = found
+        return found
+
+    def blocked(self, i: int, lo: int, n: int) -> np.ndarray:
+        """Bool per action ``lo .. lo + n - 1``: whether it interferes with action ``i``."""
+        import numpy as np
+
+        rows = self.table(lo, n)[self.probes(i)]
+        return np.unpackbits(np.bitwise_or.reduce(rows, axis=0), count=n).view(bool)
 
     def interfering(self, i: int) -> np.ndarray:
         """Sorted indices of every action that interferes with action ``i`` (``i`` itself included)."""
         import numpy as np
 
-        a = self._actions[i]
-        parts = [self._writers[f] for f in reads(a) | writes(a)]
-        parts += [self._readers[f] for f in writes(a)]
-        parts += [self._lockers[self.object_id[o]] for o in lockable_objects(a, self._is_place)]
-        hit = np.zeros(len(self._actions), dtype=bool)
-        for part in parts:
-            hit[part] = True
-        return np.flatnonzero(hit)
-
-
-def _buckets(pairs: object, n: int) -> tuple[np.ndarray, ...]:
-    import numpy as np
-
-    lists: list[list[int]] = [[] for _ in range(n)]
-    for key, value in pairs:  # type: ignore[attr-defined]
-        lists[key].append(value)
-    return tuple(np.asarray(sorted(set(v)), dtype=np.intp) for v in lists)
+        return np.flatnonzero(self.blocked(i, 0, self._n_actions))
