@@ -53,6 +53,7 @@ class Compiled:
     fact_names: np.ndarray  # the grounding's facts as an object array (fast boolean indexing)
     interference_index: InterferenceIndex = field(repr=False)
     _interference: dict[tuple[int, str], np.ndarray] = field(default_factory=dict, repr=False)
+    _blocked_slots: dict[tuple[int, str], np.ndarray] = field(default_factory=dict, repr=False)
 
     @property
     def n_facts(self) -> int:
@@ -77,6 +78,15 @@ class Compiled:
         if cached is None:  # shared by every episode of this grounding, so each pair is computed once
             cached = np.flatnonzero(self.interference_index.blocked(running, self.offset[agent], self.count[agent]))
             self._interference[key] = cached
+        return cached
+
+    def blocked_slots(self, running: int, agent: str) -> np.ndarray:
+        """:meth:`interference` as ``agent``'s action indices (local + 1: slot 0 is ``wait``), for masks."""
+        key = (running, agent)
+        cached = self._blocked_slots.get(key)
+        if cached is None:
+            cached = self.interference(running, agent) + 1
+            self._blocked_slots[key] = cached
         return cached
 
     def conflict(self, i: int, j: int) -> bool:

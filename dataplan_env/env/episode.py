@@ -240,15 +240,23 @@ class Episode:
         return tuple(out)
 
     def _set(self, f: int, value: bool) -> None:
-        if self.truth[f] == value:
+        """Set fact ``f`` and update the unsatisfied counts of the actions that read it (the masks follow)."""
+        truth = self.truth
+        if truth[f] == value:
             return
-        self.truth[f] = value
-        pos, neg = self.compiled.pos_users[f], self.compiled.neg_users[f]
-        step = -1 if value else 1
-        if pos.size:
-            self.need[pos] += step
-        if neg.size:
-            self.need[neg] -= step
+        truth[f] = value
+        c = self.compiled
+        pos, neg = c.pos_users[f], c.neg_users[f]
+        if value:
+            if pos.size:
+                self.need[pos] -= 1
+            if neg.size:
+                self.need[neg] += 1
+        else:
+            if pos.size:
+                self.need[pos] += 1
+            if neg.size:
+                self.need[neg] -= 1
         self._facts_cache = None
         if f in self._goal_facts:
             self._goal_dirty = True
@@ -362,14 +370,14 @@ class Episode:
         return newly
 
     def _begin_cycle(self) -> None:
-        running, interference = self.running, self.compiled.interference
+        running, blocked_slots = self.running, self.compiled.blocked_slots
         for agent in AGENTS:
             if running[agent] is None:
                 m = self._mask_buf[agent]
                 np.equal(self._need_view[agent], 0, out=self._mask_view[agent])
                 ro = running[OTHER[agent]]
                 if ro is not None:
-                    m[interference(ro.action, agent) + 1] = False
+                    m[blocked_slots(ro.action, agent)] = False
                 self._mask[agent] = m
             else:
                 self._mask[agent] = self._wait_only[agent]
