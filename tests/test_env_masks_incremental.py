@@ -55,6 +55,8 @@ def test_incremental_masks_equal_a_recomputation_over_random_episodes(envs) -> N
         env.reset(seed=100 + episode_no)
         episode = env.unwrapped.episode
         for _ in range(45):
+            facts = c.grounding.facts
+            assert episode.fluents() == tuple(facts[f] for f in np.flatnonzero(episode.truth))  # kept by _set too
             for agent in ("robot", "human"):
                 expected = scratch_mask(episode, agent, footprints)
                 assert np.array_equal(episode.mask(agent), expected), (agent, episode.t)

@@ -228,10 +228,25 @@ class OrderEnforcing(OrderEnforcingWrapper):
     """PettingZoo's ``OrderEnforcingWrapper`` with ``last()`` delegated to the env in one call.
 
     The inherited ``last()`` reads six attributes through the wrapper's ``__getattr__``; this is the
-    same check (reset first) and the same result, about 10 % faster per agent-step.
+    same check (reset first) and the same result, about 10 % faster per agent-step; ``agents`` and
+    ``agent_selection`` are read directly for the same reason.
     """
 
     def last(self, observe: bool = True) -> tuple[Any, float, bool, bool, dict[str, Any]]:
         if not self._has_reset:
             EnvLogger.error_observe_before_reset()
         return self.env.last(observe)
+
+    # read twice per agent-step (by step() and the agent iterator): skip the wrapper's __getattr__ chain,
+    # with its check (an AttributeError here falls back to that __getattr__, which raises its own)
+    @property
+    def agents(self) -> list[str]:
+        if not self._has_reset:
+            raise AttributeError("agents cannot be accessed before reset")
+        return self.env.agents  # type: ignore[no-any-return]
+
+    @property
+    def agent_selection(self) -> str:
+        if not self._has_reset:
+            raise AttributeError("agent_selection cannot be accessed before reset")
+        return self.env.agent_selection  # type: ignore[no-any-return]

@@ -42,6 +42,7 @@ class Compiled:
     neg_owner: np.ndarray
     pos_users: tuple[np.ndarray, ...]  # per fact: internal actions needing it true
     neg_users: tuple[np.ndarray, ...]  # per fact: internal actions needing it false
+    dense_change: tuple[tuple[int, np.ndarray] | None, ...]  # per fact with many users: see _dense_changes
     adds: tuple[tuple[int, ...], ...]
     deletes: tuple[tuple[int, ...], ...]
     locks: tuple[tuple[int, ...], ...]  # lockable object ids per internal action
@@ -105,6 +106,30 @@ def _users(pairs_fact: list[int], pairs_action: list[int], n_facts: int) -> tupl
     return tuple(np.asarray(b, dtype=np.intp) for b in buckets)
 
 
+def _dense_changes(pos_users: tuple[np.ndarray, ...], neg_users: tuple[np.ndarray, ...], n_actions: int
+                   ) -> tuple[tuple[int, np.ndarray] | None, ...]:
+    """Per fact read by many actions close together (the hand counts, an actor's place): ``(lo, row)``,
+    the change of the unsatisfied counts of actions ``lo, lo + 1, ...`` when the fact becomes true
+    (-1 per positive user, +1 per negative one).  Adding a contiguous row is about ten times faster
+    than scattering into thousands of indices; other facts keep the scatter (``None``)."""
+    out: list[tuple[int, np.ndarray] | None] = []
+    for pos, neg in zip(pos_users, neg_users, strict=True):
+        users = pos.size + neg.size
+        if users < 64:
+            out.append(None)
+            continue
+        lo = int(min(pos.min(initial=n_actions), neg.min(initial=n_actions)))
+        hi = int(max(pos.max(initial=-1), neg.max(initial=-1))) + 1
+        if hi - lo > 16 * users:
+            out.append(None)
+            continue
+        row = np.zeros(hi - lo, dtype=np.int32)
+        np.subtract.at(row, pos - lo, 1)
+        np.add.at(row, neg - lo, 1)
+        out.append((lo, row))
+    return tuple(out)
+
+
 def compile_household(household: Household, grounding: Grounding, setting: str) -> Compiled:
     model = cost_model_for(household, setting)
     by_actor = {agent: [a for a in grounding.actions if a.actor == agent] for agent in AGENTS}
@@ -122,6 +147,7 @@ def compile_household(household: Household, grounding: Grounding, setting: str) 
             neg_f.append(f)
             neg_a.append(n)
 
+    pos_users, neg_users = _users(pos_f, pos_a, n_facts), _users(neg_f, neg_a, n_facts)
     held = lockable_sets(actions, grounding.is_place, grounding.objects)
     objects = tuple(sorted({o for h in held for o in h}))
     object_id = {o: n for n, o in enumerate(objects)}
@@ -135,7 +161,7 @@ def compile_household(household: Household, grounding: Grounding, setting: str) 
         duration=np.array([model.seconds(a.schema, a.args) for a in actions], dtype=np.float64),
         pos_flat=np.asarray(pos_f, dtype=np.intp), pos_owner=np.asarray(pos_a, dtype=np.intp),
         neg_flat=np.asarray(neg_f, dtype=np.intp), neg_owner=np.asarray(neg_a, dtype=np.intp),
-        pos_users=_users(pos_f, pos_a, n_facts), neg_users=_users(neg_f, neg_a, n_facts),
+        pos_users=pos_users, neg_users=neg_users, dense_change=_dense_changes(pos_users, neg_users, len(actions)),
         adds=tuple(a.add for a in actions), deletes=tuple(a.delete for a in actions), locks=locks,
         objects=objects, schemas=schemas,
         schema_id=np.array([schema_index[a.schema] for a in actions], dtype=np.intp),

@@ -20,6 +20,7 @@ Observations and infos are built by :class:`~dataplan_env.env.observer.Observer`
 from __future__ import annotations
 
 import math
+from bisect import bisect_left
 from collections.abc import Mapping
 from dataclasses import dataclass
 from typing import Any
@@ -99,6 +100,8 @@ class Episode:
         for f in goal.incidents:
             truth[index[f]] = True
         self._truth0, self._goal0 = truth, self._goal_ids(goal)
+        self._fact_names = c.grounding.facts
+        self._true0 = np.flatnonzero(truth).tolist()  # fact ids, ascending
         self._need0 = c.need_for(truth)
         self.truth = truth.copy()
         self.need = self._need0.copy()
@@ -121,6 +124,8 @@ class Episode:
     def reset(self, seed: int | None) -> None:
         self.rng = np.random.default_rng(seed)
         np.copyto(self.truth, self._truth0)  # in place: the per-agent views stay valid
+        self._true_ids = list(self._true0)  # the true facts in grounding order, kept by _set
+        self._true_names = [self._fact_names[f] for f in self._true0]
         np.copyto(self.need, self._need0)
         self.t = 0.0
         self.cycle = 0
@@ -212,7 +217,7 @@ class Episode:
     def fluents(self) -> tuple[str, ...]:
         """The true facts now, as PDDL atoms, in grounding order."""
         if self._facts_cache is None:
-            self._facts_cache = tuple(self.compiled.fact_names[self.truth])
+            self._facts_cache = tuple(self._true_names)
         return self._facts_cache
 
     def current_action(self, agent: str) -> str | None:
@@ -242,21 +247,31 @@ class Episode:
     def _set(self, f: int, value: bool) -> None:
         """Set fact ``f`` and update the unsatisfied counts of the actions that read it (the masks follow)."""
         truth = self.truth
-        if truth[f] == value:
+        if truth.item(f) == value:  # a Python bool: comparing the numpy scalar costs 10x more
             return
         truth[f] = value
-        c = self.compiled
-        pos, neg = c.pos_users[f], c.neg_users[f]
+        at = bisect_left(self._true_ids, f)
         if value:
-            if pos.size:
-                self.need[pos] -= 1
-            if neg.size:
-                self.need[neg] += 1
+            self._true_ids.insert(at, f)
+            self._true_names.insert(at, self._fact_names[f])
         else:
+            del self._true_ids[at], self._true_names[at]
+        c = self.compiled
+        dense = c.dense_change[f]
+        if dense is not None:  # many readers close together: one contiguous add
+            lo, row = dense
+            users = self.need[lo: lo + row.size]
+            if value:
+                users += row
+            else:
+                users -= row
+        else:
+            pos, neg = c.pos_users[f], c.neg_users[f]
+            step = -1 if value else 1
             if pos.size:
-                self.need[pos] += 1
+                self.need[pos] += step
             if neg.size:
-                self.need[neg] -= 1
+                self.need[neg] -= step
         self._facts_cache = None
         if f in self._goal_facts:
             self._goal_dirty = True
