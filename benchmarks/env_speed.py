@@ -5,8 +5,11 @@
 
 Both agents pick uniformly among their legal actions (``wait`` included) through the public AEC
 API (``make`` -> ``agent_iter``/``last``/``step``, i.e. with PettingZoo's order-enforcing wrapper
-and fresh observation copies every step).  One agent-step is one ``env.step`` call.  Episodes are
-reset when they end; reset time is measured separately (median over ``--resets`` resets).
+and fresh observation copies every step).  One agent-step is one ``env.step`` call.  The random agent
+reads PettingZoo's int8 mask as a bool view, because numpy's ``nonzero`` takes ~25 us on a 6,509-slot
+int8 array and ~4 us on bool: the figure is meant to time the env, not that detail of numpy.  Episodes are
+reset when they end; reset time is measured separately (median over ``--resets`` resets), and so is
+the process's first ``make`` (wall and CPU time; caches warm).
 
 ``--against DIR`` compares with another checkout of the project (e.g. ``git worktree add /tmp/before
 REV``) in one run: rounds alternate between a fresh process on this checkout and one on ``DIR``
@@ -31,9 +34,9 @@ def measure(env_id: str = "household-v0", steps: int = 200_000, resets: int = 20
             ) -> dict[str, float]:
     import dataplan_env
 
-    t0 = time.perf_counter()
-    env = dataplan_env.make(env_id)
-    make_s = time.perf_counter() - t0
+    t0, c0 = time.perf_counter(), time.process_time()
+    env = dataplan_env.make(env_id)  # the first make of the process: imports, cached tables read from disk
+    make_s, make_cpu_s = time.perf_counter() - t0, time.process_time() - c0
     rng = np.random.default_rng(seed)
 
     reset_times = []
@@ -51,7 +54,8 @@ def measure(env_id: str = "household-v0", steps: int = 200_000, resets: int = 20
             if terminated or truncated:
                 action = None
             else:
-                legal = np.flatnonzero(observation["action_mask"])
+                # the int8 mask read as bool (exact: it holds 0/1): numpy's nonzero is ~5x slower on int8
+                legal = np.flatnonzero(observation["action_mask"].view(bool))
                 action = int(legal[rng.integers(len(legal))])
             env.step(action)
             done_steps += 1
@@ -62,7 +66,8 @@ def measure(env_id: str = "household-v0", steps: int = 200_000, resets: int = 20
             env.reset(seed=seed + 1000 + episodes)
     elapsed = time.perf_counter() - t
     return {"agent_steps_per_s": done_steps / elapsed, "agent_steps": done_steps, "episodes_finished": episodes,
-            "median_reset_ms": 1000 * statistics.median(reset_times), "make_s": make_s}
+            "median_reset_ms": 1000 * statistics.median(reset_times), "make_s": make_s,
+            "make_cpu_s": make_cpu_s}
 
 
 def _one_process(checkout: Path, args: argparse.Namespace) -> dict[str, float]:
@@ -100,7 +105,8 @@ def main(argv: list[str] | None = None) -> int:
     r = measure(args.env, args.steps, args.resets, args.seed)
     print(f"{args.env}: {r['agent_steps_per_s']:,.0f} agent-steps/s "
           f"({r['agent_steps']:,} steps, {r['episodes_finished']} episodes finished), "
-          f"median reset {r['median_reset_ms']:.3f} ms, make {r['make_s']:.2f} s")
+          f"median reset {r['median_reset_ms']:.3f} ms, make {r['make_s']:.2f} s ({r['make_cpu_s']:.2f} s CPU), "
+          f"load average {os.getloadavg()[0]:.2f}")
     return 0
 
 

@@ -87,7 +87,7 @@ def main(argv: list[str] | None = None) -> int:
         h = household_round(args)
         mine.append(h["agent_steps_per_s"])
         line = (f"round {n}: {args.env} {h['agent_steps_per_s']:,.0f} agent-steps/s (reset {h['median_reset_ms']:.3f} ms, "
-                f"make {h['make_s']:.2f} s)")
+                f"make {h['make_s']:.2f} s, {h['make_cpu_s']:.2f} s CPU)")
         if args.overcooked_python:
             o = overcooked_round(args)
             theirs.append(o["agent_steps_per_s"])

@@ -72,10 +72,8 @@ class CostModel:
         factors = cost_factors()
         seconds = self.base_time(schema, actor)
         subject = args[1]
-        try:
-            item = self.household.item(subject)
-        except HouseholdError:
-            item = None
+        # not household.item(): its miss builds a did-you-mean message, 0.2 s over a grounding's places
+        item = next((i for i in self.household.items if i.name == subject), None)
         if item is not None and schema in factors["handling"]["actions"]:
             if "fragile" in item.props:
                 seconds *= float(factors["fragile"][actor])

@@ -19,7 +19,7 @@ import numpy as np
 
 from dataplan_env.costs import cost_model_for
 from dataplan_env.household import Household
-from dataplan_env.symbolic.domain import load_domain
+from dataplan_env.symbolic.domain import load_domain, schema_names
 from dataplan_env.symbolic.ground import GroundAction, Grounding, grounding_of
 from dataplan_env.symbolic.interference import InterferenceIndex, lockable_sets
 
@@ -153,7 +153,9 @@ def compile_household(household: Household, grounding: Grounding, setting: str) 
     object_id = {o: n for n, o in enumerate(objects)}
     locks = tuple(tuple(sorted(object_id[o] for o in h)) for h in held)
 
-    schemas = tuple(s.name for s in load_domain().schemas)
+    # the names only: reading them off the grounding's domain text skips a 0.2-s parse in a fresh process
+    schemas = schema_names(grounding.domain_text) if grounding.domain_text else tuple(
+        s.name for s in load_domain().schemas)
     schema_index = {s: n for n, s in enumerate(schemas)}
     names = {agent: {a.name: k + 1 for k, a in enumerate(by_actor[agent])} for agent in AGENTS}
     return Compiled(

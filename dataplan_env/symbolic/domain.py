@@ -111,6 +111,12 @@ def load_domain(path: Path | None = None) -> Domain:
     return Domain(str(parsed.name), types, predicates, functions, tuple(schemas), text)
 
 
+def schema_names(text: str) -> tuple[str, ...]:
+    """The action schemas of a domain text in file order, without parsing it (as :func:`load_domain`
+    orders them; the env's tables need only the names)."""
+    return tuple(_action_order(text))
+
+
 def _action_order(text: str) -> list[str]:
     """Actions in file order (the parser returns a set)."""
     out = []
