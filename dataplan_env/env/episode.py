@@ -39,6 +39,8 @@ from dataplan_env.symbolic.facts import initial_fluents
 from dataplan_env.tasks import goal_for, instance_by_id
 
 OTHER = {"robot": "human", "human": "robot"}
+_DONE, _PICKUP_FAILED = Outcome.DONE, Outcome.PICKUP_FAILED
+_OUTCOME_NAME = {o: o.value for o in Outcome}  # an enum's .value is a property: looked up once here
 
 
 class OutcomeMismatchError(RuntimeError):
@@ -100,6 +102,7 @@ class Episode:
         for f in goal.incidents:
             truth[index[f]] = True
         self._truth0, self._goal0 = truth, self._goal_ids(goal)
+        self._duration, self._pickup = c.duration.tolist(), c.pickup.tolist()  # Python scalars: cheaper to index
         self._fact_names = c.grounding.facts
         self._true0 = np.flatnonzero(truth).tolist()  # fact ids, ascending
         self._need0 = c.need_for(truth)
@@ -299,14 +302,15 @@ class Episode:
                 r.end = self.executor.end_of(agent)
 
     def _start(self, agent: str, i: int, events: list[dict[str, Any]]) -> None:
-        c = self.compiled
-        intended = Outcome.DONE
-        if agent == "human" and c.pickup[i]:
+        c, t = self.compiled, self.t
+        intended = _DONE
+        if agent == "human" and self._pickup[i]:
             intended = self.outcomes.draw(self.rng)
-        end = self.t + float(c.duration[i])
-        self.running[agent] = Running(i, self.t, end, end, intended)
-        self.executor.start(ActionStart(agent, c.actions[i], self.t, end, intended))
-        events.append({"type": "start", "time": self.t, "actor": agent, "action": c.actions[i].name, "end": end})
+        end = t + self._duration[i]
+        action = c.actions[i]
+        self.running[agent] = Running(i, t, end, end, intended)
+        self.executor.start(ActionStart(agent, action, t, end, intended))
+        events.append({"type": "start", "time": t, "actor": agent, "action": action.name, "end": end})
 
     def _next_time(self) -> float:
         nxt = self.executor.next_end()
@@ -329,7 +333,7 @@ class Episode:
             raise OutcomeMismatchError(f"{agent} '{name}' ended {ended.outcome.value} in the simulator but the "
                                        f"episode intended {r.intended.value}; pass failure_source='physics' "
                                        "to let the simulator decide")
-        if ended.outcome is Outcome.PICKUP_FAILED:
+        if ended.outcome is _PICKUP_FAILED:
             self.pickup_failures += 1
             ev = {"type": "pickup_failed", "time": self.t, "actor": agent, "action": name}
             events.append(ev)
@@ -340,7 +344,7 @@ class Episode:
             for f in c.adds[r.action]:
                 self._set(f, True)
             events.append({"type": "end", "time": self.t, "actor": agent, "action": name})
-        self.timeline.append(Executed(agent, name, r.start, ended.end, ended.outcome.value))
+        self.timeline.append(Executed(agent, name, r.start, ended.end, _OUTCOME_NAME[ended.outcome]))
         self.running[agent] = None
 
     def _cut_running(self) -> None:
