@@ -98,7 +98,7 @@ class Observer:
     def observation(self, agent: str) -> dict[str, np.ndarray]:
         """A fresh copy (never aliases the buffers)."""
         return {"observation": self._obs[agent].copy(),
-                "action_mask": self.episode.mask(agent).view(np.int8).copy()}
+                "action_mask": self.episode.mask(agent).astype(np.int8)}
 
     def update(self) -> None:
         """Refresh both observations and infos after the episode's state changed (once per cycle)."""
