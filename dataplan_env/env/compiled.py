@@ -53,7 +53,6 @@ class Compiled:
     names: Mapping[str, Mapping[str, int]]  # agent -> ground action name -> agent action index (>= 1)
     fact_names: np.ndarray  # the grounding's facts as an object array (fast boolean indexing)
     interference_index: InterferenceIndex = field(repr=False)
-    _interference: dict[tuple[int, str], np.ndarray] = field(default_factory=dict, repr=False)
     _blocked_slots: dict[tuple[int, str], np.ndarray] = field(default_factory=dict, repr=False)
 
     @property
@@ -74,29 +73,27 @@ class Compiled:
         """``agent``'s actions (0-based local indices) that may not start while ``running`` runs:
         :func:`~dataplan_env.symbolic.interference.interferes` (shared locks, or one changes what the
         other needs or changes: closing the fridge while the other actor takes the egg out of it)."""
-        key = (running, agent)
-        cached = self._interference.get(key)
-        if cached is None:  # shared by every episode of this grounding, so each pair is computed once
-            cached = np.flatnonzero(self.interference_index.blocked(running, self.offset[agent], self.count[agent]))
-            self._interference[key] = cached
-        return cached
+        return self.blocked_slots(running, agent) - 1
 
     def blocked_slots(self, running: int, agent: str) -> np.ndarray:
-        """:meth:`interference` as ``agent``'s action indices (local + 1: slot 0 is ``wait``), for masks."""
+        """:meth:`interference` as ``agent``'s action indices (local + 1: slot 0 is ``wait``), for masks.
+
+        Cached per pair and shared by every episode of this grounding, so each is computed once."""
         key = (running, agent)
         cached = self._blocked_slots.get(key)
         if cached is None:
-            cached = self.interference(running, agent) + 1
+            blocked = self.interference_index.blocked(running, self.offset[agent], self.count[agent])
+            cached = np.flatnonzero(blocked) + 1
             self._blocked_slots[key] = cached
         return cached
 
     def conflict(self, i: int, j: int) -> bool:
         """Two actions of different actors that may not start together (the same rule as :meth:`interference`)."""
         agent = self.actions[j].actor
-        local = self.interference(i, agent)
-        k = j - self.offset[agent]
-        at = int(np.searchsorted(local, k))
-        return at < local.size and int(local[at]) == k
+        slots = self.blocked_slots(i, agent)
+        k = j - self.offset[agent] + 1
+        at = int(np.searchsorted(slots, k))
+        return at < slots.size and int(slots[at]) == k
 
 
 def _users(pairs_fact: list[int], pairs_action: list[int], n_facts: int) -> tuple[np.ndarray, ...]:
