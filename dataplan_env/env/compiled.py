@@ -69,6 +69,24 @@ class Compiled:
         unsat += np.bincount(self.neg_owner[truth[self.neg_flat]], minlength=n)
         return unsat.astype(np.int32)
 
+    def update_need(self, need: np.ndarray, f: int, value: bool) -> None:
+        """Update unsatisfied counts ``need`` in place for fact ``f`` becoming ``value`` (it was not)."""
+        dense = self.dense_change[f]
+        if dense is not None:  # many readers close together: one contiguous add
+            lo, row = dense
+            users = need[lo: lo + row.size]
+            if value:
+                users += row
+            else:
+                users -= row
+            return
+        pos, neg = self.pos_users[f], self.neg_users[f]
+        step = -1 if value else 1
+        if pos.size:
+            need[pos] += step
+        if neg.size:
+            need[neg] -= step
+
     def interference(self, running: int, agent: str) -> np.ndarray:
         """``agent``'s actions (0-based local indices) that may not start while ``running`` runs:
         :func:`~dataplan_env.symbolic.interference.interferes` (shared locks, or one changes what the

@@ -259,22 +259,7 @@ class Episode:
             self._true_names.insert(at, self._fact_names[f])
         else:
             del self._true_ids[at], self._true_names[at]
-        c = self.compiled
-        dense = c.dense_change[f]
-        if dense is not None:  # many readers close together: one contiguous add
-            lo, row = dense
-            users = self.need[lo: lo + row.size]
-            if value:
-                users += row
-            else:
-                users -= row
-        else:
-            pos, neg = c.pos_users[f], c.neg_users[f]
-            step = -1 if value else 1
-            if pos.size:
-                self.need[pos] += step
-            if neg.size:
-                self.need[neg] -= step
+        self.compiled.update_need(self.need, f, value)
         self._facts_cache = None
         if f in self._goal_facts:
             self._goal_dirty = True
