@@ -19,14 +19,13 @@ ROOT = Path(__file__).resolve().parents[1]
 PACKAGES = ("dataplan_env", "dataplan_agent", "benchmarks")
 MAX_MODULE_LINES = 400
 ERROR_ROOT = "DataplanError"
-# Waiting for another branch, which rewrites env/episode.py and env/observer.py (their circle, and
-# OutcomeMismatchError's base): the lead empties these after the merge; the rules fail once an entry is
-# no longer needed, so they cannot go stale.
-CYCLES_PENDING = [["dataplan_env.env.episode", "dataplan_env.env.observer"]]
+# Known exceptions to the rules (none today): a rule tolerates exactly these and fails once an entry is
+# no longer needed, so the lists cannot go stale.
+CYCLES_PENDING: list[list[str]] = []
 OFF_ROOT_PENDING: set[str] = set()
 SPELLED_ONCE = {("robot", "human"): "ACTORS", ("HFAS", "AFHS"): "SETTINGS"}
 SPELLING_HOME = "dataplan_env.constants"
-SPELLING_PENDING = {"dataplan_env.env.observer"}
+SPELLING_PENDING: set[str] = set()
 
 _BUILTIN_EXCEPTIONS = {n for n, v in vars(builtins).items() if isinstance(v, type) and issubclass(v, BaseException)}
 _BUILTIN_WARNINGS = {n for n, v in vars(builtins).items() if isinstance(v, type) and issubclass(v, Warning)}

@@ -20,6 +20,7 @@ Observations and infos are built by :class:`~dataplan_env.env.observer.Observer`
 from __future__ import annotations
 
 import math
+from bisect import bisect_left
 from collections.abc import Mapping
 from dataclasses import dataclass
 from typing import Any
@@ -39,6 +40,8 @@ from dataplan_env.symbolic.facts import initial_fluents
 from dataplan_env.tasks import goal_for, instance_by_id
 
 OTHER = {"robot": "human", "human": "robot"}
+_DONE, _PICKUP_FAILED = Outcome.DONE, Outcome.PICKUP_FAILED
+_OUTCOME_NAME = {o: o.value for o in Outcome}  # an enum's .value is a property: looked up once here
 
 
 @dataclass(slots=True)
@@ -96,6 +99,9 @@ class Episode:
         for f in goal.incidents:
             truth[index[f]] = True
         self._truth0, self._goal0 = truth, self._goal_ids(goal)
+        self._duration, self._pickup = c.duration.tolist(), c.pickup.tolist()  # Python scalars: cheaper to index
+        self._fact_names = c.grounding.facts
+        self._true0 = np.flatnonzero(truth).tolist()  # fact ids, ascending
         self._need0 = c.need_for(truth)
         self.truth = truth.copy()
         self.need = self._need0.copy()
@@ -118,6 +124,8 @@ class Episode:
     def reset(self, seed: int | None) -> None:
         self.rng = np.random.default_rng(seed)
         np.copyto(self.truth, self._truth0)  # in place: the per-agent views stay valid
+        self._true_ids = list(self._true0)  # the true facts in grounding order, kept by _set
+        self._true_names = [self._fact_names[f] for f in self._true0]
         np.copyto(self.need, self._need0)
         self.t = 0.0
         self.cycle = 0
@@ -209,7 +217,7 @@ class Episode:
     def fluents(self) -> tuple[str, ...]:
         """The true facts now, as PDDL atoms, in grounding order."""
         if self._facts_cache is None:
-            self._facts_cache = tuple(self.compiled.fact_names[self.truth])
+            self._facts_cache = tuple(self._true_names)
         return self._facts_cache
 
     def current_action(self, agent: str) -> str | None:
@@ -237,15 +245,18 @@ class Episode:
         return tuple(out)
 
     def _set(self, f: int, value: bool) -> None:
-        if self.truth[f] == value:
+        """Set fact ``f`` and update the unsatisfied counts of the actions that read it (the masks follow)."""
+        truth = self.truth
+        if truth.item(f) == value:  # a Python bool: comparing the numpy scalar costs 10x more
             return
-        self.truth[f] = value
-        pos, neg = self.compiled.pos_users[f], self.compiled.neg_users[f]
-        step = -1 if value else 1
-        if pos.size:
-            self.need[pos] += step
-        if neg.size:
-            self.need[neg] -= step
+        truth[f] = value
+        at = bisect_left(self._true_ids, f)
+        if value:
+            self._true_ids.insert(at, f)
+            self._true_names.insert(at, self._fact_names[f])
+        else:
+            del self._true_ids[at], self._true_names[at]
+        self.compiled.update_need(self.need, f, value)
         self._facts_cache = None
         if f in self._goal_facts:
             self._goal_dirty = True
@@ -272,14 +283,15 @@ class Episode:
                 r.end = self.executor.end_of(agent)
 
     def _start(self, agent: str, i: int, events: list[Event]) -> None:
-        c = self.compiled
-        intended = Outcome.DONE
-        if agent == "human" and c.pickup[i]:
+        c, t = self.compiled, self.t
+        intended = _DONE
+        if agent == "human" and self._pickup[i]:
             intended = self.outcomes.draw(self.rng)
-        end = self.t + float(c.duration[i])
-        self.running[agent] = Running(i, self.t, end, end, intended)
-        self.executor.start(ActionStart(agent, c.actions[i], self.t, end, intended))
-        events.append(ActionStarted(self.t, agent, c.actions[i].name, end))
+        end = t + self._duration[i]
+        action = c.actions[i]
+        self.running[agent] = Running(i, t, end, end, intended)
+        self.executor.start(ActionStart(agent, action, t, end, intended))
+        events.append(ActionStarted(t, agent, action.name, end))
 
     def _next_time(self) -> float:
         nxt = self.executor.next_end()
@@ -302,7 +314,7 @@ class Episode:
             raise OutcomeMismatchError(f"{agent} '{name}' ended {ended.outcome.value} in the simulator but the "
                                        f"episode intended {r.intended.value}; pass failure_source='physics' "
                                        "to let the simulator decide")
-        if ended.outcome is Outcome.PICKUP_FAILED:
+        if ended.outcome is _PICKUP_FAILED:
             self.pickup_failures += 1
             failed = PickupFailed(self.t, agent, name)
             events.append(failed)
@@ -313,7 +325,7 @@ class Episode:
             for f in c.adds[r.action]:
                 self._set(f, True)
             events.append(ActionEnded(self.t, agent, name))
-        self.timeline.append(Executed(agent, name, r.start, ended.end, ended.outcome.value))
+        self.timeline.append(Executed(agent, name, r.start, ended.end, _OUTCOME_NAME[ended.outcome]))
         self.running[agent] = None
 
     def _cut_running(self) -> None:
@@ -357,14 +369,14 @@ class Episode:
         return newly
 
     def _begin_cycle(self) -> None:
-        running, interference = self.running, self.compiled.interference
+        running, blocked_slots = self.running, self.compiled.blocked_slots
         for agent in AGENTS:
             if running[agent] is None:
                 m = self._mask_buf[agent]
                 np.equal(self._need_view[agent], 0, out=self._mask_view[agent])
                 ro = running[OTHER[agent]]
                 if ro is not None:
-                    m[interference(ro.action, agent) + 1] = False
+                    m[blocked_slots(ro.action, agent)] = False
                 self._mask[agent] = m
             else:
                 self._mask[agent] = self._wait_only[agent]
