@@ -10,3 +10,7 @@ from pathlib import Path
 # empty one, so CI tests the first-run paths.
 os.environ.setdefault("DATAPLAN_CACHE_DIR", str(Path(__file__).resolve().parent.parent / ".pytest_cache"
                                                 / "dataplan-geometry"))
+# The one-line first-run notices (dataplan_env.progress) depend on how fast cold work runs on a loaded
+# machine; tests that check a command's stderr line by line must not see them.  test_progress and
+# test_fresh_machine test the notices themselves with their own thresholds.
+os.environ.setdefault("DATAPLAN_NOTICE_AFTER_S", "100000")
