@@ -34,6 +34,7 @@ Cost: each actor's own plans are computed once per start room, setting and task 
 from __future__ import annotations
 
 import argparse
+import statistics
 import time
 from collections.abc import Sequence
 from dataclasses import dataclass, fields
@@ -74,8 +75,8 @@ class H3Config:
     settings: tuple[str, ...] = SETTINGS
     robot_rooms: tuple[str, ...] = ()  # default: every room
     human_rooms: tuple[str, ...] = ()
-    objectives: tuple[str, ...] = ("cost",)
-    alias: Alias = "lama-first"
+    objectives: tuple[str, ...] = ("cost", "makespan")
+    alias: Alias = "lama"
     time_limit_s: float = 5.0  # the planner's budget per call [s]
 
     def __post_init__(self) -> None:
@@ -139,6 +140,8 @@ class H3Summary:
     zeta_best: float | None
     zeta_best_std: float | None
     zeta_best_below_1: float | None  # fraction of trials with zeta_best < 1
+    zeta_best_below_098: float | None  # fraction with zeta_best < 0.98: shorter than any assignment (sharing)
+    zeta_best_max: float | None  # the worst trial (the makespan objective: <= 1 by construction)
     n_fixed: int  # trials whose fixed assignment is feasible
     zeta_fixed: float | None
     zeta_fixed_std: float | None
@@ -148,6 +151,8 @@ class H3Summary:
     zeta_cost_best_std: float | None
     zeta_cost_fixed: float | None
     zeta_cost_fixed_std: float | None
+    fixed_below_1: float | None  # fraction of trials with zeta_fixed < 1
+    planning_s: float | None  # median planning seconds of a row (wall, the shared baseline split evenly)
 
 
 SUMMARY_HEADER = tuple(f.name for f in fields(H3Summary))
@@ -192,7 +197,8 @@ def _run_unit(unit: _Unit) -> list[H3Trial]:
         for objective in config.objectives:
             t0 = time.perf_counter()
             joint = plan_joint(household, unit.goal, setting=unit.setting, starts=starts, objective=objective,
-                               goal=goal, alias=config.alias, time_limit_s=config.time_limit_s)
+                               goal=goal, alias=config.alias, time_limit_s=config.time_limit_s,
+                               budget_clock="cpu")
             ok = joint.solved
             span, cost = (joint.makespan, joint.cost_s) if ok else (None, None)
             rows.append(H3Trial(
@@ -245,11 +251,17 @@ def summarise_h3(rows: Sequence[dict[str, str]]) -> list[H3Summary]:
     for key, rs in groups.items():
         z = {name: [float(r[name]) for r in rs if r[name] != ""] for name in ZETAS}
         best, best_sd = mean_std(z["zeta_best"])
-        below = sum(v < 1 for v in z["zeta_best"]) / len(z["zeta_best"]) if z["zeta_best"] else None
-        out.append(H3Summary(*key, len(z["zeta_best"]), best, best_sd, below, len(z["zeta_fixed"]),
+        out.append(H3Summary(*key, len(z["zeta_best"]), best, best_sd, _share(z["zeta_best"], 1.0),
+                             _share(z["zeta_best"], 0.98), max(z["zeta_best"], default=None), len(z["zeta_fixed"]),
                              *mean_std(z["zeta_fixed"]), *mean_std(z["zeta_single"]),
-                             *mean_std(z["zeta_cost_best"]), *mean_std(z["zeta_cost_fixed"])))
+                             *mean_std(z["zeta_cost_best"]), *mean_std(z["zeta_cost_fixed"]),
+                             _share(z["zeta_fixed"], 1.0),
+                             round(statistics.median(float(r["planning_s"]) for r in rs), 3)))
     return out
+
+
+def _share(values: Sequence[float], below: float) -> float | None:
+    return round(sum(v < below for v in values) / len(values), 3) if values else None
 
 
 def format_h3(summary: Sequence[H3Summary], title: str = "") -> str:
@@ -284,8 +296,11 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
     p.add_argument("--settings", nargs="+", choices=SETTINGS, default=list(SETTINGS))
     p.add_argument("--robot-rooms", nargs="+", help="robot start rooms (default: all four)")
     p.add_argument("--human-rooms", nargs="+", help="human start rooms (default: all four)")
-    p.add_argument("--objectives", nargs="+", choices=("cost", "makespan"), default=["cost"],
-                   help="joint-plan objectives to record (default cost, the paper's)")
+    p.add_argument("--objectives", "--objective", nargs="+", choices=("cost", "makespan"),
+                   default=["cost", "makespan"],
+                   help="joint-plan objectives to record, on the same goals (default both: the paper's "
+                        "C(pi) and the makespan)")
+    p.set_defaults(alias="lama")  # the cost-aware anytime search (the baseline's own plans are cost-aware)
 
 
 def from_args(args: argparse.Namespace, households: tuple[Household, ...]) -> H3Config:
@@ -313,14 +328,16 @@ def section(rows: Rows) -> Table:
     for r in rows:
         ref = paper.H3.get((r["human_room"], r["robot_room"], r["setting"]))
         out.append([r["household"], r["objective"], r["setting"], r["robot_room"], r["human_room"], r["n"],
-                    pm(r["zeta_best"], r["zeta_best_std"]), num(r["zeta_best_below_1"]), r["n_fixed"],
-                    pm(r["zeta_fixed"], r["zeta_fixed_std"]), pm(r["zeta_single"], r["zeta_single_std"]),
+                    pm(r["zeta_best"], r["zeta_best_std"]), num(r.get("zeta_best_max", "")),
+                    num(r["zeta_best_below_1"]), num(r.get("zeta_best_below_098", "")), r["n_fixed"],
+                    pm(r["zeta_fixed"], r["zeta_fixed_std"]), num(r.get("fixed_below_1", "")),
+                    pm(r["zeta_single"], r["zeta_single_std"]),
                     pm(r["zeta_cost_best"], r["zeta_cost_best_std"]), pm(r["zeta_cost_fixed"], r["zeta_cost_fixed_std"]),
-                    num(ref)])
+                    num(r.get("planning_s", "")), num(ref)])
     return ("H3: zeta = makespan with collaboration / without (mean ± std over goals)",
             ["household", "objective", "setting", "robot room", "human room", "n", "zeta best assignment",
-             "share < 1", "n fixed", "zeta fixed assignment", "zeta single actor", "cost zeta best",
-             "cost zeta fixed", "paper zeta"], out)
+             "max", "share < 1", "share < 0.98", "n fixed", "zeta fixed assignment", "fixed share < 1",
+             "zeta single actor", "cost zeta best", "cost zeta fixed", "median planning s", "paper zeta"], out)
 
 
 def differences(rows: Rows) -> list[str]:

@@ -1,4 +1,4 @@
-"""Candidate plans besides the joint search: chained one-task plans, task splits, per-actor cost weights.
+"""Candidate plans besides the joint search: chained one-task plans, task assignments, per-actor cost weights.
 
 Each function takes a ``solve(actors, fluents, literals, weights)`` callable (:class:`SubSolver`, made
 by :func:`~dataplan_agent.planning.plan_joint`) that returns a replayed, redundancy-free plan as ground
@@ -9,37 +9,47 @@ and how to glue the answers, so they hold no planner state.  Costs are in tenths
   state, each for its own literals plus those of the tasks before it (a finished task is not undone);
   this is the paper's "one task at a time" baseline and a valid joint plan, so the joint objective can
   never return a costlier one.
-* :func:`splits`: every split of the tasks between the two actors, each actor planned alone (the
-  second from the first's end state, both orders).
-* :func:`weighted`: joint plans under per-actor cost weights (the robot's or the human's durations
-  scaled up), so the search prefers to hand work to the other actor, including inside one task.
+* :func:`makespan_candidates` (``objective="makespan"``): every task assignment, each actor planned
+  alone from the same state (:mod:`~dataplan_agent.planning.assignments`, H3's baseline), and joint
+  plans under per-actor cost weights (the robot's or the human's durations scaled up, so the search
+  hands work to the other actor, inside one task too); their sub-searches are cost-aware and run two
+  at a time (:class:`~dataplan_agent.planning.subplans.SubPlanner`), not through ``solve``.
 """
 
 from __future__ import annotations
 
 import time
-from collections.abc import Callable, Iterable, Sequence
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 
 from dataplan_agent.fast_downward.driver import FastDownward
+from dataplan_agent.planning.assignments import (
+    ALL_ASSIGNMENTS_UP_TO,
+    assignments,
+    label,
+    merged,
+    own_plans,
+    share_literals,
+)
 from dataplan_agent.planning.durations import costed_operators, durations_table, weighted_operators
 from dataplan_agent.planning.search import search
+from dataplan_agent.planning.subplans import SubPlanner, restrict_to
 from dataplan_env.constants import ACTORS
 from dataplan_env.household import Household
-from dataplan_env.symbolic.facts import split_fact
 from dataplan_env.symbolic.ground import GroundAction, Grounding, grounding_of
 from dataplan_env.symbolic.replay import eliminate_redundant, replay
 from dataplan_env.symbolic.task import GroundTask
 from dataplan_env.tasks import Goal, TaskInstance
 
-__all__ = ["WEIGHTS", "Candidate", "Solve", "SubSolver", "chained", "restrict_to", "splits", "weighted"]
+__all__ = ["WEIGHTS", "Candidate", "Solve", "SubSolver", "chained", "makespan_candidates", "restrict_to"]
 
 Solve = Callable[[tuple[str, ...], frozenset[str], tuple[str, ...], tuple[float, float] | None],
                  tuple[tuple[GroundAction, ...], frozenset[str]] | None]
 """(actors, fluents, goal literals, (robot, human) cost weights or None) -> (steps, end fluents) or None."""
 
-WEIGHTS: tuple[tuple[float, float], ...] = ((1.0, 2.0), (2.0, 1.0), (1.0, 4.0), (4.0, 1.0))
-"""(robot, human) cost multipliers tried by :func:`weighted`."""
+WEIGHTS: tuple[tuple[float, float], ...] = ((1.0, 2.0), (2.0, 1.0))
+"""(robot, human) cost multipliers of the makespan objective's weighted joint plans: the search then hands
+work, inside a task too, to the actor whose costs are not scaled up."""
 
 Candidate = tuple[str, tuple[GroundAction, ...]]
 
@@ -64,47 +74,36 @@ def chained(solve: Solve, actors: tuple[str, ...], instances: Sequence[TaskInsta
     return "the one-task plans chained in task order", tuple(steps)
 
 
-def splits(solve: Solve, instances: Sequence[TaskInstance], goal: Goal, fluents: frozenset[str],
-           in_time: Callable[[], bool]) -> list[Candidate]:
-    """Plans that give each actor a share of the tasks (both orders); stops when ``in_time()`` is false."""
-    per_task = dict(goal.per_task)
+def makespan_candidates(sub: SubPlanner, g: Grounding, tasks: Sequence[str], goal: Goal, fluents: frozenset[str],
+                        weights: Sequence[tuple[float, float]] = WEIGHTS) -> list[Candidate]:
+    """The task assignments (each actor alone, both orders) and the weighted joint plans, as joint-grounding
+    actions; every sub-search is cost-aware and posed at once, so two run at a time (module docstring)."""
+    wanted = [sub.request(ACTORS, fluents, goal.facts, w) for w in weights]
+    task_seconds = None
+    if len(tasks) > ALL_ASSIGNMENTS_UP_TO:  # rank the assignments by each actor's one-task plans
+        table = durations_table(sub.household, ACTORS, sub.setting)
+        alone = {(a, t): sub.request((a,), fluents, share_literals(goal, (t,))) for a in ACTORS for t in tasks}
+        found = sub.plan_many(list(alone.values()))
+
+        def task_seconds(actor: str, task: str) -> float | None:
+            names = found[alone[actor, task]]
+            return None if names is None else table.tenths_of([g.action(n) for n in names]) / 10
+
+    shares = assignments(tasks, task_seconds)
+    sub.plan_many(wanted + [sub.request((a,), fluents, share_literals(goal, s[a])) for s in shares
+                            for a in ACTORS if s[a]])  # all at once (cached), then read back below
     out: list[Candidate] = []
-    n = len(instances)
-    for mask in range(1, 2 ** n - 1):  # every split with work for both actors
-        share = {"human": [t for i, t in enumerate(instances) if mask >> i & 1],
-                 "robot": [t for i, t in enumerate(instances) if not mask >> i & 1]}
-        for first, second in (ACTORS, ACTORS[::-1]):
-            if not in_time():
-                return out
-            lits = tuple(dict.fromkeys(f for t in share[first] for f in per_task.get(t.instance, ())))
-            one = solve((first,), fluents, lits, None)
-            if one is None:
-                continue
-            two = solve((second,), one[1], goal.facts, None)
-            if two is None:
-                continue
-            label = "; ".join(f"{a}: {', '.join(t.instance for t in share[a])}" for a in ACTORS)
-            out.append((f"split {label} ({first} planned first)", one[0] + two[0]))
+    for share, plans in own_plans(sub, fluents, goal, shares):
+        if plans is not None:
+            actions = {a: tuple(g.action(n) for n in plans[a]) for a in ACTORS}
+            for order, steps in merged(actions):
+                out.append((f"assignment {label(share)}" + (f" ({order})" if order else ""), steps))
+    for w, r in zip(weights, wanted, strict=True):
+        names = sub.plan_many([r])[r]
+        if names is not None:
+            out.append((f"joint plan with costs weighted robot x{w[0]:g}, human x{w[1]:g}",
+                        tuple(g.action(n) for n in names)))
     return out
-
-
-def weighted(solve: Solve, goal: Goal, fluents: frozenset[str], in_time: Callable[[], bool],
-             weights: Sequence[tuple[float, float]] = WEIGHTS) -> list[Candidate]:
-    """Joint plans under each (robot, human) cost weighting; stops when ``in_time()`` is false."""
-    out: list[Candidate] = []
-    for w in weights:
-        if not in_time():
-            break
-        found = solve(ACTORS, fluents, goal.facts, w)
-        if found is not None:
-            out.append((f"joint plan with costs weighted robot x{w[0]:g}, human x{w[1]:g}", found[0]))
-    return out
-
-
-def restrict_to(state: Iterable[str], actors: tuple[str, ...]) -> frozenset[str]:
-    """Drop facts about an actor that is not part of this plan."""
-    absent = set(ACTORS) - set(actors)
-    return frozenset(f for f in state if not absent & set(split_fact(f)[1:]))
 
 
 @dataclass(frozen=True)

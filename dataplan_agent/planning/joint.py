@@ -25,13 +25,15 @@ from dataplan_agent.fast_downward.driver import Alias, FastDownward
 from dataplan_agent.fast_downward.result import PlanResult, PlanStatus
 from dataplan_agent.planning import candidates
 from dataplan_agent.planning import state as plan_state
-from dataplan_agent.planning.candidates import Candidate, SubSolver, restrict_to
+from dataplan_agent.planning.assignments import merge_by_time
+from dataplan_agent.planning.candidates import Candidate, SubSolver
 from dataplan_agent.planning.durations import costed_operators
 from dataplan_agent.planning.joint_plan import JointPlan
 from dataplan_agent.planning.problem import write_problem
 from dataplan_agent.planning.schedule import Schedule, schedule
 from dataplan_agent.planning.search import default_focus, invariants, start_search
 from dataplan_agent.planning.search import unreachable_facts as _unreachable
+from dataplan_agent.planning.subplans import SubPlanner, restrict_to
 from dataplan_env import paths
 from dataplan_env.constants import ACTORS, DEFAULT_SETTING, HUMAN, ROBOT
 from dataplan_env.household import Household, load_household
@@ -138,8 +140,9 @@ def plan_joint(household: Household | str, tasks: Iterable[str | TaskInstance], 
     # The other candidates are planned while the joint search runs (its own process, on the other core).
     t_cand = time.perf_counter()
     solve = SubSolver(household, g, planner, setting, encoding, time_limit_s, t_search, focus)
+    sub = SubPlanner(household, setting, planner, time_limit_s, encoding=encoding)
     try:
-        more = _more_candidates(solve, chain, objective, actors, instances, goal, fluents)
+        more = _more_candidates(solve, sub, chain, objective, actors, instances, goal, fluents)
     except BaseException:  # e.g. Ctrl-C: stop the joint search too, then pass the exception on
         joint.cancel()
         raise
@@ -153,6 +156,8 @@ def plan_joint(household: Household | str, tasks: Iterable[str | TaskInstance], 
         if missing:
             return _unsolvable(household, instances, actors, setting, goal, len(ops), missing, t0, save)
     tried = [_evaluate(p, label, s) for label, s in _searched(result, steps, alias, p) + more]
+    if objective == "makespan" and len(actors) == 2:
+        tried += _interleaved(p, tried)
     status, best, message, summary = _choose(tried, result, objective)
     return _saved(_finish(p, status, best, message, result, timings, summary), save)
 
@@ -215,17 +220,31 @@ def _searched(result: PlanResult, steps: tuple[GroundAction, ...], alias: str, p
     return candidates
 
 
-def _more_candidates(solve: SubSolver, chain: bool, objective: str, actors: tuple[str, ...],
+def _more_candidates(solve: SubSolver, sub: SubPlanner, chain: bool, objective: str, actors: tuple[str, ...],
                      instances: tuple[TaskInstance, ...], goal: Goal, fluents: frozenset[str]) -> list[Candidate]:
-    """The chained one-task plans and, for the makespan, the task splits and weighted joint plans."""
+    """The chained one-task plans and, for the makespan, every task assignment and the weighted joint plans."""
     out: list[Candidate] = []
     if chain:
         chained_plan = candidates.chained(solve, actors, instances, goal, fluents)
         if chained_plan is not None:
             out.append(chained_plan)
     if objective == "makespan" and len(actors) == 2:
-        out += candidates.splits(solve, instances, goal, fluents, solve.in_time)
-        out += candidates.weighted(solve, goal, fluents, solve.in_time)
+        out += candidates.makespan_candidates(sub, solve.g, [t.instance for t in instances], goal, fluents)
+    return out
+
+
+def _interleaved(p: _Problem, tried: Sequence[_Evaluated]) -> list[_Evaluated]:
+    """Each valid two-actor candidate re-interleaved by start time (:func:`merge_by_time`), where that
+    gives another sequence that replays; the schedule decides whether it is shorter."""
+    out = []
+    seen = {c.steps for c in tried}
+    for c in tried:
+        if c.schedule is None or len({s.actor for s in c.steps}) < 2:
+            continue
+        steps = merge_by_time(c.steps, p.init, p.durations.seconds_of(c.steps), p.g.is_place)
+        if steps is not None and steps not in seen:
+            seen.add(steps)
+            out.append(_evaluate(p, f"{c.label}, interleaved by start time", steps))
     return out
 
 
