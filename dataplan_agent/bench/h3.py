@@ -57,7 +57,7 @@ from dataplan_agent.bench.records import (
 from dataplan_agent.bench.runner import RunOptions, run_sweep
 from dataplan_agent.fast_downward.driver import Alias
 from dataplan_env.constants import SETTINGS
-from dataplan_env.household import Household
+from dataplan_env.household import Household, HouseholdError
 
 __all__ = ["BENCHMARK", "H3Config", "H3Summary", "H3Trial", "format_h3", "goals_h3", "run_h3", "summarise_h3"]
 
@@ -108,6 +108,7 @@ class H3Trial:
     joint_makespan_s: float | None
     joint_cost_s: float | None
     joint_length: int | None
+    joint_candidate: str  # which candidate the joint plan is (e.g. "joint search (lama)", "assignment ...")
     best_assignment: str  # e.g. "robot: a; human: b" ("" if no assignment is feasible)
     best_makespan_s: float | None  # the paper's baseline, best assignment
     best_cost_s: float | None
@@ -206,7 +207,8 @@ def _run_unit(unit: _Unit) -> list[H3Trial]:
                 robot_start=starts["robot"], human_start=starts["human"], trial=unit.trial, seed=config.seed,
                 tasks_per_goal=config.tasks_per_goal, tasks=SEP.join(unit.goal), objective=objective,
                 alias=config.alias, time_limit_s=config.time_limit_s, status=joint.status.value,
-                joint_makespan_s=span, joint_cost_s=cost, joint_length=joint.length if ok else None, **cells,
+                joint_makespan_s=span, joint_cost_s=cost, joint_length=joint.length if ok else None,
+                joint_candidate=joint.chosen, **cells,
                 zeta_best=ratio(span, cells["best_makespan_s"]), zeta_fixed=ratio(span, cells["fixed_makespan_s"]),
                 zeta_single=ratio(span, cells["single_makespan_s"]),
                 zeta_single_cost=ratio(cost, cells["single_cost_s"]),
@@ -221,6 +223,10 @@ def _units(config: H3Config, log: TrialLog) -> list[_Unit]:
         goals = goals_h3(household, config.trials, config.seed, config.tasks_per_goal)
         rooms_r = config.robot_rooms or household.room_names
         rooms_h = config.human_rooms or household.room_names
+        unknown = sorted(set(rooms_r + rooms_h) - set(household.room_names))
+        if unknown:
+            raise HouseholdError(f"unknown start room(s) {', '.join(unknown)} for {household.name}; valid: "
+                                 f"{', '.join(household.room_names)} (--robot-rooms / --human-rooms)")
         for setting in config.settings:
             for trial, goal in enumerate(goals):
                 common = {"household": household.name, "setting": setting, "trial": trial, "seed": config.seed,

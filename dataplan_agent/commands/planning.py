@@ -110,9 +110,10 @@ def register(sub: Any) -> None:
                     help="lama: stop improving after this many wall seconds from the search's start, once a "
                          "plan exists (default {default_budget_s})")
     pl.add_argument("--objective", choices=("cost", "makespan"), default="cost",
-                    help="cost: the paper's sum of durations, also against the chained one-task plans; "
-                         "makespan: also try task splits between the actors and joint plans under "
-                         "per-actor cost weights, and keep the shortest schedule")
+                    help="cost (default): the paper's sum of durations C(pi), also against the chained "
+                         "one-task plans; makespan: also try every assignment of the tasks to the actors "
+                         "(each planned alone) and handoffs inside a task, and keep the shortest schedule "
+                         "(never longer than the best assignment; ~0.7 s CPU for 2 tasks)")
     pl.add_argument("--save", metavar="DIR", help="write domain.pddl, problem.pddl and plan.txt here")
     pl.add_argument("--json", action="store_true")
     pl.set_defaults(func=cmd_plan)

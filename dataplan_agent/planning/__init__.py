@@ -6,7 +6,9 @@ What is where:
   :func:`plan_single_actor` for the scripted humans, task resolution, ``--save``);
 - :mod:`~dataplan_agent.planning.joint_plan`: :class:`JointPlan`, the result;
 - :mod:`~dataplan_agent.planning.candidates`: the other candidate plans (chained one-task plans, task
-  splits, per-actor cost weights) and the sub-solver that plans them;
+  assignments and handoffs for the makespan) and the sub-solver of the chained ones;
+- :mod:`~dataplan_agent.planning.assignments`: task assignments (H3's baseline), handoffs, interleaving;
+- :mod:`~dataplan_agent.planning.subplans`: the cost-aware one-actor sub-searches, cached, two at a time;
 - :mod:`~dataplan_agent.planning.search`: one search of a ground task (SAS encoding, Fast Downward, replay);
 - :mod:`~dataplan_agent.planning.schedule`: a sequential plan lifted to a partial order and scheduled;
 - :mod:`~dataplan_agent.planning.durations`: the costed operators and the durations table they come

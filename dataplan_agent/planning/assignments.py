@@ -6,9 +6,10 @@ agent-specific actions") and, for ``objective="makespan"``, a family of candidat
 a planner allowed to do what the baseline does then never returns a longer schedule than it.
 
 * :func:`assignments`: every map of the tasks to the two actors, "one actor does all" included
-  (``2^k``) for up to :data:`ALL_ASSIGNMENTS_UP_TO` tasks; with more tasks the :data:`KEEP_RANKED`
-  assignments whose one-task plans balance the actors' busy time best (each task's own plan by each
-  actor, ``2k`` searches, ranks them), plus the two "one actor does all".
+  (``2^k``) for up to :data:`ALL_ASSIGNMENTS_UP_TO` tasks; with more tasks (the planner's pruning;
+  H3's baseline always tries all) the two "one actor does all" and the :data:`KEEP_RANKED` others
+  whose one-task plans balance the actors' busy time best (each task's own plan by each actor, ``2k``
+  searches, ranks them; the searches for subsets of one task are then already done).
 * :func:`own_plans`: each actor's plan alone for its share, from the same initial state, by the
   cost-aware sub-search (:mod:`~dataplan_agent.planning.subplans`, searched once, two at a time).
 * :func:`merged`: the two plans as one sequential joint plan, in both orders (``robot's first``,
@@ -22,23 +23,25 @@ a planner allowed to do what the baseline does then never returns a longer sched
 
 from __future__ import annotations
 
-from collections.abc import Callable, Iterator, Sequence
+from collections.abc import Callable, Iterator, Mapping, Sequence
 from itertools import product
 
 from dataplan_agent.planning.subplans import Names, Request, SubPlanner
 from dataplan_env.constants import ACTORS
-from dataplan_env.symbolic.ground import GroundAction
+from dataplan_env.symbolic.ground import GroundAction, Grounding
 from dataplan_env.symbolic.interference import Footprint, footprint, overlap_forbidden
-from dataplan_env.symbolic.replay import applicable, apply
+from dataplan_env.symbolic.replay import applicable, apply, replay
 from dataplan_env.tasks import Goal
 
-__all__ = ["ALL_ASSIGNMENTS_UP_TO", "KEEP_RANKED", "Share", "assignments", "label", "merge_by_time", "merged",
-           "own_plans", "share_literals"]
+__all__ = ["ALL_ASSIGNMENTS_UP_TO", "KEEP_RANKED", "Share", "assignments", "handoff_firsts",
+           "handoffs", "label", "merge_by_time", "merged", "own_plans", "share_literals"]
 
-ALL_ASSIGNMENTS_UP_TO = 4
-"""Up to this many tasks every assignment is tried (4 tasks: 16 assignments, 30 own-actor searches)."""
-KEEP_RANKED = 8
-"""With more tasks, how many balanced assignments (by their one-task plans' durations) are tried."""
+ALL_ASSIGNMENTS_UP_TO = 3
+"""Up to this many tasks every assignment is tried (3 tasks: 8 assignments, 14 own-actor searches; 4 tasks
+would be 16 and 30)."""
+KEEP_RANKED = 4
+"""With more tasks, how many assignments with work for both actors are tried besides "one actor does
+all": those whose one-task plans (``2k`` searches, the first round) balance the actors' busy time best."""
 
 Share = dict[str, tuple[str, ...]]
 """actor -> the task instances it does (in the goal's order)."""
@@ -92,7 +95,7 @@ def own_plans(sub: SubPlanner, fluents: frozenset[str], goal: Goal, shares: Sequ
     return out
 
 
-def merged(plans: dict[str, Sequence[GroundAction]]) -> list[tuple[str, tuple[GroundAction, ...]]]:
+def merged(plans: Mapping[str, Sequence[GroundAction]]) -> list[tuple[str, tuple[GroundAction, ...]]]:
     """The two own plans as one sequence, in both orders (one order when an actor has nothing to do)."""
     if not plans[ACTORS[0]] or not plans[ACTORS[1]]:
         return [("", tuple(plans[ACTORS[0]]) + tuple(plans[ACTORS[1]]))]
@@ -131,3 +134,50 @@ def merge_by_time(steps: Sequence[GroundAction], init: frozenset[int], seconds: 
         state = apply(step, state)
         out.append(step)
     return tuple(out)
+
+
+HANDOFF_BUDGET_S = 0.02
+"""CPU seconds of anytime improvement for a handoff's sub-searches (the assignments' get
+:data:`~dataplan_agent.planning.subplans.SUB_BUDGET_S`): handoffs are many and only an extra."""
+
+
+def handoff_firsts(goal: Goal, share: Share) -> list[tuple[str, tuple[str, ...]]]:
+    """(first actor, the literals it achieves) of the handoffs around the assignment ``share``: each actor
+    first with its share's literals, one literal fewer, or one of the other's more (the local-search
+    move "one goal literal to the other actor"), in goal order; ``2 + 2L`` at most for ``L`` literals."""
+    out: dict[tuple[str, tuple[str, ...]], None] = {}
+    for a in ACTORS:
+        mine = set(share_literals(goal, share[a]))
+        variants = [mine] + [mine - {f} for f in goal.facts if f in mine] + [mine | {f} for f in goal.facts
+                                                                               if f not in mine]
+        for v in variants:
+            if v and len(v) < len(goal.facts):
+                out[(a, tuple(f for f in goal.facts if f in v))] = None
+    return list(out)
+
+
+def handoffs(sub: SubPlanner, g: Grounding, init: frozenset[int], fluents: frozenset[str], goal: Goal,
+             share: Share, seconds_of: Callable[[Sequence[GroundAction]], float], bound: float = float("inf"),
+             ) -> list[tuple[str, tuple[GroundAction, ...]]]:
+    """Work shared inside a task: one actor alone achieves some of the goal's literals (around the best
+    assignment ``share``: :func:`handoff_firsts`), the other, alone, everything else from the state the
+    first one leaves (its steps wait only for the first's steps they interfere with).  Two rounds of
+    sub-searches (the second needs the first's end states); a first part whose own duration
+    (``seconds_of``) is not below ``bound`` (the best makespan so far) cannot give a shorter schedule and
+    gets no second search."""
+    firsts = handoff_firsts(goal, share)
+    found = sub.plan_many([sub.request((a,), fluents, s) for a, s in firsts])
+    seconds = []
+    for a, s in firsts:
+        names = found[sub.request((a,), fluents, s)]
+        if not names:
+            continue
+        steps = tuple(g.action(n) for n in names)
+        check = replay(g, init, steps)
+        if check.valid and seconds_of(steps) < bound:
+            other = ACTORS[1 - ACTORS.index(a)]
+            end = frozenset(g.facts[f] for f in check.final_state)
+            seconds.append((a, s, other, steps, sub.request((other,), end, goal.facts)))
+    done = sub.plan_many([r for *_rest, r in seconds])
+    return [(f"handoff {a} does {', '.join(s)}, then {other} the rest", steps + tuple(g.action(n) for n in names))
+            for a, s, other, steps, r in seconds if (names := done[r]) is not None]

@@ -1,6 +1,6 @@
-"""Candidate plans besides the joint search: chained one-task plans, task assignments, per-actor cost weights.
+"""Candidate plans besides the joint search: chained one-task plans, task assignments, handoffs.
 
-Each function takes a ``solve(actors, fluents, literals, weights)`` callable (:class:`SubSolver`, made
+:func:`chained` takes a ``solve(actors, fluents, literals)`` callable (:class:`SubSolver`, made
 by :func:`~dataplan_agent.planning.plan_joint`) that returns a replayed, redundancy-free plan as ground
 actions of the *joint* grounding, or ``None``; the functions only decide which sub-problems to pose
 and how to glue the answers, so they hold no planner state.  Costs are in tenths of a second.
@@ -10,28 +10,34 @@ and how to glue the answers, so they hold no planner state.  Costs are in tenths
   this is the paper's "one task at a time" baseline and a valid joint plan, so the joint objective can
   never return a costlier one.
 * :func:`makespan_candidates` (``objective="makespan"``): every task assignment, each actor planned
-  alone from the same state (:mod:`~dataplan_agent.planning.assignments`, H3's baseline), and joint
-  plans under per-actor cost weights (the robot's or the human's durations scaled up, so the search
-  hands work to the other actor, inside one task too); their sub-searches are cost-aware and run two
-  at a time (:class:`~dataplan_agent.planning.subplans.SubPlanner`), not through ``solve``.
+  alone from the same state (:mod:`~dataplan_agent.planning.assignments`, H3's baseline), and the
+  handoffs (one actor achieves some goal literals, the other the rest from there: work shared inside
+  a task); their sub-searches are cost-aware and run two at a time
+  (:class:`~dataplan_agent.planning.subplans.SubPlanner`), not through ``solve``.  Joint plans under
+  per-actor cost weights were candidates too until they won none of 80 H3 trials (two full-task
+  searches per call).
 """
 
 from __future__ import annotations
 
 import time
 from collections.abc import Callable, Sequence
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 from dataplan_agent.fast_downward.driver import FastDownward
 from dataplan_agent.planning.assignments import (
     ALL_ASSIGNMENTS_UP_TO,
+    HANDOFF_BUDGET_S,
+    Share,
     assignments,
+    handoffs,
     label,
     merged,
     own_plans,
     share_literals,
 )
-from dataplan_agent.planning.durations import costed_operators, durations_table, weighted_operators
+from dataplan_agent.planning.durations import costed_operators, durations_table
+from dataplan_agent.planning.schedule import schedule
 from dataplan_agent.planning.search import search
 from dataplan_agent.planning.subplans import SubPlanner, restrict_to
 from dataplan_env.constants import ACTORS
@@ -41,15 +47,11 @@ from dataplan_env.symbolic.replay import eliminate_redundant, replay
 from dataplan_env.symbolic.task import GroundTask
 from dataplan_env.tasks import Goal, TaskInstance
 
-__all__ = ["WEIGHTS", "Candidate", "Solve", "SubSolver", "chained", "makespan_candidates", "restrict_to"]
+__all__ = ["Candidate", "Solve", "SubSolver", "chained", "makespan_candidates", "restrict_to"]
 
-Solve = Callable[[tuple[str, ...], frozenset[str], tuple[str, ...], tuple[float, float] | None],
+Solve = Callable[[tuple[str, ...], frozenset[str], tuple[str, ...]],
                  tuple[tuple[GroundAction, ...], frozenset[str]] | None]
-"""(actors, fluents, goal literals, (robot, human) cost weights or None) -> (steps, end fluents) or None."""
-
-WEIGHTS: tuple[tuple[float, float], ...] = ((1.0, 2.0), (2.0, 1.0))
-"""(robot, human) cost multipliers of the makespan objective's weighted joint plans: the search then hands
-work, inside a task too, to the actor whose costs are not scaled up."""
+"""(actors, fluents, goal literals) -> (steps, end fluents) or None."""
 
 Candidate = tuple[str, tuple[GroundAction, ...]]
 
@@ -66,7 +68,7 @@ def chained(solve: Solve, actors: tuple[str, ...], instances: Sequence[TaskInsta
     for t in instances:
         done.append(t.instance)
         wanted = tuple(dict.fromkeys(f for d in done for f in literals[d]))
-        found = solve(actors, state, wanted, None)
+        found = solve(actors, state, wanted)
         if found is None:
             return None
         part, state = found
@@ -75,34 +77,36 @@ def chained(solve: Solve, actors: tuple[str, ...], instances: Sequence[TaskInsta
 
 
 def makespan_candidates(sub: SubPlanner, g: Grounding, tasks: Sequence[str], goal: Goal, fluents: frozenset[str],
-                        weights: Sequence[tuple[float, float]] = WEIGHTS) -> list[Candidate]:
-    """The task assignments (each actor alone, both orders) and the weighted joint plans, as joint-grounding
-    actions; every sub-search is cost-aware and posed at once, so two run at a time (module docstring)."""
-    wanted = [sub.request(ACTORS, fluents, goal.facts, w) for w in weights]
+                        handoff: bool = True) -> list[Candidate]:
+    """The task assignments (each actor alone, both orders) and the handoffs, as joint-grounding actions;
+    the sub-searches are cost-aware and posed a round at a time, so two run at once (module docstring)."""
     task_seconds = None
     if len(tasks) > ALL_ASSIGNMENTS_UP_TO:  # rank the assignments by each actor's one-task plans
         table = durations_table(sub.household, ACTORS, sub.setting)
         alone = {(a, t): sub.request((a,), fluents, share_literals(goal, (t,))) for a in ACTORS for t in tasks}
-        found = sub.plan_many(list(alone.values()))
+        everything = [sub.request((a,), fluents, share_literals(goal, tasks)) for a in ACTORS]
+        found = sub.plan_many([*alone.values(), *everything])  # the first round, two at a time
 
         def task_seconds(actor: str, task: str) -> float | None:
             names = found[alone[actor, task]]
             return None if names is None else table.tenths_of([g.action(n) for n in names]) / 10
 
     shares = assignments(tasks, task_seconds)
-    sub.plan_many(wanted + [sub.request((a,), fluents, share_literals(goal, s[a])) for s in shares
-                            for a in ACTORS if s[a]])  # all at once (cached), then read back below
     out: list[Candidate] = []
+    table = durations_table(sub.household, ACTORS, sub.setting)
+    init, goal_ids = g.state_of(fluents), tuple(g.index[f] for f in goal.facts)
+    best: tuple[float, Share] | None = None
     for share, plans in own_plans(sub, fluents, goal, shares):
         if plans is not None:
             actions = {a: tuple(g.action(n) for n in plans[a]) for a in ACTORS}
             for order, steps in merged(actions):
                 out.append((f"assignment {label(share)}" + (f" ({order})" if order else ""), steps))
-    for w, r in zip(weights, wanted, strict=True):
-        names = sub.plan_many([r])[r]
-        if names is not None:
-            out.append((f"joint plan with costs weighted robot x{w[0]:g}, human x{w[1]:g}",
-                        tuple(g.action(n) for n in names)))
+                if replay(g, init, steps, goal_ids).valid:
+                    span = schedule(steps, table.seconds_of(steps), g.is_place).makespan
+                    best = (span, share) if best is None or span < best[0] else best
+    if handoff and best is not None:
+        quick = replace(sub, budget_s=HANDOFF_BUDGET_S)
+        out += handoffs(quick, g, init, fluents, goal, best[1], lambda steps: sum(table.seconds_of(steps)), best[0])
     return out
 
 
@@ -122,12 +126,11 @@ class SubSolver:
     def in_time(self) -> bool:
         return time.perf_counter() - self.t_search < self.time_limit_s
 
-    def __call__(self, who: tuple[str, ...], facts: frozenset[str], literals: tuple[str, ...],
-                 weights: tuple[float, float] | None) -> tuple[tuple[GroundAction, ...], frozenset[str]] | None:
+    def __call__(self, who: tuple[str, ...], facts: frozenset[str], literals: tuple[str, ...]
+                 ) -> tuple[tuple[GroundAction, ...], frozenset[str]] | None:
         """A lama-first plan for a sub-problem, as joint-grounding actions, and its end fluents."""
         household, g, setting, time_limit_s = self.household, self.g, self.setting, self.time_limit_s
-        sub_ops = costed_operators(household, who, setting) if weights is None else \
-            weighted_operators(household, who, setting, weights)
+        sub_ops = costed_operators(household, who, setting)
         gw = grounding_of(household, who)
         if any(f not in gw.index for f in literals) or time.perf_counter() - self.t_search > time_limit_s:
             return None

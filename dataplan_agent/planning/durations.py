@@ -4,7 +4,6 @@ The table is the env's (:mod:`dataplan_env.symbolic.durations`): operator index 
 (Fast Downward's integer costs) and seconds (the schedules').  The operators come from memory, else
 from the planning-state file (:mod:`dataplan_agent.planning.state`, which also primes the grounding, the
 table, the mutex groups and the SAS encoding), else from the grounding and the table's own caches.
-The makespan objective's weighted joint plans scale these costs per actor.
 """
 
 from __future__ import annotations
@@ -16,11 +15,10 @@ from dataplan_env.symbolic.durations import Durations, durations_for
 from dataplan_env.symbolic.ground import grounding_of
 from dataplan_env.symbolic.task import GroundOperator
 
-__all__ = ["costed_operators", "durations_table", "weighted_operators"]
+__all__ = ["costed_operators", "durations_table"]
 
 _Key = tuple[str, tuple[str, ...], str]
 _OPERATORS: dict[_Key, tuple[GroundOperator, ...]] = {}
-_WEIGHTED: dict[tuple[_Key, tuple[float, float]], tuple[GroundOperator, ...]] = {}
 
 
 def costed_operators(household: Household, actors: tuple[str, ...], setting: str) -> tuple[GroundOperator, ...]:
@@ -43,17 +41,3 @@ def durations_table(household: Household, actors: tuple[str, ...], setting: str)
     """The durations table of ``household`` grounded for ``actors`` under ``setting``."""
     costed_operators(household, actors, setting)  # a fresh process reads the table from the planning state
     return durations_for(household, grounding_of(household, actors), setting)
-
-
-def weighted_operators(household: Household, actors: tuple[str, ...], setting: str, weights: tuple[float, float]
-                       ) -> tuple[GroundOperator, ...]:
-    """The costed operators with each actor's costs multiplied by its weight (robot, human), cached."""
-    key = ((household.fingerprint, actors, setting), weights)
-    found = _WEIGHTED.get(key)
-    if found is None:
-        w = {"robot": weights[0], "human": weights[1]}
-        found = _WEIGHTED[key] = tuple(
-            GroundOperator(o.name, o.pre_pos, o.pre_neg, o.add, o.delete,
-                           max(1, round(o.cost * w.get(o.name.split(" ", 2)[1], 1.0))))
-            for o in costed_operators(household, actors, setting))
-    return found

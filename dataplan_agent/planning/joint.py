@@ -33,7 +33,7 @@ from dataplan_agent.planning.problem import write_problem
 from dataplan_agent.planning.schedule import Schedule, schedule
 from dataplan_agent.planning.search import default_focus, invariants, start_search
 from dataplan_agent.planning.search import unreachable_facts as _unreachable
-from dataplan_agent.planning.subplans import SubPlanner, restrict_to
+from dataplan_agent.planning.subplans import SUB_BUDGET_S, SubPlanner, restrict_to
 from dataplan_env import paths
 from dataplan_env.constants import ACTORS, DEFAULT_SETTING, HUMAN, ROBOT
 from dataplan_env.household import Household, load_household
@@ -84,7 +84,8 @@ def plan_joint(household: Household | str, tasks: Iterable[str | TaskInstance], 
                objective: str = "cost", planner: FastDownward | None = None,
                save_dir: Path | None = None, goal: Goal | None = None,
                budget_s: float | None = None, chain: bool = True, encoding: str = "multi-valued",
-               budget_clock: str = "wall", focus: bool | None = None) -> JointPlan:
+               budget_clock: str = "wall", focus: bool | None = None,
+               sub_budget_s: float = SUB_BUDGET_S) -> JointPlan:
     """Plan for ``tasks`` from ``state`` (fluent atoms; default: the household's initial state).
 
     ``objective="cost"`` minimises the paper's C(pi), the sum of durations, within the budget: the
@@ -93,11 +94,16 @@ def plan_joint(household: Household | str, tasks: Iterable[str | TaskInstance], 
     ``time_limit_s`` if it has no plan yet).  With two or more tasks the chained one-task plans (each
     from the previous end state, ``lama-first``) are a candidate too, so the result is never costlier
     than planning one task at a time.  ``alias="lama-first"`` is the old single greedy search.
-    ``objective="makespan"`` also tries every split of the tasks between the two actors and joint plans
-    under per-actor cost weights (:data:`~dataplan_agent.planning.candidates.WEIGHTS`), and keeps the
-    validated plan with the shortest schedule.  ``goal`` overrides the goal mapping (e.g. literals
-    computed once for a whole routine and planned for in parts).  ``encoding="binary"`` uses one
-    binary SAS variable per fact instead of the translator's mutex groups; ``budget_clock="cpu"`` counts
+    ``objective="makespan"`` keeps the validated plan with the shortest schedule of: the joint search's
+    plans, every assignment of the tasks to the actors with each actor planned alone (H3's baseline, so
+    never a longer schedule than the best assignment: :mod:`~dataplan_agent.planning.assignments`),
+    the handoffs (one actor achieves some of the goal literals alone, the other the rest from there:
+    work shared inside a task) and each of these re-interleaved by start time; their sub-searches are cost-aware anytime LAMA with
+    ``sub_budget_s`` CPU seconds each, two at a time (:mod:`~dataplan_agent.planning.subplans`); the
+    chained one-task plans are a candidate of ``objective="cost"`` only (and of one actor's plans).
+    ``goal`` overrides the goal mapping (e.g. literals computed once for a whole routine and planned for
+    in parts).  ``encoding="binary"`` uses one binary SAS variable per fact instead of the translator's
+    mutex groups; ``budget_clock="cpu"`` counts
     the budget in the search's CPU seconds (as Fast Downward's own limits do) instead of wall seconds.
     ``focus`` (default: for ``alias="lama"``) searches first on the operators of the items a relaxed plan
     uses, then the full task if that has no plan (:mod:`dataplan_agent.planning.search`).
@@ -140,7 +146,7 @@ def plan_joint(household: Household | str, tasks: Iterable[str | TaskInstance], 
     # The other candidates are planned while the joint search runs (its own process, on the other core).
     t_cand = time.perf_counter()
     solve = SubSolver(household, g, planner, setting, encoding, time_limit_s, t_search, focus)
-    sub = SubPlanner(household, setting, planner, time_limit_s, encoding=encoding)
+    sub = SubPlanner(household, setting, planner, time_limit_s, sub_budget_s, encoding)
     try:
         more = _more_candidates(solve, sub, chain, objective, actors, instances, goal, fluents)
     except BaseException:  # e.g. Ctrl-C: stop the joint search too, then pass the exception on
@@ -222,9 +228,9 @@ def _searched(result: PlanResult, steps: tuple[GroundAction, ...], alias: str, p
 
 def _more_candidates(solve: SubSolver, sub: SubPlanner, chain: bool, objective: str, actors: tuple[str, ...],
                      instances: tuple[TaskInstance, ...], goal: Goal, fluents: frozenset[str]) -> list[Candidate]:
-    """The chained one-task plans and, for the makespan, every task assignment and the weighted joint plans."""
+    """The chained one-task plans or, for the makespan, every task assignment and the handoffs."""
     out: list[Candidate] = []
-    if chain:
+    if chain and (objective == "cost" or len(actors) < 2):  # for a makespan the assignments replace it
         chained_plan = candidates.chained(solve, actors, instances, goal, fluents)
         if chained_plan is not None:
             out.append(chained_plan)
@@ -283,7 +289,7 @@ def _finish(p: _Problem, status: PlanStatus, chosen: _Evaluated | None, message:
     check = chosen.check if chosen is not None else None
     timings = {**timings, "total_s": time.perf_counter() - p.t0}
     return JointPlan(status, p.household.name, p.instances, p.actors, p.setting, p.goal, steps, p.operators,
-                     timings, message, check, result, summary)
+                     timings, message, check, result, summary, chosen.label if chosen is not None else "")
 
 
 def _unsolvable(household: Household, instances: tuple[TaskInstance, ...], actors: tuple[str, ...],

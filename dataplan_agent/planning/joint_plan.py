@@ -31,6 +31,7 @@ class JointPlan:
     validation: ReplayResult | None = None
     planner: PlanResult | None = field(default=None, repr=False)
     candidates: tuple[tuple[str, float, float], ...] = ()  # (what, C(pi) [s], makespan [s]) of each valid one
+    chosen: str = ""  # which candidate these steps are (e.g. "joint search (lama)", "assignment robot: ...")
 
     @property
     def solved(self) -> bool:
@@ -75,4 +76,5 @@ class JointPlan:
             "operators": self.operators,
             "message": self.message,
             "candidates": [{"what": w, "cost": c, "makespan": m} for w, c, m in self.candidates],
+            "chosen": self.chosen,
         }

@@ -1,7 +1,7 @@
-"""Cost-aware sub-searches, each searched once per process, two at a time: own-actor and weighted plans.
+"""Cost-aware sub-searches, each searched once per process, two at a time: one actor's own plans.
 
-A sub-plan is a plan for some actors (one actor alone, with its own actions only, or both under
-per-actor cost weights) from a state to some goal literals.  The makespan objective of
+A sub-plan is a plan for some actors (one actor alone, with its own actions only) from a state to some
+goal literals.  The makespan objective of
 :func:`~dataplan_agent.planning.plan_joint` and H3's baseline without collaboration
 (:mod:`dataplan_agent.bench.h3_baselines`) both pose them, and both get them from here, so the
 baseline's own-actor plans *are* the joint planner's assignment candidates (planned once, not twice).
@@ -10,9 +10,9 @@ baseline's own-actor plans *are* the joint planner's assignment candidates (plan
   i.e. the durations) with a budget in the search's *CPU* seconds (:data:`SUB_BUDGET_S`), so a loaded
   machine changes the plans less than a wall-clock budget would; the cheapest of its plans after
   redundant steps are removed is kept.  ``lama-first`` ignores costs (``cost_type=one``): its plans
-  detour, and cost weights would change nothing.
+  detour (a baseline planned with it is easy to beat).
 * **Once**: results are cached by everything they depend on: (household, setting, actors, the actors'
-  part of the state, the literals, the weights, the budget, the encoding).
+  part of the state, the literals, the budget, the time limit, the encoding).
 * **Two at a time**: each search is a Fast Downward process; :meth:`SubPlanner.plan_many` runs the
   missing ones from a pool of :data:`WORKERS` threads, each waiting on its process (the translator's
   mutex groups and the planning-state file are prepared first, in the calling thread).
@@ -28,7 +28,7 @@ from typing import NamedTuple
 
 from dataplan_agent.fast_downward.driver import FastDownward
 from dataplan_agent.planning import state as plan_state
-from dataplan_agent.planning.durations import costed_operators, durations_table, weighted_operators
+from dataplan_agent.planning.durations import costed_operators, durations_table
 from dataplan_agent.planning.search import invariants, search
 from dataplan_env.constants import ACTORS
 from dataplan_env.household import Household
@@ -39,21 +39,23 @@ from dataplan_env.symbolic.task import GroundTask
 
 __all__ = ["SUB_BUDGET_S", "WORKERS", "Request", "SubPlanner", "clear_subplans", "restrict_to"]
 
-SUB_BUDGET_S = 0.1
+SUB_BUDGET_S = 0.05
 """CPU seconds each sub-search's anytime LAMA may spend improving its first plan (it keeps searching up
-to the time limit if it has none).  On the H3 goals more budget rarely gives a cheaper one-actor plan."""
+to the time limit if it has none).  On 12 one-task goals x both actors (household-1, load ~5 on 2 cores)
+the summed cost of the own plans was 34690 / 31926 / 31228 / 31193 tenths with 0.02 / 0.05 / 0.1 / 0.3 s,
+at a median 0.08 / 0.14 / 0.32 / 0.77 s wall per search; H3 gives its baseline more
+(:attr:`~dataplan_agent.bench.h3.H3Config.sub_budget_s`)."""
 
 WORKERS = max(1, min(2, os.cpu_count() or 1))
 """Sub-searches run at once (each a Fast Downward process; the machine this was tuned on has 2 cores)."""
 
 
 class Request(NamedTuple):
-    """One sub-problem: plan for ``actors`` from ``fluents`` to ``literals`` (costs scaled by ``weights``)."""
+    """One sub-problem: plan for ``actors`` from ``fluents`` to ``literals``."""
 
     actors: tuple[str, ...]
     fluents: frozenset[str]  # already restricted to ``actors`` (see :func:`restrict_to`)
     literals: tuple[str, ...]
-    weights: tuple[float, float] | None = None  # (robot, human) cost multipliers, None: the durations
 
 
 Names = tuple[str, ...]
@@ -82,14 +84,12 @@ class SubPlanner:
     budget_s: float = SUB_BUDGET_S
     encoding: str = "multi-valued"
 
-    def request(self, actors: tuple[str, ...], fluents: frozenset[str], literals: Sequence[str],
-                weights: tuple[float, float] | None = None) -> Request:
+    def request(self, actors: tuple[str, ...], fluents: frozenset[str], literals: Sequence[str]) -> Request:
         """A request with the state restricted to ``actors`` and the literals deduplicated in order."""
-        return Request(actors, restrict_to(fluents, actors), tuple(dict.fromkeys(literals)), weights)
+        return Request(actors, restrict_to(fluents, actors), tuple(dict.fromkeys(literals)))
 
     def _key(self, r: Request) -> tuple[object, ...]:
-        return (self.household.fingerprint, self.setting, r.actors, r.fluents, r.literals, r.weights,
-                self.budget_s, self.time_limit_s, self.encoding)
+        return (self.household.fingerprint, self.setting, r.actors, r.fluents, r.literals, self.budget_s, self.time_limit_s, self.encoding)
 
     def cached(self, r: Request) -> tuple[bool, Names | None]:
         """(whether ``r`` was searched in this process, its plan or ``None`` if it has none)."""
@@ -123,8 +123,7 @@ class SubPlanner:
         g = grounding_of(household, r.actors)
         if any(f not in g.index for f in r.literals):
             return None  # no action of these actors ever makes a literal true
-        ops = costed_operators(household, r.actors, setting) if r.weights is None else \
-            weighted_operators(household, r.actors, setting, r.weights)
+        ops = costed_operators(household, r.actors, setting)
         task = GroundTask(g.facts, g.state_of(r.fluents), tuple(g.index[f] for f in r.literals), (), ops)
         if all(f in task.init for f in task.goal_pos):
             return ()
@@ -136,5 +135,5 @@ class SubPlanner:
             return None
         plans = [steps] + [tuple(g.action(n) for n in names) for names, _cost in result.earlier]
         cleaned = [eliminate_redundant(task.init, p, task.goal_pos) for p in plans]
-        cheapest = min(cleaned, key=lambda p: (table.tenths_of(p), len(p)))  # on the durations, not the weights
+        cheapest = min(cleaned, key=lambda p: (table.tenths_of(p), len(p)))
         return tuple(a.name for a in cheapest)
