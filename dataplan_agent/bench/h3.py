@@ -9,13 +9,21 @@ literals (computed once from the household's initial state).
 zeta = makespan with collaboration / makespan without (< 1: collaboration pays).
 
 * **With collaboration**: one joint plan for both actors (:func:`~dataplan_agent.planning.plan_joint`)
-  for each ``objective`` (``cost``, the paper's sum of durations; ``makespan`` optionally).
+  for each ``objective`` on the same goals (default both: ``cost``, the paper's sum of durations, and
+  ``makespan``, the headline), anytime LAMA with the default budget counted in CPU seconds so that
+  reruns agree more closely.  With ``makespan`` every assignment below is one of its candidates (the
+  very same own plans, read from the sub-plan cache), so ``zeta_best <= 1`` by construction; handoffs
+  inside a task and the joint search's plans can make it shorter (``zeta_best < 0.98``: work sharing
+  or coordination that no assignment achieves).
 * **Without collaboration, the paper's baseline** ("plans were generated separately for the human and the
   agent with the corresponding domain description only containing the human-specific and the
   agent-specific actions"): each task is assigned to one actor; each actor is planned *alone*, with its
-  own actions only, from the initial state, for its tasks' literals; the two plans are executed in
+  own actions only, from the initial state, for its tasks' literals, by the cost-aware sub-search
+  (anytime LAMA on the durations, ``sub_budget_s`` CPU seconds: the strongest fair baseline, not a
+  cost-blind one, :mod:`~dataplan_agent.planning.subplans`); the two plans are executed in
   parallel (concatenated and scheduled by the same partial order as a joint plan, so actions on shared
-  objects wait for each other; an assignment whose two plans cannot both run is infeasible).
+  objects wait for each other; the better of both orders; an assignment whose two plans cannot both
+  run is infeasible).
   ``zeta_best`` uses the assignment with the smallest makespan (of the ``2^k`` ones, including "one actor
   does all"), ``zeta_fixed`` the paper's Fig. 1(b) split: the human does the goal's first task (and every
   other odd one), the robot the second (and every other even one).
@@ -25,7 +33,8 @@ zeta = makespan with collaboration / makespan without (< 1: collaboration pays).
   sum of durations, are ``zeta_cost_best`` (against the cheapest assignment) and ``zeta_cost_fixed``.
 
 Cost: each actor's own plans are computed once per start room, setting and task literals in a process
-(a task drawn for several goals is planned once); the joint plan once per start pair and objective.
+(a task drawn for several goals is planned once), two at a time, and shared with the makespan joint
+plan; the joint plan once per start pair and objective.
 
 ``trials.csv``: one row per (household, setting, robot room, human room, trial, objective);
 ``summary.csv``: one row per (household, objective, setting, robot room, human room), the paper's cells.
@@ -78,6 +87,7 @@ class H3Config:
     objectives: tuple[str, ...] = ("cost", "makespan")
     alias: Alias = "lama"
     time_limit_s: float = 5.0  # the planner's budget per call [s]
+    sub_budget_s: float = 0.1  # CPU seconds of each own-actor plan's anytime search (baseline and joint alike)
 
     def __post_init__(self) -> None:
         if self.trials < 1 or self.tasks_per_goal < 1:
@@ -199,7 +209,7 @@ def _run_unit(unit: _Unit) -> list[H3Trial]:
             t0 = time.perf_counter()
             joint = plan_joint(household, unit.goal, setting=unit.setting, starts=starts, objective=objective,
                                goal=goal, alias=config.alias, time_limit_s=config.time_limit_s,
-                               budget_clock="cpu")
+                               budget_clock="cpu", sub_budget_s=config.sub_budget_s)
             ok = joint.solved
             span, cost = (joint.makespan, joint.cost_s) if ok else (None, None)
             rows.append(H3Trial(

@@ -33,7 +33,8 @@ class Baselines:
         self.household, self.unit, self.goal = household, unit, goal
         self.g = grounding(household, ACTORS)
         self.durations = durations_table(household, ACTORS, unit.setting)
-        self.sub = SubPlanner(household, unit.setting, default_planner(), unit.config.time_limit_s)
+        config = unit.config  # the same time limit and budget as the joint plan's, so the cache keys agree
+        self.sub = SubPlanner(household, unit.setting, default_planner(), config.time_limit_s, config.sub_budget_s)
         self.planning_s = 0.0
 
     def fluents(self, rooms: dict[str, str]) -> frozenset[str]:
