@@ -87,6 +87,8 @@ def test_h3(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
         assert r["fixed_assignment"].startswith("robot: " + r["tasks"].split("; ")[1])  # human: the first task
         if r["zeta_best"]:
             close(r["zeta_best"], float(r["joint_makespan_s"]) / float(r["best_makespan_s"]), 1e-4)
+            if r["objective"] == "makespan":  # every assignment is one of its candidates
+                assert float(r["joint_makespan_s"]) <= float(r["best_makespan_s"]) + 1e-9
             # the best assignment is at least as fast as the fixed one and as one actor doing everything
             assert float(r["best_makespan_s"]) <= float(r["single_makespan_s"]) + 1e-6
             if r["fixed_makespan_s"]:
@@ -97,7 +99,8 @@ def test_h3(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
              (s["objective"], s["setting"])]
         assert int(s["n"]) == len(z)
         close(s["zeta_best"], statistics.fmean(z))
-        close(s["zeta_best_below_1"], sum(v < 1 for v in z) / len(z))
+        close(s["zeta_best_below_1"], sum(v < 1 for v in z) / len(z), 5e-4)
+        close(s["zeta_best_max"], max(z))
     assert len({r["tasks"] for r in trials if r["trial"] == "0"}) == 1  # paired: same goal in every cell
     resumes(argv, out, capsys)
 

@@ -1,5 +1,5 @@
 """Joint plans are never costlier than the chained one-task plans (the H2 routines), and multi-task
-plans validate with KCL VAL; the makespan objective tries per-actor weighted joint plans."""
+plans validate with KCL VAL; the makespan objective tries every task assignment."""
 
 from __future__ import annotations
 
@@ -62,14 +62,16 @@ def test_multi_task_plans_validate_with_val(tmp_path: Path) -> None:
         validate_with_val(tmp_path / str(n))
 
 
-def test_makespan_tries_weighted_joint_plans() -> None:
+def test_makespan_tries_every_assignment() -> None:
     h = load_household("household-1")
     tasks = ["prepare_food/breakfast/boiled_eggs", "serve_drink/coffee"]
     cost = plan_joint(h, tasks, budget_s=BUDGET_S)
     fast = plan_joint(h, tasks, budget_s=BUDGET_S, objective="makespan")
     assert fast.solved
     labels = [what for what, _, _ in fast.candidates]
-    assert any("weighted" in w for w in labels) and any(w.startswith("split") for w in labels)
+    assert {w.split(" (")[0] for w in labels if w.startswith("assignment")} == {
+        f"assignment robot: {r}; human: {hm}" for r, hm in
+        ((", ".join(tasks), "-"), (tasks[0], tasks[1]), (tasks[1], tasks[0]), ("-", ", ".join(tasks)))}
     assert fast.makespan <= min(m for _, _, m in fast.candidates) + 0.11
     assert fast.makespan <= cost.makespan + 1e-6
 

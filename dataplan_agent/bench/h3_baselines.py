@@ -34,7 +34,8 @@ class Baselines:
         self.g = grounding(household, ACTORS)
         self.durations = durations_table(household, ACTORS, unit.setting)
         config = unit.config  # the same time limit and budget as the joint plan's, so the cache keys agree
-        self.sub = SubPlanner(household, unit.setting, default_planner(), config.time_limit_s, config.sub_budget_s)
+        self.sub = SubPlanner(household, unit.setting, default_planner(), config.time_limit_s, config.sub_budget_s,
+                              alias=config.alias)
         self.planning_s = 0.0
 
     def fluents(self, rooms: dict[str, str]) -> frozenset[str]:

@@ -146,7 +146,7 @@ def plan_joint(household: Household | str, tasks: Iterable[str | TaskInstance], 
     # The other candidates are planned while the joint search runs (its own process, on the other core).
     t_cand = time.perf_counter()
     solve = SubSolver(household, g, planner, setting, encoding, time_limit_s, t_search, focus)
-    sub = SubPlanner(household, setting, planner, time_limit_s, sub_budget_s, encoding)
+    sub = SubPlanner(household, setting, planner, time_limit_s, sub_budget_s, encoding, alias)
     try:
         more = _more_candidates(solve, sub, chain, objective, actors, instances, goal, fluents)
     except BaseException:  # e.g. Ctrl-C: stop the joint search too, then pass the exception on

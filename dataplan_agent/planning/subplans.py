@@ -10,7 +10,8 @@ baseline's own-actor plans *are* the joint planner's assignment candidates (plan
   i.e. the durations) with a budget in the search's *CPU* seconds (:data:`SUB_BUDGET_S`), so a loaded
   machine changes the plans less than a wall-clock budget would; the cheapest of its plans after
   redundant steps are removed is kept.  ``lama-first`` ignores costs (``cost_type=one``): its plans
-  detour (a baseline planned with it is easy to beat).
+  detour (a baseline planned with it is easy to beat); it is used only when the caller asks for it
+  (``alias="lama-first"``, the project's bit-for-bit reproducible choice).
 * **Once**: results are cached by everything they depend on: (household, setting, actors, the actors'
   part of the state, the literals, the budget, the time limit, the encoding).
 * **Two at a time**: each search is a Fast Downward process; :meth:`SubPlanner.plan_many` runs the
@@ -26,7 +27,7 @@ from concurrent.futures import ThreadPoolExecutor
 from dataclasses import dataclass
 from typing import NamedTuple
 
-from dataplan_agent.fast_downward.driver import FastDownward
+from dataplan_agent.fast_downward.driver import Alias, FastDownward
 from dataplan_agent.planning import state as plan_state
 from dataplan_agent.planning.durations import costed_operators, durations_table
 from dataplan_agent.planning.search import invariants, search
@@ -83,13 +84,15 @@ class SubPlanner:
     time_limit_s: float = 10.0
     budget_s: float = SUB_BUDGET_S
     encoding: str = "multi-valued"
+    alias: Alias = "lama"  # "lama-first": one greedy, cost-blind search, for bit-for-bit reproducible runs
 
     def request(self, actors: tuple[str, ...], fluents: frozenset[str], literals: Sequence[str]) -> Request:
         """A request with the state restricted to ``actors`` and the literals deduplicated in order."""
         return Request(actors, restrict_to(fluents, actors), tuple(dict.fromkeys(literals)))
 
     def _key(self, r: Request) -> tuple[object, ...]:
-        return (self.household.fingerprint, self.setting, r.actors, r.fluents, r.literals, self.budget_s, self.time_limit_s, self.encoding)
+        return (self.household.fingerprint, self.setting, r.actors, r.fluents, r.literals, self.budget_s,
+                self.time_limit_s, self.encoding, self.alias)
 
     def cached(self, r: Request) -> tuple[bool, Names | None]:
         """(whether ``r`` was searched in this process, its plan or ``None`` if it has none)."""
@@ -128,7 +131,7 @@ class SubPlanner:
         if all(f in task.init for f in task.goal_pos):
             return ()
         table = durations_table(household, r.actors, setting)
-        result, steps, _ = search(household, g, task, table, self.planner, alias="lama",
+        result, steps, _ = search(household, g, task, table, self.planner, alias=self.alias,
                                   time_limit_s=self.time_limit_s, budget_s=self.budget_s, encoding=self.encoding,
                                   budget_clock="cpu", focus=True)
         if not result.solved:
