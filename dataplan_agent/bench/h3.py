@@ -356,6 +356,12 @@ def section(rows: Rows) -> Table:
              "zeta single actor", "cost zeta best", "cost zeta fixed", "median planning s", "paper zeta"], out)
 
 
+def _weighted_mean(rows: Rows, column: str, count: str) -> float | None:
+    pairs = [(float(r[column]), int(r[count])) for r in rows if r[column] != ""]
+    total = sum(n for _v, n in pairs)
+    return sum(v * n for v, n in pairs) / total if total else None
+
+
 def differences(rows: Rows) -> list[str]:
     out = []
     for household, objective in dict.fromkeys((r["household"], r["objective"]) for r in rows):
@@ -363,9 +369,16 @@ def differences(rows: Rows) -> list[str]:
         below = sum(r["zeta_best"] != "" and float(r["zeta_best"]) < 1 for r in mine)
         fixed = sum(r["zeta_fixed"] != "" and float(r["zeta_fixed"]) < 1 for r in mine)
         cost = sum(r["zeta_cost_fixed"] != "" and float(r["zeta_cost_fixed"]) < 1 for r in mine)
+        worst = max((float(r["zeta_best_max"]) for r in mine if r.get("zeta_best_max", "") != ""), default=None)
+        per_setting = "; ".join(
+            f"{s}: mean zeta against the fixed assignment {num(_weighted_mean(sel, 'zeta_fixed', 'n_fixed'))}, "
+            f"share of trials with zeta_best < 0.98 {num(_weighted_mean(sel, 'zeta_best_below_098', 'n'))}"
+            for s in dict.fromkeys(r["setting"] for r in mine)
+            if (sel := [r for r in mine if r["setting"] == s and r.get("zeta_best_below_098", "") != ""]))
         out.append(f"H3 {household} (objective {objective}): mean makespan zeta < 1 in {below} of {len(mine)} cells "
                    f"against the best assignment and {fixed} of {len(mine)} against the fixed one; the cost zeta "
-                   f"(fixed assignment) < 1 in {cost} of {len(mine)} (paper: 32 of 32).")
+                   f"(fixed assignment) < 1 in {cost} of {len(mine)} (paper: 32 of 32); worst trial against the "
+                   f"best assignment {num(worst)}" + (f"; {per_setting}" if per_setting else "") + ".")
     return out
 
 

@@ -3,7 +3,8 @@
 * H1: the overlap table (ours beside the paper's), as a figure.
 * H2: ratio curves (cost, plan length, makespan, planning time) over the anticipation level, per household,
   with the paper's level-4 cost and length figures marked.
-* H3: the zeta table as a heatmap per (household, setting): human start room x robot start room.
+* H3: the zeta table as a heatmap per (household, setting): human start room x robot start room
+  (the makespan objective's rows when there are any).
 * H4: bars of the fraction of tasks done without adaptation, with std error bars, per number of tasks and
   errors, the paper's beside ours.
 """
@@ -89,8 +90,10 @@ def h2_curves(rows: Rows, path: Path) -> Path | None:
 
 
 def h3_heatmaps(rows: Rows, path: Path, column: str = "zeta_best") -> Path | None:
-    """One heatmap per (household, setting) of ``column`` (objective cost rows), the paper's table last."""
-    rows = [r for r in rows if r["objective"] == "cost"] or list(rows)
+    """One heatmap per (household, setting) of ``column`` (the makespan objective's rows, the headline;
+    the cost objective's if there are none), the paper's table last."""
+    objective = "makespan" if any(r["objective"] == "makespan" for r in rows) else "cost"
+    rows = [r for r in rows if r["objective"] == objective] or list(rows)
     panels = list(dict.fromkeys((r["household"], r["setting"]) for r in rows))
     if not panels:
         return None
@@ -114,7 +117,8 @@ def h3_heatmaps(rows: Rows, path: Path, column: str = "zeta_best") -> Path | Non
             ax.set_ylabel("human starts in")
         ax.set_title(title, fontsize=9)
     fig.colorbar(image, ax=axes[0].tolist(), shrink=0.8, label=f"mean {column}")
-    fig.suptitle(f"H3: {column} = makespan with collaboration / without (< 1: collaboration pays)")
+    fig.suptitle(f"H3: {column} = makespan with collaboration / without (< 1: collaboration pays), "
+                 f"joint objective {objective}")
     return _save(fig, path)
 
 
