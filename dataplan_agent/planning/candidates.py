@@ -80,9 +80,9 @@ def makespan_candidates(sub: SubPlanner, g: Grounding, tasks: Sequence[str], goa
                         handoff: bool = True) -> list[Candidate]:
     """The task assignments (each actor alone, both orders) and the handoffs, as joint-grounding actions;
     the sub-searches are cost-aware and posed a round at a time, so two run at once (module docstring)."""
+    table = durations_table(sub.household, ACTORS, sub.setting)
     task_seconds = None
     if len(tasks) > ALL_ASSIGNMENTS_UP_TO:  # rank the assignments by each actor's one-task plans
-        table = durations_table(sub.household, ACTORS, sub.setting)
         alone = {(a, t): sub.request((a,), fluents, share_literals(goal, (t,))) for a in ACTORS for t in tasks}
         everything = [sub.request((a,), fluents, share_literals(goal, tasks)) for a in ACTORS]
         found = sub.plan_many([*alone.values(), *everything])  # the first round, two at a time
@@ -93,7 +93,6 @@ def makespan_candidates(sub: SubPlanner, g: Grounding, tasks: Sequence[str], goa
 
     shares = assignments(tasks, task_seconds)
     out: list[Candidate] = []
-    table = durations_table(sub.household, ACTORS, sub.setting)
     init, goal_ids = g.state_of(fluents), tuple(g.index[f] for f in goal.facts)
     best: tuple[float, Share] | None = None
     for share, plans in own_plans(sub, fluents, goal, shares):
