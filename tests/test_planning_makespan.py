@@ -104,3 +104,15 @@ def test_handoff_firsts_move_one_literal_around_the_assignment() -> None:
     # human: {b,c} as assigned, {c} and {b} (one fewer), {a,b,c} is everything (not a handoff)
     assert firsts == [("robot", ("a",)), ("robot", ("a", "b")), ("robot", ("a", "c")),
                       ("human", ("b", "c")), ("human", ("c",)), ("human", ("b",))]
+
+
+def test_four_tasks_keep_the_balanced_assignments_and_one_actor_doing_all() -> None:
+    """Robot: a, b, c take 1 s each, d 100 s; the human 3 s each.  The busiest actor's load: robot a, b, c
+    and human d 3 s; robot two of a, b, c and human the third and d 6 s; the rest 9 s or more."""
+    seconds = {("robot", "d"): 100.0, **{("robot", t): 1.0 for t in "abc"}, **{("human", t): 3.0 for t in "abcd"}}
+    shares = assignments(list("abcd"), lambda actor, task: seconds[actor, task])
+    assert len(shares) == 2 + 4
+    assert {(s["robot"], s["human"]) for s in shares} == {
+        (("a", "b", "c", "d"), ()), ((), ("a", "b", "c", "d")), (("a", "b", "c"), ("d",)),
+        (("a", "b"), ("c", "d")), (("a", "c"), ("b", "d")), (("b", "c"), ("a", "d"))}
+    assert len(assignments(list("abc"))) == 8  # up to 3 tasks: every assignment
