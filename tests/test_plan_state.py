@@ -15,7 +15,7 @@ import pytest
 from dataplan_agent.cli import build_parser
 from dataplan_agent.fast_downward import operator_encoding
 from dataplan_agent.fast_downward.encoding import write_sas_mv
-from dataplan_agent.planning import DEFAULT_BUDGET_S, plan_joint
+from dataplan_agent.planning import DEFAULT_BUDGET_S, plan_joint, subplans
 from dataplan_agent.planning import durations as plan_durations
 from dataplan_agent.planning import search as plan_search
 from dataplan_agent.planning import state as plan_state
@@ -42,7 +42,7 @@ def fresh_state(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> Path:
 def forget(monkeypatch: pytest.MonkeyPatch) -> None:
     """A fresh process's memory: nothing grounded, costed, encoded or known about mutex groups."""
     monkeypatch.setattr(plan_durations, "_OPERATORS", {})
-    monkeypatch.setattr(plan_durations, "_WEIGHTED", {})
+    monkeypatch.setattr(subplans, "_FOUND", {})
     monkeypatch.setattr(env_durations, "_TABLES", {})
     monkeypatch.setattr(plan_state, "_ON_DISK", set())
     monkeypatch.setattr(G, "_CACHE", {})
