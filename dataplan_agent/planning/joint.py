@@ -6,8 +6,9 @@ Fast Downward's translator (:mod:`dataplan_agent.planning.search`); a fresh proc
 with the rendered SAS operators, from one planning-state file (:mod:`dataplan_agent.planning.state`).
 Durations come from one table (:mod:`dataplan_agent.planning.durations`, shared with the env).
 Each call only builds the initial state and goal, writes the SAS task and starts Fast Downward's
-search binary; while that search runs (its own process), the other candidates (the chained one-task
-plans, for the makespan also task splits and weighted joint plans) are planned on the other core.
+search binary; while that search runs (its own process), the other candidates (for the cost the
+chained one-task plans; for the makespan every task assignment and the handoffs, two sub-searches at a
+time, :mod:`dataplan_agent.planning.subplans`) are planned beside it.
 Every candidate (:mod:`dataplan_agent.planning.candidates`) is replayed on the project's own state
 semantics once, and each valid one scheduled and costed once; the returned plan is the best of them
 for the objective, with that replay as its validation and that schedule as its steps.
