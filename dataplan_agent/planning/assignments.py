@@ -9,7 +9,9 @@ a planner allowed to do what the baseline does then never returns a longer sched
   (``2^k``) for up to :data:`ALL_ASSIGNMENTS_UP_TO` tasks; with more tasks (the planner's pruning;
   H3's baseline always tries all) the two "one actor does all" and the :data:`KEEP_RANKED` others
   whose one-task plans balance the actors' busy time best (each task's own plan by each actor, ``2k``
-  searches, ranks them; the searches for subsets of one task are then already done).
+  searches, ranks them; the searches for subsets of one task are then already done); the makespan
+  objective adds back every pruned assignment whose own plans are already known (cached), so with H3's
+  baseline it is never longer than the best assignment, whatever the task count.
 * :func:`own_plans`: each actor's plan alone for its share, from the same initial state, by the
   cost-aware sub-search (:mod:`~dataplan_agent.planning.subplans`, searched once, two at a time).
 * :func:`merged`: the two plans as one sequential joint plan, in both orders (``robot's first``,

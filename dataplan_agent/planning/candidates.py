@@ -92,6 +92,10 @@ def makespan_candidates(sub: SubPlanner, g: Grounding, tasks: Sequence[str], goa
             return None if names is None else table.tenths_of([g.action(n) for n in names]) / 10
 
     shares = assignments(tasks, task_seconds)
+    if task_seconds is not None:  # pruned: the other assignments are still free where their plans are known
+        known = [s for s in assignments(tasks) if s not in shares and all(
+            sub.cached(sub.request((a,), fluents, share_literals(goal, s[a])))[0] for a in ACTORS if s[a])]
+        shares += known  # e.g. H3's baseline planned them all: its joint plan is then never longer
     out: list[Candidate] = []
     init, goal_ids = g.state_of(fluents), tuple(g.index[f] for f in goal.facts)
     best: tuple[float, Share] | None = None
