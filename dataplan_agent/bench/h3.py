@@ -9,13 +9,21 @@ literals (computed once from the household's initial state).
 zeta = makespan with collaboration / makespan without (< 1: collaboration pays).
 
 * **With collaboration**: one joint plan for both actors (:func:`~dataplan_agent.planning.plan_joint`)
-  for each ``objective`` (``cost``, the paper's sum of durations; ``makespan`` optionally).
+  for each ``objective`` on the same goals (default both: ``cost``, the paper's sum of durations, and
+  ``makespan``, the headline), anytime LAMA with the default budget counted in CPU seconds so that
+  reruns agree more closely.  With ``makespan`` every assignment below is one of its candidates (the
+  very same own plans, read from the sub-plan cache), so ``zeta_best <= 1`` by construction; handoffs
+  inside a task and the joint search's plans can make it shorter (``zeta_best < 0.98``: work sharing
+  or coordination that no assignment achieves).
 * **Without collaboration, the paper's baseline** ("plans were generated separately for the human and the
   agent with the corresponding domain description only containing the human-specific and the
   agent-specific actions"): each task is assigned to one actor; each actor is planned *alone*, with its
-  own actions only, from the initial state, for its tasks' literals; the two plans are executed in
+  own actions only, from the initial state, for its tasks' literals, by the cost-aware sub-search
+  (anytime LAMA on the durations, ``sub_budget_s`` CPU seconds: the strongest fair baseline, not a
+  cost-blind one, :mod:`~dataplan_agent.planning.subplans`); the two plans are executed in
   parallel (concatenated and scheduled by the same partial order as a joint plan, so actions on shared
-  objects wait for each other; an assignment whose two plans cannot both run is infeasible).
+  objects wait for each other; the better of both orders; an assignment whose two plans cannot both
+  run is infeasible).
   ``zeta_best`` uses the assignment with the smallest makespan (of the ``2^k`` ones, including "one actor
   does all"), ``zeta_fixed`` the paper's Fig. 1(b) split: the human does the goal's first task (and every
   other odd one), the robot the second (and every other even one).
@@ -25,7 +33,8 @@ zeta = makespan with collaboration / makespan without (< 1: collaboration pays).
   sum of durations, are ``zeta_cost_best`` (against the cheapest assignment) and ``zeta_cost_fixed``.
 
 Cost: each actor's own plans are computed once per start room, setting and task literals in a process
-(a task drawn for several goals is planned once); the joint plan once per start pair and objective.
+(a task drawn for several goals is planned once), two at a time, and shared with the makespan joint
+plan; the joint plan once per start pair and objective.
 
 ``trials.csv``: one row per (household, setting, robot room, human room, trial, objective);
 ``summary.csv``: one row per (household, objective, setting, robot room, human room), the paper's cells.
@@ -34,6 +43,7 @@ Cost: each actor's own plans are computed once per start room, setting and task 
 from __future__ import annotations
 
 import argparse
+import statistics
 import time
 from collections.abc import Sequence
 from dataclasses import dataclass, fields
@@ -56,7 +66,7 @@ from dataplan_agent.bench.records import (
 from dataplan_agent.bench.runner import RunOptions, run_sweep
 from dataplan_agent.fast_downward.driver import Alias
 from dataplan_env.constants import SETTINGS
-from dataplan_env.household import Household
+from dataplan_env.household import Household, HouseholdError
 
 __all__ = ["BENCHMARK", "H3Config", "H3Summary", "H3Trial", "format_h3", "goals_h3", "run_h3", "summarise_h3"]
 
@@ -74,9 +84,10 @@ class H3Config:
     settings: tuple[str, ...] = SETTINGS
     robot_rooms: tuple[str, ...] = ()  # default: every room
     human_rooms: tuple[str, ...] = ()
-    objectives: tuple[str, ...] = ("cost",)
-    alias: Alias = "lama-first"
+    objectives: tuple[str, ...] = ("cost", "makespan")
+    alias: Alias = "lama"
     time_limit_s: float = 5.0  # the planner's budget per call [s]
+    sub_budget_s: float = 0.1  # CPU seconds of each own-actor plan's anytime search (baseline and joint alike)
 
     def __post_init__(self) -> None:
         if self.trials < 1 or self.tasks_per_goal < 1:
@@ -107,6 +118,7 @@ class H3Trial:
     joint_makespan_s: float | None
     joint_cost_s: float | None
     joint_length: int | None
+    joint_candidate: str  # which candidate the joint plan is (e.g. "joint search (lama)", "assignment ...")
     best_assignment: str  # e.g. "robot: a; human: b" ("" if no assignment is feasible)
     best_makespan_s: float | None  # the paper's baseline, best assignment
     best_cost_s: float | None
@@ -139,6 +151,8 @@ class H3Summary:
     zeta_best: float | None
     zeta_best_std: float | None
     zeta_best_below_1: float | None  # fraction of trials with zeta_best < 1
+    zeta_best_below_098: float | None  # fraction with zeta_best < 0.98: shorter than any assignment (sharing)
+    zeta_best_max: float | None  # the worst trial (the makespan objective: <= 1 by construction)
     n_fixed: int  # trials whose fixed assignment is feasible
     zeta_fixed: float | None
     zeta_fixed_std: float | None
@@ -148,6 +162,8 @@ class H3Summary:
     zeta_cost_best_std: float | None
     zeta_cost_fixed: float | None
     zeta_cost_fixed_std: float | None
+    fixed_below_1: float | None  # fraction of trials with zeta_fixed < 1
+    planning_s: float | None  # median planning seconds of a row (wall, the shared baseline split evenly)
 
 
 SUMMARY_HEADER = tuple(f.name for f in fields(H3Summary))
@@ -192,7 +208,8 @@ def _run_unit(unit: _Unit) -> list[H3Trial]:
         for objective in config.objectives:
             t0 = time.perf_counter()
             joint = plan_joint(household, unit.goal, setting=unit.setting, starts=starts, objective=objective,
-                               goal=goal, alias=config.alias, time_limit_s=config.time_limit_s)
+                               goal=goal, alias=config.alias, time_limit_s=config.time_limit_s,
+                               budget_clock="cpu", sub_budget_s=config.sub_budget_s)
             ok = joint.solved
             span, cost = (joint.makespan, joint.cost_s) if ok else (None, None)
             rows.append(H3Trial(
@@ -200,7 +217,8 @@ def _run_unit(unit: _Unit) -> list[H3Trial]:
                 robot_start=starts["robot"], human_start=starts["human"], trial=unit.trial, seed=config.seed,
                 tasks_per_goal=config.tasks_per_goal, tasks=SEP.join(unit.goal), objective=objective,
                 alias=config.alias, time_limit_s=config.time_limit_s, status=joint.status.value,
-                joint_makespan_s=span, joint_cost_s=cost, joint_length=joint.length if ok else None, **cells,
+                joint_makespan_s=span, joint_cost_s=cost, joint_length=joint.length if ok else None,
+                joint_candidate=joint.chosen, **cells,
                 zeta_best=ratio(span, cells["best_makespan_s"]), zeta_fixed=ratio(span, cells["fixed_makespan_s"]),
                 zeta_single=ratio(span, cells["single_makespan_s"]),
                 zeta_single_cost=ratio(cost, cells["single_cost_s"]),
@@ -215,6 +233,10 @@ def _units(config: H3Config, log: TrialLog) -> list[_Unit]:
         goals = goals_h3(household, config.trials, config.seed, config.tasks_per_goal)
         rooms_r = config.robot_rooms or household.room_names
         rooms_h = config.human_rooms or household.room_names
+        unknown = sorted(set(rooms_r + rooms_h) - set(household.room_names))
+        if unknown:
+            raise HouseholdError(f"unknown start room(s) {', '.join(unknown)} for {household.name}; valid: "
+                                 f"{', '.join(household.room_names)} (--robot-rooms / --human-rooms)")
         for setting in config.settings:
             for trial, goal in enumerate(goals):
                 common = {"household": household.name, "setting": setting, "trial": trial, "seed": config.seed,
@@ -245,11 +267,17 @@ def summarise_h3(rows: Sequence[dict[str, str]]) -> list[H3Summary]:
     for key, rs in groups.items():
         z = {name: [float(r[name]) for r in rs if r[name] != ""] for name in ZETAS}
         best, best_sd = mean_std(z["zeta_best"])
-        below = sum(v < 1 for v in z["zeta_best"]) / len(z["zeta_best"]) if z["zeta_best"] else None
-        out.append(H3Summary(*key, len(z["zeta_best"]), best, best_sd, below, len(z["zeta_fixed"]),
+        out.append(H3Summary(*key, len(z["zeta_best"]), best, best_sd, _share(z["zeta_best"], 1.0),
+                             _share(z["zeta_best"], 0.98), max(z["zeta_best"], default=None), len(z["zeta_fixed"]),
                              *mean_std(z["zeta_fixed"]), *mean_std(z["zeta_single"]),
-                             *mean_std(z["zeta_cost_best"]), *mean_std(z["zeta_cost_fixed"])))
+                             *mean_std(z["zeta_cost_best"]), *mean_std(z["zeta_cost_fixed"]),
+                             _share(z["zeta_fixed"], 1.0),
+                             round(statistics.median(float(r["planning_s"]) for r in rs), 3)))
     return out
+
+
+def _share(values: Sequence[float], below: float) -> float | None:
+    return round(sum(v < below for v in values) / len(values), 3) if values else None
 
 
 def format_h3(summary: Sequence[H3Summary], title: str = "") -> str:
@@ -284,8 +312,11 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
     p.add_argument("--settings", nargs="+", choices=SETTINGS, default=list(SETTINGS))
     p.add_argument("--robot-rooms", nargs="+", help="robot start rooms (default: all four)")
     p.add_argument("--human-rooms", nargs="+", help="human start rooms (default: all four)")
-    p.add_argument("--objectives", nargs="+", choices=("cost", "makespan"), default=["cost"],
-                   help="joint-plan objectives to record (default cost, the paper's)")
+    p.add_argument("--objectives", "--objective", nargs="+", choices=("cost", "makespan"),
+                   default=["cost", "makespan"],
+                   help="joint-plan objectives to record, on the same goals (default both: the paper's "
+                        "C(pi) and the makespan)")
+    p.set_defaults(alias="lama")  # the cost-aware anytime search (the baseline's own plans are cost-aware)
 
 
 def from_args(args: argparse.Namespace, households: tuple[Household, ...]) -> H3Config:
@@ -313,14 +344,22 @@ def section(rows: Rows) -> Table:
     for r in rows:
         ref = paper.H3.get((r["human_room"], r["robot_room"], r["setting"]))
         out.append([r["household"], r["objective"], r["setting"], r["robot_room"], r["human_room"], r["n"],
-                    pm(r["zeta_best"], r["zeta_best_std"]), num(r["zeta_best_below_1"]), r["n_fixed"],
-                    pm(r["zeta_fixed"], r["zeta_fixed_std"]), pm(r["zeta_single"], r["zeta_single_std"]),
+                    pm(r["zeta_best"], r["zeta_best_std"]), num(r.get("zeta_best_max", "")),
+                    num(r["zeta_best_below_1"]), num(r.get("zeta_best_below_098", "")), r["n_fixed"],
+                    pm(r["zeta_fixed"], r["zeta_fixed_std"]), num(r.get("fixed_below_1", "")),
+                    pm(r["zeta_single"], r["zeta_single_std"]),
                     pm(r["zeta_cost_best"], r["zeta_cost_best_std"]), pm(r["zeta_cost_fixed"], r["zeta_cost_fixed_std"]),
-                    num(ref)])
+                    num(r.get("planning_s", "")), num(ref)])
     return ("H3: zeta = makespan with collaboration / without (mean ± std over goals)",
             ["household", "objective", "setting", "robot room", "human room", "n", "zeta best assignment",
-             "share < 1", "n fixed", "zeta fixed assignment", "zeta single actor", "cost zeta best",
-             "cost zeta fixed", "paper zeta"], out)
+             "max", "share < 1", "share < 0.98", "n fixed", "zeta fixed assignment", "fixed share < 1",
+             "zeta single actor", "cost zeta best", "cost zeta fixed", "median planning s", "paper zeta"], out)
+
+
+def _weighted_mean(rows: Rows, column: str, count: str) -> float | None:
+    pairs = [(float(r[column]), int(r[count])) for r in rows if r[column] != ""]
+    total = sum(n for _v, n in pairs)
+    return sum(v * n for v, n in pairs) / total if total else None
 
 
 def differences(rows: Rows) -> list[str]:
@@ -330,9 +369,16 @@ def differences(rows: Rows) -> list[str]:
         below = sum(r["zeta_best"] != "" and float(r["zeta_best"]) < 1 for r in mine)
         fixed = sum(r["zeta_fixed"] != "" and float(r["zeta_fixed"]) < 1 for r in mine)
         cost = sum(r["zeta_cost_fixed"] != "" and float(r["zeta_cost_fixed"]) < 1 for r in mine)
+        worst = max((float(r["zeta_best_max"]) for r in mine if r.get("zeta_best_max", "") != ""), default=None)
+        per_setting = "; ".join(
+            f"{s}: mean zeta against the fixed assignment {num(_weighted_mean(sel, 'zeta_fixed', 'n_fixed'))}, "
+            f"share of trials with zeta_best < 0.98 {num(_weighted_mean(sel, 'zeta_best_below_098', 'n'))}"
+            for s in dict.fromkeys(r["setting"] for r in mine)
+            if (sel := [r for r in mine if r["setting"] == s and r.get("zeta_best_below_098", "") != ""]))
         out.append(f"H3 {household} (objective {objective}): mean makespan zeta < 1 in {below} of {len(mine)} cells "
                    f"against the best assignment and {fixed} of {len(mine)} against the fixed one; the cost zeta "
-                   f"(fixed assignment) < 1 in {cost} of {len(mine)} (paper: 32 of 32).")
+                   f"(fixed assignment) < 1 in {cost} of {len(mine)} (paper: 32 of 32); worst trial against the "
+                   f"best assignment {num(worst)}" + (f"; {per_setting}" if per_setting else "") + ".")
     return out
 
 
