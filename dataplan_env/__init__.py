@@ -1,19 +1,29 @@
 """dataplan_env: the DaTAPlan household as a PettingZoo AEC environment.
 
 ``dataplan_env.make("household-v0")`` builds the env (PettingZoo and Gymnasium are imported then, not
-when this package is imported).  The single-agent Gymnasium robot env is registered as
-``dataplan_env/HouseholdRobot-v0`` when :mod:`dataplan_env.wrappers` is imported, which this package
-does for you if Gymnasium is already imported; otherwise use
-``gymnasium.make("dataplan_env.wrappers:dataplan_env/HouseholdRobot-v0")``.
+when this package is imported).  ``import dataplan_env`` registers the Gymnasium robot ids
+(:data:`dataplan_env.env.registry.GYM_IDS`, e.g. ``dataplan_env/HouseholdRobot-v0``) in either import
+order: at once when Gymnasium is already imported, otherwise the moment Gymnasium finishes importing
+(so ``import dataplan_env`` stays light and ``gym.register_envs(dataplan_env)`` works).
 """
 
 from __future__ import annotations
 
 import importlib
+import importlib.abc
+import importlib.machinery
 import sys
 from typing import Any
 
-from dataplan_env.env.registry import ENV_IDS, MAKE_KWARGS, env_id_for, make, make_raw
+from dataplan_env.env.registry import (
+    ENV_IDS,
+    GYM_IDS,
+    MAKE_KWARGS,
+    env_id_for,
+    make,
+    make_raw,
+    register_gymnasium,
+)
 
 _LAZY = {
     "HUMAN_MODELS": "dataplan_env.humans.base",
@@ -22,6 +32,7 @@ _LAZY = {
     "EpisodeRecord": "dataplan_env.env.runner",
     "HouseholdRobotEnv": "dataplan_env.wrappers",
     "parallel_env": "dataplan_env.wrappers",
+    "padded_parallel_env": "dataplan_env.padded",
     "IllegalActionError": "dataplan_env.env.aec",
     "Interrupt": "dataplan_env.env.config",
     "Policy": "dataplan_env.policy",
@@ -29,6 +40,7 @@ _LAZY = {
 
 __all__ = [
     "ENV_IDS",
+    "GYM_IDS",
     "HUMAN_MODELS",
     "MAKE_KWARGS",
     "EpisodeRecord",
@@ -40,6 +52,7 @@ __all__ = [
     "make",
     "make_human",
     "make_raw",
+    "padded_parallel_env",
     "parallel_env",
     "run_episode",
 ]
@@ -51,5 +64,37 @@ def __getattr__(name: str) -> Any:
     raise AttributeError(f"module 'dataplan_env' has no attribute '{name}'")
 
 
-if "gymnasium" in sys.modules:  # register the Gymnasium robot env when Gymnasium is already loaded
-    importlib.import_module("dataplan_env.wrappers")
+class _RegisterAfterGymnasium(importlib.abc.MetaPathFinder):
+    """Finds ``gymnasium`` as usual and registers the robot ids once its import has finished."""
+
+    def find_spec(self, name: str, path: Any = None, target: Any = None) -> importlib.machinery.ModuleSpec | None:
+        if name != "gymnasium":
+            return None
+        sys.meta_path.remove(self)
+        spec = importlib.machinery.PathFinder.find_spec(name, path)
+        if spec is not None and spec.loader is not None:
+            spec.loader = _ThenRegister(spec.loader)
+        return spec
+
+
+class _ThenRegister(importlib.abc.Loader):
+    """Gymnasium's own loader, followed by :func:`register_gymnasium`."""
+
+    def __init__(self, loader: Any):
+        self._loader = loader
+
+    def create_module(self, spec: importlib.machinery.ModuleSpec) -> Any:
+        return self._loader.create_module(spec)
+
+    def exec_module(self, module: Any) -> None:
+        self._loader.exec_module(module)
+        register_gymnasium()
+
+    def __getattr__(self, name: str) -> Any:  # resource readers, get_source, is_package...
+        return getattr(self._loader, name)
+
+
+if "gymnasium" in sys.modules:
+    register_gymnasium()
+elif not any(isinstance(f, _RegisterAfterGymnasium) for f in sys.meta_path):
+    sys.meta_path.insert(0, _RegisterAfterGymnasium())

@@ -214,6 +214,15 @@ class Episode:
     def info(self, agent: str) -> dict[str, Any]:
         return self.observer.infos[agent]
 
+    def goal_progress(self) -> float:
+        """How much of the current goal holds, in [0, 1]: per task, the largest share of true facts among
+        the literal sets that meet it, averaged over the tasks (1.0 exactly when every task holds).  The
+        potential of the shaped reward of :class:`dataplan_env.wrappers.HouseholdRobotEnv`."""
+        truth = self.truth
+        shares = [max((float(truth[ids].mean()) if len(ids) else 1.0 for ids in options), default=0.0)
+                  for _, options in self._goal]
+        return sum(shares) / len(shares) if shares else 1.0
+
     def fluents(self) -> tuple[str, ...]:
         """The true facts now, as PDDL atoms, in grounding order."""
         if self._facts_cache is None:

@@ -15,6 +15,27 @@ if TYPE_CHECKING:
 ENV_IDS: Mapping[str, str] = {"household-v0": "household-1", "household-2-v0": "household-2"}
 """Env id -> household name."""
 
+GYM_MAX_EPISODE_STEPS = 500
+"""Gymnasium's step limit on every registered id (a real episode takes tens of steps; a policy that only
+waits would otherwise run ``max_time / wait_s`` = 3,600 of them)."""
+GYM_IDS: Mapping[str, dict[str, Any]] = {
+    "dataplan_env/HouseholdRobot-v0": {},  # the Dict observation {observation, action_mask}
+    "dataplan_env/HouseholdRobotFlat-v0": {"observation": "flat"},  # a Box with the goal; action_masks()
+}
+"""The single-agent robot ids Gymnasium knows (each ``dataplan_env.wrappers:HouseholdRobotEnv`` with these
+keywords and :data:`GYM_MAX_EPISODE_STEPS`); registered by ``import dataplan_env`` in either import order."""
+
+
+def register_gymnasium() -> None:
+    """Register :data:`GYM_IDS` with Gymnasium (idempotent; the entry point is imported by ``gym.make``)."""
+    import gymnasium
+
+    for env_id, kwargs in GYM_IDS.items():
+        if env_id not in gymnasium.registry:
+            gymnasium.register(id=env_id, entry_point="dataplan_env.wrappers:HouseholdRobotEnv",
+                               max_episode_steps=GYM_MAX_EPISODE_STEPS, kwargs=dict(kwargs))
+
+
 MAKE_KWARGS: Mapping[str, str] = {
     "household": "a household name, the path of your own household .toml, or a Household value "
                  "(default: the id's house)",
