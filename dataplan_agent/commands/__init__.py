@@ -3,4 +3,4 @@
 Modules import their heavy dependencies inside the command functions so ``dataplan --help`` is fast.
 """
 
-COMMAND_MODULES = ("planning", "episodes", "anticipation", "bench")
+COMMAND_MODULES = ("planning", "episodes", "anticipation", "bench", "rl")
