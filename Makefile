@@ -5,7 +5,7 @@ VENV := .venv
 BIN := $(VENV)/bin
 export MUJOCO_GL ?= egl
 
-.PHONY: demo test lint bench clean
+.PHONY: demo test lint bench rl clean
 
 $(BIN)/dataplan: pyproject.toml
 	$(PYTHON) -m venv $(VENV)
@@ -23,6 +23,14 @@ test: $(BIN)/dataplan
 	$(BIN)/ruff check dataplan_env dataplan_agent benchmarks tests
 	$(BIN)/mypy
 	$(BIN)/python -m pytest -q
+
+# the [rl] extra (torch CPU build first, then sb3-contrib and SuperSuit); `make demo` never installs it
+rl: $(VENV)/.rl-installed
+
+$(VENV)/.rl-installed: $(BIN)/dataplan
+	$(BIN)/pip install --quiet torch==2.13.0
+	$(BIN)/pip install --quiet -e ".[dev,rl]"
+	touch $@
 
 bench: $(BIN)/dataplan
 	$(BIN)/python benchmarks/planning_speed.py

@@ -102,3 +102,5 @@ register("collision", "potential collisions between the actors and the robot yie
          "dataplan_agent.bench.collision", cli=False)
 register("collaboration", "joint vs best single actor over every pair of default tasks",
          "dataplan_agent.bench.collaboration")
+register("rl", "RL baseline: a trained robot beside random, open-loop and DaTAPlan (needs the [rl] extra)",
+         "dataplan_agent.bench.rl")

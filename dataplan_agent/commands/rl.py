@@ -14,14 +14,16 @@ from typing import Any
 from dataplan_agent.commands.common import emit, seed_arg
 
 
-def add_train_arguments(p: argparse.ArgumentParser) -> None:
-    """The training options (shared with ``dataplan bench rl``)."""
+def add_train_arguments(p: argparse.ArgumentParser, bench: bool = False) -> None:
+    """The training options (shared with ``dataplan bench rl``, whose sweep options give ``--households``
+    and ``--no-progress``)."""
     from dataplan_agent.rl.config import DEFAULT_TASKS
 
     p.add_argument("--tasks", nargs="+", default=list(DEFAULT_TASKS), metavar="TASK",
                    help=f"single tasks, one drawn per episode (default: {' '.join(DEFAULT_TASKS)})")
     p.add_argument("--human", default="idle", help="the scripted human model (default idle: the robot works alone)")
-    p.add_argument("--household", help="a household name or .toml file (default: household-1)")
+    if not bench:
+        p.add_argument("--household", help="a household name or .toml file (default: household-1)")
     p.add_argument("--seed", type=seed_arg, default=0, help="training seed (default 0)")
     p.add_argument("--reward", choices=("sparse", "shaped"), default="shaped",
                    help="the reward PPO optimises (default shaped: goal progress)")
@@ -29,7 +31,8 @@ def add_train_arguments(p: argparse.ArgumentParser) -> None:
     p.add_argument("--bc-epochs", type=int, default=40, help="behaviour-cloning epochs (default 40)")
     p.add_argument("--ppo-steps", type=int, default=16_384, help="MaskablePPO environment steps (default 16384)")
     p.add_argument("--eval-every", type=int, default=4096, help="validation and checkpoint interval [steps]")
-    p.add_argument("--no-progress", action="store_true", help="no progress bars on stderr")
+    if not bench:
+        p.add_argument("--no-progress", action="store_true", help="no progress bars on stderr")
 
 
 def config_from_args(args: argparse.Namespace, household: Any = None) -> Any:

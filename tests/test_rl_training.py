@@ -1,0 +1,94 @@
+"""A short training run of the RL baseline (planner demonstrations -> BC -> MaskablePPO): the log, the
+masks, the step limit and the saved model.  Needs the [rl] extra (`make rl`); skipped, with that reason,
+without it."""
+
+from __future__ import annotations
+
+import json
+import sys
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from dataplan_agent.rl import RLExtraMissing, require_rl
+
+
+def test_a_missing_extra_names_the_install_command(monkeypatch: pytest.MonkeyPatch) -> None:
+    monkeypatch.setitem(sys.modules, "torch", None)  # `import torch` now raises ImportError
+    with pytest.raises(RLExtraMissing, match=r"pip install torch==2\.13\.0 && pip install -e \"\.\[rl\]\""):
+        require_rl()
+    from dataplan_agent.cli import main
+
+    assert main(["train", "--out", "/nonexistent/never-written"]) == 3
+
+
+torch = pytest.importorskip("torch", reason="the [rl] extra is not installed (make rl, or pip install "
+                                            "torch==2.13.0 && pip install -e '.[rl]')")
+sb3_contrib = pytest.importorskip("sb3_contrib", reason="the [rl] extra is not installed (make rl)")
+
+from dataplan_agent.rl.config import TrainConfig, make_env  # noqa: E402
+from dataplan_agent.rl.train import CURVE_HEADER, train  # noqa: E402
+
+CONFIG = TrainConfig(tasks=("serve_drink/juice",), demo_episodes=4, bc_epochs=30, ppo_steps=2048, n_envs=2,
+                     n_steps=256, batch_size=128, eval_every=1024, eval_episodes=2, max_episode_steps=25, net=(64,))
+
+
+@pytest.fixture(scope="module")
+def trained(tmp_path_factory: pytest.TempPathFactory) -> tuple[Path, dict]:
+    out = tmp_path_factory.mktemp("rl")
+    return out, train(CONFIG, out, progress=False)
+
+
+def test_the_run_logs_every_phase_and_keeps_the_chosen_checkpoint(trained: tuple[Path, dict]) -> None:
+    import csv
+
+    out, document = trained
+    with (out / "learning_curve.csv").open() as handle:
+        rows = list(csv.DictReader(handle))
+    assert tuple(rows[0]) == CURVE_HEADER
+    phases = [r["phase"] for r in rows]
+    assert phases == ["init"] + ["bc"] * 30 + ["bc_done", "ppo", "ppo"]
+    assert [int(r["env_steps"]) for r in rows if r["phase"] == "ppo"] == [1024, 2048]
+    assert float(rows[-1]["cpu_s"]) > 0 and float(rows[-1]["wall_s"]) >= float(rows[1]["wall_s"])
+    # behaviour cloning fits the planner's decisions (the untrained policy agrees on almost none)
+    assert document["bc_accuracy"] >= 0.9 and document["demonstrations"]["successes"] == 4
+    chosen = out / "checkpoints" / document["chosen_checkpoint"]
+    assert chosen.read_bytes() == (out / "model.zip").read_bytes()
+    assert json.loads((out / "run.json").read_text())["config"]["tasks"] == ["serve_drink/juice"]
+
+
+def test_the_saved_model_round_trips_and_respects_the_masks(trained: tuple[Path, dict], tmp_path: Path) -> None:
+    from sb3_contrib import MaskablePPO
+
+    out, _ = trained
+    model = MaskablePPO.load(out / "model.zip", device="cpu")
+    model.save(tmp_path / "again.zip")
+    again = MaskablePPO.load(tmp_path / "again.zip", device="cpu")
+    for name, tensor in model.policy.state_dict().items():
+        assert torch.equal(tensor, again.policy.state_dict()[name]), name
+    env = make_env(CONFIG)
+    raw = env.unwrapped
+    obs, _ = env.reset(seed=123)
+    steps, done = 0, False
+    while not done:
+        mask = raw.action_masks()
+        action = int(model.predict(obs, action_masks=mask, deterministic=True)[0])
+        assert mask[action], raw.action_name(action)  # MaskablePPO never picks a masked-out action
+        assert action == int(again.predict(obs, action_masks=mask, deterministic=True)[0])
+        obs, _, terminated, truncated, info = env.step(action)
+        assert not any(e["type"] == "illegal" for e in info["events"])
+        steps, done = steps + 1, terminated or truncated
+    assert steps <= CONFIG.max_episode_steps
+
+
+def test_the_training_env_stops_a_waiting_robot_at_the_step_limit() -> None:
+    env = make_env(CONFIG)
+    env.reset(seed=0)
+    steps, truncated = 0, False
+    while not truncated:
+        _, _, terminated, truncated, _ = env.step(0)
+        assert not terminated
+        steps += 1
+    assert steps == CONFIG.max_episode_steps
+    assert np.asarray(env.unwrapped.action_masks()).sum() > 1  # a decision was pending: it was the limit
