@@ -28,8 +28,10 @@ from dataplan_env.plan_channel import SharedPlan
 from dataplan_env.policy import Policy
 
 ROBOT_ENV_ID = "dataplan_env/HouseholdRobot-v0"
-DEFAULT_HUMAN = "plan-following"
-"""The human model of :class:`HouseholdRobotEnv` when ``human=`` is not given."""
+DEFAULT_HUMAN = "collaborative"
+"""The human model of :class:`HouseholdRobotEnv` when ``human=`` is not given: it follows a published plan
+and otherwise plans and does its own tasks, so a robot that publishes none (a learned one) still has a
+working partner."""
 
 
 def env(**kwargs: Any) -> Any:
@@ -45,8 +47,8 @@ def parallel_env(env_id: str = "household-v0", **kwargs: Any) -> Any:
 class HouseholdRobotEnv(gymnasium.Env):
     """Single-agent robot env: ``step(robot_action)`` runs one cycle with the human model choosing too.
 
-    ``human`` is a registered name or a model object; the robot's plan, if any, reaches a
-    plan-following human through ``env.unwrapped.publish_plan(shared_plan)``.  Learning options:
+    ``human`` is a registered name or a model object (default :data:`DEFAULT_HUMAN`, ``"collaborative"``);
+    the robot's plan, if any, reaches it through ``env.unwrapped.publish_plan(shared_plan)``.  Learning options:
 
     * ``observation``: ``"dict"`` (default, ``{"observation", "action_mask"}``) or ``"flat"`` (a Box:
       the AEC observation, then the multi-hot of the episode's goal tasks over ``goal_tasks``).
