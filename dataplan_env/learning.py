@@ -72,7 +72,8 @@ class Variety:
         parsed_probs = None
         if probs is not None:
             if isinstance(probs, str) or not isinstance(probs, Sequence) or not probs or not all(
-                    isinstance(p, numbers.Real) and not isinstance(p, bool) and 0.0 <= p <= 1.0 for p in probs):
+                    isinstance(p, numbers.Real) and not isinstance(p, bool) and 0.0 <= float(p) <= 1.0
+                    for p in probs):
                 raise OptionError(f"pickup_failure_probs must be a non-empty list of probabilities in [0, 1], "
                                   f"got {probs!r}")
             parsed_probs = tuple(float(p) for p in probs)

@@ -48,7 +48,7 @@ class PaddedParallelEnv(ParallelEnv):
         encoding = GoalEncoding(self.aec.episode.base_household)
         self._goal = encoding.encode(self.aec.config.tasks)
         self._ids = {a: np.eye(len(ACTORS), dtype=np.float32)[k] for k, a in enumerate(ACTORS)}
-        size = self.aec.observation_space(ACTORS[0])["observation"].shape[0] + encoding.size + len(ACTORS)
+        size = self.aec.episode.observer.obs_size + encoding.size + len(ACTORS)
         self._obs_space = spaces.Box(0.0, 1.0, (size,), dtype=np.float32)
         self._act_space = spaces.Discrete(self._n)
 

@@ -27,8 +27,8 @@ torch = pytest.importorskip("torch", reason="the [rl] extra is not installed (ma
                                             "torch==2.13.0 && pip install -e '.[rl]')")
 sb3_contrib = pytest.importorskip("sb3_contrib", reason="the [rl] extra is not installed (make rl)")
 
-from dataplan_agent.rl.config import TrainConfig, make_env  # noqa: E402
-from dataplan_agent.rl.train import CURVE_HEADER, train  # noqa: E402
+from dataplan_agent.rl.config import TrainConfig, make_env
+from dataplan_agent.rl.train import CURVE_HEADER, train
 
 CONFIG = TrainConfig(tasks=("serve_drink/juice",), demo_episodes=4, bc_epochs=30, ppo_steps=2048, n_envs=2,
                      n_steps=256, batch_size=128, eval_every=1024, eval_episodes=2, max_episode_steps=25, net=(64,))

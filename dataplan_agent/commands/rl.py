@@ -28,7 +28,7 @@ def add_train_arguments(p: argparse.ArgumentParser, bench: bool = False) -> None
     p.add_argument("--reward", choices=("sparse", "shaped"), default="shaped",
                    help="the reward PPO optimises (default shaped: goal progress)")
     p.add_argument("--demo-episodes", type=int, default=300, help="planner demonstration episodes (default 300)")
-    p.add_argument("--bc-epochs", type=int, default=40, help="behaviour-cloning epochs (default 40)")
+    p.add_argument("--bc-epochs", type=int, default=20, help="behaviour-cloning epochs (default 20)")
     p.add_argument("--ppo-steps", type=int, default=16_384, help="MaskablePPO environment steps (default 16384)")
     p.add_argument("--eval-every", type=int, default=4096, help="validation and checkpoint interval [steps]")
     if not bench:

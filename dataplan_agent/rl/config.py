@@ -36,7 +36,7 @@ class TrainConfig:
     pickup_failure_probs: tuple[float, ...] = (0.0, 0.2)
     max_episode_steps: int = 100  # decisions per episode (the step limit of the training env)
     demo_episodes: int = 300
-    bc_epochs: int = 40
+    bc_epochs: int = 20
     bc_batch: int = 64
     bc_lr: float = 1e-3
     ppo_steps: int = 16_384
