@@ -63,15 +63,15 @@ def test_the_lookup_check_catches_calls_and_the_cli_entry_is_where_they_are() ->
 
 def test_the_registered_benchmarks_in_order() -> None:
     assert BENCHMARKS.names() == ("h1", "h2", "h3", "h4", "preference", "preference_anticipation", "collision",
-                                  "collaboration")
-    assert BENCHMARKS.commands() == ("h1", "h2", "h3", "h4", "collaboration")
+                                  "collaboration", "rl")
+    assert BENCHMARKS.commands() == ("h1", "h2", "h3", "h4", "collaboration", "rl")
     for name in BENCHMARKS.names():
         benchmark = BENCHMARKS[name]
         assert isinstance(benchmark, Benchmark) and benchmark.name == name
         assert (benchmark.add_arguments is not None) == (name in BENCHMARKS.commands())
     in_suite = [b.name for b in BENCHMARKS if b.suite is not None and not b.extra]
     assert in_suite == ["h1", "h2", "h3", "h4", "preference", "preference_anticipation", "collision"]
-    assert [b.name for b in BENCHMARKS if b.section] == ["h1", "h2", "h3", "h4", "preference", "collision"]
+    assert [b.name for b in BENCHMARKS if b.section] == ["h1", "h2", "h3", "h4", "preference", "collision", "rl"]
     assert BENCHMARKS["preference_anticipation"].directory == "preference/anticipation"
 
 
