@@ -23,6 +23,23 @@ def test_a_missing_extra_names_the_install_command(monkeypatch: pytest.MonkeyPat
     assert main(["train", "--out", "/nonexistent/never-written"]) == 3
 
 
+def test_the_summary_is_computed_from_the_trials() -> None:
+    from dataplan_agent.bench.rl import summarise_rl
+
+    def row(robot: str, seed: int, success: int, makespan: str, ret: float, decisions: int) -> dict[str, str]:
+        return {"robot": robot, "task": "serve_drink/juice", "seed": str(seed), "success": str(success),
+                "makespan_s": makespan, "episode_return": str(ret), "decisions": str(decisions), "robot_actions": "0",
+                "cpu_s": "0.5"}
+
+    rows = [row("trained", 1, 1, "80.0", 0.92, 10), row("trained", 2, 0, "", -0.1, 100),
+            row("trained", 3, 1, "100.0", 0.9, 12), row("random", 1, 0, "", -0.1, 100)]
+    trained, random_robot = summarise_rl(rows)
+    assert (trained.robot, trained.episodes, trained.decisions) == ("trained", 3, (10 + 100 + 12) / 3)
+    assert trained.success_rate == pytest.approx(2 / 3) and trained.makespan_s == pytest.approx(90.0)
+    assert trained.episode_return == pytest.approx((0.92 - 0.1 + 0.9) / 3)
+    assert random_robot.success_rate == 0.0 and random_robot.makespan_s is None
+
+
 torch = pytest.importorskip("torch", reason="the [rl] extra is not installed (make rl, or pip install "
                                             "torch==2.13.0 && pip install -e '.[rl]')")
 sb3_contrib = pytest.importorskip("sb3_contrib", reason="the [rl] extra is not installed (make rl)")
@@ -92,3 +109,22 @@ def test_the_training_env_stops_a_waiting_robot_at_the_step_limit() -> None:
         steps += 1
     assert steps == CONFIG.max_episode_steps
     assert np.asarray(env.unwrapped.action_masks()).sum() > 1  # a decision was pending: it was the limit
+
+
+def test_bench_rl_plays_every_robot_on_the_same_held_out_seeds(trained: tuple[Path, dict], tmp_path: Path) -> None:
+    from dataplan_agent.bench.records import read_rows
+    from dataplan_agent.bench.rl import RLBenchConfig, run_rl
+    from dataplan_agent.rl.evaluate import held_out_seeds
+
+    out, _ = trained
+    config = RLBenchConfig(CONFIG, model=out / "model.zip", episodes=2, robots=("random", "trained", "open-loop"))
+    summary = run_rl(config, tmp_path / "bench")
+    trials = read_rows(tmp_path / "bench" / "trials.csv")
+    assert [(r["robot"], int(r["seed"])) for r in trials] == [
+        (robot, seed) for robot in config.robots for seed in held_out_seeds(2)]
+    assert {s.robot for s in summary} == set(config.robots)
+    planner = next(s for s in summary if s.robot == "open-loop")
+    assert planner.success_rate == 1.0 and planner.makespan_s is not None  # the planner solves juice alone
+    assert (tmp_path / "bench" / "learning_curve.png").stat().st_size > 1000
+    again = run_rl(config, tmp_path / "bench")  # resumed: nothing is played twice
+    assert len(read_rows(tmp_path / "bench" / "trials.csv")) == len(trials) and again == summary

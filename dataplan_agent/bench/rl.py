@@ -27,7 +27,7 @@ from dataplan_agent.bench.protocol import (
     num,
     read_summary,
 )
-from dataplan_agent.bench.records import TrialLog, read_rows, write_rows
+from dataplan_agent.bench.records import TrialLog, provenance, read_rows, write_rows
 
 if TYPE_CHECKING:
     from dataplan_agent.bench.runner import RunOptions
@@ -44,6 +44,8 @@ class RLTrial:
     decisions: int
     robot_actions: int
     cpu_s: float
+    env_version: str
+    git_revision: str
 
 
 @dataclass(frozen=True)
@@ -99,12 +101,13 @@ def run_rl(config: RLBenchConfig, out_dir: str | Path, options: RunOptions | Non
     model = MaskablePPO.load(model_path, device="cpu")
     log = TrialLog(out / "trials.csv", RLTrial, KEY)
     seeds = held_out_seeds(config.episodes)
+    stamp = provenance()
     todo = [(robot, task) for task in config.train.tasks for robot in config.robots]
     with tqdm(total=len(todo) * len(seeds), desc="bench rl", disable=options is not None and not options.progress) as bar:
         for robot, task in todo:
             missing = [s for s in seeds if not log.has(robot=robot, task=task, seed=s)]
             for row in evaluate(robot, config.train, task, missing, model if robot == "trained" else None):
-                log.append(RLTrial(**row))
+                log.append(RLTrial(**row, **stamp))
             bar.update(len(seeds))
     summary = summarise_rl(read_rows(out / "trials.csv"))
     write_rows(out / "summary.csv", SUMMARY_HEADER, summary)
