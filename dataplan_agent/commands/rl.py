@@ -30,6 +30,8 @@ def add_train_arguments(p: argparse.ArgumentParser, bench: bool = False) -> None
     p.add_argument("--demo-episodes", type=int, default=300, help="planner demonstration episodes (default 300)")
     p.add_argument("--bc-epochs", type=int, default=20, help="behaviour-cloning epochs (default 20)")
     p.add_argument("--ppo-steps", type=int, default=16_384, help="MaskablePPO environment steps (default 16384)")
+    p.add_argument("--ppo-lr", type=float, default=1e-5,
+                   help="MaskablePPO learning rate (default 1e-5: fine-tuning keeps what BC learned)")
     p.add_argument("--eval-every", type=int, default=4096, help="validation and checkpoint interval [steps]")
     if not bench:
         p.add_argument("--no-progress", action="store_true", help="no progress bars on stderr")
@@ -40,7 +42,7 @@ def config_from_args(args: argparse.Namespace, household: Any = None) -> Any:
 
     return TrainConfig(tasks=tuple(args.tasks), human=args.human, household=household, seed=args.seed,
                        reward=args.reward, demo_episodes=args.demo_episodes, bc_epochs=args.bc_epochs,
-                       ppo_steps=args.ppo_steps, eval_every=args.eval_every)
+                       ppo_steps=args.ppo_steps, ppo_lr=args.ppo_lr, eval_every=args.eval_every)
 
 
 def cmd_train(args: argparse.Namespace) -> int:
