@@ -72,8 +72,14 @@ class RLBenchConfig:
     robots: tuple[str, ...] = ("random", "trained", "open-loop", "dataplan")
 
     def __post_init__(self) -> None:
+        from dataplan_agent.rl import RLConfigError
+
         if self.episodes < 1:
-            raise ValueError(f"episodes must be >= 1, got {self.episodes}")
+            raise RLConfigError(f"--episodes must be >= 1, got {self.episodes}")
+        unknown = [r for r in self.robots if r not in ("random", "trained", "open-loop", "dataplan")]
+        if unknown:
+            raise RLConfigError(f"unknown robot(s) {', '.join(unknown)}; choose from random, trained, open-loop, "
+                                "dataplan")
 
 
 def run_rl(config: RLBenchConfig, out_dir: str | Path, options: RunOptions | None = None) -> list[RLSummary]:

@@ -12,9 +12,13 @@ and sb3-contrib are imported only inside these modules, so the default install n
 
 from __future__ import annotations
 
-from dataplan_env.errors import ToolError
+from dataplan_env.errors import BadInputError, ToolError
 
 RL_INSTALL_HINT = 'pip install torch==2.13.0 && pip install -e ".[rl]"'
+
+
+class RLConfigError(BadInputError, ValueError):
+    """A bad training or evaluation option (the message names it and the valid values)."""
 
 
 class RLExtraMissing(ToolError, ImportError):

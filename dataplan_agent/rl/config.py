@@ -10,6 +10,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 from typing import TYPE_CHECKING, Any
 
+from dataplan_agent.rl import RLConfigError
 from dataplan_env.constants import HUMAN, ROBOT
 
 if TYPE_CHECKING:
@@ -51,13 +52,13 @@ class TrainConfig:
 
     def __post_init__(self) -> None:
         if isinstance(self.tasks, str) or not self.tasks:
-            raise ValueError(f"tasks must be a non-empty list of task ids, got {self.tasks!r}")
+            raise RLConfigError(f"tasks must be a non-empty list of task ids, got {self.tasks!r}")
         for name in ("demo_episodes", "max_episode_steps", "n_envs", "n_steps", "batch_size", "eval_episodes"):
             if not isinstance(getattr(self, name), int) or getattr(self, name) < 1:
-                raise ValueError(f"{name} must be an integer >= 1, got {getattr(self, name)!r}")
+                raise RLConfigError(f"{name} (--{name.replace('_', '-')}) must be an integer >= 1, got {getattr(self, name)!r}")
         for name in ("bc_epochs", "ppo_steps", "seed"):
             if not isinstance(getattr(self, name), int) or getattr(self, name) < 0:
-                raise ValueError(f"{name} must be an integer >= 0, got {getattr(self, name)!r}")
+                raise RLConfigError(f"{name} (--{name.replace('_', '-')}) must be an integer >= 0, got {getattr(self, name)!r}")
 
     def as_dict(self) -> dict[str, Any]:
         from dataclasses import asdict

@@ -16,6 +16,7 @@ from typing import Any
 
 import numpy as np
 
+from dataplan_agent.rl import RLConfigError
 from dataplan_agent.rl.config import HELD_OUT_SEED0, TrainConfig, make_env, planner_actors
 from dataplan_env.constants import ROBOT
 
@@ -28,9 +29,9 @@ def evaluate(robot: str, config: TrainConfig, task: str, seeds: Sequence[int], m
              progress: Callable[[int], None] | None = None) -> list[dict[str, Any]]:
     """One row per seed (:data:`TRIAL_HEADER`) of ``robot`` on ``task`` (``model``: for ``"trained"``)."""
     if robot not in ROBOTS:
-        raise ValueError(f"unknown robot {robot!r}; choose from {', '.join(ROBOTS)}")
+        raise RLConfigError(f"unknown robot {robot!r}; choose from {', '.join(ROBOTS)}")
     if robot == "trained" and model is None:
-        raise ValueError("the trained robot needs a model (MaskablePPO.load of a model.zip)")
+        raise RLConfigError("the trained robot needs a model (MaskablePPO.load of a model.zip)")
     stepwise = robot in ("random", "trained")
     env = make_env(config, tasks=(task,), reward="sparse", skip_busy=stepwise)
     rows = []
