@@ -20,6 +20,7 @@ import numpy as np
 from gymnasium import spaces
 from pettingzoo.utils.conversions import aec_to_parallel
 
+from dataplan_env.env.config import OptionError
 from dataplan_env.env.registry import make, make_raw, register_gymnasium
 from dataplan_env.env.runner import policy_rngs
 from dataplan_env.humans.base import make_human
@@ -77,7 +78,7 @@ class HouseholdRobotEnv(gymnasium.Env):
         self.aec = self._inner({})
         household = self.aec.episode.base_household
         if goals is not None and "tasks" in kwargs:
-            raise ValueError("give tasks=... (one goal) or goals=... (a list drawn from), not both")
+            raise OptionError("give tasks=... (one goal) or goals=... (a list drawn from), not both")
         self.variety = Variety.build(household, goals, start_places, pickup_failure_probs)
         self.goal_encoding = GoalEncoding(household)
         self.goal_tasks = self.goal_encoding.tasks
@@ -98,7 +99,7 @@ class HouseholdRobotEnv(gymnasium.Env):
             aec = make_raw(self._env_id, human=self.human, render_mode=self.render_mode, **kwargs)
             first = next(iter(self._cache.values()), aec)
             if aec.observation_space("robot") != first.observation_space("robot"):
-                raise ValueError(f"the drawn configuration {drawn} changes the observation space; vary only "
+                raise OptionError(f"the drawn configuration {drawn} changes the observation space; vary only "
                                  "tasks, start places and failure probabilities within one household")
             self._cache[key] = aec
         return self._cache[key]
