@@ -156,8 +156,8 @@ def learning_curve(rows: Rows, path: Path) -> Path | None:
     twin.plot(range(len(points)), [float(r["val_return"]) for r in points], "s--", color="tab:orange",
               label="validation return (training reward)")
     twin.set_ylabel("return")
-    lines = ax.get_lines() + twin.get_lines()
-    ax.legend(lines, [line.get_label() for line in lines], loc="lower right", fontsize=8)
+    lines = [*ax.get_lines(), *twin.get_lines()]
+    ax.legend(handles=lines, labels=[str(line.get_label()) for line in lines], loc="lower right", fontsize=8)
     ax.set_title("RL robot: planner demonstrations -> BC -> MaskablePPO")
     path.parent.mkdir(parents=True, exist_ok=True)
     fig.savefig(path, dpi=110, bbox_inches="tight")
