@@ -14,6 +14,7 @@ from gymnasium.utils.env_checker import check_env
 from pettingzoo.test import parallel_api_test
 
 import dataplan_env
+from dataplan_agent.rl import RLExtraMissing, require_rl
 from dataplan_env.env.config import OptionError
 from dataplan_env.env.registry import GYM_IDS, GYM_MAX_EPISODE_STEPS
 from dataplan_env.household.model import HouseholdError
@@ -200,3 +201,30 @@ def test_supersuit_vec_env_runs_the_padded_env() -> None:
         actions = np.array([rng.choice(np.flatnonzero(info["action_mask"])) for info in infos])
         obs, rewards, _, _, infos = vec.step(actions)
         assert obs.shape[0] == 2 and rewards[0] == rewards[1]  # the reward is shared
+
+
+# ------------------------------------------------------------------ the RL baseline without its extra
+def test_a_missing_extra_names_the_install_command(monkeypatch: pytest.MonkeyPatch) -> None:
+    monkeypatch.setitem(sys.modules, "torch", None)  # `import torch` now raises ImportError
+    with pytest.raises(RLExtraMissing, match=r"pip install torch==2\.13\.0 && pip install -e \"\.\[rl\]\""):
+        require_rl()
+    from dataplan_agent.cli import main
+
+    assert main(["train", "--out", "/nonexistent/never-written"]) == 3
+
+
+def test_the_summary_is_computed_from_the_trials() -> None:
+    from dataplan_agent.bench.rl import summarise_rl
+
+    def row(robot: str, seed: int, success: int, makespan: str, ret: float, decisions: int) -> dict[str, str]:
+        return {"robot": robot, "task": "serve_drink/juice", "seed": str(seed), "success": str(success),
+                "makespan_s": makespan, "episode_return": str(ret), "decisions": str(decisions), "robot_actions": "0",
+                "cpu_s": "0.5"}
+
+    rows = [row("trained", 1, 1, "80.0", 0.92, 10), row("trained", 2, 0, "", -0.1, 100),
+            row("trained", 3, 1, "100.0", 0.9, 12), row("random", 1, 0, "", -0.1, 100)]
+    trained, random_robot = summarise_rl(rows)
+    assert (trained.robot, trained.episodes, trained.decisions) == ("trained", 3, (10 + 100 + 12) / 3)
+    assert trained.success_rate == pytest.approx(2 / 3) and trained.makespan_s == pytest.approx(90.0)
+    assert trained.episode_return == pytest.approx((0.92 - 0.1 + 0.9) / 3)
+    assert random_robot.success_rate == 0.0 and random_robot.makespan_s is None

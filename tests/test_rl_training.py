@@ -5,40 +5,10 @@ without it."""
 from __future__ import annotations
 
 import json
-import sys
 from pathlib import Path
 
 import numpy as np
 import pytest
-
-from dataplan_agent.rl import RLExtraMissing, require_rl
-
-
-def test_a_missing_extra_names_the_install_command(monkeypatch: pytest.MonkeyPatch) -> None:
-    monkeypatch.setitem(sys.modules, "torch", None)  # `import torch` now raises ImportError
-    with pytest.raises(RLExtraMissing, match=r"pip install torch==2\.13\.0 && pip install -e \"\.\[rl\]\""):
-        require_rl()
-    from dataplan_agent.cli import main
-
-    assert main(["train", "--out", "/nonexistent/never-written"]) == 3
-
-
-def test_the_summary_is_computed_from_the_trials() -> None:
-    from dataplan_agent.bench.rl import summarise_rl
-
-    def row(robot: str, seed: int, success: int, makespan: str, ret: float, decisions: int) -> dict[str, str]:
-        return {"robot": robot, "task": "serve_drink/juice", "seed": str(seed), "success": str(success),
-                "makespan_s": makespan, "episode_return": str(ret), "decisions": str(decisions), "robot_actions": "0",
-                "cpu_s": "0.5"}
-
-    rows = [row("trained", 1, 1, "80.0", 0.92, 10), row("trained", 2, 0, "", -0.1, 100),
-            row("trained", 3, 1, "100.0", 0.9, 12), row("random", 1, 0, "", -0.1, 100)]
-    trained, random_robot = summarise_rl(rows)
-    assert (trained.robot, trained.episodes, trained.decisions) == ("trained", 3, (10 + 100 + 12) / 3)
-    assert trained.success_rate == pytest.approx(2 / 3) and trained.makespan_s == pytest.approx(90.0)
-    assert trained.episode_return == pytest.approx((0.92 - 0.1 + 0.9) / 3)
-    assert random_robot.success_rate == 0.0 and random_robot.makespan_s is None
-
 
 torch = pytest.importorskip("torch", reason="the [rl] extra is not installed (make rl, or pip install "
                                             "torch==2.13.0 && pip install -e '.[rl]')")
