@@ -47,7 +47,7 @@ def measure(env_id: str = "household-v0", steps: int = 200_000, resets: int = 20
 
     env.reset(seed=seed)
     done_steps = episodes = 0
-    t = time.perf_counter()
+    t, cpu = time.perf_counter(), time.process_time()
     while done_steps < steps:
         for agent in env.agent_iter():
             observation, _, terminated, truncated, _ = env.last()
@@ -64,8 +64,9 @@ def measure(env_id: str = "household-v0", steps: int = 200_000, resets: int = 20
         else:
             episodes += 1
             env.reset(seed=seed + 1000 + episodes)
-    elapsed = time.perf_counter() - t
-    return {"agent_steps_per_s": done_steps / elapsed, "agent_steps": done_steps, "episodes_finished": episodes,
+    elapsed, elapsed_cpu = time.perf_counter() - t, time.process_time() - cpu
+    return {"agent_steps_per_s": done_steps / elapsed, "agent_steps_per_cpu_s": done_steps / elapsed_cpu,
+            "agent_steps": done_steps, "episodes_finished": episodes,
             "median_reset_ms": 1000 * statistics.median(reset_times), "make_s": make_s,
             "make_cpu_s": make_cpu_s}
 
@@ -81,13 +82,18 @@ def _one_process(checkout: Path, args: argparse.Namespace) -> dict[str, float]:
 
 def compare(args: argparse.Namespace) -> None:
     here, there = Path(__file__).resolve().parents[1], Path(args.against).resolve()
-    rates: dict[str, list[float]] = {"this": [], "other": []}
+    rates: dict[str, dict[str, list[float]]] = {k: {"wall": [], "cpu": []} for k in ("this", "other")}
     for _ in range(args.rounds):
-        rates["this"].append(_one_process(here, args)["agent_steps_per_s"])
-        rates["other"].append(_one_process(there, args)["agent_steps_per_s"])
-    mine, theirs = statistics.median(rates["this"]), statistics.median(rates["other"])
-    print(f"{args.env}: this checkout {mine:,.0f} agent-steps/s, {there} {theirs:,.0f} (medians of {args.rounds} "
-          f"alternating rounds of {args.steps:,} steps); ratio {mine / theirs:.3f}")
+        for name, checkout in (("this", here), ("other", there)):
+            r = _one_process(checkout, args)
+            rates[name]["wall"].append(r["agent_steps_per_s"])
+            rates[name]["cpu"].append(r.get("agent_steps_per_cpu_s", float("nan")))  # older scripts lack it
+    med = {k: {m: statistics.median(v) for m, v in d.items()} for k, d in rates.items()}
+    mine, theirs = med["this"], med["other"]
+    print(f"{args.env}: this checkout {mine['wall']:,.0f} agent-steps/s ({mine['cpu']:,.0f} per CPU-s), {there} "
+          f"{theirs['wall']:,.0f} ({theirs['cpu']:,.0f}) (medians of {args.rounds} alternating rounds of "
+          f"{args.steps:,} steps); ratio {mine['wall'] / theirs['wall']:.3f} wall, {mine['cpu'] / theirs['cpu']:.3f} "
+          f"CPU, load average {os.getloadavg()[0]:.2f}")
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -103,8 +109,8 @@ def main(argv: list[str] | None = None) -> int:
         compare(args)
         return 0
     r = measure(args.env, args.steps, args.resets, args.seed)
-    print(f"{args.env}: {r['agent_steps_per_s']:,.0f} agent-steps/s "
-          f"({r['agent_steps']:,} steps, {r['episodes_finished']} episodes finished), "
+    print(f"{args.env}: {r['agent_steps_per_s']:,.0f} agent-steps/s ({r['agent_steps_per_cpu_s']:,.0f} per CPU-s; "
+          f"{r['agent_steps']:,} steps, {r['episodes_finished']} episodes finished), "
           f"median reset {r['median_reset_ms']:.3f} ms, make {r['make_s']:.2f} s ({r['make_cpu_s']:.2f} s CPU), "
           f"load average {os.getloadavg()[0]:.2f}")
     return 0

@@ -11,7 +11,9 @@ project's environment)::
     python3 -m venv /tmp/overcooked-venv
     /tmp/overcooked-venv/bin/pip install overcooked-ai "numpy<2" scipy
 
-Each round runs a fresh process of each, one after the other, so machine load hits both alike.
+Each round runs a fresh process of each, one after the other, so machine load hits both alike.  Rates
+are printed per wall-clock second and per CPU second of the stepping loop (``time.process_time``): on a
+machine shared with other jobs the CPU-time ratio is the steadier of the two.
 """
 
 from __future__ import annotations
@@ -38,7 +40,7 @@ env = OvercookedEnv.from_mdp(OvercookedGridworld.from_layout_name("cramped_room"
 actions, rng = Action.ALL_ACTIONS, np.random.default_rng(seed)
 env.reset()
 done_steps = episodes = 0
-t = time.perf_counter()
+t, cpu = time.perf_counter(), time.process_time()
 while done_steps < steps:
     i, j = rng.integers(len(actions), size=2)
     _, _, done, _ = env.step((actions[i], actions[j]))
@@ -46,8 +48,9 @@ while done_steps < steps:
     if done:
         episodes += 1
         env.reset()
-elapsed = time.perf_counter() - t
-print(json.dumps({"agent_steps_per_s": done_steps / elapsed, "agent_steps": done_steps, "episodes_finished": episodes}))
+elapsed, elapsed_cpu = time.perf_counter() - t, time.process_time() - cpu
+print(json.dumps({"agent_steps_per_s": done_steps / elapsed, "agent_steps_per_cpu_s": done_steps / elapsed_cpu,
+                  "agent_steps": done_steps, "episodes_finished": episodes}))
 """
 
 HOUSEHOLD = ("import json, sys; sys.path.insert(0, sys.argv[1]); from env_speed import measure; "
@@ -81,23 +84,30 @@ def main(argv: list[str] | None = None) -> int:
     if args.overcooked_python is None:
         print("Overcooked-AI skipped: no --overcooked-python given (install it in its own venv: python3 -m venv "
               "/tmp/overcooked-venv && /tmp/overcooked-venv/bin/pip install overcooked-ai 'numpy<2' scipy)")
-    mine: list[float] = []
-    theirs: list[float] = []
+    mine: dict[str, list[float]] = {"wall": [], "cpu": []}
+    theirs: dict[str, list[float]] = {"wall": [], "cpu": []}
     for n in range(1, args.rounds + 1):
         h = household_round(args)
-        mine.append(h["agent_steps_per_s"])
-        line = (f"round {n}: {args.env} {h['agent_steps_per_s']:,.0f} agent-steps/s (reset {h['median_reset_ms']:.3f} ms, "
+        mine["wall"].append(h["agent_steps_per_s"])
+        mine["cpu"].append(h["agent_steps_per_cpu_s"])
+        line = (f"round {n}: {args.env} {h['agent_steps_per_s']:,.0f} agent-steps/s "
+                f"({h['agent_steps_per_cpu_s']:,.0f} per CPU-s; reset {h['median_reset_ms']:.3f} ms, "
                 f"make {h['make_s']:.2f} s, {h['make_cpu_s']:.2f} s CPU)")
         if args.overcooked_python:
             o = overcooked_round(args)
-            theirs.append(o["agent_steps_per_s"])
-            line += f"; overcooked cramped_room {o['agent_steps_per_s']:,.0f} agent-steps/s"
+            theirs["wall"].append(o["agent_steps_per_s"])
+            theirs["cpu"].append(o["agent_steps_per_cpu_s"])
+            line += (f"; overcooked cramped_room {o['agent_steps_per_s']:,.0f} agent-steps/s "
+                     f"({o['agent_steps_per_cpu_s']:,.0f} per CPU-s)")
         print(line, flush=True)
     load = os.getloadavg()[0] if hasattr(os, "getloadavg") else float("nan")
-    summary = f"medians of {args.rounds} rounds of {args.steps:,} agent-steps: {args.env} {statistics.median(mine):,.0f}"
-    if theirs:
-        ratio = statistics.median(mine) / statistics.median(theirs)
-        summary += f", overcooked {statistics.median(theirs):,.0f}; ratio {ratio:.2f}x"
+    med = {k: statistics.median(v) for k, v in mine.items()}
+    summary = (f"medians of {args.rounds} rounds of {args.steps:,} agent-steps: {args.env} {med['wall']:,.0f} "
+               f"agent-steps/s ({med['cpu']:,.0f} per CPU-s)")
+    if theirs["wall"]:
+        other = {k: statistics.median(v) for k, v in theirs.items()}
+        summary += (f", overcooked {other['wall']:,.0f} ({other['cpu']:,.0f} per CPU-s); "
+                    f"ratio {med['wall'] / other['wall']:.2f}x wall, {med['cpu'] / other['cpu']:.2f}x CPU")
     print(f"{summary} (load average {load:.2f})")
     return 0
 
