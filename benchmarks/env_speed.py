@@ -7,7 +7,9 @@ Both agents pick uniformly among their legal actions (``wait`` included) through
 API (``make`` -> ``agent_iter``/``last``/``step``, i.e. with PettingZoo's order-enforcing wrapper
 and fresh observation copies every step).  One agent-step is one ``env.step`` call.  The random agent
 reads PettingZoo's int8 mask as a bool view, because numpy's ``nonzero`` takes ~25 us on a 6,509-slot
-int8 array and ~4 us on bool: the figure is meant to time the env, not that detail of numpy.  Episodes are
+int8 array and ~4 us on bool, and draws with Python's ``random.Random`` (``randrange``: ~0.3 us, where
+numpy's ``Generator.integers`` takes ~2 us a call; :mod:`env_vs_overcooked` draws Overcooked-AI's
+actions the same way): the figure is meant to time the env, not those details of numpy.  Episodes are
 reset when they end; reset time is measured separately (median over ``--resets`` resets), and so is
 the process's first ``make`` (wall and CPU time; caches warm).
 
@@ -21,13 +23,12 @@ from __future__ import annotations
 import argparse
 import json
 import os
+import random
 import statistics
 import subprocess
 import sys
 import time
 from pathlib import Path
-
-import numpy as np
 
 
 def measure(env_id: str = "household-v0", steps: int = 200_000, resets: int = 200, seed: int = 0
@@ -37,7 +38,7 @@ def measure(env_id: str = "household-v0", steps: int = 200_000, resets: int = 20
     t0, c0 = time.perf_counter(), time.process_time()
     env = dataplan_env.make(env_id)  # the first make of the process: imports, cached tables read from disk
     make_s, make_cpu_s = time.perf_counter() - t0, time.process_time() - c0
-    rng = np.random.default_rng(seed)
+    draw = random.Random(seed).randrange  # uniform over range(n), exact
 
     reset_times = []
     for n in range(resets):
@@ -55,8 +56,8 @@ def measure(env_id: str = "household-v0", steps: int = 200_000, resets: int = 20
                 action = None
             else:
                 # the int8 mask read as bool (exact: it holds 0/1): numpy's nonzero is ~5x slower on int8
-                legal = np.flatnonzero(observation["action_mask"].view(bool))
-                action = int(legal[rng.integers(len(legal))])
+                legal = observation["action_mask"].view(bool).nonzero()[0]
+                action = legal.item(draw(legal.size))
             env.step(action)
             done_steps += 1
             if done_steps >= steps:

@@ -5,8 +5,9 @@
 household-v0 is measured as :mod:`env_speed` does (uniform random masked actions through the AEC API,
 resets included).  Overcooked-AI runs ``OvercookedEnv.from_mdp(OvercookedGridworld.from_layout_name(
 "cramped_room"), horizon=400)`` with uniform random joint actions, resets included, one agent-step per
-agent per step.  Overcooked-AI needs ``numpy<2``, so it lives in its own interpreter (never in this
-project's environment)::
+agent per step.  Both sides draw their uniform choices with Python's ``random.Random.randrange``.
+Overcooked-AI needs ``numpy<2``, so it lives in its own interpreter (never in this project's
+environment)::
 
     python3 -m venv /tmp/overcooked-venv
     /tmp/overcooked-venv/bin/pip install overcooked-ai "numpy<2" scipy
@@ -29,21 +30,20 @@ from pathlib import Path
 HERE = Path(__file__).resolve().parent
 
 OVERCOOKED = """
-import json, sys, time
-import numpy as np
+import json, random, sys, time
 from overcooked_ai_py.mdp.actions import Action
 from overcooked_ai_py.mdp.overcooked_env import OvercookedEnv
 from overcooked_ai_py.mdp.overcooked_mdp import OvercookedGridworld
 
 steps, seed = int(sys.argv[1]), int(sys.argv[2])
 env = OvercookedEnv.from_mdp(OvercookedGridworld.from_layout_name("cramped_room"), horizon=400, info_level=0)
-actions, rng = Action.ALL_ACTIONS, np.random.default_rng(seed)
+actions, draw = Action.ALL_ACTIONS, random.Random(seed).randrange  # as env_speed's agent draws
+n = len(actions)
 env.reset()
 done_steps = episodes = 0
 t, cpu = time.perf_counter(), time.process_time()
 while done_steps < steps:
-    i, j = rng.integers(len(actions), size=2)
-    _, _, done, _ = env.step((actions[i], actions[j]))
+    _, _, done, _ = env.step((actions[draw(n)], actions[draw(n)]))
     done_steps += 2  # one agent-step per agent
     if done:
         episodes += 1

@@ -5,7 +5,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from dataplan_env.env.compiled import compiled_for
+from dataplan_env.env.compiled import _net_effects, compiled_for
 from dataplan_env.household import load_household
 from dataplan_env.symbolic.domain import load_domain, schema_names
 
@@ -21,21 +21,37 @@ def test_schema_names_read_off_the_text_match_the_parsed_domain(compiled) -> Non
     assert "move" in parsed and len(parsed) > 10
 
 
-def test_dense_rows_equal_the_per_fact_reader_lists(compiled) -> None:
+def test_fact_changes_equal_the_per_fact_reader_lists(compiled) -> None:
     n = len(compiled.actions)
-    dense = [f for f, d in enumerate(compiled.dense_change) if d is not None]
+    dense = [f for f, d in enumerate(compiled.fact_change) if d is not None and isinstance(d[0], slice)]
     assert dense  # the hand counts at least
     assert any("hands-free" in compiled.grounding.facts[f] for f in dense)
+    assert any(d is not None and not isinstance(d[0], slice) for d in compiled.fact_change)  # and scattered ones
     for f in range(compiled.n_facts):
         expected = np.zeros(n, dtype=np.int32)
         np.subtract.at(expected, compiled.pos_users[f], 1)
         np.add.at(expected, compiled.neg_users[f], 1)
-        if compiled.dense_change[f] is None:
-            continue
-        lo, row = compiled.dense_change[f]
         got = np.zeros(n, dtype=np.int32)
-        got[lo: lo + row.size] = row
+        if compiled.fact_change[f] is not None:
+            where, row = compiled.fact_change[f]
+            got[where] += row  # the change when f becomes true (the episode subtracts it when f becomes false)
         assert np.array_equal(got, expected), compiled.grounding.facts[f]
+
+
+def test_net_effects_are_the_deletes_then_the_adds(compiled) -> None:
+    truth = np.zeros(compiled.n_facts, dtype=bool)
+    rng = np.random.default_rng(3)
+    for i in rng.choice(len(compiled.actions), size=400, replace=False):
+        a = compiled.actions[i]
+        truth[:] = rng.random(compiled.n_facts) < 0.5
+        expected = truth.copy()
+        expected[list(a.delete)] = False
+        expected[list(a.add)] = True
+        for f, value in compiled.effects[i]:
+            truth[f] = value
+        assert np.array_equal(truth, expected), a.name
+    fake = type(compiled.actions[0])("x", "x", ("robot",), (), (), (1, 2), (2, 3), ("x", ()))
+    assert _net_effects(fake) == ((3, False), (1, True), (2, True))  # a fact both deleted and added ends true
 
 
 def test_conflict_and_interference_tables_are_shared_and_agree(compiled) -> None:

@@ -1,4 +1,4 @@
-"""The masks the episode keeps up to date fact by fact equal a from-scratch recomputation.
+"""The masks (and observed facts) the episode keeps up to date fact by fact equal a from-scratch recomputation.
 
 Along seeded random episodes (resets, two env instances sharing one grounding's tables, pick-up
 failures and a preference interrupt; both actors start at the countertop and prefer work to walking,
@@ -60,8 +60,9 @@ def test_incremental_masks_equal_a_recomputation_over_random_episodes(envs) -> N
             for agent in ("robot", "human"):
                 expected = scratch_mask(episode, agent, footprints)
                 assert np.array_equal(episode.mask(agent), expected), (agent, episode.t)
-                observed = env.observe(agent)["action_mask"]
-                assert np.array_equal(observed.astype(bool), expected)
+                observation = env.observe(agent)
+                assert np.array_equal(observation["action_mask"].astype(bool), expected)
+                assert np.array_equal(observation["observation"][: c.n_facts], episode.truth)  # written per changed fact
                 other = episode.running["human" if agent == "robot" else "robot"]
                 if episode.running[agent] is None and other is not None:  # applicable but blocked
                     local = np.flatnonzero(episode.need[c.offset[agent]: c.offset[agent] + c.count[agent]] == 0)

@@ -62,6 +62,7 @@ class HouseholdAEC(AECEnv):
             "observation": spaces.Box(0.0, 1.0, (n,), dtype=np.float32),
             "action_mask": spaces.Box(0, 1, (1 + compiled.count[a],), dtype=np.int8)}) for a in AGENTS}
         self._act_spaces = {a: spaces.Discrete(1 + compiled.count[a]) for a in AGENTS}
+        self._n_actions = {a: 1 + compiled.count[a] for a in AGENTS}  # Python ints (Discrete.n is numpy's)
         self.state_space = spaces.Box(0.0, 1.0, (len(self._state_index()),), dtype=np.float32)
         self._seeder = np.random.default_rng()
         self._pending: dict[str, int] = {}
@@ -96,29 +97,35 @@ class HouseholdAEC(AECEnv):
         self._extra_events = []
 
     def observe(self, agent: str) -> dict[str, np.ndarray]:
-        return self.episode.observation(agent)
+        return self.episode.observer.observation(agent)  # Episode.observation without its extra call
 
     def step(self, action: Any) -> None:
         agent = self.agent_selection
         if self.terminations[agent] or self.truncations[agent]:
             self._was_dead_step(action)
             return
-        self._pending[agent] = self._legal(agent, action)
-        self._cumulative_rewards[agent] = 0.0
+        # the common case (a legal Python int) without _legal's call; anything else gets its checks
+        legal = type(action) is int and 0 <= action < self._n_actions[agent] and self.episode.mask(agent).item(action)
+        self._pending[agent] = action if legal else self._legal(agent, action)
+        rewards, cumulative = self.rewards, self._cumulative_rewards
+        cumulative[agent] = 0.0
+        # AECEnv's _clear_rewards / _accumulate_rewards, written out for the two agents (per agent-step)
         if agent == "human":
             reward, terminated, truncated = self.episode.advance(self._pending, tuple(self._extra_events))
             self._extra_events = []
+            infos = self.episode.observer.infos
             for a in AGENTS:
-                self.rewards[a] = reward
+                rewards[a] = reward
+                cumulative[a] += reward
                 self.terminations[a] = terminated
                 self.truncations[a] = truncated
-                self.infos[a] = self.episode.info(a)
+                self.infos[a] = infos[a]
             self._pending = {}
             self.agent_selection = "robot"
         else:
-            self._clear_rewards()
+            for a in AGENTS:
+                rewards[a] = 0  # as _clear_rewards sets it (adding it to the cumulative rewards changes nothing)
             self.agent_selection = "human"
-        self._accumulate_rewards()
 
     def _legal(self, agent: str, action: Any) -> int:
         if action is None:
@@ -127,10 +134,10 @@ class HouseholdAEC(AECEnv):
             k = int(action)
         except (TypeError, ValueError):
             raise IllegalActionError(f"{agent}: an action is an integer index, got {action!r}") from None
-        if k != action or not 0 <= k < self._act_spaces[agent].n:
-            raise IllegalActionError(f"{agent}: action {action!r} is not in Discrete({self._act_spaces[agent].n}) "
+        if k != action or not 0 <= k < self._n_actions[agent]:
+            raise IllegalActionError(f"{agent}: action {action!r} is not in Discrete({self._n_actions[agent]}) "
                                      "(0 = wait)")
-        if self.episode.mask(agent)[k]:
+        if self.episode.mask(agent).item(k):
             return k
         if self.config.illegal_action == "wait":
             self._extra_events.append(Illegal(self.episode.t, agent, action_name(self.episode, agent, k)))
@@ -242,6 +249,16 @@ class OrderEnforcing(OrderEnforcingWrapper):
         if not self._has_reset:
             EnvLogger.error_observe_before_reset()
         return self.env.last(observe)
+
+    def step(self, action: Any) -> None:  # OrderEnforcingWrapper.step without BaseWrapper.step's extra call
+        if not self._has_reset:
+            EnvLogger.error_step_before_reset()
+        elif not self.env.agents:
+            self._has_updated = True
+            EnvLogger.warn_step_after_terminated_truncated()
+        else:
+            self._has_updated = True
+            self.env.step(action)
 
     # read twice per agent-step (by step() and the agent iterator): skip the wrapper's __getattr__ chain,
     # with its check (an AttributeError here falls back to that __getattr__, which raises its own)

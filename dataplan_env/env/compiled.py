@@ -7,7 +7,11 @@ grounding order, so an agent's slice of every per-action array is a contiguous v
 Preconditions are kept as per-fact user lists: when a fact becomes true, the "unsatisfied" count of
 every action with it as a positive precondition drops by one and that of every action with it as a
 negative precondition rises by one.  An action is applicable exactly when its count is zero, so the
-per-step work is proportional to the facts that changed, not to the number of actions.
+per-step work is proportional to the facts that changed, not to the number of actions.  Each fact's
+change is one numpy add (:attr:`Compiled.fact_change`), and each action's effects are stored net of
+its own delete-then-add (:attr:`Compiled.effects`).  Counts are int8 (:data:`NEED_DTYPE`; an action has
+far fewer than 127 preconditions, checked when the tables are built): a quarter of the memory traffic
+of int32 for the per-cycle adds and mask tests over thousands of actions.
 """
 
 from __future__ import annotations
@@ -18,6 +22,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from dataplan_env.constants import ACTORS
+from dataplan_env.errors import BadInputError
 from dataplan_env.household import Household
 from dataplan_env.symbolic.domain import load_domain, schema_names
 from dataplan_env.symbolic.durations import durations_for
@@ -26,6 +31,7 @@ from dataplan_env.symbolic.interference import InterferenceIndex, lockable_sets
 from dataplan_env.symbolic.pickups import is_pickup
 
 AGENTS = ACTORS
+NEED_DTYPE = np.int8  # unsatisfied precondition counts
 
 
 @dataclass(frozen=True, eq=False)
@@ -43,9 +49,10 @@ class Compiled:
     neg_owner: np.ndarray
     pos_users: tuple[np.ndarray, ...]  # per fact: internal actions needing it true
     neg_users: tuple[np.ndarray, ...]  # per fact: internal actions needing it false
-    dense_change: tuple[tuple[int, np.ndarray] | None, ...]  # per fact with many users: see _dense_changes
+    fact_change: tuple[tuple[slice | np.ndarray, np.ndarray] | None, ...]  # per fact: see _fact_changes
     adds: tuple[tuple[int, ...], ...]
     deletes: tuple[tuple[int, ...], ...]
+    effects: tuple[tuple[tuple[int, bool], ...], ...]  # per action: (fact, value) as its end leaves them
     locks: tuple[tuple[int, ...], ...]  # lockable object ids per internal action
     objects: tuple[str, ...]  # lockable objects (items, containers, tools)
     schemas: tuple[str, ...]  # the domain's action schemas, in file order
@@ -68,25 +75,7 @@ class Compiled:
         n = len(self.actions)
         unsat = np.bincount(self.pos_owner[~truth[self.pos_flat]], minlength=n)
         unsat += np.bincount(self.neg_owner[truth[self.neg_flat]], minlength=n)
-        return unsat.astype(np.int32)
-
-    def update_need(self, need: np.ndarray, f: int, value: bool) -> None:
-        """Update unsatisfied counts ``need`` in place for fact ``f`` becoming ``value`` (it was not)."""
-        dense = self.dense_change[f]
-        if dense is not None:  # many readers close together: one contiguous add
-            lo, row = dense
-            users = need[lo: lo + row.size]
-            if value:
-                users += row
-            else:
-                users -= row
-            return
-        pos, neg = self.pos_users[f], self.neg_users[f]
-        step = -1 if value else 1
-        if pos.size:
-            need[pos] += step
-        if neg.size:
-            need[neg] -= step
+        return unsat.astype(NEED_DTYPE)
 
     def interference(self, running: int, agent: str) -> np.ndarray:
         """``agent``'s actions (0-based local indices) that may not start while ``running`` runs:
@@ -111,8 +100,8 @@ class Compiled:
         agent = self.actions[j].actor
         slots = self.blocked_slots(i, agent)
         k = j - self.offset[agent] + 1
-        at = int(np.searchsorted(slots, k))
-        return at < slots.size and int(slots[at]) == k
+        at = int(slots.searchsorted(k))  # the method: np.searchsorted's dispatch costs more than the search
+        return at < slots.size and slots.item(at) == k
 
 
 def _users(pairs_fact: list[int], pairs_action: list[int], n_facts: int) -> tuple[np.ndarray, ...]:
@@ -122,28 +111,39 @@ def _users(pairs_fact: list[int], pairs_action: list[int], n_facts: int) -> tupl
     return tuple(np.asarray(b, dtype=np.intp) for b in buckets)
 
 
-def _dense_changes(pos_users: tuple[np.ndarray, ...], neg_users: tuple[np.ndarray, ...], n_actions: int
-                   ) -> tuple[tuple[int, np.ndarray] | None, ...]:
-    """Per fact read by many actions close together (the hand counts, an actor's place): ``(lo, row)``,
-    the change of the unsatisfied counts of actions ``lo, lo + 1, ...`` when the fact becomes true
-    (-1 per positive user, +1 per negative one).  Adding a contiguous row is about ten times faster
-    than scattering into thousands of indices; other facts keep the scatter (``None``)."""
-    out: list[tuple[int, np.ndarray] | None] = []
+def _fact_changes(pos_users: tuple[np.ndarray, ...], neg_users: tuple[np.ndarray, ...]
+                  ) -> tuple[tuple[slice | np.ndarray, np.ndarray] | None, ...]:
+    """Per fact, ``(where, row)``: the unsatisfied counts ``need[where]`` change by ``row`` when the fact
+    becomes true (-1 per positive user, +1 per negative one) and by ``-row`` when it becomes false;
+    ``None`` for a fact no precondition reads.  ``where`` is a slice when the readers sit close together
+    (the hand counts, an actor's place: adding a contiguous row is about ten times faster than scattering
+    into thousands of indices), else the sorted distinct reader ids."""
+    out: list[tuple[slice | np.ndarray, np.ndarray] | None] = []
     for pos, neg in zip(pos_users, neg_users, strict=True):
         users = pos.size + neg.size
-        if users < 64:
+        if users == 0:
             out.append(None)
             continue
-        lo = int(min(pos.min(initial=n_actions), neg.min(initial=n_actions)))
-        hi = int(max(pos.max(initial=-1), neg.max(initial=-1))) + 1
-        if hi - lo > 16 * users:
-            out.append(None)
-            continue
-        row = np.zeros(hi - lo, dtype=np.int32)
-        np.subtract.at(row, pos - lo, 1)
-        np.add.at(row, neg - lo, 1)
-        out.append((lo, row))
+        ids = np.concatenate((pos, neg))
+        sign = np.concatenate((np.full(pos.size, -1, dtype=NEED_DTYPE), np.ones(neg.size, dtype=NEED_DTYPE)))
+        lo, hi = int(ids.min()), int(ids.max()) + 1
+        if users >= 64 and hi - lo <= 16 * users:
+            row = np.zeros(hi - lo, dtype=NEED_DTYPE)
+            np.add.at(row, ids - lo, sign)
+            out.append((slice(lo, hi), row))
+        else:  # one fancy-index add; an action reading the fact both ways is summed, not lost
+            where, inverse = np.unique(ids, return_inverse=True)
+            row = np.zeros(where.size, dtype=NEED_DTYPE)
+            np.add.at(row, inverse, sign)
+            out.append((where, row))
     return tuple(out)
+
+
+def _net_effects(action: GroundAction) -> tuple[tuple[int, bool], ...]:
+    """What the end of ``action`` leaves: its deletes then its adds, a fact in both ending true."""
+    added = set(action.add)
+    return tuple((f, False) for f in dict.fromkeys(action.delete) if f not in added) + tuple(
+        (f, True) for f in dict.fromkeys(action.add))
 
 
 def compile_household(household: Household, grounding: Grounding, setting: str) -> Compiled:
@@ -163,6 +163,10 @@ def compile_household(household: Household, grounding: Grounding, setting: str) 
             neg_f.append(f)
             neg_a.append(n)
 
+    most = max((len(set(a.pre_pos)) + len(set(a.pre_neg)) for a in actions), default=0)
+    if most > np.iinfo(NEED_DTYPE).max:
+        raise BadInputError(f"a ground action of {household.name} has {most} preconditions; the env counts at most "
+                            f"{np.iinfo(NEED_DTYPE).max}. Fix: split that action schema into smaller ones")
     pos_users, neg_users = _users(pos_f, pos_a, n_facts), _users(neg_f, neg_a, n_facts)
     held = lockable_sets(actions, grounding.is_place, grounding.objects)
     objects = tuple(sorted({o for h in held for o in h}))
@@ -179,8 +183,9 @@ def compile_household(household: Household, grounding: Grounding, setting: str) 
         duration=np.array(table.seconds_of(actions), dtype=np.float64),
         pos_flat=np.asarray(pos_f, dtype=np.intp), pos_owner=np.asarray(pos_a, dtype=np.intp),
         neg_flat=np.asarray(neg_f, dtype=np.intp), neg_owner=np.asarray(neg_a, dtype=np.intp),
-        pos_users=pos_users, neg_users=neg_users, dense_change=_dense_changes(pos_users, neg_users, len(actions)),
-        adds=tuple(a.add for a in actions), deletes=tuple(a.delete for a in actions), locks=locks,
+        pos_users=pos_users, neg_users=neg_users, fact_change=_fact_changes(pos_users, neg_users),
+        adds=tuple(a.add for a in actions), deletes=tuple(a.delete for a in actions),
+        effects=tuple(_net_effects(a) for a in actions), locks=locks,
         objects=objects, schemas=schemas,
         schema_id=np.array([schema_index[a.schema] for a in actions], dtype=np.intp),
         pickup=np.array([is_pickup(a.schema) for a in actions], dtype=bool), names=names,

@@ -23,13 +23,13 @@ import math
 from bisect import bisect_left
 from collections.abc import Mapping
 from dataclasses import dataclass
-from typing import Any
+from typing import Any, NamedTuple
 
 import numpy as np
 
 from dataplan_env.env.compiled import AGENTS, Compiled
 from dataplan_env.env.config import EnvConfig
-from dataplan_env.env.events import ActionEnded, ActionStarted, Conflict, Event, PickupFailed, Utterance
+from dataplan_env.env.events import Conflict, Event, PickupFailed, Utterance, ended_dict, started_dict
 from dataplan_env.env.observer import Observer
 from dataplan_env.household import Household
 from dataplan_env.plan_channel import SharedPlan
@@ -55,9 +55,8 @@ class Running:
     intended: Outcome
 
 
-@dataclass(frozen=True, slots=True)
-class Executed:
-    """One action in the episode's timeline."""
+class Executed(NamedTuple):
+    """One action in the episode's timeline (a named tuple: the episode creates one per action)."""
 
     actor: str
     action: str
@@ -100,11 +99,15 @@ class Episode:
             truth[index[f]] = True
         self._truth0, self._goal0 = truth, self._goal_ids(goal)
         self._duration, self._pickup = c.duration.tolist(), c.pickup.tolist()  # Python scalars: cheaper to index
+        self._effects, self._action_names = c.effects, tuple(a.name for a in c.actions)
         self._fact_names = c.grounding.facts
         self._true0 = np.flatnonzero(truth).tolist()  # fact ids, ascending
         self._need0 = c.need_for(truth)
         self.truth = truth.copy()
         self.need = self._need0.copy()
+        # per fact, how its change reaches self.need: a view (contiguous readers) or an index array, and the row
+        self._need_change: list[tuple[np.ndarray, bool, np.ndarray] | None] = [None if ch is None else (self.need[ch[0]], True, ch[1]) if isinstance(ch[0], slice)
+                             else (ch[0], False, ch[1]) for ch in c.fact_change]
         self.outcomes = PickupOutcomes(config.pickup_failures, config.pickup_failure_prob, config.pickup_failure_at)
         self._failure_source = config.failure_source
         # per-agent mask buffers and views for begin_cycle (the hot path)
@@ -126,6 +129,7 @@ class Episode:
         np.copyto(self.truth, self._truth0)  # in place: the per-agent views stay valid
         self._true_ids = list(self._true0)  # the true facts in grounding order, kept by _set
         self._true_names = [self._fact_names[f] for f in self._true0]
+        self.changed_facts: list[int] = []  # set by _apply since the cycle began, for the observer
         np.copyto(self.need, self._need0)
         self.t = 0.0
         self.cycle = 0
@@ -148,12 +152,12 @@ class Episode:
         self._facts_cache: tuple[str, ...] | None = None
         self._goal_dirty = True
         self.executor.reset(seed, self.fluents(), dict(self._starts))
-        events: list[Event] = []
+        events: list[dict[str, Any]] = []
         self._fire_interrupts(events)
         self._check_tasks()  # tasks that already hold count as done from the start (no reward)
         if self.all_done and self._next_interrupt >= len(self.config.interrupts):
             self.goal_time = 0.0
-        self.events = tuple(e.to_dict() for e in events)
+        self.events = tuple(events)
         self.observer.reset()
         self._begin_cycle()
 
@@ -177,7 +181,8 @@ class Episode:
         cycle (illegal actions turned into waits).
         """
         t = self.t
-        events: list[Event] = list(notes)
+        self.changed_facts = []
+        events: list[dict[str, Any]] = [n.to_dict() for n in notes]  # info["events"], built as it happens
         self.history.extend(notes)
         self._start_chosen(choices, events)
         nxt = self._next_time()
@@ -198,7 +203,7 @@ class Episode:
             self.goal_time = nxt
         if terminated or truncated:
             self._cut_running()
-        self.events = tuple(e.to_dict() for e in events)
+        self.events = tuple(events)
         self._begin_cycle()
         return reward, terminated, truncated
 
@@ -245,23 +250,41 @@ class Episode:
         return tuple(out)
 
     def _set(self, f: int, value: bool) -> None:
-        """Set fact ``f`` and update the unsatisfied counts of the actions that read it (the masks follow)."""
-        truth = self.truth
-        if truth.item(f) == value:  # a Python bool: comparing the numpy scalar costs 10x more
-            return
-        truth[f] = value
-        at = bisect_left(self._true_ids, f)
-        if value:
-            self._true_ids.insert(at, f)
-            self._true_names.insert(at, self._fact_names[f])
-        else:
-            del self._true_ids[at], self._true_names[at]
-        self.compiled.update_need(self.need, f, value)
-        self._facts_cache = None
-        if f in self._goal_facts:
-            self._goal_dirty = True
+        self._apply(((f, value),))
 
-    def _start_chosen(self, choices: Mapping[str, int], events: list[Event]) -> None:
+    def _apply(self, changes: tuple[tuple[int, bool], ...]) -> None:
+        """Set each fact ``f`` to ``value`` in turn and update the unsatisfied counts of the actions that
+        read it (the masks follow); facts that already have the value are left alone."""
+        truth, need, need_change = self.truth, self.need, self._need_change
+        true_ids, true_names, changed = self._true_ids, self._true_names, self.changed_facts
+        for f, value in changes:
+            if truth.item(f) == value:  # a Python bool: comparing the numpy scalar costs 10x more
+                continue
+            truth[f] = value
+            at = bisect_left(true_ids, f)
+            if value:
+                true_ids.insert(at, f)
+                true_names.insert(at, self._fact_names[f])
+            else:
+                del true_ids[at], true_names[at]
+            ch = need_change[f]
+            if ch is not None:
+                where, is_view, row = ch
+                if is_view:  # in place on the view: no write-back of the slice
+                    if value:
+                        where += row
+                    else:
+                        where -= row
+                elif value:
+                    need[where] += row
+                else:
+                    need[where] -= row
+            changed.append(f)
+            self._facts_cache = None
+            if f in self._goal_facts:
+                self._goal_dirty = True
+
+    def _start_chosen(self, choices: Mapping[str, int], events: list[dict[str, Any]]) -> None:
         c, t = self.compiled, self.t
         robot_new = -1
         for agent in AGENTS:
@@ -271,7 +294,7 @@ class Episode:
             i = c.offset[agent] + k - 1
             if agent == "human" and robot_new >= 0 and c.conflict(robot_new, i):
                 ev = Conflict(t, "human", c.actions[i].name, c.actions[robot_new].name)
-                events.append(ev)
+                events.append(ev.to_dict())
                 self.history.append(ev)
                 continue
             self._start(agent, i, events)
@@ -282,16 +305,15 @@ class Episode:
             if r is not None:
                 r.end = self.executor.end_of(agent)
 
-    def _start(self, agent: str, i: int, events: list[Event]) -> None:
-        c, t = self.compiled, self.t
+    def _start(self, agent: str, i: int, events: list[dict[str, Any]]) -> None:
+        t = self.t
         intended = _DONE
         if agent == "human" and self._pickup[i]:
             intended = self.outcomes.draw(self.rng)
         end = t + self._duration[i]
-        action = c.actions[i]
         self.running[agent] = Running(i, t, end, end, intended)
-        self.executor.start(ActionStart(agent, action, t, end, intended))
-        events.append(ActionStarted(t, agent, action.name, end))
+        self.executor.start(ActionStart(agent, self.compiled.actions[i], t, end, intended))
+        events.append(started_dict(t, agent, self._action_names[i], end))
 
     def _next_time(self) -> float:
         nxt = self.executor.next_end()
@@ -305,11 +327,11 @@ class Episode:
             nxt = min(nxt, interrupts[self._next_interrupt].time_s)
         return min(nxt, self.config.max_time)
 
-    def _complete(self, ended: ActionEnd, events: list[Event]) -> None:
-        c, agent = self.compiled, ended.actor
+    def _complete(self, ended: ActionEnd, events: list[dict[str, Any]]) -> None:
+        agent = ended.actor
         r = self.running[agent]
         assert r is not None, f"the executor ended an action of idle {agent}"
-        name = c.actions[r.action].name
+        name = self._action_names[r.action]
         if outcome_disagrees(ended.outcome, r.intended, self._failure_source):
             raise OutcomeMismatchError(f"{agent} '{name}' ended {ended.outcome.value} in the simulator but the "
                                        f"episode intended {r.intended.value}; pass failure_source='physics' "
@@ -317,14 +339,11 @@ class Episode:
         if ended.outcome is _PICKUP_FAILED:
             self.pickup_failures += 1
             failed = PickupFailed(self.t, agent, name)
-            events.append(failed)
+            events.append(failed.to_dict())
             self.history.append(failed)
         else:
-            for f in c.deletes[r.action]:
-                self._set(f, False)
-            for f in c.adds[r.action]:
-                self._set(f, True)
-            events.append(ActionEnded(self.t, agent, name))
+            self._apply(self._effects[r.action])  # deletes then adds, net
+            events.append(ended_dict(self.t, agent, name))
         self.timeline.append(Executed(agent, name, r.start, ended.end, _OUTCOME_NAME[ended.outcome]))
         self.running[agent] = None
 
@@ -336,7 +355,7 @@ class Episode:
                 self.timeline.append(Executed(agent, self.compiled.actions[r.action].name, r.start, self.t, "cut"))
                 self.running[agent] = None  # the episode is over: release its locks
 
-    def _fire_interrupts(self, events: list[Event]) -> None:
+    def _fire_interrupts(self, events: list[dict[str, Any]]) -> None:
         interrupts = self.config.interrupts
         while self._next_interrupt < len(interrupts) and interrupts[self._next_interrupt].time_s <= self.t:
             n = self._next_interrupt
@@ -351,7 +370,7 @@ class Episode:
             self._goal_facts = _fact_set(self._goal)
             self._goal_dirty = True
             self.utterance, self.utterance_slot = interrupts[n].utterance, n
-            events.append(Utterance(self.t, interrupts[n].utterance))
+            events.append(Utterance(self.t, interrupts[n].utterance).to_dict())
             self.history.append(Utterance(self.t, interrupts[n].utterance, self.tasks))  # the record keeps the new tasks
 
     def _check_tasks(self) -> float:
@@ -373,7 +392,7 @@ class Episode:
         for agent in AGENTS:
             if running[agent] is None:
                 m = self._mask_buf[agent]
-                np.equal(self._need_view[agent], 0, out=self._mask_view[agent])
+                np.logical_not(self._need_view[agent], out=self._mask_view[agent])  # need == 0, int8: fastest
                 ro = running[OTHER[agent]]
                 if ro is not None:
                     m[blocked_slots(ro.action, agent)] = False

@@ -24,7 +24,7 @@ class ActionStarted:
     end: float
 
     def to_dict(self) -> dict[str, Any]:
-        return {"type": self.kind, "time": self.time, "actor": self.actor, "action": self.action, "end": self.end}
+        return started_dict(self.time, self.actor, self.action, self.end)
 
 
 @dataclass(frozen=True, slots=True)
@@ -37,7 +37,7 @@ class ActionEnded:
     action: str
 
     def to_dict(self) -> dict[str, Any]:
-        return {"type": self.kind, "time": self.time, "actor": self.actor, "action": self.action}
+        return ended_dict(self.time, self.actor, self.action)
 
 
 @dataclass(frozen=True, slots=True)
@@ -97,6 +97,17 @@ class Utterance:
         return out
 
 
+def started_dict(time: float, actor: str, action: str, end: float) -> dict[str, Any]:
+    """``ActionStarted(time, actor, action, end).to_dict()`` without the record (the env's hot path builds
+    these two kinds of entry directly: routine starts and ends are not kept in the episode's history)."""
+    return {"type": "start", "time": time, "actor": actor, "action": action, "end": end}
+
+
+def ended_dict(time: float, actor: str, action: str) -> dict[str, Any]:
+    """``ActionEnded(time, actor, action).to_dict()`` without the record."""
+    return {"type": "end", "time": time, "actor": actor, "action": action}
+
+
 Event = ActionStarted | ActionEnded | PickupFailed | Illegal | Conflict | Utterance
 ActorEvent = ActionStarted | ActionEnded | PickupFailed | Illegal | Conflict
 EVENT_TYPES: dict[str, type[Event]] = {c.kind: c for c in (ActionStarted, ActionEnded, PickupFailed, Illegal,
@@ -129,4 +140,4 @@ def as_dicts(events: Iterable[Event]) -> tuple[dict[str, Any], ...]:
 
 
 __all__ = ["EVENT_TYPES", "ActionEnded", "ActionStarted", "ActorEvent", "Conflict", "Event", "Illegal",
-           "PickupFailed", "Utterance", "as_dicts", "event_from_dict", "events_of"]
+           "PickupFailed", "Utterance", "as_dicts", "ended_dict", "event_from_dict", "events_of", "started_dict"]

@@ -6,7 +6,9 @@ still to run, measured against the end the executor currently expects (a yieldin
 lasts longer than its nominal duration).
 
 The observer reads the episode through :class:`ObservedEpisode` (so it never imports the episode
-module) and writes both vectors in place, touching only the features that changed.
+module) and writes both vectors in place, touching only the features that changed: the facts the
+episode reports changed since the last cycle, and the scalar features through ``memoryview`` s of the
+buffers (a memoryview item write costs a third of a numpy scalar write).
 """
 
 from __future__ import annotations
@@ -51,6 +53,8 @@ class ObservedEpisode(Protocol):
     @property
     def truth(self) -> np.ndarray: ...
     @property
+    def changed_facts(self) -> list[int]: ...  # fact ids set since the cycle began (repeats allowed)
+    @property
     def running(self) -> Mapping[str, RunningAction | None]: ...
     @property
     def completed(self) -> tuple[str, ...]: ...
@@ -82,6 +86,7 @@ class Observer:
         self.obs_size = self.i_utterance + len(episode.config.interrupts)
         self._obs = {a: np.zeros(self.obs_size, dtype=np.float32) for a in AGENTS}
         self._fact_views = tuple(o[:n_facts] for o in self._obs.values())
+        self._cells = {a: memoryview(o) for a, o in self._obs.items()}  # the same memory, cheap item writes
         self._action_names = tuple(a.name for a in c.actions)
         self._schema_id = c.schema_id.tolist()
         self._max_time = episode.config.max_time
@@ -108,8 +113,13 @@ class Observer:
         facts = e.fluents()
         if facts is not self._facts_shown:  # a new tuple exactly when a fact changed
             truth = e.truth
-            for view in self._fact_views:
-                view[:] = truth
+            if self._facts_shown is None:  # after reset: every fact
+                for view in self._fact_views:
+                    view[:] = truth
+            else:
+                robot, human = self._cells["robot"], self._cells["human"]
+                for f in e.changed_facts:
+                    robot[f] = human[f] = 1.0 if truth.item(f) else 0.0
             self._facts_shown = facts
         slot = e.utterance_slot
         if slot != self._slot_shown:
@@ -122,7 +132,7 @@ class Observer:
         current: dict[str, str | None] = {}
         i_busy, i_remaining, i_other = self.i_busy, self.i_remaining, self.i_other
         for agent, other in _PAIRS:
-            o = self._obs[agent]
+            o = self._cells[agent]
             o[self.i_time] = time_feature
             r, ro = running[agent], running[other]
             if r is None:
