@@ -20,6 +20,7 @@ from gymnasium import spaces
 from pettingzoo import AECEnv
 from pettingzoo.utils.env_logger import EnvLogger
 from pettingzoo.utils.wrappers import OrderEnforcingWrapper
+from pettingzoo.utils.wrappers.order_enforcing import AECOrderEnforcingIterable, AECOrderEnforcingIterator
 
 from dataplan_env.env.compiled import AGENTS, Compiled
 from dataplan_env.env.config import EnvConfig
@@ -98,6 +99,12 @@ class HouseholdAEC(AECEnv):
 
     def observe(self, agent: str) -> dict[str, np.ndarray]:
         return self.episode.observer.observation(agent)  # Episode.observation without its extra call
+
+    def last(self, observe: bool = True) -> tuple[Any, float, bool, bool, dict[str, Any]]:
+        """AECEnv.last without its call through :meth:`observe` (read once per agent-step)."""
+        agent = self.agent_selection
+        return (self.episode.observer.observation(agent) if observe else None, self._cumulative_rewards[agent],
+                self.terminations[agent], self.truncations[agent], self.infos[agent])
 
     def step(self, action: Any) -> None:
         agent = self.agent_selection
@@ -242,8 +249,14 @@ class OrderEnforcing(OrderEnforcingWrapper):
 
     The inherited ``last()`` reads six attributes through the wrapper's ``__getattr__``; this is the
     same check (reset first) and the same result, about 10 % faster per agent-step; ``agents`` and
-    ``agent_selection`` are read directly for the same reason.
+    ``agent_selection`` are read directly, ``step()`` skips one delegating call and ``agent_iter()``'s
+    iterator makes its checks in one call, for the same reason.
     """
+
+    def agent_iter(self, max_iter: int = 2**63) -> AECOrderEnforcingIterable[str, Any, Any]:
+        if not self._has_reset:
+            EnvLogger.error_agent_iter_before_reset()
+        return _Iterable(self, max_iter)
 
     def last(self, observe: bool = True) -> tuple[Any, float, bool, bool, dict[str, Any]]:
         if not self._has_reset:
@@ -273,3 +286,23 @@ class OrderEnforcing(OrderEnforcingWrapper):
         if not self._has_reset:
             raise AttributeError("agent_selection cannot be accessed before reset")
         return self.env.agent_selection  # type: ignore[no-any-return]
+
+
+class _Iterable(AECOrderEnforcingIterable[str, Any, Any]):
+    def __iter__(self) -> AECOrderEnforcingIterator[str, Any, Any]:
+        return _Iterator(self.env, self.max_iter)
+
+
+class _Iterator(AECOrderEnforcingIterator[str, Any, Any]):
+    """PettingZoo's order-enforcing iterator, its two ``__next__`` layers (AECIterator's, then the
+    update check) in one: the same checks in the same order."""
+
+    def __next__(self) -> str:
+        env = self.env
+        if not env.agents or self.iters_til_term <= 0:
+            raise StopIteration
+        self.iters_til_term -= 1
+        agent = env.agent_selection
+        assert env._has_updated, "need to call step() or reset() in a loop over `agent_iter`"  # type: ignore[attr-defined]
+        env._has_updated = False  # type: ignore[attr-defined]
+        return agent  # type: ignore[no-any-return]

@@ -22,8 +22,7 @@ from __future__ import annotations
 import math
 from bisect import bisect_left
 from collections.abc import Mapping
-from dataclasses import dataclass
-from typing import Any, NamedTuple
+from typing import Any
 
 import numpy as np
 
@@ -31,6 +30,7 @@ from dataplan_env.env.compiled import AGENTS, Compiled
 from dataplan_env.env.config import EnvConfig
 from dataplan_env.env.events import Conflict, Event, PickupFailed, Utterance, ended_dict, started_dict
 from dataplan_env.env.observer import Observer
+from dataplan_env.env.records import Executed, Running, fact_set
 from dataplan_env.household import Household
 from dataplan_env.plan_channel import SharedPlan
 from dataplan_env.sim.base import ActionEnd, ActionStart, Executor, Outcome
@@ -42,31 +42,6 @@ from dataplan_env.tasks import goal_for, instance_by_id
 OTHER = {"robot": "human", "human": "robot"}
 _DONE, _PICKUP_FAILED = Outcome.DONE, Outcome.PICKUP_FAILED
 _OUTCOME_NAME = {o: o.value for o in Outcome}  # an enum's .value is a property: looked up once here
-
-
-@dataclass(slots=True)
-class Running:
-    """An action in progress; ``end`` is the executor's current expected end (it may be postponed)."""
-
-    action: int  # internal action id
-    start: float  # [s]
-    end: float  # [s]
-    nominal_end: float  # [s] start + the cost model's duration
-    intended: Outcome
-
-
-class Executed(NamedTuple):
-    """One action in the episode's timeline (a named tuple: the episode creates one per action)."""
-
-    actor: str
-    action: str
-    start: float  # [s]
-    end: float  # [s] (the cut time for an action still running when the episode ended)
-    outcome: str  # "done", "pickup_failed" or "cut"
-
-    def as_dict(self) -> dict[str, Any]:
-        return {"actor": self.actor, "action": self.action, "start": self.start, "end": self.end,
-                "outcome": self.outcome}
 
 
 class Episode:
@@ -110,15 +85,18 @@ class Episode:
                              else (ch[0], False, ch[1]) for ch in c.fact_change]
         self.outcomes = PickupOutcomes(config.pickup_failures, config.pickup_failure_prob, config.pickup_failure_at)
         self._failure_source = config.failure_source
-        # per-agent mask buffers and views for begin_cycle (the hot path)
-        self._mask_buf = {a: np.zeros(1 + c.count[a], dtype=bool) for a in AGENTS}
+        # per-agent mask buffers for begin_cycle (the hot path): int8 (what observations copy), read as bool
+        self._mask8 = {a: np.zeros(1 + c.count[a], dtype=np.int8) for a in AGENTS}
+        self._mask_buf = {a: m.view(bool) for a, m in self._mask8.items()}
         self._need_view = {a: self.need[c.offset[a]: c.offset[a] + c.count[a]] for a in AGENTS}
         self._mask_view = {a: self._mask_buf[a][1:] for a in AGENTS}
-        self._wait_only = {a: np.zeros(1 + c.count[a], dtype=bool) for a in AGENTS}
+        self._wait_only8 = {a: np.zeros(1 + c.count[a], dtype=np.int8) for a in AGENTS}
+        self._wait_only = {a: m.view(bool) for a, m in self._wait_only8.items()}
         for a in AGENTS:
-            self._wait_only[a][0] = True
-            self._mask_buf[a][0] = True  # wait is always legal
+            self._wait_only8[a][0] = 1
+            self._mask8[a][0] = 1  # wait is always legal
         self._mask: dict[str, np.ndarray] = {}
+        self._mask_int8: dict[str, np.ndarray] = {}
         self.observer = Observer(self)
         self.shared_plan: SharedPlan | None = None
         self.reset(None)
@@ -136,7 +114,7 @@ class Episode:
         self.running: dict[str, Running | None] = {a: None for a in AGENTS}
         self.tasks = self._tasks0
         self._goal = self._goal0
-        self._goal_facts = _fact_set(self._goal)
+        self._goal_facts = fact_set(self._goal)
         self.completed: tuple[str, ...] = ()
         self.all_done = False
         self.utterance: str | None = None
@@ -212,6 +190,10 @@ class Episode:
         """The agent's legal actions this cycle as a bool array (index 0 = wait); do not modify."""
         return self._mask[agent]
 
+    def action_mask(self, agent: str) -> np.ndarray:
+        """:meth:`mask` as the int8 array it shares memory with (PettingZoo's mask type); do not modify."""
+        return self._mask_int8[agent]
+
     def observation(self, agent: str) -> dict[str, np.ndarray]:
         """A fresh copy (never aliases the episode's buffers)."""
         return self.observer.observation(agent)
@@ -286,7 +268,7 @@ class Episode:
 
     def _start_chosen(self, choices: Mapping[str, int], events: list[dict[str, Any]]) -> None:
         c, t = self.compiled, self.t
-        robot_new = -1
+        robot_new, started = -1, False
         for agent in AGENTS:
             k = choices.get(agent, 0)
             if not k:
@@ -298,8 +280,11 @@ class Episode:
                 self.history.append(ev)
                 continue
             self._start(agent, i, events)
+            started = True
             if agent == "robot":
                 robot_new = i
+        if not started:
+            return
         for agent in AGENTS:  # a start may postpone the other actor's end (yielding)
             r = self.running[agent]
             if r is not None:
@@ -367,7 +352,7 @@ class Episode:
                 self._set(self.compiled.grounding.index[f], True)
             self.tasks = self._interrupt_tasks[n]
             self._goal = self._goal_ids(goal)
-            self._goal_facts = _fact_set(self._goal)
+            self._goal_facts = fact_set(self._goal)
             self._goal_dirty = True
             self.utterance, self.utterance_slot = interrupts[n].utterance, n
             events.append(Utterance(self.t, interrupts[n].utterance).to_dict())
@@ -396,12 +381,8 @@ class Episode:
                 ro = running[OTHER[agent]]
                 if ro is not None:
                     m[blocked_slots(ro.action, agent)] = False
-                self._mask[agent] = m
+                self._mask[agent], self._mask_int8[agent] = m, self._mask8[agent]
             else:
-                self._mask[agent] = self._wait_only[agent]
+                self._mask[agent], self._mask_int8[agent] = self._wait_only[agent], self._wait_only8[agent]
         self.observer.update()
 
-
-def _fact_set(goal: tuple[tuple[str, tuple[np.ndarray, ...]], ...]) -> frozenset[int]:
-    """The fact ids the goal's literal sets mention (a change to any other fact cannot complete a task)."""
-    return frozenset(int(f) for _, options in goal for ids in options for f in ids)

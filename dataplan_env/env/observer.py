@@ -71,6 +71,8 @@ class ObservedEpisode(Protocol):
 
     def mask(self, agent: str) -> np.ndarray: ...
 
+    def action_mask(self, agent: str) -> np.ndarray: ...  # the mask as int8 (0/1)
+
 
 class Observer:
     """Observation buffers and infos of one :class:`ObservedEpisode`."""
@@ -86,7 +88,8 @@ class Observer:
         self.obs_size = self.i_utterance + len(episode.config.interrupts)
         self._obs = {a: np.zeros(self.obs_size, dtype=np.float32) for a in AGENTS}
         self._fact_views = tuple(o[:n_facts] for o in self._obs.values())
-        self._cells = {a: memoryview(o) for a, o in self._obs.items()}  # the same memory, cheap item writes
+        # the same memory as float32 cells (format "f"): cheap item writes
+        self._cells: dict[str, Any] = {a: o.data for a, o in self._obs.items()}
         self._action_names = tuple(a.name for a in c.actions)
         self._schema_id = c.schema_id.tolist()
         self._max_time = episode.config.max_time
@@ -103,8 +106,7 @@ class Observer:
 
     def observation(self, agent: str) -> dict[str, np.ndarray]:
         """A fresh copy (never aliases the buffers)."""
-        return {"observation": self._obs[agent].copy(),
-                "action_mask": self.episode.mask(agent).astype(np.int8)}
+        return {"observation": self._obs[agent].copy(), "action_mask": self.episode.action_mask(agent).copy()}
 
     def update(self) -> None:
         """Refresh both observations and infos after the episode's state changed (once per cycle)."""

@@ -9,8 +9,9 @@ from typing import Any
 import numpy as np
 
 from dataplan_env.env.compiled import AGENTS
-from dataplan_env.env.episode import Episode, Executed
+from dataplan_env.env.episode import Episode
 from dataplan_env.env.events import Event
+from dataplan_env.env.records import Executed
 from dataplan_env.policy import Policy
 
 

@@ -15,7 +15,7 @@ from dataplan_env.sim.base import ActionStart, Executor, Outcome
 
 if TYPE_CHECKING:
     from dataplan_env.env.compiled import Compiled
-    from dataplan_env.env.episode import Executed
+    from dataplan_env.env.records import Executed
 
 
 @dataclass(frozen=True)
