@@ -16,19 +16,34 @@ of int32 for the per-cycle adds and mask tests over thousands of actions.
 
 from __future__ import annotations
 
+import itertools
+import logging
 from collections.abc import Mapping
 from dataclasses import dataclass, field
 
 import numpy as np
 
+from dataplan_env import paths
 from dataplan_env.constants import ACTORS
+from dataplan_env.env import compiled_cache
+from dataplan_env.env.compiled_cache import (
+    grounding_arrays,
+    grounding_from,
+    lines_of,
+    ragged,
+    text_array,
+    unragged,
+)
 from dataplan_env.errors import BadInputError
 from dataplan_env.household import Household
+from dataplan_env.symbolic import durations, ground
 from dataplan_env.symbolic.domain import load_domain, schema_names
-from dataplan_env.symbolic.durations import durations_for
-from dataplan_env.symbolic.ground import GroundAction, Grounding, grounding_of
+from dataplan_env.symbolic.durations import Durations, durations_for
+from dataplan_env.symbolic.ground import GroundAction, Grounding
 from dataplan_env.symbolic.interference import InterferenceIndex, lockable_sets
 from dataplan_env.symbolic.pickups import is_pickup
+
+log = logging.getLogger(__name__)
 
 AGENTS = ACTORS
 NEED_DTYPE = np.int8  # unsatisfied precondition counts
@@ -104,38 +119,71 @@ class Compiled:
         return at < slots.size and slots.item(at) == k
 
 
-def _users(pairs_fact: list[int], pairs_action: list[int], n_facts: int) -> tuple[np.ndarray, ...]:
-    buckets: list[list[int]] = [[] for _ in range(n_facts)]
-    for f, a in zip(pairs_fact, pairs_action, strict=True):
-        buckets[f].append(a)
-    return tuple(np.asarray(b, dtype=np.intp) for b in buckets)
+def _users(facts: np.ndarray, owners: np.ndarray, n_facts: int) -> tuple[np.ndarray, ...]:
+    """Per fact, the actions of the (fact, action) pairs naming it, in pair order."""
+    order = np.argsort(facts, kind="stable")
+    bounds = np.searchsorted(facts[order], np.arange(n_facts + 1)).tolist()
+    owned = owners[order]
+    return tuple(owned[a:b] for a, b in itertools.pairwise(bounds))
 
 
-def _fact_changes(pos_users: tuple[np.ndarray, ...], neg_users: tuple[np.ndarray, ...]
-                  ) -> tuple[tuple[slice | np.ndarray, np.ndarray] | None, ...]:
+def _fact_change_arrays(pos_users: tuple[np.ndarray, ...], neg_users: tuple[np.ndarray, ...]
+                        ) -> dict[str, np.ndarray]:
     """Per fact, ``(where, row)``: the unsatisfied counts ``need[where]`` change by ``row`` when the fact
     becomes true (-1 per positive user, +1 per negative one) and by ``-row`` when it becomes false;
-    ``None`` for a fact no precondition reads.  ``where`` is a slice when the readers sit close together
+    nothing for a fact no precondition reads.  ``where`` is a slice when the readers sit close together
     (the hand counts, an actor's place: adding a contiguous row is about ten times faster than scattering
-    into thousands of indices), else the sorted distinct reader ids."""
-    out: list[tuple[slice | np.ndarray, np.ndarray] | None] = []
+    into thousands of indices), else the sorted distinct reader ids.  Stored flat: kind (0 none, 1 slice
+    from ``lo``, 2 indices), the index lists and the rows."""
+    kind, lo_of, wheres, rows = [], [], [], []
     for pos, neg in zip(pos_users, neg_users, strict=True):
         users = pos.size + neg.size
-        if users == 0:
-            out.append(None)
-            continue
         ids = np.concatenate((pos, neg))
         sign = np.concatenate((np.full(pos.size, -1, dtype=NEED_DTYPE), np.ones(neg.size, dtype=NEED_DTYPE)))
-        lo, hi = int(ids.min()), int(ids.max()) + 1
-        if users >= 64 and hi - lo <= 16 * users:
+        lo, hi = (int(ids.min()), int(ids.max()) + 1) if users else (0, 0)
+        if users == 0:
+            kind.append(0)
+            wheres.append(())
+            row = np.zeros(0, dtype=NEED_DTYPE)
+        elif users >= 64 and hi - lo <= 16 * users:
+            kind.append(1)
+            wheres.append(())
             row = np.zeros(hi - lo, dtype=NEED_DTYPE)
             np.add.at(row, ids - lo, sign)
-            out.append((slice(lo, hi), row))
         else:  # one fancy-index add; an action reading the fact both ways is summed, not lost
+            kind.append(2)
             where, inverse = np.unique(ids, return_inverse=True)
+            wheres.append(where.tolist())
             row = np.zeros(where.size, dtype=NEED_DTYPE)
             np.add.at(row, inverse, sign)
-            out.append((where, row))
+        lo_of.append(lo)
+        rows.append(row)
+    n = len(kind)
+    where_flat, where_start = ragged(wheres, n)
+    row_start = np.zeros(n + 1, dtype=np.int64)
+    np.cumsum([r.size for r in rows], out=row_start[1:])
+    return {"fc_kind": np.array(kind, dtype=np.int8), "fc_lo": np.array(lo_of, dtype=np.int64),
+            "fc_where": where_flat, "fc_where_start": where_start,
+            "fc_row": np.concatenate(rows) if rows else np.zeros(0, NEED_DTYPE), "fc_row_start": row_start}
+
+
+def _fact_changes(t: Mapping[str, np.ndarray], n_actions: int) -> tuple[tuple[slice | np.ndarray, np.ndarray] | None, ...]:
+    kinds, los = t["fc_kind"].tolist(), t["fc_lo"].tolist()
+    where, ws = t["fc_where"].astype(np.intp), t["fc_where_start"].tolist()
+    row, rs = t["fc_row"], t["fc_row_start"].tolist()
+    if row.dtype != NEED_DTYPE or (where.size and not 0 <= int(where.min()) <= int(where.max()) < n_actions):
+        raise ValueError("the fact-change table does not fit the actions")
+    out: list[tuple[slice | np.ndarray, np.ndarray] | None] = []
+    for f, (kind, lo) in enumerate(zip(kinds, los, strict=True)):
+        r = row[rs[f]: rs[f + 1]]
+        if kind == 0:
+            out.append(None)
+        elif kind == 1:
+            if lo + r.size > n_actions:
+                raise ValueError("a fact-change row runs past the actions")
+            out.append((slice(lo, lo + r.size), r))
+        else:
+            out.append((where[ws[f]: ws[f + 1]], r))
     return tuple(out)
 
 
@@ -146,59 +194,96 @@ def _net_effects(action: GroundAction) -> tuple[tuple[int, bool], ...]:
         (f, True) for f in dict.fromkeys(action.add))
 
 
-def compile_household(household: Household, grounding: Grounding, setting: str) -> Compiled:
-    table = durations_for(household, grounding, setting)
-    by_actor = {agent: [a for a in grounding.actions if a.actor == agent] for agent in AGENTS}
-    actions = tuple(by_actor["robot"] + by_actor["human"])
-    offset = {"robot": 0, "human": len(by_actor["robot"])}
-    count = {agent: len(by_actor[agent]) for agent in AGENTS}
-    n_facts = len(grounding.facts)
-
-    pos_f, pos_a, neg_f, neg_a = [], [], [], []
-    for n, a in enumerate(actions):
-        for f in dict.fromkeys(a.pre_pos):
-            pos_f.append(f)
-            pos_a.append(n)
-        for f in dict.fromkeys(a.pre_neg):
-            neg_f.append(f)
-            neg_a.append(n)
-
+def build_tables(household: Household, grounding: Grounding) -> dict[str, np.ndarray]:
+    """The setting-independent tables of ``grounding`` as flat arrays (what the disk cache stores)."""
+    order = [i for agent in AGENTS for i, a in enumerate(grounding.actions) if a.actor == agent]
+    actions = [grounding.actions[i] for i in order]
+    n, n_facts = len(actions), len(grounding.facts)
     most = max((len(set(a.pre_pos)) + len(set(a.pre_neg)) for a in actions), default=0)
     if most > np.iinfo(NEED_DTYPE).max:
         raise BadInputError(f"a ground action of {household.name} has {most} preconditions; the env counts at most "
                             f"{np.iinfo(NEED_DTYPE).max}. Fix: split that action schema into smaller ones")
-    pos_users, neg_users = _users(pos_f, pos_a, n_facts), _users(neg_f, neg_a, n_facts)
+    pos_flat, pos_start = ragged([tuple(dict.fromkeys(a.pre_pos)) for a in actions], n)
+    neg_flat, neg_start = ragged([tuple(dict.fromkeys(a.pre_neg)) for a in actions], n)
+    pos_owner = np.repeat(np.arange(n), np.diff(pos_start))
+    neg_owner = np.repeat(np.arange(n), np.diff(neg_start))
     held = lockable_sets(actions, grounding.is_place, grounding.objects)
-    objects = tuple(sorted({o for h in held for o in h}))
-    object_id = {o: n for n, o in enumerate(objects)}
-    locks = tuple(tuple(sorted(object_id[o] for o in h)) for h in held)
-
+    objects = sorted({o for h in held for o in h})
+    object_id = {o: k for k, o in enumerate(objects)}
+    lock_ids, lock_start = ragged([sorted(object_id[o] for o in h) for h in held], n)
+    effects = [_net_effects(a) for a in actions]
+    eff_fact, eff_start = ragged([[f for f, _ in e] for e in effects], n)
+    eff_value = np.fromiter((v for e in effects for _, v in e), dtype=bool, count=eff_fact.size)
     # the names only: reading them off the grounding's domain text skips a 0.2-s parse in a fresh process
     schemas = schema_names(grounding.domain_text) if grounding.domain_text else tuple(
         s.name for s in load_domain().schemas)
-    schema_index = {s: n for n, s in enumerate(schemas)}
-    names = {agent: {a.name: k + 1 for k, a in enumerate(by_actor[agent])} for agent in AGENTS}
+    schema_index = {s: k for k, s in enumerate(schemas)}
+    pos_users = _users(pos_flat, pos_owner, n_facts)
+    neg_users = _users(neg_flat, neg_owner, n_facts)
+    return {
+        "order": np.array(order, dtype=np.int64), "n_robot": np.array(sum(a.actor == "robot" for a in actions)),
+        "pos_flat": pos_flat, "pos_owner": pos_owner, "neg_flat": neg_flat, "neg_owner": neg_owner,
+        **_fact_change_arrays(pos_users, neg_users),
+        "lock_ids": lock_ids, "lock_start": lock_start, "lockables": text_array(objects), "n_lockables": np.array(len(objects)),
+        "eff_fact": eff_fact, "eff_value": eff_value, "eff_start": eff_start,
+        "schemas": text_array(schemas), "n_schemas": np.array(len(schemas)),
+        "schema_id": np.array([schema_index[a.schema] for a in actions], dtype=np.int64),
+        "pickup": np.array([is_pickup(a.schema) for a in actions], dtype=bool),
+    }
+
+
+def from_tables(household: Household, setting: str, grounding: Grounding, table: Durations,
+                t: Mapping[str, np.ndarray]) -> Compiled:
+    """The :class:`Compiled` tables of ``grounding`` from :func:`build_tables`' arrays (fresh or read back)."""
+    n, n_facts = len(grounding.actions), len(grounding.facts)
+    order = t["order"]
+    if order.shape != (n,) or not np.array_equal(np.sort(order), np.arange(n)):
+        raise ValueError("the action order is not a permutation of the grounding's actions")
+    for flat, owner in ((t["pos_flat"], t["pos_owner"]), (t["neg_flat"], t["neg_owner"])):
+        if flat.shape != owner.shape or (flat.size and not (0 <= flat.min() and flat.max() < n_facts
+                                                              and 0 <= owner.min() and owner.max() < n)):
+            raise ValueError("a precondition pair is out of range")
+    acts = grounding.actions
+    actions = tuple(acts[i] for i in order.tolist())
+    n_robot = int(t["n_robot"])
+    offset, count = {"robot": 0, "human": n_robot}, {"robot": n_robot, "human": n - n_robot}
+    objects = tuple(lines_of(t["lockables"], int(t["n_lockables"])))
+    locks = unragged(t["lock_ids"], t["lock_start"])
+    schemas = tuple(lines_of(t["schemas"], int(t["n_schemas"])))
+    pairs = list(zip(t["eff_fact"].tolist(), t["eff_value"].tolist(), strict=True))  # (fact, value) per effect
+    starts = t["eff_start"].tolist()
+    effects = tuple(tuple(pairs[a:b]) for a, b in itertools.pairwise(starts))
+    if len(locks) != n or len(effects) != n or any(o >= len(objects) for lock in locks for o in lock):
+        raise ValueError("the lock or effect lists do not fit the actions")
+    pos_flat, pos_owner = t["pos_flat"].astype(np.intp), t["pos_owner"].astype(np.intp)
+    neg_flat, neg_owner = t["neg_flat"].astype(np.intp), t["neg_owner"].astype(np.intp)
+    held = [frozenset(objects[o] for o in lock) for lock in locks]
+    names = {agent: {a.name: k + 1 for k, a in enumerate(actions[offset[agent]: offset[agent] + count[agent]])}
+             for agent in AGENTS}
     return Compiled(
         household=household, setting=setting, grounding=grounding, actions=actions, offset=offset, count=count,
-        duration=np.array(table.seconds_of(actions), dtype=np.float64),
-        pos_flat=np.asarray(pos_f, dtype=np.intp), pos_owner=np.asarray(pos_a, dtype=np.intp),
-        neg_flat=np.asarray(neg_f, dtype=np.intp), neg_owner=np.asarray(neg_a, dtype=np.intp),
-        pos_users=pos_users, neg_users=neg_users, fact_change=_fact_changes(pos_users, neg_users),
-        adds=tuple(a.add for a in actions), deletes=tuple(a.delete for a in actions),
-        effects=tuple(_net_effects(a) for a in actions), locks=locks,
-        objects=objects, schemas=schemas,
-        schema_id=np.array([schema_index[a.schema] for a in actions], dtype=np.intp),
-        pickup=np.array([is_pickup(a.schema) for a in actions], dtype=bool), names=names,
-        fact_names=np.array(grounding.facts, dtype=object),
+        duration=np.array(table.seconds, dtype=np.float64)[order],
+        pos_flat=pos_flat, pos_owner=pos_owner, neg_flat=neg_flat, neg_owner=neg_owner,
+        pos_users=_users(pos_flat, pos_owner, n_facts), neg_users=_users(neg_flat, neg_owner, n_facts),
+        fact_change=_fact_changes(t, n),
+        adds=tuple(a.add for a in actions), deletes=tuple(a.delete for a in actions), effects=effects,
+        locks=tuple(locks), objects=objects, schemas=schemas, schema_id=t["schema_id"].astype(np.intp),
+        pickup=t["pickup"].astype(bool), names=names, fact_names=np.array(grounding.facts, dtype=object),
         interference_index=InterferenceIndex(actions, n_facts, grounding.is_place, held),
     )
+
+
+def compile_household(household: Household, grounding: Grounding, setting: str) -> Compiled:
+    return from_tables(household, setting, grounding, durations_for(household, grounding, setting),
+                       build_tables(household, grounding))
 
 
 _COMPILED: dict[tuple[str, str, str], Compiled] = {}
 
 
 def compiled_for(household: Household, setting: str) -> Compiled:
-    """Cached tables for ``household`` (a scenario's situation already applied, if any) and ``setting``.
+    """Cached tables for ``household`` (a scenario's situation already applied, if any) and ``setting``:
+    from memory, else the disk cache (:mod:`dataplan_env.env.compiled_cache`), else built (and stored).
 
     Keyed by the household's content fingerprint (and its name, which the tables carry for messages),
     never re-loaded by name.
@@ -206,8 +291,31 @@ def compiled_for(household: Household, setting: str) -> Compiled:
     key = (household.fingerprint, household.name, setting)
     found = _COMPILED.get(key)
     if found is None:
-        found = compile_household(household, grounding_of(household, AGENTS), setting)
+        found = _load_or_build(household, setting)
         if len(_COMPILED) >= 16:
             _COMPILED.pop(next(iter(_COMPILED)))
         _COMPILED[key] = found
     return found
+
+
+def _load_or_build(household: Household, setting: str) -> Compiled:
+    domain_text = paths.domain_path().read_text()
+    cache_key = compiled_cache.key(household, setting, AGENTS, domain_text)
+    stored = compiled_cache.load(cache_key)
+    if stored is not None:
+        try:
+            g = ground.remembered(household, AGENTS) or grounding_from(stored, household, domain_text)
+            table = Durations(g, setting, tuple(stored["tenths"].tolist()))
+            found = from_tables(household, setting, g, table, stored)
+        except (ValueError, KeyError, IndexError, TypeError) as err:
+            log.warning("ignoring compiled-table cache %s (%s); rebuilding", compiled_cache.path_for(cache_key), err)
+        else:  # later groundings and duration look-ups in this process (the planner's) reuse these
+            ground.remember(household, g)
+            durations.remember(household, table)
+            return found
+    g = ground.grounding_of(household, AGENTS)
+    table = durations_for(household, g, setting)
+    tables = build_tables(household, g)
+    if g.domain_text == domain_text:  # grounded from the default domain: what the key says
+        compiled_cache.store(cache_key, {**grounding_arrays(g), **tables, "tenths": np.array(table.tenths)})
+    return from_tables(household, setting, g, table, tables)

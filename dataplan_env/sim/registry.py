@@ -74,15 +74,17 @@ def make_executor(compiled: Compiled, settings: ExecutorSettings) -> Executor:
 
 
 def _symbolic(compiled: Compiled, settings: ExecutorSettings) -> Executor:
-    from dataplan_env.sim.avoidance import Avoidance
     from dataplan_env.sim.symbolic import SymbolicExecutor
 
     for name, default in (("mode", "kinematic"), ("camera", "overview")):
         if getattr(settings, name) != default:
             raise ValueError(f"{name}= applies to sim='mujoco' only (got {name}={getattr(settings, name)!r} "
                              "with sim='symbolic')")
-    avoidance = Avoidance(True, settings.clearance) if settings.avoidance else None
-    return SymbolicExecutor(avoidance, compiled.household)
+    if not settings.avoidance:
+        return SymbolicExecutor(None, compiled.household)
+    from dataplan_env.sim.avoidance import Avoidance  # path geometry: imported only when asked for
+
+    return SymbolicExecutor(Avoidance(True, settings.clearance), compiled.household)
 
 
 def _mujoco(compiled: Compiled, settings: ExecutorSettings) -> Executor:

@@ -183,6 +183,11 @@ def grounding_of(household: Household, actors: tuple[str, ...] = ACTORS, *,
     return _CACHE[key]
 
 
+def remembered(household: Household, actors: tuple[str, ...] = ACTORS) -> Grounding | None:
+    """The grounding held in memory for ``household`` and ``actors``, if any (nothing is read or built)."""
+    return _CACHE.get((household.fingerprint, tuple(actors)))
+
+
 def remember(household: Household, g: Grounding) -> None:
     """Serve ``g`` as this household's grounding for ``g.actors`` from now on (``g`` read from another
     cache that holds the same grounding, e.g. the planner's planning-state file)."""
