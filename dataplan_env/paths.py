@@ -51,7 +51,8 @@ def household_names() -> list[str]:
 
 
 def cache_dir() -> Path:
-    """The cache folder (groundings, costs, travel distances, mutex groups, planning states):
+    """The cache folder (groundings, costs, travel distances, mutex groups, planning states, the env's
+    compiled tables):
     ``$DATAPLAN_CACHE_DIR``, else ``$XDG_CACHE_HOME/dataplan`` (on every platform), else the platform's
     user cache folder (``~/.cache/dataplan`` on Linux, ``~/Library/Caches/dataplan`` on macOS)."""
     configured = os.environ.get(CACHE_DIR_ENV)
