@@ -47,10 +47,8 @@ def assert_same_tables(a: C.Compiled, b: C.Compiled) -> None:
     for users in ("pos_users", "neg_users"):
         assert all(np.array_equal(x, y) for x, y in zip(getattr(a, users), getattr(b, users), strict=True)), users
     for x, y in zip(a.fact_change, b.fact_change, strict=True):
-        assert (x is None) == (y is None)
-        if x is not None:
-            assert type(x[0]) is type(y[0]) and np.array_equal(x[1], y[1])
-            assert x[0] == y[0] if isinstance(x[0], slice) else np.array_equal(x[0], y[0])
+        assert len(x) == len(y)
+        assert all(sx == sy and np.array_equal(rx, ry) for (sx, rx), (sy, ry) in zip(x, y, strict=True))
     r = a.internal("robot", 1)
     assert np.array_equal(a.blocked_slots(r, "human"), b.blocked_slots(r, "human"))
 

@@ -22,20 +22,19 @@ def test_schema_names_read_off_the_text_match_the_parsed_domain(compiled) -> Non
 
 
 def test_fact_changes_equal_the_per_fact_reader_lists(compiled) -> None:
-    n = len(compiled.actions)
-    dense = [f for f, d in enumerate(compiled.fact_change) if d is not None and isinstance(d[0], slice)]
-    assert dense  # the hand counts at least
-    assert any("hands-free" in compiled.grounding.facts[f] for f in dense)
-    assert any(d is not None and not isinstance(d[0], slice) for d in compiled.fact_change)  # and scattered ones
+    n, n_robot = len(compiled.actions), compiled.count["robot"]
+    both = 0
     for f in range(compiled.n_facts):
         expected = np.zeros(n, dtype=np.int32)
         np.subtract.at(expected, compiled.pos_users[f], 1)
         np.add.at(expected, compiled.neg_users[f], 1)
         got = np.zeros(n, dtype=np.int32)
-        if compiled.fact_change[f] is not None:
-            where, row = compiled.fact_change[f]
-            got[where] += row  # the change when f becomes true (the episode subtracts it when f becomes false)
+        for where, row in compiled.fact_change[f]:  # the change when f becomes true (the episode subtracts it
+            got[where] += row                      # when f becomes false)
+            assert where.stop <= n_robot or where.start >= n_robot  # one actor's actions per segment
         assert np.array_equal(got, expected), compiled.grounding.facts[f]
+        both += len(compiled.fact_change[f]) == 2
+    assert both > 100  # facts both actors read (an item's place) get one segment each
 
 
 def test_net_effects_are_the_deletes_then_the_adds(compiled) -> None:

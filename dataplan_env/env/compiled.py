@@ -8,7 +8,8 @@ Preconditions are kept as per-fact user lists: when a fact becomes true, the "un
 every action with it as a positive precondition drops by one and that of every action with it as a
 negative precondition rises by one.  An action is applicable exactly when its count is zero, so the
 per-step work is proportional to the facts that changed, not to the number of actions.  Each fact's
-change is one numpy add (:attr:`Compiled.fact_change`), and each action's effects are stored net of
+change is one in-place numpy add per actor reading it (:attr:`Compiled.fact_change`), and each
+action's effects are stored net of
 its own delete-then-add (:attr:`Compiled.effects`).  Counts are int8 (:data:`NEED_DTYPE`; an action has
 far fewer than 127 preconditions, checked when the tables are built): a quarter of the memory traffic
 of int32 for the per-cycle adds and mask tests over thousands of actions.
@@ -64,7 +65,7 @@ class Compiled:
     neg_owner: np.ndarray
     pos_users: tuple[np.ndarray, ...]  # per fact: internal actions needing it true
     neg_users: tuple[np.ndarray, ...]  # per fact: internal actions needing it false
-    fact_change: tuple[tuple[slice | np.ndarray, np.ndarray] | None, ...]  # per fact: see _fact_changes
+    fact_change: tuple[tuple[tuple[slice, np.ndarray], ...], ...]  # per fact: see _fact_changes
     adds: tuple[tuple[int, ...], ...]
     deletes: tuple[tuple[int, ...], ...]
     effects: tuple[tuple[tuple[int, bool], ...], ...]  # per action: (fact, value) as its end leaves them
@@ -129,61 +130,46 @@ def _users(facts: np.ndarray, owners: np.ndarray, n_facts: int) -> tuple[np.ndar
 
 def _fact_change_arrays(pos_users: tuple[np.ndarray, ...], neg_users: tuple[np.ndarray, ...]
                         ) -> dict[str, np.ndarray]:
-    """Per fact, ``(where, row)``: the unsatisfied counts ``need[where]`` change by ``row`` when the fact
-    becomes true (-1 per positive user, +1 per negative one) and by ``-row`` when it becomes false;
-    nothing for a fact no precondition reads.  ``where`` is a slice when the readers sit close together
-    (the hand counts, an actor's place: adding a contiguous row is about ten times faster than scattering
-    into thousands of indices), else the sorted distinct reader ids.  Stored flat: kind (0 none, 1 slice
-    from ``lo``, 2 indices), the index lists and the rows."""
-    kind, lo_of, wheres, rows = [], [], [], []
+    """Per fact, its distinct readers and how each one's unsatisfied count changes when the fact becomes
+    true (-1 per positive precondition, +1 per negative one; an action reading it both ways is summed),
+    stored flat."""
+    readers, signs = [], []
     for pos, neg in zip(pos_users, neg_users, strict=True):
-        users = pos.size + neg.size
         ids = np.concatenate((pos, neg))
         sign = np.concatenate((np.full(pos.size, -1, dtype=NEED_DTYPE), np.ones(neg.size, dtype=NEED_DTYPE)))
-        lo, hi = (int(ids.min()), int(ids.max()) + 1) if users else (0, 0)
-        if users == 0:
-            kind.append(0)
-            wheres.append(())
-            row = np.zeros(0, dtype=NEED_DTYPE)
-        elif users >= 64 and hi - lo <= 16 * users:
-            kind.append(1)
-            wheres.append(())
-            row = np.zeros(hi - lo, dtype=NEED_DTYPE)
-            np.add.at(row, ids - lo, sign)
-        else:  # one fancy-index add; an action reading the fact both ways is summed, not lost
-            kind.append(2)
-            where, inverse = np.unique(ids, return_inverse=True)
-            wheres.append(where.tolist())
-            row = np.zeros(where.size, dtype=NEED_DTYPE)
-            np.add.at(row, inverse, sign)
-        lo_of.append(lo)
-        rows.append(row)
-    n = len(kind)
-    where_flat, where_start = ragged(wheres, n)
-    row_start = np.zeros(n + 1, dtype=np.int64)
-    np.cumsum([r.size for r in rows], out=row_start[1:])
-    return {"fc_kind": np.array(kind, dtype=np.int8), "fc_lo": np.array(lo_of, dtype=np.int64),
-            "fc_where": where_flat, "fc_where_start": where_start,
-            "fc_row": np.concatenate(rows) if rows else np.zeros(0, NEED_DTYPE), "fc_row_start": row_start}
+        where, inverse = np.unique(ids, return_inverse=True)
+        row = np.zeros(where.size, dtype=NEED_DTYPE)
+        np.add.at(row, inverse, sign)
+        readers.append(where.tolist())
+        signs.append(row)
+    flat, starts = ragged(readers, len(readers))
+    return {"fc_reader": flat, "fc_start": starts,
+            "fc_sign": np.concatenate(signs) if signs else np.zeros(0, NEED_DTYPE)}
 
 
-def _fact_changes(t: Mapping[str, np.ndarray], n_actions: int) -> tuple[tuple[slice | np.ndarray, np.ndarray] | None, ...]:
-    kinds, los = t["fc_kind"].tolist(), t["fc_lo"].tolist()
-    where, ws = t["fc_where"].astype(np.intp), t["fc_where_start"].tolist()
-    row, rs = t["fc_row"], t["fc_row_start"].tolist()
-    if row.dtype != NEED_DTYPE or (where.size and not 0 <= int(where.min()) <= int(where.max()) < n_actions):
+def _fact_changes(t: Mapping[str, np.ndarray], n_robot: int, n_actions: int
+                  ) -> tuple[tuple[tuple[slice, np.ndarray], ...], ...]:
+    """Per fact, ``(where, row)`` segments, one per actor whose actions read it: the unsatisfied counts
+    ``need[where]`` change by ``row`` when the fact becomes true and by ``-row`` when it becomes false.
+    Each is a slice over the readers' span, so the update is an in-place add on a contiguous view: about
+    twice as fast as scattering into the readers' indices, for rows of a few kilobytes (3.3 MB in all
+    for household-1)."""
+    reader, sign, starts = t["fc_reader"].astype(np.intp), t["fc_sign"], t["fc_start"].tolist()
+    if sign.dtype != NEED_DTYPE or sign.shape != reader.shape or (
+            reader.size and not 0 <= int(reader.min()) <= int(reader.max()) < n_actions):
         raise ValueError("the fact-change table does not fit the actions")
-    out: list[tuple[slice | np.ndarray, np.ndarray] | None] = []
-    for f, (kind, lo) in enumerate(zip(kinds, los, strict=True)):
-        r = row[rs[f]: rs[f + 1]]
-        if kind == 0:
-            out.append(None)
-        elif kind == 1:
-            if lo + r.size > n_actions:
-                raise ValueError("a fact-change row runs past the actions")
-            out.append((slice(lo, lo + r.size), r))
-        else:
-            out.append((where[ws[f]: ws[f + 1]], r))
+    out = []
+    for a, b in itertools.pairwise(starts):
+        ids, row = reader[a:b], sign[a:b]
+        k = int(ids.searchsorted(n_robot))  # ids are sorted: the robot's readers, then the human's
+        segments = []
+        for part, signs in ((ids[:k], row[:k]), (ids[k:], row[k:])):
+            if part.size:
+                lo, hi = int(part[0]), int(part[-1]) + 1
+                dense = np.zeros(hi - lo, dtype=NEED_DTYPE)
+                dense[part - lo] = signs
+                segments.append((slice(lo, hi), dense))
+        out.append(tuple(segments))
     return tuple(out)
 
 
@@ -265,7 +251,7 @@ def from_tables(household: Household, setting: str, grounding: Grounding, table:
         duration=np.array(table.seconds, dtype=np.float64)[order],
         pos_flat=pos_flat, pos_owner=pos_owner, neg_flat=neg_flat, neg_owner=neg_owner,
         pos_users=_users(pos_flat, pos_owner, n_facts), neg_users=_users(neg_flat, neg_owner, n_facts),
-        fact_change=_fact_changes(t, n),
+        fact_change=_fact_changes(t, n_robot, n),
         adds=tuple(a.add for a in actions), deletes=tuple(a.delete for a in actions), effects=effects,
         locks=tuple(locks), objects=objects, schemas=schemas, schema_id=t["schema_id"].astype(np.intp),
         pickup=t["pickup"].astype(bool), names=names, fact_names=np.array(grounding.facts, dtype=object),

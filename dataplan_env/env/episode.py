@@ -80,9 +80,8 @@ class Episode:
         self._need0 = c.need_for(truth)
         self.truth = truth.copy()
         self.need = self._need0.copy()
-        # per fact, how its change reaches self.need: a view (contiguous readers) or an index array, and the row
-        self._need_change: list[tuple[np.ndarray, bool, np.ndarray] | None] = [None if ch is None else (self.need[ch[0]], True, ch[1]) if isinstance(ch[0], slice)
-                             else (ch[0], False, ch[1]) for ch in c.fact_change]
+        # per fact, its change as (view of self.need, row) segments: updated in place, no write-back
+        self._need_change = [tuple((self.need[where], row) for where, row in segments) for segments in c.fact_change]
         self.outcomes = PickupOutcomes(config.pickup_failures, config.pickup_failure_prob, config.pickup_failure_at)
         self._failure_source = config.failure_source
         # per-agent mask buffers for begin_cycle (the hot path): int8 (what observations copy), read as bool
@@ -237,7 +236,7 @@ class Episode:
     def _apply(self, changes: tuple[tuple[int, bool], ...]) -> None:
         """Set each fact ``f`` to ``value`` in turn and update the unsatisfied counts of the actions that
         read it (the masks follow); facts that already have the value are left alone."""
-        truth, need, need_change = self.truth, self.need, self._need_change
+        truth, need_change = self.truth, self._need_change
         true_ids, true_names, changed = self._true_ids, self._true_names, self.changed_facts
         for f, value in changes:
             if truth.item(f) == value:  # a Python bool: comparing the numpy scalar costs 10x more
@@ -249,18 +248,11 @@ class Episode:
                 true_names.insert(at, self._fact_names[f])
             else:
                 del true_ids[at], true_names[at]
-            ch = need_change[f]
-            if ch is not None:
-                where, is_view, row = ch
-                if is_view:  # in place on the view: no write-back of the slice
-                    if value:
-                        where += row
-                    else:
-                        where -= row
-                elif value:
-                    need[where] += row
+            for view, row in need_change[f]:
+                if value:
+                    view += row
                 else:
-                    need[where] -= row
+                    view -= row
             changed.append(f)
             self._facts_cache = None
             if f in self._goal_facts:

@@ -77,8 +77,14 @@ class SymbolicExecutor:
         ended = []
         for actor in _ORDER:
             r = self._running[actor]
-            if r is not None and self.end_of(actor) <= t:  # exact, as in the MuJoCo executor
-                yielded = self._avoid.finish(actor) if self._avoid is not None else 0.0
+            if r is None:
+                continue
+            if self._avoid is None:  # the default env's hot path: the nominal end, no calls
+                if r.nominal_end <= t:
+                    ended.append(ActionEnd(actor, r.nominal_end, r.intended, 0.0))
+                    self._running[actor] = None
+            elif self.end_of(actor) <= t:  # exact, as in the MuJoCo executor
+                yielded = self._avoid.finish(actor)
                 ended.append(ActionEnd(actor, r.nominal_end + yielded, r.intended, yielded))
                 self._running[actor] = None
         return ended
