@@ -11,7 +11,8 @@ int8 array and ~4 us on bool, and draws with Python's ``random.Random`` (``randr
 numpy's ``Generator.integers`` takes ~2 us a call; :mod:`env_vs_overcooked` draws Overcooked-AI's
 actions the same way): the figure is meant to time the env, not those details of numpy.  Episodes are
 reset when they end; reset time is measured separately (median over ``--resets`` resets), and so is
-the process's first ``make`` (wall and CPU time; caches warm).
+the process's first ``make`` (wall and CPU time; caches warm; and the process's CPU time from its start
+to the made env, interpreter and imports included).
 
 ``--against DIR`` compares with another checkout of the project (e.g. ``git worktree add /tmp/before
 REV``) in one run: rounds alternate between a fresh process on this checkout and one on ``DIR``
@@ -30,6 +31,8 @@ import sys
 import time
 from pathlib import Path
 
+BYTECODE_NOTE = "; PYTHONDONTWRITEBYTECODE is set: every fresh process compiles the package, make included"
+
 
 def measure(env_id: str = "household-v0", steps: int = 200_000, resets: int = 200, seed: int = 0
             ) -> dict[str, float]:
@@ -38,6 +41,7 @@ def measure(env_id: str = "household-v0", steps: int = 200_000, resets: int = 20
     t0, c0 = time.perf_counter(), time.process_time()
     env = dataplan_env.make(env_id)  # the first make of the process: imports, cached tables read from disk
     make_s, make_cpu_s = time.perf_counter() - t0, time.process_time() - c0
+    process_cpu_s = time.process_time()  # the process's CPU from its start: interpreter, imports and make
     draw = random.Random(seed).randrange  # uniform over range(n), exact
 
     reset_times = []
@@ -69,7 +73,7 @@ def measure(env_id: str = "household-v0", steps: int = 200_000, resets: int = 20
     return {"agent_steps_per_s": done_steps / elapsed, "agent_steps_per_cpu_s": done_steps / elapsed_cpu,
             "agent_steps": done_steps, "episodes_finished": episodes,
             "median_reset_ms": 1000 * statistics.median(reset_times), "make_s": make_s,
-            "make_cpu_s": make_cpu_s}
+            "make_cpu_s": make_cpu_s, "process_cpu_s": process_cpu_s}
 
 
 def _one_process(checkout: Path, args: argparse.Namespace) -> dict[str, float]:
@@ -112,8 +116,9 @@ def main(argv: list[str] | None = None) -> int:
     r = measure(args.env, args.steps, args.resets, args.seed)
     print(f"{args.env}: {r['agent_steps_per_s']:,.0f} agent-steps/s ({r['agent_steps_per_cpu_s']:,.0f} per CPU-s; "
           f"{r['agent_steps']:,} steps, {r['episodes_finished']} episodes finished), "
-          f"median reset {r['median_reset_ms']:.3f} ms, make {r['make_s']:.2f} s ({r['make_cpu_s']:.2f} s CPU), "
-          f"load average {os.getloadavg()[0]:.2f}")
+          f"median reset {r['median_reset_ms']:.3f} ms, make {r['make_s']:.2f} s ({r['make_cpu_s']:.2f} s CPU; "
+          f"{r['process_cpu_s']:.2f} s CPU from the process start), "
+          f"load average {os.getloadavg()[0]:.2f}{BYTECODE_NOTE if sys.dont_write_bytecode else ''}")
     return 0
 
 

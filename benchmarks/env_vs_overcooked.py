@@ -92,7 +92,8 @@ def main(argv: list[str] | None = None) -> int:
         mine["cpu"].append(h["agent_steps_per_cpu_s"])
         line = (f"round {n}: {args.env} {h['agent_steps_per_s']:,.0f} agent-steps/s "
                 f"({h['agent_steps_per_cpu_s']:,.0f} per CPU-s; reset {h['median_reset_ms']:.3f} ms, "
-                f"make {h['make_s']:.2f} s, {h['make_cpu_s']:.2f} s CPU)")
+                f"make {h['make_s']:.2f} s, {h['make_cpu_s']:.2f} s CPU, {h['process_cpu_s']:.2f} s CPU from the "
+                "process start)")
         if args.overcooked_python:
             o = overcooked_round(args)
             theirs["wall"].append(o["agent_steps_per_s"])
@@ -108,7 +109,8 @@ def main(argv: list[str] | None = None) -> int:
         other = {k: statistics.median(v) for k, v in theirs.items()}
         summary += (f", overcooked {other['wall']:,.0f} ({other['cpu']:,.0f} per CPU-s); "
                     f"ratio {med['wall'] / other['wall']:.2f}x wall, {med['cpu'] / other['cpu']:.2f}x CPU")
-    print(f"{summary} (load average {load:.2f})")
+    note = "; PYTHONDONTWRITEBYTECODE is set: every fresh process compiles the package" if sys.dont_write_bytecode else ""
+    print(f"{summary} (load average {load:.2f}{note})")
     return 0
 
 
