@@ -9,10 +9,14 @@ every action with it as a positive precondition drops by one and that of every a
 negative precondition rises by one.  An action is applicable exactly when its count is zero, so the
 per-step work is proportional to the facts that changed, not to the number of actions.  Each fact's
 change is one in-place numpy add per actor reading it (:attr:`Compiled.fact_change`), and each
-action's effects are stored net of
-its own delete-then-add (:attr:`Compiled.effects`).  Counts are int8 (:data:`NEED_DTYPE`; an action has
-far fewer than 127 preconditions, checked when the tables are built): a quarter of the memory traffic
-of int32 for the per-cycle adds and mask tests over thousands of actions.
+action's effects are stored net of its own delete-then-add (:attr:`Compiled.effects`).  Counts are
+int8 (:data:`NEED_DTYPE`; an action has far fewer than 127 preconditions, checked when the tables are
+built): a quarter of the memory traffic of int32 for the per-cycle adds and mask tests over thousands
+of actions.
+
+:func:`build_tables` computes the flat arrays, :func:`from_tables` the :class:`Compiled` value the
+episode indexes; :func:`compiled_for` keeps the arrays on disk (:mod:`dataplan_env.env.compiled_cache`),
+so a fresh process reads them instead of grounding, costing and building again.
 """
 
 from __future__ import annotations
