@@ -80,8 +80,11 @@ def _one_process(checkout: Path, args: argparse.Namespace) -> dict[str, float]:
     env = dict(os.environ, PYTHONPATH=str(checkout))
     code = ("import json, sys; sys.path.insert(0, sys.argv[1]); from env_speed import measure; "
             "print(json.dumps(measure(sys.argv[2], int(sys.argv[3]), int(sys.argv[4]), int(sys.argv[5]))))")
+    # run from the checkout measured: ``python -c`` puts the working folder first on sys.path, so run from
+    # another checkout it would import that one's package whatever PYTHONPATH says
     out = subprocess.run([sys.executable, "-c", code, str(Path(__file__).parent), args.env, str(args.steps),
-                          str(args.resets), str(args.seed)], env=env, check=True, capture_output=True, text=True)
+                          str(args.resets), str(args.seed)], env=env, cwd=checkout, check=True, capture_output=True,
+                         text=True)
     return json.loads(out.stdout.strip().splitlines()[-1])
 
 

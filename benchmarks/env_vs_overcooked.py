@@ -57,15 +57,16 @@ HOUSEHOLD = ("import json, sys; sys.path.insert(0, sys.argv[1]); from env_speed 
              "print(json.dumps(measure(sys.argv[2], int(sys.argv[3]), int(sys.argv[4]), int(sys.argv[5]))))")
 
 
-def _last_json(command: list[str], env: dict[str, str] | None = None) -> dict[str, float]:
-    out = subprocess.run(command, env=env, check=True, capture_output=True, text=True)
+def _last_json(command: list[str], env: dict[str, str] | None = None, cwd: Path | None = None) -> dict[str, float]:
+    out = subprocess.run(command, env=env, cwd=cwd, check=True, capture_output=True, text=True)
     return json.loads(out.stdout.strip().splitlines()[-1])  # type: ignore[no-any-return]
 
 
 def household_round(args: argparse.Namespace) -> dict[str, float]:
     env = dict(os.environ, PYTHONPATH=str(HERE.parent))
+    # from this checkout: ``python -c`` puts the working folder first on sys.path
     return _last_json([sys.executable, "-c", HOUSEHOLD, str(HERE), args.env, str(args.steps), str(args.resets),
-                       str(args.seed)], env)
+                       str(args.seed)], env, HERE.parent)
 
 
 def overcooked_round(args: argparse.Namespace) -> dict[str, float]:
