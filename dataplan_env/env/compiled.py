@@ -21,6 +21,7 @@ so a fresh process reads them instead of grounding, costing and building again.
 
 from __future__ import annotations
 
+import gc
 import itertools
 import logging
 from collections.abc import Mapping
@@ -289,6 +290,18 @@ def compiled_for(household: Household, setting: str) -> Compiled:
 
 
 def _load_or_build(household: Household, setting: str) -> Compiled:
+    """The garbage collector is paused meanwhile: the ~100,000 objects read or built are all kept, and
+    collections triggered by their allocation would only traverse them."""
+    paused = gc.isenabled()
+    gc.disable()
+    try:
+        return _read_or_build(household, setting)
+    finally:
+        if paused:
+            gc.enable()
+
+
+def _read_or_build(household: Household, setting: str) -> Compiled:
     domain_text = paths.domain_path().read_text()
     cache_key = compiled_cache.key(household, setting, AGENTS, domain_text)
     stored = compiled_cache.load(cache_key)

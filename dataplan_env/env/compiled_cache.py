@@ -131,15 +131,34 @@ def grounding_from(data: Any, household: Household, domain_text: str) -> Groundi
         flat = lines_of(data[name], starts[-1])
         return [tuple(flat[a:b]) for a, b in itertools.pairwise(starts)]
 
-    actions = tuple(GroundAction(name, schema, args, pp, pn, ad, de, (fn, fargs))
-                    for name, schema, args, pp, pn, ad, de, fn, fargs in zip(
-                        lines_of(data["action_names"], n), lines_of(data["action_schemas"], n),
-                        words("action_args"), lists["pre_pos"], lists["pre_neg"], lists["add"],
-                        lists["delete"], lines_of(data["cost_fns"], n), words("cost_args"), strict=True))
+    rows = zip(lines_of(data["action_names"], n), lines_of(data["action_schemas"], n), words("action_args"),
+               lists["pre_pos"], lists["pre_neg"], lists["add"], lists["delete"], lines_of(data["cost_fns"], n),
+               words("cost_args"), strict=True)
+    actions = _actions(rows)
     objects = dict(line.split("\t", 1) for line in lines_of(data["objects"], int(data["n_objects"])))
     return Grounding(household.name, tuple(lines_of(data["actors"], int(data["n_actors"]))), facts,
                      {f: i for i, f in enumerate(facts)}, actions,
                      frozenset(lines_of(data["statics"], int(data["n_statics"]))), objects, domain_text)
+
+
+def _actions(rows: Any) -> tuple[GroundAction, ...]:
+    """Ground actions from (name, schema, args, pre_pos, pre_neg, add, delete, cost fn, cost args) rows.
+
+    :class:`GroundAction` is a plain frozen dataclass (no slots, no ``__post_init__``), so its fields can
+    be set as the instance dictionary, as ``pickle`` and ``copy`` do (and the planner's state file,
+    :mod:`dataplan_agent.planning.state`): half the time of calling the frozen ``__init__`` 13,000 times.
+    Should the class gain slots or a ``__post_init__``, the constructor is used."""
+    if hasattr(GroundAction, "__slots__") or hasattr(GroundAction, "__post_init__"):
+        return tuple(GroundAction(name, schema, args, pp, pn, ad, de, (fn, fargs))
+                     for name, schema, args, pp, pn, ad, de, fn, fargs in rows)
+    new = object.__new__
+    out = []
+    for name, schema, args, pp, pn, ad, de, fn, fargs in rows:
+        action = new(GroundAction)
+        action.__dict__.update(name=name, schema=schema, args=args, pre_pos=pp, pre_neg=pn, add=ad, delete=de,
+                               cost_term=(fn, fargs))
+        out.append(action)
+    return tuple(out)
 
 
 # ---------------------------------------------------------------------------------------- files
