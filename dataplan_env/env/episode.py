@@ -22,15 +22,15 @@ from __future__ import annotations
 import math
 from bisect import bisect_left
 from collections.abc import Mapping
-from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
 
 from dataplan_env.env.compiled import AGENTS, Compiled
 from dataplan_env.env.config import EnvConfig
-from dataplan_env.env.events import ActionEnded, ActionStarted, Conflict, Event, PickupFailed, Utterance
+from dataplan_env.env.events import Conflict, Event, PickupFailed, Utterance, ended_dict, started_dict
 from dataplan_env.env.observer import Observer
+from dataplan_env.env.records import Executed, Running, fact_set
 from dataplan_env.household import Household
 from dataplan_env.plan_channel import SharedPlan
 from dataplan_env.sim.base import ActionEnd, ActionStart, Executor, Outcome
@@ -42,32 +42,6 @@ from dataplan_env.tasks import goal_for, instance_by_id
 OTHER = {"robot": "human", "human": "robot"}
 _DONE, _PICKUP_FAILED = Outcome.DONE, Outcome.PICKUP_FAILED
 _OUTCOME_NAME = {o: o.value for o in Outcome}  # an enum's .value is a property: looked up once here
-
-
-@dataclass(slots=True)
-class Running:
-    """An action in progress; ``end`` is the executor's current expected end (it may be postponed)."""
-
-    action: int  # internal action id
-    start: float  # [s]
-    end: float  # [s]
-    nominal_end: float  # [s] start + the cost model's duration
-    intended: Outcome
-
-
-@dataclass(frozen=True, slots=True)
-class Executed:
-    """One action in the episode's timeline."""
-
-    actor: str
-    action: str
-    start: float  # [s]
-    end: float  # [s] (the cut time for an action still running when the episode ended)
-    outcome: str  # "done", "pickup_failed" or "cut"
-
-    def as_dict(self) -> dict[str, Any]:
-        return {"actor": self.actor, "action": self.action, "start": self.start, "end": self.end,
-                "outcome": self.outcome}
 
 
 class Episode:
@@ -100,22 +74,28 @@ class Episode:
             truth[index[f]] = True
         self._truth0, self._goal0 = truth, self._goal_ids(goal)
         self._duration, self._pickup = c.duration.tolist(), c.pickup.tolist()  # Python scalars: cheaper to index
+        self._effects, self._action_names = c.effects, tuple(a.name for a in c.actions)
         self._fact_names = c.grounding.facts
         self._true0 = np.flatnonzero(truth).tolist()  # fact ids, ascending
         self._need0 = c.need_for(truth)
         self.truth = truth.copy()
         self.need = self._need0.copy()
+        # per fact, its change as (view of self.need, row) segments: updated in place, no write-back
+        self._need_change = [tuple((self.need[where], row) for where, row in segments) for segments in c.fact_change]
         self.outcomes = PickupOutcomes(config.pickup_failures, config.pickup_failure_prob, config.pickup_failure_at)
         self._failure_source = config.failure_source
-        # per-agent mask buffers and views for begin_cycle (the hot path)
-        self._mask_buf = {a: np.zeros(1 + c.count[a], dtype=bool) for a in AGENTS}
+        # per-agent mask buffers for begin_cycle (the hot path): int8 (what observations copy), read as bool
+        self._mask8 = {a: np.zeros(1 + c.count[a], dtype=np.int8) for a in AGENTS}
+        self._mask_buf = {a: m.view(bool) for a, m in self._mask8.items()}
         self._need_view = {a: self.need[c.offset[a]: c.offset[a] + c.count[a]] for a in AGENTS}
         self._mask_view = {a: self._mask_buf[a][1:] for a in AGENTS}
-        self._wait_only = {a: np.zeros(1 + c.count[a], dtype=bool) for a in AGENTS}
+        self._wait_only8 = {a: np.zeros(1 + c.count[a], dtype=np.int8) for a in AGENTS}
+        self._wait_only = {a: m.view(bool) for a, m in self._wait_only8.items()}
         for a in AGENTS:
-            self._wait_only[a][0] = True
-            self._mask_buf[a][0] = True  # wait is always legal
+            self._wait_only8[a][0] = 1
+            self._mask8[a][0] = 1  # wait is always legal
         self._mask: dict[str, np.ndarray] = {}
+        self._mask_int8: dict[str, np.ndarray] = {}
         self.observer = Observer(self)
         self.shared_plan: SharedPlan | None = None
         self.reset(None)
@@ -126,13 +106,14 @@ class Episode:
         np.copyto(self.truth, self._truth0)  # in place: the per-agent views stay valid
         self._true_ids = list(self._true0)  # the true facts in grounding order, kept by _set
         self._true_names = [self._fact_names[f] for f in self._true0]
+        self.changed_facts: list[int] = []  # set by _apply since the cycle began, for the observer
         np.copyto(self.need, self._need0)
         self.t = 0.0
         self.cycle = 0
         self.running: dict[str, Running | None] = {a: None for a in AGENTS}
         self.tasks = self._tasks0
         self._goal = self._goal0
-        self._goal_facts = _fact_set(self._goal)
+        self._goal_facts = fact_set(self._goal)
         self.completed: tuple[str, ...] = ()
         self.all_done = False
         self.utterance: str | None = None
@@ -148,12 +129,12 @@ class Episode:
         self._facts_cache: tuple[str, ...] | None = None
         self._goal_dirty = True
         self.executor.reset(seed, self.fluents(), dict(self._starts))
-        events: list[Event] = []
+        events: list[dict[str, Any]] = []
         self._fire_interrupts(events)
         self._check_tasks()  # tasks that already hold count as done from the start (no reward)
         if self.all_done and self._next_interrupt >= len(self.config.interrupts):
             self.goal_time = 0.0
-        self.events = tuple(e.to_dict() for e in events)
+        self.events = tuple(events)
         self.observer.reset()
         self._begin_cycle()
 
@@ -177,7 +158,8 @@ class Episode:
         cycle (illegal actions turned into waits).
         """
         t = self.t
-        events: list[Event] = list(notes)
+        self.changed_facts = []
+        events: list[dict[str, Any]] = [n.to_dict() for n in notes]  # info["events"], built as it happens
         self.history.extend(notes)
         self._start_chosen(choices, events)
         nxt = self._next_time()
@@ -198,7 +180,7 @@ class Episode:
             self.goal_time = nxt
         if terminated or truncated:
             self._cut_running()
-        self.events = tuple(e.to_dict() for e in events)
+        self.events = tuple(events)
         self._begin_cycle()
         return reward, terminated, truncated
 
@@ -206,6 +188,10 @@ class Episode:
     def mask(self, agent: str) -> np.ndarray:
         """The agent's legal actions this cycle as a bool array (index 0 = wait); do not modify."""
         return self._mask[agent]
+
+    def action_mask(self, agent: str) -> np.ndarray:
+        """:meth:`mask` as the int8 array it shares memory with (PettingZoo's mask type); do not modify."""
+        return self._mask_int8[agent]
 
     def observation(self, agent: str) -> dict[str, np.ndarray]:
         """A fresh copy (never aliases the episode's buffers)."""
@@ -254,25 +240,36 @@ class Episode:
         return tuple(out)
 
     def _set(self, f: int, value: bool) -> None:
-        """Set fact ``f`` and update the unsatisfied counts of the actions that read it (the masks follow)."""
-        truth = self.truth
-        if truth.item(f) == value:  # a Python bool: comparing the numpy scalar costs 10x more
-            return
-        truth[f] = value
-        at = bisect_left(self._true_ids, f)
-        if value:
-            self._true_ids.insert(at, f)
-            self._true_names.insert(at, self._fact_names[f])
-        else:
-            del self._true_ids[at], self._true_names[at]
-        self.compiled.update_need(self.need, f, value)
-        self._facts_cache = None
-        if f in self._goal_facts:
-            self._goal_dirty = True
+        self._apply(((f, value),))
 
-    def _start_chosen(self, choices: Mapping[str, int], events: list[Event]) -> None:
+    def _apply(self, changes: tuple[tuple[int, bool], ...]) -> None:
+        """Set each fact ``f`` to ``value`` in turn and update the unsatisfied counts of the actions that
+        read it (the masks follow); facts that already have the value are left alone."""
+        truth, need_change = self.truth, self._need_change
+        true_ids, true_names, changed = self._true_ids, self._true_names, self.changed_facts
+        for f, value in changes:
+            if truth.item(f) == value:  # a Python bool: comparing the numpy scalar costs 10x more
+                continue
+            truth[f] = value
+            at = bisect_left(true_ids, f)
+            if value:
+                true_ids.insert(at, f)
+                true_names.insert(at, self._fact_names[f])
+            else:
+                del true_ids[at], true_names[at]
+            for view, row in need_change[f]:
+                if value:
+                    view += row
+                else:
+                    view -= row
+            changed.append(f)
+            self._facts_cache = None
+            if f in self._goal_facts:
+                self._goal_dirty = True
+
+    def _start_chosen(self, choices: Mapping[str, int], events: list[dict[str, Any]]) -> None:
         c, t = self.compiled, self.t
-        robot_new = -1
+        robot_new, started = -1, False
         for agent in AGENTS:
             k = choices.get(agent, 0)
             if not k:
@@ -280,27 +277,29 @@ class Episode:
             i = c.offset[agent] + k - 1
             if agent == "human" and robot_new >= 0 and c.conflict(robot_new, i):
                 ev = Conflict(t, "human", c.actions[i].name, c.actions[robot_new].name)
-                events.append(ev)
+                events.append(ev.to_dict())
                 self.history.append(ev)
                 continue
             self._start(agent, i, events)
+            started = True
             if agent == "robot":
                 robot_new = i
+        if not started:
+            return
         for agent in AGENTS:  # a start may postpone the other actor's end (yielding)
             r = self.running[agent]
             if r is not None:
                 r.end = self.executor.end_of(agent)
 
-    def _start(self, agent: str, i: int, events: list[Event]) -> None:
-        c, t = self.compiled, self.t
+    def _start(self, agent: str, i: int, events: list[dict[str, Any]]) -> None:
+        t = self.t
         intended = _DONE
         if agent == "human" and self._pickup[i]:
             intended = self.outcomes.draw(self.rng)
         end = t + self._duration[i]
-        action = c.actions[i]
         self.running[agent] = Running(i, t, end, end, intended)
-        self.executor.start(ActionStart(agent, action, t, end, intended))
-        events.append(ActionStarted(t, agent, action.name, end))
+        self.executor.start(ActionStart(agent, self.compiled.actions[i], t, end, intended))
+        events.append(started_dict(t, agent, self._action_names[i], end))
 
     def _next_time(self) -> float:
         nxt = self.executor.next_end()
@@ -314,11 +313,11 @@ class Episode:
             nxt = min(nxt, interrupts[self._next_interrupt].time_s)
         return min(nxt, self.config.max_time)
 
-    def _complete(self, ended: ActionEnd, events: list[Event]) -> None:
-        c, agent = self.compiled, ended.actor
+    def _complete(self, ended: ActionEnd, events: list[dict[str, Any]]) -> None:
+        agent = ended.actor
         r = self.running[agent]
         assert r is not None, f"the executor ended an action of idle {agent}"
-        name = c.actions[r.action].name
+        name = self._action_names[r.action]
         if outcome_disagrees(ended.outcome, r.intended, self._failure_source):
             raise OutcomeMismatchError(f"{agent} '{name}' ended {ended.outcome.value} in the simulator but the "
                                        f"episode intended {r.intended.value}; pass failure_source='physics' "
@@ -326,14 +325,11 @@ class Episode:
         if ended.outcome is _PICKUP_FAILED:
             self.pickup_failures += 1
             failed = PickupFailed(self.t, agent, name)
-            events.append(failed)
+            events.append(failed.to_dict())
             self.history.append(failed)
         else:
-            for f in c.deletes[r.action]:
-                self._set(f, False)
-            for f in c.adds[r.action]:
-                self._set(f, True)
-            events.append(ActionEnded(self.t, agent, name))
+            self._apply(self._effects[r.action])  # deletes then adds, net
+            events.append(ended_dict(self.t, agent, name))
         self.timeline.append(Executed(agent, name, r.start, ended.end, _OUTCOME_NAME[ended.outcome]))
         self.running[agent] = None
 
@@ -345,7 +341,7 @@ class Episode:
                 self.timeline.append(Executed(agent, self.compiled.actions[r.action].name, r.start, self.t, "cut"))
                 self.running[agent] = None  # the episode is over: release its locks
 
-    def _fire_interrupts(self, events: list[Event]) -> None:
+    def _fire_interrupts(self, events: list[dict[str, Any]]) -> None:
         interrupts = self.config.interrupts
         while self._next_interrupt < len(interrupts) and interrupts[self._next_interrupt].time_s <= self.t:
             n = self._next_interrupt
@@ -357,10 +353,10 @@ class Episode:
                 self._set(self.compiled.grounding.index[f], True)
             self.tasks = self._interrupt_tasks[n]
             self._goal = self._goal_ids(goal)
-            self._goal_facts = _fact_set(self._goal)
+            self._goal_facts = fact_set(self._goal)
             self._goal_dirty = True
             self.utterance, self.utterance_slot = interrupts[n].utterance, n
-            events.append(Utterance(self.t, interrupts[n].utterance))
+            events.append(Utterance(self.t, interrupts[n].utterance).to_dict())
             self.history.append(Utterance(self.t, interrupts[n].utterance, self.tasks))  # the record keeps the new tasks
 
     def _check_tasks(self) -> float:
@@ -382,16 +378,12 @@ class Episode:
         for agent in AGENTS:
             if running[agent] is None:
                 m = self._mask_buf[agent]
-                np.equal(self._need_view[agent], 0, out=self._mask_view[agent])
+                np.logical_not(self._need_view[agent], out=self._mask_view[agent])  # need == 0, int8: fastest
                 ro = running[OTHER[agent]]
                 if ro is not None:
                     m[blocked_slots(ro.action, agent)] = False
-                self._mask[agent] = m
+                self._mask[agent], self._mask_int8[agent] = m, self._mask8[agent]
             else:
-                self._mask[agent] = self._wait_only[agent]
+                self._mask[agent], self._mask_int8[agent] = self._wait_only[agent], self._wait_only8[agent]
         self.observer.update()
 
-
-def _fact_set(goal: tuple[tuple[str, tuple[np.ndarray, ...]], ...]) -> frozenset[int]:
-    """The fact ids the goal's literal sets mention (a change to any other fact cannot complete a task)."""
-    return frozenset(int(f) for _, options in goal for ids in options for f in ids)
