@@ -16,19 +16,20 @@ from dataplan_env.household.floor import approach_points, floor_plan
 
 __all__ = ["approach_points", "floor_plan", "travel_distances"]
 
-_MEMO: dict[tuple[str, float, int], dict[tuple[str, str], float]] = {}
+_MEMO: dict[tuple[str, float, int, str], dict[tuple[str, str], float]] = {}
 
 
-def _distances(household: Household, radius: float, seed: int) -> dict[tuple[str, str], float]:
-    key = (household.fingerprint, float(radius), int(seed))
+def _distances(household: Household, radius: float, seed: int, actor: str) -> dict[tuple[str, str], float]:
+    # the actor is part of the key only when it has standing slots of its own (household.stands)
+    key = (household.fingerprint, float(radius), int(seed), actor if actor in household.stands else "")
     found = _MEMO.get(key)
     if found is None:
-        found = geometry.travel_distances(floor_plan(household), approach_points(household, radius), radius, seed,
-                                          what="approach point of place")
+        found = geometry.travel_distances(floor_plan(household), approach_points(household, radius, actor), radius,
+                                          seed, what="approach point of place")
         _MEMO[key] = found
     return found
 
 
 def travel_distances(household: Household, seed: int = 0) -> dict[str, dict[tuple[str, str], float]]:
     """``{actor: {(from, to): metres}}`` for both actors (computed once per geometry, then cached)."""
-    return {actor: _distances(household, spec.radius, seed) for actor, spec in household.actors.items()}
+    return {actor: _distances(household, spec.radius, seed, actor) for actor, spec in household.actors.items()}

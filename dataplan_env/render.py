@@ -76,7 +76,7 @@ class TopDownRenderer:
         self.household = household
         w, h = household.size
         self.width, self.height = int(w * SCALE) + 2 * MARGIN, int(h * SCALE) + HEADER + FOOTER + 2 * MARGIN
-        self.points = {a: approach_points(household, spec.radius) for a, spec in household.actors.items()}
+        self.points = {a: approach_points(household, spec.radius, a) for a, spec in household.actors.items()}
         self.small, self.font, self.big = _font(10), _font(12), _font(15)
         base = Image.new("RGB", (self.width, self.height), (255, 255, 255))
         d = ImageDraw.Draw(base)

@@ -15,6 +15,9 @@ def floor_plan(household: Household) -> geometry.FloorPlan:
     return geometry.FloorPlan(household.size, rooms, doors, boxes)
 
 
-def approach_points(household: Household, radius: float) -> dict[str, tuple[float, float]]:
-    """Where an actor of ``radius`` [m] stands to use each place [m] (in front of its ``facing`` side)."""
-    return {p.name: geometry.approach_point(p.center, p.size, p.facing, radius) for p in household.places}
+def approach_points(household: Household, radius: float, actor: str | None = None) -> dict[str, tuple[float, float]]:
+    """Where an actor of ``radius`` [m] stands to use each place [m]: centred in front of its ``facing``
+    side, unless the household gives ``actor`` a standing slot of its own there (``household.stands``)."""
+    own = household.stands.get(actor, {}) if actor is not None else {}
+    return {p.name: own.get(p.name) or geometry.approach_point(p.center, p.size, p.facing, radius)
+            for p in household.places}

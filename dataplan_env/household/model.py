@@ -260,13 +260,18 @@ class Household:
     routines: tuple[Routine, ...] = ()
     scenarios: tuple[Scenario, ...] = ()
     source: Path | None = None
+    # {actor: {place: (x, y)}} standing points that replace the default approach points [m]
+    # (:func:`dataplan_env.household.standing.spaced`: separate standing slots for two bodies)
+    stands: Mapping[str, Mapping[str, tuple[float, float]]] = field(default_factory=dict)
 
     @cached_property
     def fingerprint(self) -> str:
         """A digest of everything that shapes geometry, grounding and costs (not the name, description,
         routines or scenarios): two households plan and move alike iff their fingerprints match."""
-        content = (self.size, self.rooms, self.doors, self.places, self.obstacles, self.items, self.initial,
-                   sorted(self.actors.items()))
+        content: tuple[object, ...] = (self.size, self.rooms, self.doors, self.places, self.obstacles, self.items,
+                                       self.initial, sorted(self.actors.items()))
+        if self.stands:  # only when set, so households without slots keep their digests (and caches)
+            content += (sorted((a, sorted(m.items())) for a, m in self.stands.items()),)
         return hashlib.sha256(repr(content).encode()).hexdigest()[:16]
 
     def place(self, name: str) -> Place:

@@ -192,7 +192,7 @@ def household_paths(household: Household, seed: int = 0) -> dict[str, dict[tuple
     if key not in _PATHS:
         plan = floor_plan(household)
         _PATHS[key] = {
-            actor: geometry.travel_paths(plan, approach_points(household, spec.radius), spec.radius, seed,
+            actor: geometry.travel_paths(plan, approach_points(household, spec.radius, actor), spec.radius, seed,
                                          what="approach point of place")
             for actor, spec in household.actors.items()}
     return _PATHS[key]

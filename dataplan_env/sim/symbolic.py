@@ -42,7 +42,7 @@ class SymbolicExecutor:
             assert h is not None  # checked in __init__
             self._paths = self._paths or household_paths(h)
             at = actor_places(facts, {a: starts.get(a) or h.actors[a].start for a in _ORDER})
-            self._avoid.reset({a: approach_points(h, h.actors[a].radius)[at[a]] for a in _ORDER})
+            self._avoid.reset({a: approach_points(h, h.actors[a].radius, a)[at[a]] for a in _ORDER})
 
     def start(self, start: ActionStart) -> None:
         self._running[start.actor] = start

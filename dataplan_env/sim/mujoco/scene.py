@@ -99,7 +99,7 @@ def _slots(center: tuple[float, float], size: tuple[float, float], facing: str, 
 
 
 def _place_infos(household: Household) -> dict[str, PlaceInfo]:
-    stands = {a: approach_points(household, spec.radius) for a, spec in household.actors.items()}
+    stands = {a: approach_points(household, spec.radius, a) for a, spec in household.actors.items()}
     out = {}
     for p in household.places:
         approach = {a: (*stands[a][p.name], _FACING_YAW[p.facing]) for a in stands}
