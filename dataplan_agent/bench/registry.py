@@ -98,7 +98,7 @@ register("preference", "preference change: re-anticipation and the revised goal"
          cli=False)
 register("preference_anticipation", "re-anticipation overlap after a preference change (H1's sweep)",
          "dataplan_agent.bench.preference:ANTICIPATION", cli=False)
-register("collision", "potential collisions between the actors and the robot yielding",
-         "dataplan_agent.bench.collision", cli=False)
+register("collision", "collision avoidance: potential collisions and whether the robot keeps its distance",
+         "dataplan_agent.bench.collision")
 register("collaboration", "joint vs best single actor over every pair of default tasks",
          "dataplan_agent.bench.collaboration")

@@ -18,6 +18,7 @@ from dataplan_env.names import did_you_mean
 
 DEFAULT_TASKS = ("prepare_food/breakfast/boiled_eggs", "serve_drink/juice")
 ILLEGAL_ACTION_MODES = ("raise", "wait")
+AVOIDANCE_MODES = (True, False, "watch")  # see dataplan_env.sim.avoidance
 SIMS = ("symbolic", "mujoco")  # the built-in executors (dataplan_env.sim.registry has them all)
 AGENTS = ACTORS
 MAX_TICKS = 1_000_000
@@ -87,7 +88,7 @@ class EnvConfig:
     mode: str = "kinematic"  # sim="mujoco": "kinematic" or "hybrid" (checked by the executor)
     failure_source: str = "episode"  # or "physics": the simulator's outcome decides
     camera: str = "overview"  # sim="mujoco" rgb_array camera
-    avoidance: bool = False  # the robot yields to a passing human (both sims)
+    avoidance: bool | str = False  # True: the robot keeps its distance (both sims); "watch": only measured
     clearance: float = DEFAULT_CLEARANCE  # [m] avoidance clearance
 
     def __post_init__(self) -> None:
@@ -124,8 +125,9 @@ class EnvConfig:
                                                                               "per second)"))
         object.__setattr__(self, "starts", _starts(self.starts))
         object.__setattr__(self, "interrupts", self._interrupts())
-        if not isinstance(self.avoidance, bool) or _real(self.clearance, "clearance", "a distance [m]") <= 0:
-            raise OptionError(f"avoidance must be True or False and clearance a distance > 0 m, got "
+        if not any(self.avoidance is m or (isinstance(m, str) and self.avoidance == m) for m in AVOIDANCE_MODES) \
+                or _real(self.clearance, "clearance", "a distance [m]") <= 0:
+            raise OptionError(f"avoidance must be True, False or 'watch' and clearance a distance > 0 m, got "
                               f"avoidance={_short(self.avoidance)}, clearance={_short(self.clearance)}")
 
     def _interrupts(self) -> tuple[Interrupt, ...]:

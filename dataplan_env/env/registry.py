@@ -26,7 +26,8 @@ MAKE_KWARGS: Mapping[str, str] = {
     "mode": "sim='mujoco': 'kinematic' (default, poses along the motions) or 'hybrid' (items simulated)",
     "failure_source": "'episode' (default: injected failures, physics must agree) or 'physics' (physics decides)",
     "camera": "sim='mujoco' rgb_array camera: 'overview' (default, top-down) or 'follow' (behind the robot)",
-    "avoidance": "True: the robot stops for a passing human (both sims; default False)",
+    "avoidance": "True: the robot keeps its distance (its own standing slots, waits, detours; both sims); "
+                 "'watch': separations measured only; default False",
     "clearance": f"avoidance clearance [m] between the actors' centres (default {DEFAULT_CLEARANCE:g})",
     "render_mode": "None, 'rgb_array', 'ansi' or 'human' (prints the ansi text)",
     "max_time": "truncation time [s] (default 3600)",
@@ -86,6 +87,10 @@ def make_raw(env_id: str = "household-v0", **kwargs: Any) -> HouseholdAEC:
     check_setting(kwargs.get("setting", DEFAULT_SETTING))
     situated = _apply_scenario(base, kwargs)
     config = EnvConfig(household=base.name, **kwargs)
+    if config.avoidance is True and "robot" not in situated.stands:  # two bodies need room: the robot's slots
+        from dataplan_env.household.standing import spaced
+
+        situated = spaced(situated, config.clearance)
     compiled = compiled_for(situated, config.setting)
     return HouseholdAEC(compiled, config, human=human, render_mode=render_mode, env_id=env_id,
                         executor=make_executor(compiled, config), base_household=base)

@@ -1,22 +1,39 @@
-"""Collision avoidance between the actors from path geometry, shared by both executors.
+"""The robot keeps its distance from the human: its moves on a 0.1 s grid, shared by both executors.
 
 Both actors travel along the polylines their travel costs came from
-(:func:`dataplan_env.geometry.travel_paths`), at constant speed over the action's duration.  The robot
-watches the human's current motion: while the human is moving and the predicted separation over the
-next ``lookahead_s`` (the robot continuing along its path, the human along its current and remaining
-path segments) drops below ``clearance``, the robot stops and waits; it continues once the prediction
-is clear again (the human has passed) or the human stands still.  Its move then ends later by the time it
-waited.  The human never yields (the robot is the one that adapts).
+(:func:`dataplan_env.geometry.travel_paths`).  The human walks at constant speed over its action's
+duration and never yields.  The robot's move is planned tick by tick against the human's predicted
+motion (its current move, at its speed; a standing human stays where it is).  At every tick the robot
+takes the first of these that keeps at least ``clearance`` [m] between the centres (plus
+:data:`MARGIN`):
 
-The schedule is computed on a 0.1 s grid (the planner's time resolution), so yields are whole tenths
-and both :class:`~dataplan_env.sim.symbolic.SymbolicExecutor` and the MuJoCo executor, driving the same
-:class:`Avoidance`, report identical ends, yields and separations.  Units: metres [m], seconds [s].
+1. **forward** along its path, if moving on keeps the clearance over the next ``lookahead_s`` and
+   the spot it reaches stays clear of the human's next :data:`RESERVE_S` of walking (it reserves the
+   human's remaining path: it does not step into a door or corridor the human is about to use);
+2. **wait** where it is, if the human's next :data:`RESERVE_S` of walking stays clear of it;
+3. **back up** along its path (out of a door the human is coming through);
+4. a **detour** planned with OMPL around a standing human (the human's disc inflated by the
+   clearance is an obstacle, :func:`detour`), once per standing human;
+
+otherwise it does whichever of forward / wait / back keeps the largest distance.  A standing human
+that is busy is waited for (until its action ends, at most :data:`MAX_YIELD_S`); an idle one that no
+detour passes is passed as closely as the path allows (the robot cannot know when it will leave).  A
+move never waits longer than :data:`MAX_YIELD_S` in all: then it goes on regardless.  Its end is
+nominal plus the ticks it did not advance (waits, back-ups and the extra length of a detour).
+
+Both :class:`~dataplan_env.sim.symbolic.SymbolicExecutor` and the MuJoCo executor drive one
+:class:`Avoidance`, so they report identical ends, yields and separations.  With ``enabled=False``
+the robot never adapts but separations are still recorded (``avoidance="watch"``).  Separations are
+kept on centres and on the actors' discs (``min_body_separation``: centres minus both radii; the MuJoCo
+executor also measures its geoms, :mod:`dataplan_env.sim.mujoco.separation`).
+Units: metres [m], seconds [s].
 """
 
 from __future__ import annotations
 
+import dataclasses
 import math
-from collections.abc import Mapping
+from collections.abc import Callable, Mapping
 from dataclasses import dataclass, field
 from typing import TYPE_CHECKING
 
@@ -26,123 +43,123 @@ from dataplan_env.sim.motion import BasePath
 if TYPE_CHECKING:
     from dataplan_env.household import Household
 
-TICK = 0.1  # [s] grid of the avoidance schedule
+TICK = 0.1  # [s] grid of the robot's moves
 DEFAULT_LOOKAHEAD = 1.5  # [s]
+RESERVE_S = 4.0  # [s] of the human's walking ahead that the robot keeps clear of
+MARGIN = 0.02  # [m] kept on top of the clearance (the grid and interpolation between ticks)
 MAX_YIELD_S = 120.0  # [s] a single move never waits longer (then it continues regardless)
 
 Point = tuple[float, float]
+Detour = Callable[[Point, Point, Point], "tuple[Point, ...] | None"]  # (from, to, human) -> polyline
 
 
 @dataclass
 class Travel:
-    """An actor at ``place`` or moving along ``path`` from ``start`` [s] for ``duration`` [s]."""
+    """The human (or a robot that is not moving): at ``rest``, or along ``path`` from ``start`` [s] for
+    ``duration`` [s] at constant speed; ``busy_until`` [s]: the end of its current non-move action."""
 
     path: BasePath | None
     start: float
     duration: float
-    rest: Point  # where it stands when not moving (the end of the path)
-    pauses: list[tuple[int, int]] = field(default_factory=list)  # robot: paused tick intervals [a, b)
+    rest: Point
+    busy_until: float = -math.inf
 
     def moving(self, t: float) -> bool:
-        return self.path is not None and self.start - 1e-9 <= t < self.start + self.duration + self.paused() * TICK
-
-    def paused(self, upto_tick: int | None = None) -> int:
-        """Ticks paused (before ``upto_tick`` if given)."""
-        if upto_tick is None:
-            return sum(b - a for a, b in self.pauses)
-        return sum(max(0, min(b, upto_tick) - a) for a, b in self.pauses if a < upto_tick)
-
-    def progress_time(self, t: float) -> float:
-        """Time spent actually moving by ``t`` [s] (``t`` minus the pauses before it)."""
-        tk = t / TICK
-        lost = sum(max(0.0, min(b, tk) - a) for a, b in self.pauses if a < tk) * TICK
-        return min(max(t - self.start - lost, 0.0), self.duration)
+        return self.path is not None and self.start - 1e-9 <= t < self.start + self.duration
 
     def position(self, t: float) -> Point:
         if self.path is None or self.duration <= 0:
             return self.rest
-        x, y, _ = self.path.at(self.progress_time(t) / self.duration)
+        u = min(max((t - self.start) / self.duration, 0.0), 1.0)
+        x, y, _ = self.path.at(u)
         return (x, y)
+
+
+@dataclass
+class RobotMove:
+    """The robot's move: ``track[i]`` = (path index, arc length [m]) at ``start + i * TICK``."""
+
+    paths: list[BasePath]
+    start: float
+    nominal_ticks: int
+    step: float  # [m] per tick
+    track: list[tuple[int, float]] = field(default_factory=list)
+    detoured_at: Point | None = None  # the standing human a detour went around
+
+    def pose_at(self, i: int) -> tuple[float, float, float]:
+        k, s = self.track[min(max(i, 0), len(self.track) - 1)]
+        return self.paths[k].at_distance(s)
+
+    def pose(self, t: float) -> tuple[float, float, float]:
+        u = (t - self.start) / TICK
+        i = math.floor(u + 1e-9)
+        a, b = self.pose_at(i), self.pose_at(i + 1)
+        w = min(max(u - i, 0.0), 1.0)
+        if w < 1e-9 or a == b:
+            return a
+        dyaw = (b[2] - a[2] + math.pi) % (2 * math.pi) - math.pi
+        return (a[0] + w * (b[0] - a[0]), a[1] + w * (b[1] - a[1]), a[2] + w * dyaw)
+
+    def done(self) -> bool:
+        k, s = self.track[-1]
+        return k == len(self.paths) - 1 and s >= self.paths[k].length - 1e-9
+
+    @property
+    def extra_ticks(self) -> int:
+        return max(len(self.track) - 1 - self.nominal_ticks, 0)
 
 
 class Avoidance:
     """The actors' base positions over time and the robot's yields (see the module docstring)."""
 
     def __init__(self, enabled: bool = False, clearance: float = DEFAULT_CLEARANCE,
-                 lookahead_s: float = DEFAULT_LOOKAHEAD) -> None:
+                 lookahead_s: float = DEFAULT_LOOKAHEAD, radii: Mapping[str, float] | None = None,
+                 detour: Detour | None = None) -> None:
         if not (isinstance(clearance, int | float) and math.isfinite(clearance) and clearance > 0):
             raise ValueError(f"clearance must be a positive distance [m], got {clearance!r}")
         if not (isinstance(lookahead_s, int | float) and math.isfinite(lookahead_s) and lookahead_s > 0):
             raise ValueError(f"lookahead must be a positive time [s], got {lookahead_s!r}")
-        self.enabled = bool(enabled)
+        self.enabled = enabled is True
         self.clearance = float(clearance)
         self.lookahead_s = float(lookahead_s)
+        self.radii = dict(radii or {})
+        self._detour = detour
         self.travel: dict[str, Travel] = {}
-        self._checked_tick = 0
-        self.min_separation = math.inf
-        self.robot_yield_s = 0.0
+        self.robot: RobotMove | None = None
+        self.reset({})
 
     def reset(self, positions: Mapping[str, Point]) -> None:
         self.travel = {a: Travel(None, 0.0, 0.0, (float(p[0]), float(p[1]))) for a, p in positions.items()}
+        self.robot = None
         self._checked_tick = 0
         self.min_separation = math.inf
+        self.close_s = 0.0  # [s] of sampled time below the clearance
         self.robot_yield_s = 0.0
-        self._sample(0.0)
+        self.detours = 0
+        if positions:
+            self._sample(0.0)
 
+    # ------------------------------------------------------------------ what the executors call
     def start(self, actor: str, t: float, path: BasePath | None, duration: float) -> None:
         """``actor`` starts an action at ``t``: a move along ``path`` or (``path`` None) standing still."""
-        here = self.travel[actor].position(t)
-        rest = (path.points[-1][0], path.points[-1][1]) if path is not None else here
-        self.travel[actor] = Travel(path, float(t), float(duration), rest)
-        if self.enabled:
-            self._schedule(t)
+        here = self.position(actor, t)
+        if actor == "robot" and path is not None:
+            ticks = max(round(duration / TICK), 0)
+            step = path.length / ticks if ticks else path.length
+            self.robot = RobotMove([path], float(t), ticks, step, [(0, 0.0)] if ticks else [(0, path.length)])
+            self.travel[actor] = Travel(None, float(t), 0.0, (path.points[-1][0], path.points[-1][1]))
+        elif path is not None:
+            self.travel[actor] = Travel(path, float(t), float(duration), (path.points[-1][0], path.points[-1][1]))
+        else:
+            self.travel[actor] = Travel(None, float(t), 0.0, here, busy_until=float(t + duration))
+        if self.robot is not None:
+            self._plan_robot(t)
 
     def end_of(self, actor: str, nominal_end: float) -> float:
         """The end of ``actor``'s action [s]: nominal plus the robot's waiting."""
-        tr = self.travel.get(actor)
-        if tr is None or tr.path is None or actor != "robot":
+        if actor != "robot" or self.robot is None:
             return nominal_end
-        return nominal_end + tr.paused() * TICK
-
-    def _schedule(self, t0: float) -> None:
-        """Recompute the robot's pauses from ``t0`` on, given both actors' current motions."""
-        robot, human = self.travel.get("robot"), self.travel.get("human")
-        if robot is None or human is None or robot.path is None:
-            return
-        k0 = math.ceil(t0 / TICK - 1e-9)
-        robot.pauses = [(a, min(b, k0)) for a, b in robot.pauses if a < k0]
-        steps = round(self.lookahead_s / TICK)
-        k, waited = k0, 0
-        while True:
-            t = k * TICK
-            if robot.progress_time(t) >= robot.duration - 1e-9 or not human.moving(t):
-                break
-            if waited * TICK >= MAX_YIELD_S:
-                break
-            if self._conflict(robot, human, t, steps):
-                robot.pauses.append((k, k + 1))
-                waited += 1
-            k += 1
-        merged: list[tuple[int, int]] = []
-        for a, b in robot.pauses:
-            if merged and merged[-1][1] == a:
-                merged[-1] = (merged[-1][0], b)
-            elif b > a:
-                merged.append((a, b))
-        robot.pauses = merged
-
-    def _conflict(self, robot: Travel, human: Travel, t: float, steps: int) -> bool:
-        """Would the robot, moving on from ``t``, come closer than the clearance to the human?"""
-        assert robot.path is not None
-        tau = robot.progress_time(t)
-        for j in range(steps + 1):
-            dt = j * TICK
-            rt = min(tau + dt, robot.duration)
-            rx, ry, _ = robot.path.at(rt / robot.duration if robot.duration > 0 else 1.0)
-            hx, hy = human.position(t + dt)
-            if math.hypot(rx - hx, ry - hy) < self.clearance:
-                return True
-        return False
+        return nominal_end + self.robot.extra_ticks * TICK
 
     def advance(self, t: float) -> None:
         """Record separations up to ``t`` [s] (on the tick grid)."""
@@ -151,33 +168,158 @@ class Avoidance:
             self._sample(k * TICK)
         self._checked_tick = max(self._checked_tick, end)
 
-    def _sample(self, t: float) -> None:
-        if "robot" in self.travel and "human" in self.travel:
-            (rx, ry), (hx, hy) = self.travel["robot"].position(t), self.travel["human"].position(t)
-            self.min_separation = min(self.min_separation, math.hypot(rx - hx, ry - hy))
-
     def finish(self, actor: str) -> float:
         """``actor``'s action ended: the robot's waiting in it is added to the yield total; returns it [s]."""
+        if actor == "robot" and self.robot is not None:
+            move, self.robot = self.robot, None
+            waited = move.extra_ticks * TICK
+            self.robot_yield_s += waited
+            x, y, _ = move.pose_at(len(move.track) - 1)
+            self.travel["robot"] = Travel(None, move.start + len(move.track) * TICK, 0.0, (x, y))
+            return waited
         tr = self.travel.get(actor)
-        if tr is None or tr.path is None:
-            return 0.0
-        waited = tr.paused() * TICK if actor == "robot" else 0.0
-        self.robot_yield_s += waited
-        end = tr.start + tr.duration + waited
-        self.travel[actor] = Travel(None, end, 0.0, tr.rest)
-        return waited
+        if tr is not None:
+            end = tr.start + tr.duration if tr.path is not None else tr.busy_until
+            self.travel[actor] = Travel(None, end, 0.0, tr.position(end))
+        return 0.0
 
     def stats(self) -> dict[str, float]:
-        return {"min_separation": round(self.min_separation, 4) if math.isfinite(self.min_separation) else math.inf,
-                "robot_yield_s": round(self.robot_yield_s, 6)}
+        body = self.radii.get("robot", 0.0) + self.radii.get("human", 0.0)
+        sep = round(self.min_separation, 4) if math.isfinite(self.min_separation) else math.inf
+        return {"min_separation": sep, "min_body_separation": round(sep - body, 4) if math.isfinite(sep) else sep,
+                "close_s": round(self.close_s, 3), "robot_yield_s": round(self.robot_yield_s, 6),
+                "detours": float(self.detours)}
 
     def position(self, actor: str, t: float) -> Point:
+        if actor == "robot" and self.robot is not None:
+            x, y, _ = self.robot.pose(t)
+            return (x, y)
         return self.travel[actor].position(t)
 
-    def progress(self, actor: str, t: float) -> float:
-        """Fraction of ``actor``'s current path covered at ``t``."""
-        tr = self.travel[actor]
-        return 1.0 if tr.duration <= 0 else tr.progress_time(t) / tr.duration
+    def pose(self, actor: str, t: float) -> tuple[float, float, float] | None:
+        """The robot's base (x, y, yaw) at ``t`` while it moves (None otherwise: the executor's own)."""
+        return self.robot.pose(t) if actor == "robot" and self.robot is not None else None
+
+    # ------------------------------------------------------------------ the robot's plan
+    def _plan_robot(self, t0: float) -> None:
+        """(Re)plan the robot's move from ``t0`` on against the human's current motion."""
+        move, human = self.robot, self.travel.get("human")
+        assert move is not None
+        i = max(math.ceil((t0 - move.start) / TICK - 1e-9), 0)
+        del move.track[i + 1:]
+        if not self.enabled or human is None:
+            self._go_on(move)
+            return
+        need = self.clearance + MARGIN
+        look, reserve = round(self.lookahead_s / TICK), round(RESERVE_S / TICK)
+        while not move.done():
+            if move.extra_ticks * TICK >= MAX_YIELD_S:
+                self._go_on(move)
+                return
+            t = move.start + (len(move.track) - 1) * TICK
+            k, s = move.track[-1]
+            path = move.paths[k]
+            fwd = (k, min(s + move.step, path.length))
+            back = (k, max(s - move.step, 0.0))
+            stands = not human.moving(t) and not human.moving(t + reserve * TICK)
+            if self._clear_moving(move, fwd, human, t, look, need) and self._clear_still(move, fwd, human, t, reserve,
+                                                                                          need):
+                move.track.append(fwd)
+                continue
+            if stands and self._try_detour(move, human, t, need):
+                continue
+            if self._clear_still(move, (k, s), human, t, reserve, need) and (not stands or human.busy_until > t):
+                move.track.append((k, s))  # wait: the human passes, or finishes its action here
+                continue
+            if s > 0 and self._clear_still(move, back, human, t, reserve, need) and not stands:
+                move.track.append(back)
+                continue
+            if stands and human.busy_until <= t:  # an idle human no detour passes: go on past it
+                move.track.append(fwd)
+                continue
+            options = [fwd, (k, s), back] if not stands else [fwd, (k, s)]
+            move.track.append(max(options, key=lambda o: self._closest(move, o, human, t, look)))
+
+    def _go_on(self, move: RobotMove) -> None:
+        while not move.done():
+            k, s = move.track[-1]
+            path = move.paths[k]
+            move.track.append((k, min(s + move.step, path.length)) if s < path.length - 1e-9 else (k + 1, 0.0))
+
+    def _xy(self, move: RobotMove, at: tuple[int, float]) -> Point:
+        x, y, _ = move.paths[at[0]].at_distance(at[1])
+        return (x, y)
+
+    def _clear_moving(self, move: RobotMove, at: tuple[int, float], human: Travel, t: float, steps: int,
+                      need: float) -> bool:
+        """Moving on from ``at`` (reached at t + TICK) keeps ``need`` from the human for ``steps`` ticks."""
+        k, s = at
+        path = move.paths[k]
+        for j in range(steps + 1):
+            x, y, _ = path.at_distance(min(s + j * move.step, path.length))
+            hx, hy = human.position(t + (j + 1) * TICK)
+            if math.hypot(x - hx, y - hy) < need:
+                return False
+        return True
+
+    def _clear_still(self, move: RobotMove, at: tuple[int, float], human: Travel, t: float, steps: int,
+                     need: float) -> bool:
+        """Standing at ``at`` keeps ``need`` from where the human will be over ``steps`` ticks."""
+        x, y = self._xy(move, at)
+        return all(math.hypot(x - hx, y - hy) >= need
+                   for hx, hy in (human.position(t + j * TICK) for j in range(1, steps + 2)))
+
+    def _closest(self, move: RobotMove, at: tuple[int, float], human: Travel, t: float, steps: int) -> float:
+        x, y = self._xy(move, at)
+        return min(math.hypot(x - hx, y - hy) for hx, hy in (human.position(t + j * TICK) for j in range(1, steps + 2)))
+
+    def _try_detour(self, move: RobotMove, human: Travel, t: float, need: float) -> bool:
+        """Switch to an OMPL path around the standing human (once per human position)."""
+        here, who = self._xy(move, move.track[-1]), human.position(t)
+        if self._detour is None or move.detoured_at == who or math.dist(here, who) < need:
+            return False
+        move.detoured_at = who
+        k, _ = move.track[-1]
+        goal = move.paths[k].points[-1]
+        if math.dist(goal, who) < need:
+            return False
+        pts = self._detour(here, goal, who)
+        if pts is None:
+            return False
+        yaw0 = move.paths[k].at_distance(move.track[-1][1])[2]
+        move.paths.append(BasePath(pts, yaw0, move.paths[k].yaw1))
+        move.track[-1] = (len(move.paths) - 1, 0.0)
+        self.detours += 1
+        return True
+
+    def _sample(self, t: float) -> None:
+        if "robot" in self.travel and "human" in self.travel:
+            (rx, ry), (hx, hy) = self.position("robot", t), self.position("human", t)
+            d = math.hypot(rx - hx, ry - hy)
+            self.min_separation = min(self.min_separation, d)
+            if d < self.clearance:
+                self.close_s += TICK
+
+
+def detour_planner(household: Household, clearance: float, seed: int = 0) -> Detour:
+    """OMPL paths for the robot around a standing human: the human's disc inflated to ``clearance``
+    [m] (a square that contains it) is one more obstacle of the floor plan."""
+    from dataplan_env import geometry
+    from dataplan_env.layout import floor_plan
+
+    plan = floor_plan(household)
+    radius = household.actors["robot"].radius
+    half = clearance + MARGIN - radius + 0.01
+
+    def plan_around(start: Point, goal: Point, human: Point) -> tuple[Point, ...] | None:
+        box = geometry.Box("human", human, (2 * half, 2 * half))
+        around = dataclasses.replace(plan, obstacles=(*plan.obstacles, box))
+        try:
+            return geometry.plan_path(around, start, goal, radius, seed, time_limit_s=0.05, restarts=1).points
+        except (geometry.NoPathError, geometry.BlockedPointError):
+            return None
+
+    return plan_around
 
 
 _PATHS: dict[tuple[str, str], dict[str, dict[tuple[str, str], tuple[Point, ...]]]] = {}
@@ -196,3 +338,11 @@ def household_paths(household: Household, seed: int = 0) -> dict[str, dict[tuple
                                          what="approach point of place")
             for actor, spec in household.actors.items()}
     return _PATHS[key]
+
+
+def avoidance_for(household: Household, mode: bool | str, clearance: float) -> Avoidance:
+    """The :class:`Avoidance` of an env's ``avoidance=`` option: True (the robot keeps its distance,
+    with detours around a standing human), ``"watch"`` or False (separations recorded, no yielding)."""
+    on = mode is True
+    radii = {a: spec.radius for a, spec in household.actors.items()}
+    return Avoidance(on, clearance, radii=radii, detour=detour_planner(household, clearance) if on else None)

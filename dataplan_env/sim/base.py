@@ -103,7 +103,7 @@ class ExecutorSettings(Protocol):
     @property
     def camera(self) -> str: ...
     @property
-    def avoidance(self) -> bool: ...
+    def avoidance(self) -> bool | str: ...  # True, False or "watch" (see dataplan_env.sim.avoidance)
     @property
     def clearance(self) -> float: ...  # [m]
 

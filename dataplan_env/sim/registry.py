@@ -74,14 +74,15 @@ def make_executor(compiled: Compiled, settings: ExecutorSettings) -> Executor:
 
 
 def _symbolic(compiled: Compiled, settings: ExecutorSettings) -> Executor:
-    from dataplan_env.sim.avoidance import Avoidance
+    from dataplan_env.sim.avoidance import avoidance_for
     from dataplan_env.sim.symbolic import SymbolicExecutor
 
     for name, default in (("mode", "kinematic"), ("camera", "overview")):
         if getattr(settings, name) != default:
             raise ValueError(f"{name}= applies to sim='mujoco' only (got {name}={getattr(settings, name)!r} "
                              "with sim='symbolic')")
-    avoidance = Avoidance(True, settings.clearance) if settings.avoidance else None
+    avoidance = avoidance_for(compiled.household, settings.avoidance, settings.clearance) if settings.avoidance \
+        else None
     return SymbolicExecutor(avoidance, compiled.household)
 
 

@@ -23,7 +23,7 @@ import numpy as np
 
 from dataplan_env.constants import ACTORS
 from dataplan_env.progress import first_run_notice
-from dataplan_env.sim.avoidance import Avoidance, household_paths
+from dataplan_env.sim.avoidance import avoidance_for, household_paths
 from dataplan_env.sim.base import ActionEnd, ActionStart, Outcome
 from dataplan_env.sim.motion import BasePath, hold
 from dataplan_env.sim.mujoco import acting
@@ -61,7 +61,7 @@ class MujocoExecutor:
         self.ik = {a: ArmIK(a) for a in ACTORS}
         self.qmap = {a: qpos_map(self.ik[a], self.scene.actor_joints[a]) for a in ACTORS}
         self.placements = Placements(self.scene)
-        self.avoidance = Avoidance(self.options.avoidance, self.options.clearance)
+        self.avoidance = avoidance_for(self.household, self.options.avoidance, self.options.clearance)
         self.hybrid = self.options.mode == "hybrid"
         self._dt = float(self.model.opt.timestep)
         m = self.model
@@ -314,7 +314,10 @@ class MujocoExecutor:
         act = self.acts[actor]
         if act is None or act.path is None:
             return self.base[actor]
-        return act.path.at(self.avoidance.progress(actor, t))
+        pose = self.avoidance.pose(actor, t)  # the robot's move as it yields, waits and detours
+        if pose is not None:
+            return pose
+        return act.path.at(min(max((t - act.start) / act.duration, 0.0), 1.0) if act.duration > 0 else 1.0)
 
     def _write_actors(self, t: float) -> None:
         qpos = self.data.qpos

@@ -20,7 +20,7 @@ class MujocoOptions:
     camera: str = "overview"
     width: int = 640  # [px]
     height: int = 480  # [px]
-    avoidance: bool = False
+    avoidance: bool | str = False  # True, False or "watch"
     clearance: float = DEFAULT_CLEARANCE  # [m]
 
     def __post_init__(self) -> None:
