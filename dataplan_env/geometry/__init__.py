@@ -12,12 +12,12 @@ Independent of the household loader: build a :class:`FloorPlan` from :class:`Roo
 
 from dataplan_env.geometry.collision import blockers, is_free
 from dataplan_env.geometry.distances import CODE_VERSION, default_cache_dir, travel_distances, travel_paths
-from dataplan_env.geometry.planning import BlockedPointError, NoPathError, Path, plan_path
+from dataplan_env.geometry.planning import BlockedPointError, NoPathError, Path, plan_path, plan_path_around
 from dataplan_env.geometry.shapes import FACINGS, Box, Door, FloorPlan, Rect, Room, approach_point
 from dataplan_env.geometry.walls import Wall, wall_segments, walls
 
 __all__ = [
     "CODE_VERSION", "FACINGS", "BlockedPointError", "Box", "Door", "FloorPlan", "NoPathError", "Path", "Rect",
-    "Room", "Wall", "approach_point", "blockers", "default_cache_dir", "is_free", "plan_path",
+    "Room", "Wall", "approach_point", "blockers", "default_cache_dir", "is_free", "plan_path", "plan_path_around",
     "travel_distances", "travel_paths", "wall_segments", "walls",
 ]

@@ -213,3 +213,44 @@ def plan_path(
             "time_limit_s if a passage is merely narrow."
         )
     return Path(tuple(best), best_len)
+
+
+class _AroundDiscs:
+    """A collision model plus round keep-out discs (centre, radius) [m], for :func:`plan_path_around`."""
+
+    def __init__(self, model: CollisionModel, discs: tuple[tuple[Point, float], ...]) -> None:
+        self._model, self._discs = model, discs
+        self.width, self.height, self.radius = model.width, model.height, model.radius
+
+    def point_free(self, x: float, y: float) -> bool:
+        return self._model.point_free(x, y) and all(math.hypot(x - c[0], y - c[1]) >= r for c, r in self._discs)
+
+    def segment_free(self, x0: float, y0: float, x1: float, y1: float) -> bool:
+        if not self._model.segment_free(x0, y0, x1, y1):
+            return False
+        dx, dy = x1 - x0, y1 - y0
+        n2 = dx * dx + dy * dy
+        for (cx, cy), r in self._discs:
+            u = 0.0 if n2 < 1e-18 else min(max(((cx - x0) * dx + (cy - y0) * dy) / n2, 0.0), 1.0)
+            if math.hypot(x0 + u * dx - cx, y0 + u * dy - cy) < r:
+                return False
+        return True
+
+
+def plan_path_around(plan: FloorPlan, start: Point, goal: Point, radius: float,
+                     discs: tuple[tuple[Point, float], ...], seed: int, time_limit_s: float = 0.05) -> Path | None:
+    """A collision-free path for a disc of ``radius`` [m] that also keeps its centre out of ``discs``
+    ((centre, radius) [m]: a standing person to walk around), by one seeded RRTConnect run plus
+    tightening; None when there is none within ``time_limit_s`` [s] (or an end is not free)."""
+    model = _AroundDiscs(collision_model(plan, float(radius) + CLEARANCE), discs)
+    if not (model.point_free(*start) and model.point_free(*goal)):
+        return None
+
+    def ok(p: Point, q: Point) -> bool:
+        return model.segment_free(p[0], p[1], q[0], q[1])
+
+    pts = [start, goal] if ok(start, goal) else _ompl_path(model, start, goal, seed, time_limit_s)  # type: ignore[arg-type]
+    if pts is None:
+        return None
+    pts = tighten(pts, ok)
+    return Path(tuple(pts), polyline_length(pts))

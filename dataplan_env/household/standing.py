@@ -22,7 +22,7 @@ from dataplan_env import geometry
 from dataplan_env.household.floor import approach_points, floor_plan
 from dataplan_env.household.model import Household
 
-__all__ = ["MARGIN", "crowded_places", "robot_slots", "spaced"]
+__all__ = ["MARGIN", "crowded_places", "robot_slots", "slot_options", "spaced"]
 
 MARGIN = 0.05  # [m] a slot is at least clearance + MARGIN from the human's point
 _STEP = 0.05  # [m] candidate spacing along the front
@@ -33,9 +33,11 @@ _AXES = {"north": ((1.0, 0.0), (0.0, 1.0)), "south": ((1.0, 0.0), (0.0, -1.0)),
          "east": ((0.0, 1.0), (1.0, 0.0)), "west": ((0.0, 1.0), (-1.0, 0.0))}  # (along the front, outwards)
 
 
-def robot_slots(household: Household, clearance: float) -> dict[str, tuple[float, float]]:
-    """``{place: (x, y)}`` for the places where the robot's default point is closer than ``clearance`` [m]
-    to the human's and a free point far enough exists (see the module docstring)."""
+def _candidates(household: Household, clearance: float
+                ) -> dict[str, list[tuple[tuple[int, float], tuple[float, float]]]]:
+    """Per place whose default robot point is too close to the human's: every free point along its
+    front far enough from the human's point there, with its score (human points of other places
+    nearby, distance from the default point), best first."""
     if not (math.isfinite(clearance) and clearance > 0):
         raise ValueError(f"clearance must be a positive distance [m], got {clearance!r}")
     robot, human = household.actors["robot"], household.actors["human"]
@@ -43,7 +45,7 @@ def robot_slots(household: Household, clearance: float) -> dict[str, tuple[float
     r_pts = approach_points(household, robot.radius)
     h_pts = approach_points(household, human.radius, "human")
     need = clearance + MARGIN
-    out: dict[str, tuple[float, float]] = {}
+    out: dict[str, list[tuple[tuple[int, float], tuple[float, float]]]] = {}
     for p in household.places:
         home, mate = r_pts[p.name], h_pts[p.name]
         if math.dist(home, mate) >= need:
@@ -51,18 +53,40 @@ def robot_slots(household: Household, clearance: float) -> dict[str, tuple[float
         (ax, ay), (nx, ny) = _AXES[p.facing]
         half = (p.size[0] if ax else p.size[1]) / 2 + _REACH
         steps = int(half / _STEP)
-        best: tuple[tuple[int, float], tuple[float, float]] | None = None
+        found = []
         for k in range(-steps, steps + 1):
             for extra in _OUT:
                 x, y = home[0] + k * _STEP * ax + extra * nx, home[1] + k * _STEP * ay + extra * ny
                 if math.dist((x, y), mate) < need or not geometry.is_free(plan, x, y, robot.radius):
                     continue
                 near_others = sum(math.dist((x, y), h) < need for q, h in h_pts.items() if q != p.name)
-                score = (near_others, abs(k * _STEP) + extra)
-                if best is None or score < best[0]:
-                    best = (score, (round(x, 3), round(y, 3)))
-        if best is not None:
-            out[p.name] = best[1]
+                found.append(((near_others, round(abs(k * _STEP) + extra, 6)), (round(x, 3), round(y, 3))))
+        out[p.name] = sorted(found)
+    return out
+
+
+def robot_slots(household: Household, clearance: float) -> dict[str, tuple[float, float]]:
+    """``{place: (x, y)}`` for the places where the robot's default point is closer than ``clearance`` [m]
+    to the human's and a free point far enough exists (see the module docstring)."""
+    return {p: found[0][1] for p, found in _candidates(household, clearance).items() if found}
+
+
+def slot_options(household: Household, clearance: float, spread: float = 0.5, most: int = 4
+                 ) -> dict[str, tuple[tuple[float, float], ...]]:
+    """Per place, the robot's standing slot (first) and up to ``most - 1`` alternatives, each at least
+    ``spread`` [m] from the others and ``clearance`` [m] from the human's point there: where the
+    robot stands instead when the human is near its slot (:mod:`dataplan_env.sim.avoidance`)."""
+    slots = approach_points(household, household.actors["robot"].radius, "robot")
+    candidates = _candidates(dataclasses.replace(household, stands={}), clearance)
+    out: dict[str, tuple[tuple[float, float], ...]] = {}
+    for p in household.places:
+        chosen = [slots[p.name]]
+        for _, pt in sorted(candidates.get(p.name, ()), key=lambda c: math.dist(c[1], slots[p.name])):
+            if len(chosen) >= most:
+                break
+            if all(math.dist(pt, c) >= spread for c in chosen):
+                chosen.append(pt)
+        out[p.name] = tuple(chosen)
     return out
 
 

@@ -48,9 +48,13 @@ DEFAULT_LOOKAHEAD = 1.5  # [s]
 RESERVE_S = 4.0  # [s] of the human's walking ahead that the robot keeps clear of
 MARGIN = 0.02  # [m] kept on top of the clearance (the grid and interpolation between ticks)
 MAX_YIELD_S = 120.0  # [s] a single move never waits longer (then it continues regardless)
+MIN_STEP = 0.03  # [m] per tick: the slowest the robot walks
+KEEP_FALLBACK = (0.7, 0.6)  # [m] centre distances a detour tries when the clearance does not fit
 
 Point = tuple[float, float]
-Detour = Callable[[Point, Point, Point], "tuple[Point, ...] | None"]  # (from, to, human) -> polyline
+Discs = tuple[tuple[Point, float], ...]  # keep-out discs (centre, radius) [m]
+Detour = Callable[[Point, Point, Discs], "tuple[Point, ...] | None"]  # (from, to, discs) -> polyline
+Route = Callable[[Point, Point], "tuple[Point, ...] | None"]  # (from, to) -> a collision-free polyline
 
 
 @dataclass
@@ -84,7 +88,9 @@ class RobotMove:
     nominal_ticks: int
     step: float  # [m] per tick
     track: list[tuple[int, float]] = field(default_factory=list)
+    goal: Point = (math.nan, math.nan)  # where the move ends (the last path ends here unless it is an escape)
     detoured_at: Point | None = None  # the standing human a detour went around
+    escapes: int = 0  # steps aside off the human's way so far
 
     def pose_at(self, i: int) -> tuple[float, float, float]:
         k, s = self.track[min(max(i, 0), len(self.track) - 1)]
@@ -101,8 +107,15 @@ class RobotMove:
         return (a[0] + w * (b[0] - a[0]), a[1] + w * (b[1] - a[1]), a[2] + w * dyaw)
 
     def done(self) -> bool:
+        """At the end of the last path, and not before the nominal end (a shorter route waits there)."""
+        return self.arrived() and len(self.track) > self.nominal_ticks
+
+    def at_path_end(self) -> bool:
         k, s = self.track[-1]
         return k == len(self.paths) - 1 and s >= self.paths[k].length - 1e-9
+
+    def arrived(self) -> bool:
+        return self.at_path_end() and math.dist(self.paths[-1].points[-1], self.goal) < 1e-6
 
     @property
     def extra_ticks(self) -> int:
@@ -114,7 +127,8 @@ class Avoidance:
 
     def __init__(self, enabled: bool = False, clearance: float = DEFAULT_CLEARANCE,
                  lookahead_s: float = DEFAULT_LOOKAHEAD, radii: Mapping[str, float] | None = None,
-                 detour: Detour | None = None) -> None:
+                 detour: Detour | None = None, slots: Mapping[str, tuple[Point, ...]] | None = None,
+                 route: Route | None = None) -> None:
         if not (isinstance(clearance, int | float) and math.isfinite(clearance) and clearance > 0):
             raise ValueError(f"clearance must be a positive distance [m], got {clearance!r}")
         if not (isinstance(lookahead_s, int | float) and math.isfinite(lookahead_s) and lookahead_s > 0):
@@ -124,6 +138,8 @@ class Avoidance:
         self.lookahead_s = float(lookahead_s)
         self.radii = dict(radii or {})
         self._detour = detour
+        self._slots = dict(slots or {})
+        self._route = route
         self.travel: dict[str, Travel] = {}
         self.robot: RobotMove | None = None
         self.reset({})
@@ -140,13 +156,16 @@ class Avoidance:
             self._sample(0.0)
 
     # ------------------------------------------------------------------ what the executors call
-    def start(self, actor: str, t: float, path: BasePath | None, duration: float) -> None:
-        """``actor`` starts an action at ``t``: a move along ``path`` or (``path`` None) standing still."""
+    def start(self, actor: str, t: float, path: BasePath | None, duration: float, to: str | None = None) -> None:
+        """``actor`` starts an action at ``t``: a move along ``path`` (to the place ``to``) or (``path``
+        None) standing still."""
         here = self.position(actor, t)
         if actor == "robot" and path is not None:
             ticks = max(round(duration / TICK), 0)
-            step = path.length / ticks if ticks else path.length
-            self.robot = RobotMove([path], float(t), ticks, step, [(0, 0.0)] if ticks else [(0, path.length)])
+            # the speed the planner's duration assumes (a move within one place: a slow walk to another slot)
+            step = max(path.length / ticks, MIN_STEP) if ticks else max(path.length, MIN_STEP)
+            path = self._to_slot(path, here, to, t)
+            self.robot = RobotMove([path], float(t), ticks, step, [(0, 0.0)], goal=path.points[-1])
             self.travel[actor] = Travel(None, float(t), 0.0, (path.points[-1][0], path.points[-1][1]))
         elif path is not None:
             self.travel[actor] = Travel(path, float(t), float(duration), (path.points[-1][0], path.points[-1][1]))
@@ -207,6 +226,7 @@ class Avoidance:
         assert move is not None
         i = max(math.ceil((t0 - move.start) / TICK - 1e-9), 0)
         del move.track[i + 1:]
+        del move.paths[move.track[-1][0] + 1:]  # detours planned after t0 are planned again
         if not self.enabled or human is None:
             self._go_on(move)
             return
@@ -219,9 +239,13 @@ class Avoidance:
             t = move.start + (len(move.track) - 1) * TICK
             k, s = move.track[-1]
             path = move.paths[k]
+            stands = not human.moving(t) and not human.moving(t + reserve * TICK)
+            if move.at_path_end() and not move.arrived():  # stepped aside: go on once the way is clear
+                if not self._resume(move, human, t, look, reserve, need, force=stands):
+                    move.track.append((k, s))
+                continue
             fwd = (k, min(s + move.step, path.length))
             back = (k, max(s - move.step, 0.0))
-            stands = not human.moving(t) and not human.moving(t + reserve * TICK)
             if self._clear_moving(move, fwd, human, t, look, need) and self._clear_still(move, fwd, human, t, reserve,
                                                                                           need):
                 move.track.append(fwd)
@@ -231,20 +255,96 @@ class Avoidance:
             if self._clear_still(move, (k, s), human, t, reserve, need) and (not stands or human.busy_until > t):
                 move.track.append((k, s))  # wait: the human passes, or finishes its action here
                 continue
-            if s > 0 and self._clear_still(move, back, human, t, reserve, need) and not stands:
-                move.track.append(back)
+            if not stands and s > 0 and self._clear_still(move, back, human, t, reserve, need):
+                move.track.append(back)  # back out of the human's way
+                continue
+            if not stands and self._escape(move, human, t, reserve, need):
                 continue
             if stands and human.busy_until <= t:  # an idle human no detour passes: go on past it
                 move.track.append(fwd)
                 continue
             options = [fwd, (k, s), back] if not stands else [fwd, (k, s)]
-            move.track.append(max(options, key=lambda o: self._closest(move, o, human, t, look)))
+            move.track.append(max(options, key=lambda o: self._closest(move, o, human, t, reserve)))
+
+    def _resume(self, move: RobotMove, human: Travel, t: float, look: int, reserve: int, need: float,
+                force: bool = False) -> bool:
+        """From a spot aside, a route on to the goal if moving along it is clear (or ``force``)."""
+        here = self._xy(move, move.track[-1])
+        pts = self._route(here, move.goal) if self._route is not None else None
+        if pts is None:
+            pts = (here, move.goal)
+        nxt = BasePath(pts, move.paths[-1].yaw1, move.paths[0].yaw1)
+        move.paths.append(nxt)
+        first = (len(move.paths) - 1, min(move.step, nxt.length))
+        if force or (self._clear_moving(move, first, human, t, look, need)
+                     and self._clear_still(move, first, human, t, reserve, need)):
+            move.track.append(first)
+            return True
+        move.paths.pop()
+        return False
+
+    def _escape(self, move: RobotMove, human: Travel, t: float, reserve: int, need: float) -> bool:
+        """Step aside to the nearest free spot clear of the human's next ``reserve`` ticks (at most 3
+        times per move): the robot waits off the human's path, then goes on (:meth:`_resume`)."""
+        if self._route is None or move.escapes >= 3:
+            return False
+        here = self._xy(move, move.track[-1])
+        ahead = [human.position(t + j * TICK) for j in range(0, reserve + 2, 2)] + [human.rest]
+        best: tuple[float, Point] | None = None
+        for r in (0.5, 0.8, 1.1, 1.4, 1.8):
+            for j in range(16):
+                a = 2 * math.pi * j / 16
+                p = (here[0] + r * math.cos(a), here[1] + r * math.sin(a))
+                room = min(math.dist(p, h) for h in ahead)
+                if room < need + 0.1 or (best is not None and r >= best[0]):
+                    continue
+                pts = self._route(here, p)
+                if pts is not None and len(pts) == 2:  # a straight step aside
+                    best = (r, p)
+            if best is not None:
+                break
+        if best is None:
+            return False
+        move.escapes += 1
+        aside = BasePath((here, best[1]), move.paths[-1].at_distance(move.track[-1][1])[2], move.paths[0].yaw1)
+        move.paths.append(aside)
+        move.track.append((len(move.paths) - 1, min(move.step, aside.length)))
+        return True
 
     def _go_on(self, move: RobotMove) -> None:
         while not move.done():
+            if move.at_path_end() and not move.arrived():  # from a spot aside, straight on to the goal
+                here = self._xy(move, move.track[-1])
+                pts = self._route(here, move.goal) if self._route is not None else None
+                move.paths.append(BasePath(pts or (here, move.goal), move.paths[-1].yaw1, move.paths[0].yaw1))
+                move.track.append((len(move.paths) - 1, 0.0))
+                continue
             k, s = move.track[-1]
-            path = move.paths[k]
-            move.track.append((k, min(s + move.step, path.length)) if s < path.length - 1e-9 else (k + 1, 0.0))
+            move.track.append((k, min(s + move.step, move.paths[k].length)))
+
+    def _to_slot(self, path: BasePath, here: Point, to: str | None, t: float) -> BasePath:
+        """The robot's path to the slot of ``to`` farthest from the human (its own slot unless the human
+        stands or is heading near it), from where it actually stands."""
+        goal = path.points[-1]
+        options = self._slots.get(to or "", ())
+        human = self.travel.get("human")
+        if self.enabled and options and human is not None:
+            spots = (human.position(t), human.rest)
+            need = self.clearance + MARGIN
+
+            def room(p: Point) -> float:
+                return min(math.dist(p, h) for h in spots)
+
+            # its own slot if it has room, else the nearest one that has, else the roomiest
+            goal = next((p for p in options if room(p) >= need), max(options, key=room))
+        if self._route is None or (math.dist(here, path.points[0]) < 1e-6 and math.dist(goal, path.points[-1]) < 1e-6):
+            return path
+        pts = self._route(here, goal)
+        return path if pts is None else BasePath(pts, path.yaw0, path.yaw1)
+
+    def destination(self) -> Point | None:
+        """Where the robot's current move ends (None when it is not moving)."""
+        return None if self.robot is None else self.robot.goal
 
     def _xy(self, move: RobotMove, at: tuple[int, float]) -> Point:
         x, y, _ = move.paths[at[0]].at_distance(at[1])
@@ -276,18 +376,19 @@ class Avoidance:
     def _try_detour(self, move: RobotMove, human: Travel, t: float, need: float) -> bool:
         """Switch to an OMPL path around the standing human (once per human position)."""
         here, who = self._xy(move, move.track[-1]), human.position(t)
-        if self._detour is None or move.detoured_at == who or math.dist(here, who) < need:
+        if self._detour is None or move.detoured_at == who or math.dist(move.goal, who) < need:
             return False
         move.detoured_at = who
-        k, _ = move.track[-1]
-        goal = move.paths[k].points[-1]
-        if math.dist(goal, who) < need:
-            return False
-        pts = self._detour(here, goal, who)
+        now = math.dist(here, who) - 0.01  # never closer than now
+        pts = None
+        for keep in (need, *KEEP_FALLBACK):  # as wide a berth as the room allows
+            pts = self._detour(here, move.goal, ((who, min(keep, now)),)) if min(keep, now) > 0 else None
+            if pts is not None or keep >= now:
+                break
         if pts is None:
             return False
-        yaw0 = move.paths[k].at_distance(move.track[-1][1])[2]
-        move.paths.append(BasePath(pts, yaw0, move.paths[k].yaw1))
+        k = move.track[-1][0]
+        move.paths.append(BasePath(pts, move.paths[k].at_distance(move.track[-1][1])[2], move.paths[0].yaw1))
         move.track[-1] = (len(move.paths) - 1, 0.0)
         self.detours += 1
         return True
@@ -301,27 +402,22 @@ class Avoidance:
                 self.close_s += TICK
 
 
-def detour_planner(household: Household, clearance: float, seed: int = 0) -> Detour:
-    """OMPL paths for the robot around a standing human: the human's disc inflated to ``clearance``
-    [m] (a square that contains it) is one more obstacle of the floor plan."""
+def detour_planner(household: Household, seed: int = 0) -> Detour:
+    """OMPL paths for the robot that keep its centre out of keep-out discs (a standing human)."""
     from dataplan_env import geometry
     from dataplan_env.layout import floor_plan
 
     plan = floor_plan(household)
     radius = household.actors["robot"].radius
-    half = clearance + MARGIN - radius + 0.01
 
-    def plan_around(start: Point, goal: Point, human: Point) -> tuple[Point, ...] | None:
-        box = geometry.Box("human", human, (2 * half, 2 * half))
-        around = dataclasses.replace(plan, obstacles=(*plan.obstacles, box))
-        try:
-            return geometry.plan_path(around, start, goal, radius, seed, time_limit_s=0.05, restarts=1).points
-        except (geometry.NoPathError, geometry.BlockedPointError):
-            return None
+    def plan_around(start: Point, goal: Point, discs: Discs) -> tuple[Point, ...] | None:
+        found = geometry.plan_path_around(plan, start, goal, radius, discs, seed)
+        return None if found is None else found.points
 
     return plan_around
 
 
+_ROUTES: dict[tuple[str, int], dict[tuple[float, ...], tuple[Point, ...] | None]] = {}
 _PATHS: dict[tuple[str, str], dict[str, dict[tuple[str, str], tuple[Point, ...]]]] = {}
 
 
@@ -341,8 +437,36 @@ def household_paths(household: Household, seed: int = 0) -> dict[str, dict[tuple
 
 
 def avoidance_for(household: Household, mode: bool | str, clearance: float) -> Avoidance:
-    """The :class:`Avoidance` of an env's ``avoidance=`` option: True (the robot keeps its distance,
-    with detours around a standing human), ``"watch"`` or False (separations recorded, no yielding)."""
-    on = mode is True
+    """The :class:`Avoidance` of an env's ``avoidance=`` option: True (the robot keeps its distance:
+    slots chosen away from the human, detours around a standing human), ``"watch"`` or False
+    (separations recorded, no adapting)."""
     radii = {a: spec.radius for a, spec in household.actors.items()}
-    return Avoidance(on, clearance, radii=radii, detour=detour_planner(household, clearance) if on else None)
+    if mode is not True:
+        return Avoidance(False, clearance, radii=radii)
+    from dataplan_env.household.standing import slot_options
+
+    return Avoidance(True, clearance, radii=radii, detour=detour_planner(household),
+                     slots=slot_options(household, clearance), route=route_planner(household))
+
+
+def route_planner(household: Household, seed: int = 0) -> Route:
+    """Collision-free robot paths between any two free points (OMPL, cached per pair of points)."""
+    from dataplan_env import geometry
+    from dataplan_env.layout import floor_plan
+
+    plan = floor_plan(household)
+    radius = household.actors["robot"].radius
+    memo = _ROUTES.setdefault((household.fingerprint, seed), {})
+    if len(_ROUTES) > 8:
+        _ROUTES.pop(next(iter(_ROUTES)))
+
+    def route(start: Point, goal: Point) -> tuple[Point, ...] | None:
+        key = (round(start[0], 3), round(start[1], 3), round(goal[0], 3), round(goal[1], 3))
+        if key not in memo:
+            try:
+                memo[key] = geometry.plan_path(plan, start, goal, radius, seed, time_limit_s=0.05, restarts=1).points
+            except (geometry.NoPathError, geometry.BlockedPointError):
+                memo[key] = None
+        return memo[key]
+
+    return route

@@ -54,7 +54,8 @@ class SymbolicExecutor:
             if a.schema == "move":
                 assert self._paths is not None  # read at reset
                 path = BasePath(self._paths[start.actor][(a.args[1], a.args[2])], 0.0, 0.0)
-            self._avoid.start(start.actor, start.start, path, start.nominal_end - start.start)
+            self._avoid.start(start.actor, start.start, path, start.nominal_end - start.start,
+                              a.args[2] if path is not None else None)
 
     def next_end(self) -> float:
         if self._avoid is not None:

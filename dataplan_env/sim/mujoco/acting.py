@@ -51,6 +51,7 @@ class Act:
     ik_error: float = 0.0  # [m] worst IK error of the reach
     extra: dict[str, float] = field(default_factory=dict)
     nominal_end: float = math.nan  # [s] exactly the episode's (start + duration may differ in the last bit)
+    stand: tuple[float, float] | None = None  # a move's end when the robot takes another slot (sim/avoidance.py)
 
     @property
     def event_time(self) -> float | None:

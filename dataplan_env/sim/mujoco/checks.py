@@ -58,9 +58,11 @@ def physical_check(ex: Embodiment, act: Act) -> tuple[bool, Outcome, str]:
     if act.kind == "move":
         x, y = d.qpos[sc.actor_qadr[act.actor][:2]]
         gx, gy, _ = sc.places[act.place].approach[act.actor]
+        if act.stand is not None:  # a robot standing slot chosen away from the human (sim/avoidance.py)
+            gx, gy = act.stand
         off = math.hypot(x - gx, y - gy)
         if off > BASE_TOLERANCE:
-            return False, Outcome.DONE, f"the base is {off:.3f} m from the approach point of '{act.place}'"
+            return False, Outcome.DONE, f"the base is {off:.3f} m from the standing point of '{act.place}'"
         return True, Outcome.DONE, "arrived"
     if act.kind == "grasp" and act.item is not None:
         pos = d.xpos[sc.item_body[act.item]]

@@ -112,7 +112,8 @@ class MujocoExecutor:
             pts = self.paths[actor][(a.args[1], target)]
             act.path = BasePath(pts, base[2], self.scene.places[target].approach[actor][2])
             act.place = target
-            self.avoidance.start(actor, start.start, act.path, duration)
+            self.avoidance.start(actor, start.start, act.path, duration, target)
+            act.stand = self.avoidance.destination()  # the robot's slot away from the human (None: the place's)
         else:
             self.avoidance.start(actor, start.start, None, duration)
             self._plan_arm(act)
@@ -292,7 +293,8 @@ class MujocoExecutor:
         self.q[actor] = act.keys.at(1.0).copy()
         if act.kind == "move":
             self.at[actor] = act.place
-            self.base[actor] = self.scene.places[act.place].approach[actor]
+            approach = self.scene.places[act.place].approach[actor]
+            self.base[actor] = approach if act.stand is None else (*act.stand, approach[2])
         self.acts[actor] = None
 
     # ------------------------------------------------------------------ checks
