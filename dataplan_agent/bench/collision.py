@@ -268,8 +268,9 @@ def section(rows: Rows) -> Table:
             r["kept_body_clearance"], num(r["watch_median_m"]), num(r["watch_p10_m"]), num(r["avoid_median_m"]),
             num(r["avoid_p10_m"]), num(r["avoid_body_median_m"]), num(r["robot_yield_s"]),
             num(r["makespan_ratio"]), num(r["makespan_ratio_median"])] for r in rows]
-    return ("Collision avoidance: potential collisions (centres below the clearance when only watching) and "
-            "whether the robot keeps its distance",
+    heading = ("Collision avoidance: potential collisions (centres below the clearance when only watching) and "
+               "whether the robot keeps its distance")
+    return (heading,
             ["household", "setting", "n", "potential collisions", "of which kept clearance",
              "kept on bodies too", "median min sep. watching [m]", "p10 watching [m]",
              "median min sep. avoiding [m]", "p10 avoiding [m]", "median body sep. avoiding [m]",

@@ -11,7 +11,7 @@ check decides the outcome.
 Modes: ``"kinematic"`` (default) sets poses along the motions and evaluates them only at the events
 (grasp/release moments and action ends; plus every frame when recording video); ``"hybrid"`` steps
 ``mj_step`` for the items (grasps are welds, released items fall and settle) while the actors stay
-kinematic.  Units: metres [m], seconds [s].
+kinematic.  Actor bodies' separation: geom distances (``separation.py``).  Units: metres [m], seconds [s].
 """
 
 from __future__ import annotations
@@ -32,7 +32,8 @@ from dataplan_env.sim.mujoco.checks import GRASP_TOLERANCE, EmbodimentMismatch, 
 from dataplan_env.sim.mujoco.ik import CARRY, ArmIK, qpos_map
 from dataplan_env.sim.mujoco.options import CAMERAS, FAILURE_SOURCES, MODES, MujocoOptions
 from dataplan_env.sim.mujoco.render import FrameRenderer, Recorder
-from dataplan_env.sim.mujoco.scene import Scene, build_scene
+from dataplan_env.sim.mujoco.scene import ROOTS, Scene, build_scene
+from dataplan_env.sim.mujoco.separation import WATCH_WITHIN, GeomSeparation
 from dataplan_env.sim.mujoco.world import InHand, Inside, OnSlot, Placements, compose, relative
 from dataplan_env.sim.outcomes import outcome_disagrees
 from dataplan_env.symbolic.facts import actor_places
@@ -62,6 +63,7 @@ class MujocoExecutor:
         self.qmap = {a: qpos_map(self.ik[a], self.scene.actor_joints[a]) for a in ACTORS}
         self.placements = Placements(self.scene)
         self.avoidance = avoidance_for(self.household, self.options.avoidance, self.options.clearance)
+        self.separation = GeomSeparation(self.model, *(self.model.body(ROOTS[a]).rootid[0] for a in ACTORS))
         self.hybrid = self.options.mode == "hybrid"
         self._dt = float(self.model.opt.timestep)
         m = self.model
@@ -89,6 +91,7 @@ class MujocoExecutor:
         self.q = {a: self.ik[a].rest.copy() for a in ACTORS}
         self.placements.reset(tuple(facts))
         self.avoidance.reset({a: self.base[a][:2] for a in ACTORS})
+        self.separation.reset()
         self._write_actors(0.0)
         mj.mj_kinematics(self.model, self.data)
         for item in self.scene.shapes:
@@ -120,8 +123,7 @@ class MujocoExecutor:
         self.acts[actor] = act
 
     def next_end(self) -> float:
-        ends = [self.end_of(a) for a in ACTORS]
-        return min(ends)
+        return min(self.end_of(a) for a in ACTORS)
 
     def end_of(self, actor: str) -> float:
         act = self.acts[actor]
@@ -132,10 +134,12 @@ class MujocoExecutor:
     def advance(self, t: float) -> list[ActionEnd]:
         times = sorted({e for act in self.acts.values() if act is not None and not act.fired
                         and (e := act.event_time) is not None and self.t < e <= t + 1e-9})
-        if self.recorder is not None:
-            times = sorted(set(times) | set(self.recorder.frame_times(self.t, t)))
+        near = set(self.avoidance.near_ticks(self.t, t, WATCH_WITHIN))  # where the bodies are measured
+        times = sorted(set(times) | near | (set(self.recorder.frame_times(self.t, t)) if self.recorder else set()))
         for tt in [*times, t]:
             self._go_to(tt)
+            if tt in near:
+                self.separation.sample(self.data)
             for act in self.acts.values():
                 if act is not None and not act.fired and act.event_time is not None and act.event_time <= tt + 1e-9:
                     self._event(act)
@@ -171,7 +175,7 @@ class MujocoExecutor:
         return out
 
     def stats(self) -> dict[str, float]:
-        return {**self.avoidance.stats(), "pose_checks": float(self.checks),
+        return {**self.avoidance.stats(), **self.separation.stats(), "pose_checks": float(self.checks),
                 "pose_check_failures": float(len(self.check_failures))}
 
     def placement_facts(self) -> frozenset[str]:
@@ -279,10 +283,8 @@ class MujocoExecutor:
         eq = self.scene.welds.get((actor, item))
         if eq is None:
             return
-        if on:
-            self.model.eq_data[eq, 0:3] = 0.0
-            self.model.eq_data[eq, 3:6] = rel_pos
-            self.model.eq_data[eq, 6:10] = rel_quat
+        if on:  # anchor 0, then the item's pose in the hand frame
+            self.model.eq_data[eq, 0:10] = np.concatenate(([0.0, 0.0, 0.0], rel_pos, rel_quat))
         self.data.eq_active[eq] = 1 if on else 0
         g = self.scene.item_geom[item]
         self.model.geom_contype[g] = 0 if on else 1
@@ -316,10 +318,7 @@ class MujocoExecutor:
         act = self.acts[actor]
         if act is None or act.path is None:
             return self.base[actor]
-        pose = self.avoidance.pose(actor, t)  # the robot's move as it yields, waits and detours
-        if pose is not None:
-            return pose
-        return act.path.at(min(max((t - act.start) / act.duration, 0.0), 1.0) if act.duration > 0 else 1.0)
+        return self.avoidance.pose(actor, t) or act.path.at(1.0)  # the moves as the avoidance plans them
 
     def _write_actors(self, t: float) -> None:
         qpos = self.data.qpos

@@ -1,0 +1,301 @@
+"""How the robot keeps its distance during a move: the tick-by-tick choice of
+:mod:`dataplan_env.sim.avoidance` (forward, wait, back up, step aside, detour), and the OMPL planners
+it uses.  Units: metres [m], seconds [s].
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Callable
+from dataclasses import dataclass, field
+from typing import TYPE_CHECKING
+
+from dataplan_env.sim.motion import BasePath
+
+if TYPE_CHECKING:
+    from dataplan_env.household import Household
+
+TICK = 0.1  # [s] grid of the robot's moves
+RESERVE_S = 4.0  # [s] of the human's walking ahead that the robot keeps clear of
+MARGIN = 0.02  # [m] kept on top of the clearance (the grid and interpolation between ticks)
+MAX_YIELD_S = 120.0  # [s] a single move never waits longer (then it continues regardless)
+KEEP_FALLBACK = (0.7, 0.6)  # [m] centre distances a detour tries when the clearance does not fit
+ASIDE_RADII = (0.5, 0.8, 1.1, 1.4, 1.8)  # [m] how far a step aside may go
+MAX_ESCAPES = 3  # steps aside per move
+
+Point = tuple[float, float]
+Discs = tuple[tuple[Point, float], ...]  # keep-out discs (centre, radius) [m]
+Detour = Callable[[Point, Point, Discs], "tuple[Point, ...] | None"]  # (from, to, discs) -> polyline
+Route = Callable[[Point, Point], "tuple[Point, ...] | None"]  # (from, to) -> a collision-free polyline
+Straight = Callable[[Point, Point], bool]  # is the straight segment free of walls and furniture?
+
+
+@dataclass
+class Travel:
+    """The human (or a robot that is not moving): at ``rest``, or along ``path`` from ``start`` [s] for
+    ``duration`` [s] at constant speed; ``busy_until`` [s]: the end of its current non-move action."""
+
+    path: BasePath | None
+    start: float
+    duration: float
+    rest: Point
+    busy_until: float = -math.inf
+
+    def moving(self, t: float) -> bool:
+        return self.path is not None and self.start - 1e-9 <= t < self.start + self.duration
+
+    def position(self, t: float) -> Point:
+        if self.path is None or self.duration <= 0:
+            return self.rest
+        u = min(max((t - self.start) / self.duration, 0.0), 1.0)
+        x, y, _ = self.path.at(u)
+        return (x, y)
+
+
+@dataclass
+class RobotMove:
+    """The robot's move: ``track[i]`` = (path index, arc length [m]) at ``start + i * TICK``."""
+
+    paths: list[BasePath]
+    start: float
+    nominal_ticks: int
+    step: float  # [m] per tick
+    track: list[tuple[int, float]] = field(default_factory=list)
+    goal: Point = (math.nan, math.nan)  # where the move ends (the last path ends here unless it is an escape)
+    detoured_at: Point | None = None  # the standing human a detour went around
+    escapes: int = 0  # steps aside off the human's way so far
+
+    def pose_at(self, i: int) -> tuple[float, float, float]:
+        k, s = self.track[min(max(i, 0), len(self.track) - 1)]
+        return self.paths[k].at_distance(s)
+
+    def pose(self, t: float) -> tuple[float, float, float]:
+        u = (t - self.start) / TICK
+        i = math.floor(u + 1e-9)
+        a, b = self.pose_at(i), self.pose_at(i + 1)
+        w = min(max(u - i, 0.0), 1.0)
+        if w < 1e-9 or a == b:
+            return a
+        dyaw = (b[2] - a[2] + math.pi) % (2 * math.pi) - math.pi
+        return (a[0] + w * (b[0] - a[0]), a[1] + w * (b[1] - a[1]), a[2] + w * dyaw)
+
+    def done(self) -> bool:
+        """At the end of the last path, and not before the nominal end (a shorter route waits there)."""
+        return self.arrived() and len(self.track) > self.nominal_ticks
+
+    def at_path_end(self) -> bool:
+        k, s = self.track[-1]
+        return k == len(self.paths) - 1 and s >= self.paths[k].length - 1e-9
+
+    def arrived(self) -> bool:
+        return self.at_path_end() and math.dist(self.paths[-1].points[-1], self.goal) < 1e-6
+
+    @property
+    def extra_ticks(self) -> int:
+        return max(len(self.track) - 1 - self.nominal_ticks, 0)
+
+
+class MovePlanner:
+    """Plans a robot move tick by tick (see :mod:`dataplan_env.sim.avoidance` for the rule)."""
+
+    def __init__(self, clearance: float, lookahead_s: float, detour: Detour | None = None,
+                 route: Route | None = None, straight: Straight | None = None) -> None:
+        self.clearance, self.lookahead_s = clearance, lookahead_s
+        self._detour, self._route, self._straight = detour, route, straight
+        self.detours = 0  # detours planned (an episode statistic)
+
+    def plan(self, move: RobotMove, human: Travel | None, t0: float, enabled: bool) -> None:
+        """(Re)plan ``move`` from ``t0`` [s] on against the human's current motion (``enabled=False``:
+        straight on, as nominal)."""
+        i = max(math.ceil((t0 - move.start) / TICK - 1e-9), 0)
+        del move.track[i + 1:]
+        del move.paths[move.track[-1][0] + 1:]  # detours planned after t0 are planned again
+        if not enabled or human is None:
+            self._go_on(move)
+            return
+        need = self.clearance + MARGIN
+        look, reserve = round(self.lookahead_s / TICK), round(RESERVE_S / TICK)
+        while not move.done():
+            if move.extra_ticks * TICK >= MAX_YIELD_S:
+                self._go_on(move)
+                return
+            t = move.start + (len(move.track) - 1) * TICK
+            k, s = move.track[-1]
+            path = move.paths[k]
+            stands = not human.moving(t) and not human.moving(t + reserve * TICK)
+            if move.at_path_end() and not move.arrived():  # stepped aside: go on once the way is clear
+                if not self._resume(move, human, t, look, reserve, need, force=stands):
+                    move.track.append((k, s))
+                continue
+            fwd = (k, min(s + move.step, path.length))
+            back = (k, max(s - move.step, 0.0))
+            if self._clear_moving(move, fwd, human, t, look, need) and self._clear_still(move, fwd, human, t, reserve,
+                                                                                          need):
+                move.track.append(fwd)
+                continue
+            if stands and self._try_detour(move, human, t, need):
+                continue
+            if self._clear_still(move, (k, s), human, t, reserve, need) and (not stands or human.busy_until > t):
+                move.track.append((k, s))  # wait: the human passes, or finishes its action here
+                continue
+            if not stands and s > 0 and self._clear_still(move, back, human, t, reserve, need):
+                move.track.append(back)  # back out of the human's way
+                continue
+            if not stands and self._escape(move, human, t, reserve, need):
+                continue
+            if stands and human.busy_until <= t:  # an idle human no detour passes: go on past it
+                move.track.append(fwd)
+                continue
+            options = [fwd, (k, s), back] if not stands else [fwd, (k, s)]
+            move.track.append(max(options, key=lambda o: self._closest(move, o, human, t, reserve)))
+
+    def _resume(self, move: RobotMove, human: Travel, t: float, look: int, reserve: int, need: float,
+                force: bool = False) -> bool:
+        """From a spot aside, a route on to the goal if moving along it is clear (or ``force``)."""
+        here = self._xy(move, move.track[-1])
+        pts = self._route(here, move.goal) if self._route is not None else None
+        if pts is None:
+            pts = (here, move.goal)
+        nxt = BasePath(pts, move.paths[-1].yaw1, move.paths[0].yaw1)
+        move.paths.append(nxt)
+        first = (len(move.paths) - 1, min(move.step, nxt.length))
+        if force or (self._clear_moving(move, first, human, t, look, need)
+                     and self._clear_still(move, first, human, t, reserve, need)):
+            move.track.append(first)
+            return True
+        move.paths.pop()
+        return False
+
+    def _escape(self, move: RobotMove, human: Travel, t: float, reserve: int, need: float) -> bool:
+        """Step aside to the nearest free spot clear of the human's next ``reserve`` ticks (at most 3
+        times per move): the robot waits off the human's path, then goes on (:meth:`_resume`)."""
+        if self._straight is None or move.escapes >= MAX_ESCAPES:
+            return False
+        here = self._xy(move, move.track[-1])
+        ahead = [human.position(t + j * TICK) for j in range(0, reserve + 2, 2)] + [human.rest]
+        best: tuple[float, Point] | None = None
+        for r in ASIDE_RADII:
+            for j in range(16):
+                a = 2 * math.pi * j / 16
+                p = (here[0] + r * math.cos(a), here[1] + r * math.sin(a))
+                room = min(math.dist(p, h) for h in ahead)
+                if room < need + 0.1 or (best is not None and r >= best[0]):
+                    continue
+                if self._straight is not None and self._straight(here, p):  # a straight step aside
+                    best = (r, p)
+            if best is not None:
+                break
+        if best is None:
+            return False
+        move.escapes += 1
+        aside = BasePath((here, best[1]), move.paths[-1].at_distance(move.track[-1][1])[2], move.paths[0].yaw1)
+        move.paths.append(aside)
+        move.track.append((len(move.paths) - 1, min(move.step, aside.length)))
+        return True
+
+    def _go_on(self, move: RobotMove) -> None:
+        while not move.done():
+            if move.at_path_end() and not move.arrived():  # from a spot aside, straight on to the goal
+                here = self._xy(move, move.track[-1])
+                pts = self._route(here, move.goal) if self._route is not None else None
+                move.paths.append(BasePath(pts or (here, move.goal), move.paths[-1].yaw1, move.paths[0].yaw1))
+                move.track.append((len(move.paths) - 1, 0.0))
+                continue
+            k, s = move.track[-1]
+            move.track.append((k, min(s + move.step, move.paths[k].length)))
+
+    def _xy(self, move: RobotMove, at: tuple[int, float]) -> Point:
+        x, y, _ = move.paths[at[0]].at_distance(at[1])
+        return (x, y)
+
+    def _clear_moving(self, move: RobotMove, at: tuple[int, float], human: Travel, t: float, steps: int,
+                      need: float) -> bool:
+        """Moving on from ``at`` (reached at t + TICK) keeps ``need`` from the human for ``steps`` ticks."""
+        k, s = at
+        path = move.paths[k]
+        for j in range(steps + 1):
+            x, y, _ = path.at_distance(min(s + j * move.step, path.length))
+            hx, hy = human.position(t + (j + 1) * TICK)
+            if math.hypot(x - hx, y - hy) < need:
+                return False
+        return True
+
+    def _clear_still(self, move: RobotMove, at: tuple[int, float], human: Travel, t: float, steps: int,
+                     need: float) -> bool:
+        """Standing at ``at`` keeps ``need`` from where the human will be over ``steps`` ticks."""
+        x, y = self._xy(move, at)
+        return all(math.hypot(x - hx, y - hy) >= need
+                   for hx, hy in (human.position(t + j * TICK) for j in range(1, steps + 2)))
+
+    def _closest(self, move: RobotMove, at: tuple[int, float], human: Travel, t: float, steps: int) -> float:
+        x, y = self._xy(move, at)
+        return min(math.hypot(x - hx, y - hy) for hx, hy in (human.position(t + j * TICK) for j in range(1, steps + 2)))
+
+    def _try_detour(self, move: RobotMove, human: Travel, t: float, need: float) -> bool:
+        """Switch to an OMPL path around the standing human (once per human position)."""
+        here, who = self._xy(move, move.track[-1]), human.position(t)
+        if self._detour is None or move.detoured_at == who or math.dist(move.goal, who) < need:
+            return False
+        move.detoured_at = who
+        now = math.dist(here, who) - 0.01  # never closer than now
+        pts = None
+        for keep in (need, *KEEP_FALLBACK):  # as wide a berth as the room allows
+            pts = self._detour(here, move.goal, ((who, min(keep, now)),)) if min(keep, now) > 0 else None
+            if pts is not None or keep >= now:
+                break
+        if pts is None:
+            return False
+        k = move.track[-1][0]
+        move.paths.append(BasePath(pts, move.paths[k].at_distance(move.track[-1][1])[2], move.paths[0].yaw1))
+        move.track[-1] = (len(move.paths) - 1, 0.0)
+        self.detours += 1
+        return True
+
+def detour_planner(household: Household, seed: int = 0) -> Detour:
+    """OMPL paths for the robot that keep its centre out of keep-out discs (a standing human)."""
+    from dataplan_env import geometry
+    from dataplan_env.layout import floor_plan
+
+    plan = floor_plan(household)
+    radius = household.actors["robot"].radius
+
+    def plan_around(start: Point, goal: Point, discs: Discs) -> tuple[Point, ...] | None:
+        found = geometry.plan_path_around(plan, start, goal, radius, discs, seed)
+        return None if found is None else found.points
+
+    return plan_around
+
+
+_ROUTES: dict[tuple[str, int], dict[tuple[float, ...], tuple[Point, ...] | None]] = {}
+
+
+def route_planner(household: Household, seed: int = 0) -> Route:
+    """Collision-free robot paths between any two free points (OMPL, cached per pair of points)."""
+    from dataplan_env import geometry
+    from dataplan_env.layout import floor_plan
+
+    plan = floor_plan(household)
+    radius = household.actors["robot"].radius
+    memo = _ROUTES.setdefault((household.fingerprint, seed), {})
+    if len(_ROUTES) > 8:
+        _ROUTES.pop(next(iter(_ROUTES)))
+
+    def route(start: Point, goal: Point) -> tuple[Point, ...] | None:
+        key = (round(start[0], 3), round(start[1], 3), round(goal[0], 3), round(goal[1], 3))
+        if key not in memo:
+            try:
+                memo[key] = geometry.plan_path(plan, start, goal, radius, seed, time_limit_s=0.05, restarts=1).points
+            except (geometry.NoPathError, geometry.BlockedPointError):
+                memo[key] = None
+        return memo[key]
+
+    return route
+
+
+def straight_checker(household: Household) -> Straight:
+    """Whether the robot's disc can go straight from one point to another (walls and furniture)."""
+    from dataplan_env.geometry.collision import collision_model
+    from dataplan_env.layout import floor_plan
+
+    model = collision_model(floor_plan(household), household.actors["robot"].radius + 1e-3)
+    return lambda a, b: model.point_free(*b) and model.segment_free(a[0], a[1], b[0], b[1])
