@@ -22,7 +22,7 @@ from dataplan_env.household import Household
 from dataplan_env.symbolic.domain import load_domain, schema_names
 from dataplan_env.symbolic.durations import durations_for
 from dataplan_env.symbolic.ground import GroundAction, Grounding, grounding_of
-from dataplan_env.symbolic.interference import InterferenceIndex, lockable_sets
+from dataplan_env.symbolic.interference import InterferenceIndex, lockable_sets, spacing_locks
 from dataplan_env.symbolic.pickups import is_pickup
 
 AGENTS = ACTORS
@@ -165,6 +165,8 @@ def compile_household(household: Household, grounding: Grounding, setting: str) 
 
     pos_users, neg_users = _users(pos_f, pos_a, n_facts), _users(neg_f, neg_a, n_facts)
     held = lockable_sets(actions, grounding.is_place, grounding.objects)
+    if household.spacing > 0:  # two bodies need room: places as resources (symbolic/interference.py)
+        held = [h | extra for h, extra in zip(held, spacing_locks(household, actions, household.spacing), strict=True)]
     objects = tuple(sorted({o for h in held for o in h}))
     object_id = {o: n for n, o in enumerate(objects)}
     locks = tuple(tuple(sorted(object_id[o] for o in h)) for h in held)

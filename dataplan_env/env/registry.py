@@ -87,7 +87,7 @@ def make_raw(env_id: str = "household-v0", **kwargs: Any) -> HouseholdAEC:
     check_setting(kwargs.get("setting", DEFAULT_SETTING))
     situated = _apply_scenario(base, kwargs)
     config = EnvConfig(household=base.name, **kwargs)
-    if config.avoidance is True and "robot" not in situated.stands:  # two bodies need room: the robot's slots
+    if config.avoidance is True and not situated.spacing:  # two bodies need room: the robot's slots
         from dataplan_env.household.standing import spaced
 
         situated = spaced(situated, config.clearance)

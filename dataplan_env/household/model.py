@@ -263,6 +263,7 @@ class Household:
     # {actor: {place: (x, y)}} standing points that replace the default approach points [m]
     # (:func:`dataplan_env.household.standing.spaced`: separate standing slots for two bodies)
     stands: Mapping[str, Mapping[str, tuple[float, float]]] = field(default_factory=dict)
+    spacing: float = 0.0  # [m] the clearance two bodies keep (slots, places as resources); 0: none
 
     @cached_property
     def fingerprint(self) -> str:
@@ -270,8 +271,8 @@ class Household:
         routines or scenarios): two households plan and move alike iff their fingerprints match."""
         content: tuple[object, ...] = (self.size, self.rooms, self.doors, self.places, self.obstacles, self.items,
                                        self.initial, sorted(self.actors.items()))
-        if self.stands:  # only when set, so households without slots keep their digests (and caches)
-            content += (sorted((a, sorted(m.items())) for a, m in self.stands.items()),)
+        if self.stands or self.spacing:  # only when set: households without slots keep their digests (and caches)
+            content += (sorted((a, sorted(m.items())) for a, m in self.stands.items()), self.spacing)
         return hashlib.sha256(repr(content).encode()).hexdigest()[:16]
 
     def place(self, name: str) -> Place:

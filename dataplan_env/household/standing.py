@@ -95,7 +95,7 @@ def spaced(household: Household, clearance: float) -> Household:
     distances, grounding and cost tables)."""
     slots = robot_slots(household, clearance)
     stands = {**household.stands, "robot": {**household.stands.get("robot", {}), **slots}}
-    return dataclasses.replace(household, stands=stands)
+    return dataclasses.replace(household, stands=stands, spacing=float(clearance))
 
 
 def crowded_places(household: Household, clearance: float) -> tuple[str, ...]:

@@ -11,6 +11,10 @@ Contents move with their container: an item ``(in i c)`` has no place of its own
 picks up, fills or carries ``c`` and one that takes ``i`` out (which needs ``(on c p)``) read or write a
 common fact and never overlap.  The hand counts (``h0 h1 h2``) are arguments but not objects anyone
 locks: each actor has its own ``(hands-free a n)`` facts.
+
+Two bodies need room: when the robot keeps its distance (``make(..., avoidance=True)``),
+:func:`spacing_locks` adds places as resources to the locks (a robot working where the human works
+close by, or walks past, and the reverse), in the same index.
 """
 
 from __future__ import annotations
@@ -24,6 +28,8 @@ from dataplan_env.symbolic.ground import GroundAction
 
 if TYPE_CHECKING:  # numpy is imported where the index is built: planning schedules never need it
     import numpy as np
+
+    from dataplan_env.household import Household
 
 
 def lockable_objects(action: GroundAction, is_place: Callable[[str], bool]) -> frozenset[str]:
@@ -140,3 +146,59 @@ class InterferenceIndex:
         import numpy as np
 
         return np.flatnonzero(self.blocked(i, 0, self._n_actions))
+
+
+def spacing_locks(household: Household, actions: Sequence[GroundAction], clearance: float) -> list[frozenset[str]]:
+    """Places as resources for two bodies: extra lock tokens per action, so that :func:`overlap_forbidden`
+    keeps apart (never overlapping in time) a robot working at a place and the human working at one
+    whose standing point is within ``clearance`` [m] of the robot's slot there, or walking past it
+    (its travel path comes that close), and the same with the roles swapped (the robot walking past a
+    working human).  Two moves are left to the robot's avoidance (:mod:`dataplan_env.sim.avoidance`).
+
+    A token names one such pair (``"@robot:p|human:q"``, ``"@robot:p|human:a>b"``, ...): both actions of
+    a pair hold it, so the lock rule forbids exactly these overlaps.  Standing points and paths are the
+    household's (the robot's own slots when it has them, :mod:`dataplan_env.household.standing`).
+    """
+    import math
+
+    from dataplan_env.geometry import travel_paths
+    from dataplan_env.layout import approach_points, floor_plan
+
+    plan = floor_plan(household)
+    stand = {a: approach_points(household, household.actors[a].radius, a) for a in ("robot", "human")}
+    paths = {a: travel_paths(plan, stand[a], household.actors[a].radius, 0, what="approach point of place")
+             for a in ("robot", "human")}
+
+    def near(point: tuple[float, float], line: Sequence[tuple[float, float]]) -> bool:
+        for (x0, y0), (x1, y1) in zip(line, line[1:], strict=False):
+            dx, dy = x1 - x0, y1 - y0
+            n2 = dx * dx + dy * dy
+            u = 0.0 if n2 < 1e-18 else min(max(((point[0] - x0) * dx + (point[1] - y0) * dy) / n2, 0.0), 1.0)
+            if math.hypot(x0 + u * dx - point[0], y0 + u * dy - point[1]) < clearance:
+                return True
+        return len(line) == 1 and math.dist(point, line[0]) < clearance
+
+    other = {"robot": "human", "human": "robot"}
+    at: dict[str, dict[str, set[str]]] = {a: {p: set() for p in stand[a]} for a in stand}  # worker's tokens
+    walk: dict[str, dict[tuple[str, str], set[str]]] = {a: {} for a in stand}  # walker's tokens
+    for p, rp in stand["robot"].items():
+        for q, hq in stand["human"].items():
+            if math.dist(rp, hq) < clearance:
+                at["robot"][p].add(f"@robot:{p}|human:{q}")
+                at["human"][q].add(f"@robot:{p}|human:{q}")
+    for walker in stand:
+        worker = other[walker]
+        for (a, b), line in paths[walker].items():
+            for p, point in stand[worker].items():
+                if near(point, line):
+                    token = f"@{worker}:{p}|{walker}:{a}>{b}"
+                    at[worker][p].add(token)
+                    walk[walker].setdefault((a, b), set()).add(token)
+    out = []
+    for action in actions:
+        actor = action.actor
+        if action.schema == "move":
+            out.append(frozenset(walk[actor].get((action.args[1], action.args[2]), ())))
+        else:
+            out.append(frozenset(t for x in action.args[1:] if x in at[actor] for t in at[actor][x]))
+    return out
