@@ -56,11 +56,12 @@ def _candidates(household: Household, clearance: float
         found = []
         for k in range(-steps, steps + 1):
             for extra in _OUT:
-                x, y = home[0] + k * _STEP * ax + extra * nx, home[1] + k * _STEP * ay + extra * ny
-                if math.dist((x, y), mate) < need or not geometry.is_free(plan, x, y, robot.radius):
+                x = round(home[0] + k * _STEP * ax + extra * nx, 3)
+                y = round(home[1] + k * _STEP * ay + extra * ny, 3)
+                if math.dist((x, y), mate) < need or not geometry.is_free(plan, x, y, robot.radius + 0.005):
                     continue
                 near_others = sum(math.dist((x, y), h) < need for q, h in h_pts.items() if q != p.name)
-                found.append(((near_others, round(abs(k * _STEP) + extra, 6)), (round(x, 3), round(y, 3))))
+                found.append(((near_others, round(abs(k * _STEP) + extra, 6)), (x, y)))
         out[p.name] = sorted(found)
     return out
 

@@ -197,9 +197,9 @@ class Avoidance:
         pts = self._route(here, goal)
         return path if pts is None else BasePath(pts, path.yaw0, path.yaw1)
 
-    def destination(self) -> Point | None:
-        """Where the robot's current move ends (None when it is not moving)."""
-        return None if self.robot is None else self.robot.goal
+    def destination(self, actor: str = "robot") -> Point | None:
+        """Where the robot's current move ends (None for the human, or when the robot is not moving)."""
+        return None if self.robot is None or actor != "robot" else self.robot.goal
 
     def _sample(self, t: float) -> None:
         if "robot" in self.travel and "human" in self.travel:

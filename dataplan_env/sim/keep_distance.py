@@ -19,7 +19,8 @@ TICK = 0.1  # [s] grid of the robot's moves
 RESERVE_S = 4.0  # [s] of the human's walking ahead that the robot keeps clear of
 MARGIN = 0.02  # [m] kept on top of the clearance (the grid and interpolation between ticks)
 MAX_YIELD_S = 120.0  # [s] a single move never waits longer (then it continues regardless)
-KEEP_FALLBACK = (0.7, 0.6)  # [m] centre distances a detour tries when the clearance does not fit
+KEEP_FALLBACK = (0.7, 0.6, 0.5, 0.4)  # [m] centre distances a detour tries when the clearance does not fit
+IDLE_WAIT_S = 20.0  # [s] how long the robot waits for an idle human in its way that no detour passes
 ASIDE_RADII = (0.5, 0.8, 1.1, 1.4, 1.8)  # [m] how far a step aside may go
 MAX_ESCAPES = 3  # steps aside per move
 
@@ -62,7 +63,7 @@ class RobotMove:
     step: float  # [m] per tick
     track: list[tuple[int, float]] = field(default_factory=list)
     goal: Point = (math.nan, math.nan)  # where the move ends (the last path ends here unless it is an escape)
-    detoured_at: Point | None = None  # the standing human a detour went around
+    detoured_at: tuple[Point, bool] | None = None  # the standing human a detour went around (and how narrowly)
     escapes: int = 0  # steps aside off the human's way so far
 
     def pose_at(self, i: int) -> tuple[float, float, float]:
@@ -135,7 +136,8 @@ class MovePlanner:
                 continue
             if stands and self._try_detour(move, human, t, need):
                 continue
-            if self._clear_still(move, (k, s), human, t, reserve, need) and (not stands or human.busy_until > t):
+            waits = human.busy_until > t or t < human.start + IDLE_WAIT_S  # busy, or idle only briefly so far
+            if self._clear_still(move, (k, s), human, t, reserve, need) and (not stands or waits):
                 move.track.append((k, s))  # wait: the human passes, or finishes its action here
                 continue
             if not stands and s > 0 and self._clear_still(move, back, human, t, reserve, need):
@@ -143,7 +145,9 @@ class MovePlanner:
                 continue
             if not stands and self._escape(move, human, t, reserve, need):
                 continue
-            if stands and human.busy_until <= t:  # an idle human no detour passes: go on past it
+            if stands and self._try_detour(move, human, t, need, narrow=True):
+                continue
+            if stands:  # an idle human no detour passes: go on past it
                 move.track.append(fwd)
                 continue
             options = [fwd, (k, s), back] if not stands else [fwd, (k, s)]
@@ -231,15 +235,16 @@ class MovePlanner:
         x, y = self._xy(move, at)
         return min(math.hypot(x - hx, y - hy) for hx, hy in (human.position(t + j * TICK) for j in range(1, steps + 2)))
 
-    def _try_detour(self, move: RobotMove, human: Travel, t: float, need: float) -> bool:
-        """Switch to an OMPL path around the standing human (once per human position)."""
+    def _try_detour(self, move: RobotMove, human: Travel, t: float, need: float, narrow: bool = False) -> bool:
+        """Switch to an OMPL path around the standing human, keeping ``need`` (``narrow``: the widest
+        berth of :data:`KEEP_FALLBACK` that fits); each once per human position."""
         here, who = self._xy(move, move.track[-1]), human.position(t)
-        if self._detour is None or move.detoured_at == who or math.dist(move.goal, who) < need:
+        if self._detour is None or move.detoured_at == (who, narrow) or math.dist(move.goal, who) < need:
             return False
-        move.detoured_at = who
+        move.detoured_at = (who, narrow)
         now = math.dist(here, who) - 0.01  # never closer than now
         pts = None
-        for keep in (need, *KEEP_FALLBACK):  # as wide a berth as the room allows
+        for keep in KEEP_FALLBACK if narrow else (need,):  # as wide a berth as the room allows
             pts = self._detour(here, move.goal, ((who, min(keep, now)),)) if min(keep, now) > 0 else None
             if pts is not None or keep >= now:
                 break
@@ -250,6 +255,7 @@ class MovePlanner:
         move.track[-1] = (len(move.paths) - 1, 0.0)
         self.detours += 1
         return True
+
 
 def detour_planner(household: Household, seed: int = 0) -> Detour:
     """OMPL paths for the robot that keep its centre out of keep-out discs (a standing human)."""

@@ -161,6 +161,8 @@ def spacing_locks(household: Household, actions: Sequence[GroundAction], clearan
     """
     import math
 
+    import numpy as np
+
     from dataplan_env.geometry import travel_paths
     from dataplan_env.layout import approach_points, floor_plan
 
@@ -169,14 +171,17 @@ def spacing_locks(household: Household, actions: Sequence[GroundAction], clearan
     paths = {a: travel_paths(plan, stand[a], household.actors[a].radius, 0, what="approach point of place")
              for a in ("robot", "human")}
 
-    def near(point: tuple[float, float], line: Sequence[tuple[float, float]]) -> bool:
-        for (x0, y0), (x1, y1) in zip(line, line[1:], strict=False):
-            dx, dy = x1 - x0, y1 - y0
-            n2 = dx * dx + dy * dy
-            u = 0.0 if n2 < 1e-18 else min(max(((point[0] - x0) * dx + (point[1] - y0) * dy) / n2, 0.0), 1.0)
-            if math.hypot(x0 + u * dx - point[0], y0 + u * dy - point[1]) < clearance:
-                return True
-        return len(line) == 1 and math.dist(point, line[0]) < clearance
+    def near(points: np.ndarray, line: Sequence[tuple[float, float]]) -> np.ndarray:
+        """Bool per point: within ``clearance`` of the polyline (all segments at once)."""
+        seg = np.asarray(line, dtype=float)
+        a, b = seg[:-1], seg[1:]
+        if len(a) == 0:
+            return np.linalg.norm(points - seg[0], axis=1) < clearance
+        d = b - a
+        n2 = np.maximum((d * d).sum(axis=1), 1e-18)
+        u = np.clip((((points[:, None, :] - a[None]) * d[None]).sum(axis=2)) / n2[None], 0.0, 1.0)
+        closest = a[None] + u[..., None] * d[None]
+        return np.asarray((np.linalg.norm(points[:, None, :] - closest, axis=2) < clearance).any(axis=1))
 
     other = {"robot": "human", "human": "robot"}
     at: dict[str, dict[str, set[str]]] = {a: {p: set() for p in stand[a]} for a in stand}  # worker's tokens
@@ -188,12 +193,13 @@ def spacing_locks(household: Household, actions: Sequence[GroundAction], clearan
                 at["human"][q].add(f"@robot:{p}|human:{q}")
     for walker in stand:
         worker = other[walker]
+        names = list(stand[worker])
+        pts = np.array([stand[worker][n] for n in names], dtype=float)
         for (a, b), line in paths[walker].items():
-            for p, point in stand[worker].items():
-                if near(point, line):
-                    token = f"@{worker}:{p}|{walker}:{a}>{b}"
-                    at[worker][p].add(token)
-                    walk[walker].setdefault((a, b), set()).add(token)
+            for p in (names[i] for i in np.flatnonzero(near(pts, line))):
+                token = f"@{worker}:{p}|{walker}:{a}>{b}"
+                at[worker][p].add(token)
+                walk[walker].setdefault((a, b), set()).add(token)
     out = []
     for action in actions:
         actor = action.actor

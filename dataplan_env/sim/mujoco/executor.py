@@ -116,7 +116,7 @@ class MujocoExecutor:
             act.path = BasePath(pts, base[2], self.scene.places[target].approach[actor][2])
             act.place = target
             self.avoidance.start(actor, start.start, act.path, duration, target)
-            act.stand = self.avoidance.destination()  # the robot's slot away from the human (None: the place's)
+            act.stand = self.avoidance.destination(actor)  # the robot's slot away from the human (None: the place's)
         else:
             self.avoidance.start(actor, start.start, None, duration)
             self._plan_arm(act)
