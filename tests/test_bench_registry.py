@@ -64,7 +64,7 @@ def test_the_lookup_check_catches_calls_and_the_cli_entry_is_where_they_are() ->
 def test_the_registered_benchmarks_in_order() -> None:
     assert BENCHMARKS.names() == ("h1", "h2", "h3", "h4", "preference", "preference_anticipation", "collision",
                                   "collaboration")
-    assert BENCHMARKS.commands() == ("h1", "h2", "h3", "h4", "collaboration")
+    assert BENCHMARKS.commands() == ("h1", "h2", "h3", "h4", "collision", "collaboration")
     for name in BENCHMARKS.names():
         benchmark = BENCHMARKS[name]
         assert isinstance(benchmark, Benchmark) and benchmark.name == name
@@ -98,13 +98,14 @@ def test_registry_errors_name_the_fix() -> None:
     reg.register("h9", "not h3", "dataplan_agent.bench.h3")
     with pytest.raises(TypeError, match="is not the Benchmark 'h9'"):
         reg["h9"]
-    reg.register("collision", "claims a CLI it has not", "dataplan_agent.bench.collision", cli=True)
+    reg.register("preference_anticipation", "claims a CLI it has not", "dataplan_agent.bench.preference:ANTICIPATION",
+                 cli=True)
     with pytest.raises(TypeError, match="lacks add_arguments"):
-        reg["collision"]
+        reg["preference_anticipation"]
     with pytest.raises(ValueError, match="use its own name"):
         reg.register("other", "x", BENCHMARKS["h2"])
     reg.unregister("h9")
-    assert reg.names() == ("h2", "collision") and len(reg) == 2 and "h9" not in reg
+    assert reg.names() == ("h2", "preference_anticipation") and len(reg) == 2 and "h9" not in reg
 
 
 def test_a_declaration_is_checked() -> None:

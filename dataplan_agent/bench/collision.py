@@ -33,7 +33,7 @@ from dataplan_agent.bench.protocol import Benchmark, Rows, SuiteContext, Table, 
 from dataplan_agent.bench.records import SEP, TrialLog, mean_std, provenance, ratio, table
 from dataplan_agent.bench.runner import RunOptions, run_sweep
 from dataplan_agent.fast_downward.driver import Alias
-from dataplan_env.constants import DEFAULT_CLEARANCE, DEFAULT_SETTING, SETTINGS
+from dataplan_env.constants import ACTORS, DEFAULT_CLEARANCE, DEFAULT_SETTING, SETTINGS
 from dataplan_env.household import Household
 
 __all__ = ["BENCHMARK", "CollisionConfig", "CollisionSummary", "CollisionTrial", "format_collision", "percentile",
@@ -155,7 +155,7 @@ def _run_unit(unit: _Unit) -> CollisionTrial:
     watch, w = _episode(unit, "watch")
     avoid, a = _episode(unit, True)
     body = "min_geom_separation" if c.sim == "mujoco" else "min_body_separation"
-    radii = sum(unit.household.actors[x].radius for x in ("robot", "human"))
+    radii = sum(unit.household.actors[x].radius for x in ACTORS)
     body_clearance = round(c.clearance_m - radii, 4)
     w_sep, a_sep = _finite(w.get("min_separation")), _finite(a.get("min_separation"))
     w_body, a_body = _finite(w.get(body)), _finite(a.get(body))

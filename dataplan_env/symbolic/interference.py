@@ -23,6 +23,7 @@ from collections.abc import Callable, Iterable, Sequence
 from itertools import chain
 from typing import TYPE_CHECKING, NamedTuple
 
+from dataplan_env.constants import ACTORS
 from dataplan_env.symbolic.facts import HANDS
 from dataplan_env.symbolic.ground import GroundAction
 
@@ -167,9 +168,9 @@ def spacing_locks(household: Household, actions: Sequence[GroundAction], clearan
     from dataplan_env.layout import approach_points, floor_plan
 
     plan = floor_plan(household)
-    stand = {a: approach_points(household, household.actors[a].radius, a) for a in ("robot", "human")}
+    stand = {a: approach_points(household, household.actors[a].radius, a) for a in ACTORS}
     paths = {a: travel_paths(plan, stand[a], household.actors[a].radius, 0, what="approach point of place")
-             for a in ("robot", "human")}
+             for a in ACTORS}
 
     def near(points: np.ndarray, line: Sequence[tuple[float, float]]) -> np.ndarray:
         """Bool per point: within ``clearance`` of the polyline (all segments at once)."""
