@@ -63,7 +63,7 @@ class RobotMove:
     step: float  # [m] per tick
     track: list[tuple[int, float]] = field(default_factory=list)
     goal: Point = (math.nan, math.nan)  # where the move ends (the last path ends here unless it is an escape)
-    detoured_at: tuple[Point, bool] | None = None  # the standing human a detour went around (and how narrowly)
+    detours_tried: set[tuple[Point, bool]] = field(default_factory=set)  # (human position, narrow) tried
     escapes: int = 0  # steps aside off the human's way so far
 
     def pose_at(self, i: int) -> tuple[float, float, float]:
@@ -239,9 +239,9 @@ class MovePlanner:
         """Switch to an OMPL path around the standing human, keeping ``need`` (``narrow``: the widest
         berth of :data:`KEEP_FALLBACK` that fits); each once per human position."""
         here, who = self._xy(move, move.track[-1]), human.position(t)
-        if self._detour is None or move.detoured_at == (who, narrow) or math.dist(move.goal, who) < need:
+        if self._detour is None or (who, narrow) in move.detours_tried or math.dist(move.goal, who) < need:
             return False
-        move.detoured_at = (who, narrow)
+        move.detours_tried.add((who, narrow))
         now = math.dist(here, who) - 0.01  # never closer than now
         pts = None
         for keep in KEEP_FALLBACK if narrow else (need,):  # as wide a berth as the room allows
