@@ -8,10 +8,10 @@ and detected by the same check.  With ``failure_source="episode"`` (default) the
 equal the intended one, else :class:`EmbodimentMismatch` is raised; with ``"physics"`` the physical
 check decides the outcome.
 
-Modes: ``"kinematic"`` (default) sets poses along the motions and evaluates them only at the events
-(grasp/release moments and action ends; plus every frame when recording video); ``"hybrid"`` steps
-``mj_step`` for the items (grasps are welds, released items fall and settle) while the actors stay
-kinematic.  Actor bodies' separation: geom distances (``separation.py``).  Units: metres [m], seconds [s].
+Modes: ``"kinematic"`` (default) sets poses along the motions and evaluates them only at events (grasp
+and release moments, action ends, video frames, close encounters); ``"hybrid"`` steps ``mj_step`` for the
+items (grasps are welds, released items fall and settle), the actors kinematic.  Body separations: geom
+distances (``separation.py``).  Units: metres [m], seconds [s].
 """
 
 from __future__ import annotations
@@ -135,7 +135,8 @@ class MujocoExecutor:
         times = sorted({e for act in self.acts.values() if act is not None and not act.fired
                         and (e := act.event_time) is not None and self.t < e <= t + 1e-9})
         near = set(self.avoidance.near_ticks(self.t, t, WATCH_WITHIN))  # where the bodies are measured
-        times = sorted(set(times) | near | (set(self.recorder.frame_times(self.t, t)) if self.recorder else set()))
+        frames = set(self.recorder.frame_times(self.t, t)) if self.recorder is not None else set()
+        times = sorted(set(times) | near | frames)
         for tt in [*times, t]:
             self._go_to(tt)
             if tt in near:
