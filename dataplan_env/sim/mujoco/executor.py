@@ -4,9 +4,8 @@
 facts; this executor moves the bodies and checks each action's effect physically at its end (held item
 within :data:`GRASP_TOLERANCE` of the hand and lifted; placed item on or in its place; a moved base at
 its destination).  An injected pick-up failure is acted out (the hand closes beside the item, no weld)
-and detected by the same check.  With ``failure_source="episode"`` (default) the physical outcome must
-equal the intended one, else :class:`EmbodimentMismatch` is raised; with ``"physics"`` the physical
-check decides the outcome.
+and detected by the same check.  With ``failure_source="episode"`` (default) a physical outcome other
+than the intended one raises :class:`EmbodimentMismatch`; with ``"physics"`` the physical check decides.
 
 Modes: ``"kinematic"`` (default) sets poses along the motions and evaluates them only at events (grasp
 and release moments, action ends, video frames, close encounters); ``"hybrid"`` steps ``mj_step`` for the
