@@ -46,7 +46,7 @@ from dataplan_env.symbolic import durations, ground
 from dataplan_env.symbolic.domain import load_domain, schema_names
 from dataplan_env.symbolic.durations import Durations, durations_for
 from dataplan_env.symbolic.ground import GroundAction, Grounding
-from dataplan_env.symbolic.interference import InterferenceIndex, lockable_sets
+from dataplan_env.symbolic.interference import InterferenceIndex, lockable_sets, spacing_locks
 from dataplan_env.symbolic.pickups import is_pickup
 
 log = logging.getLogger(__name__)
@@ -199,6 +199,8 @@ def build_tables(household: Household, grounding: Grounding) -> dict[str, np.nda
     pos_owner = np.repeat(np.arange(n), np.diff(pos_start))
     neg_owner = np.repeat(np.arange(n), np.diff(neg_start))
     held = lockable_sets(actions, grounding.is_place, grounding.objects)
+    if household.spacing > 0:  # two bodies need room: places as resources (symbolic/interference.py)
+        held = [h | extra for h, extra in zip(held, spacing_locks(household, actions, household.spacing), strict=True)]
     objects = sorted({o for h in held for o in h})
     object_id = {o: k for k, o in enumerate(objects)}
     lock_ids, lock_start = ragged([sorted(object_id[o] for o in h) for h in held], n)

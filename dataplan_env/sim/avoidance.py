@@ -1,148 +1,125 @@
-"""Collision avoidance between the actors from path geometry, shared by both executors.
+"""The robot keeps its distance from the human: its moves on a 0.1 s grid, shared by both executors.
 
 Both actors travel along the polylines their travel costs came from
-(:func:`dataplan_env.geometry.travel_paths`), at constant speed over the action's duration.  The robot
-watches the human's current motion: while the human is moving and the predicted separation over the
-next ``lookahead_s`` (the robot continuing along its path, the human along its current and remaining
-path segments) drops below ``clearance``, the robot stops and waits; it continues once the prediction
-is clear again (the human has passed) or the human stands still.  Its move then ends later by the time it
-waited.  The human never yields (the robot is the one that adapts).
+(:func:`dataplan_env.geometry.travel_paths`).  The human walks at constant speed over its action's
+duration and never yields.  The robot's move is planned tick by tick against the human's predicted
+motion (its current move, at its speed; a standing human stays where it is).  At every tick the robot
+takes the first of these that keeps at least ``clearance`` [m] between the centres (plus
+:data:`MARGIN`):
 
-The schedule is computed on a 0.1 s grid (the planner's time resolution), so yields are whole tenths
-and both :class:`~dataplan_env.sim.symbolic.SymbolicExecutor` and the MuJoCo executor, driving the same
-:class:`Avoidance`, report identical ends, yields and separations.  Units: metres [m], seconds [s].
+1. **forward** along its path, if moving on keeps the clearance over the next ``lookahead_s`` and
+   the spot it reaches stays clear of the human's next :data:`RESERVE_S` of walking (it reserves the
+   human's remaining path: it does not step into a door or corridor the human is about to use);
+2. **wait** where it is, if the human's next :data:`RESERVE_S` of walking stays clear of it;
+3. **back up** along its path (out of a door the human is coming through);
+4. a **detour** planned with OMPL around a standing human (the human's disc inflated by the
+   clearance is an obstacle, :func:`detour`), once per standing human;
+
+otherwise it does whichever of forward / wait / back keeps the largest distance.  A standing human
+that is busy is waited for (until its action ends, at most :data:`MAX_YIELD_S`); an idle one that no
+detour passes is passed as closely as the path allows (the robot cannot know when it will leave).  A
+move never waits longer than :data:`MAX_YIELD_S` in all: then it goes on regardless.  Its end is
+nominal plus the ticks it did not advance (waits, back-ups and the extra length of a detour).
+
+Both :class:`~dataplan_env.sim.symbolic.SymbolicExecutor` and the MuJoCo executor drive one
+:class:`Avoidance`, so they report identical ends, yields and separations.  With ``enabled=False``
+the robot never adapts but separations are still recorded (``avoidance="watch"``).  Separations are
+kept on centres and on the actors' discs (``min_body_separation``: centres minus both radii; the MuJoCo
+executor also measures its geoms, :mod:`dataplan_env.sim.mujoco.separation`).
+Units: metres [m], seconds [s].
 """
 
 from __future__ import annotations
 
 import math
 from collections.abc import Mapping
-from dataclasses import dataclass, field
 from typing import TYPE_CHECKING
 
 from dataplan_env.constants import DEFAULT_CLEARANCE
+from dataplan_env.sim.keep_distance import (
+    MARGIN,
+    MAX_YIELD_S,
+    RESERVE_S,
+    TICK,
+    Detour,
+    MovePlanner,
+    Point,
+    RobotMove,
+    Route,
+    Straight,
+    Travel,
+    detour_planner,
+    route_planner,
+    straight_checker,
+)
 from dataplan_env.sim.motion import BasePath
 
 if TYPE_CHECKING:
     from dataplan_env.household import Household
 
-TICK = 0.1  # [s] grid of the avoidance schedule
+__all__ = ["MARGIN", "MAX_YIELD_S", "RESERVE_S", "TICK", "Avoidance", "avoidance_for", "household_paths"]
+
 DEFAULT_LOOKAHEAD = 1.5  # [s]
-MAX_YIELD_S = 120.0  # [s] a single move never waits longer (then it continues regardless)
-
-Point = tuple[float, float]
-
-
-@dataclass
-class Travel:
-    """An actor at ``place`` or moving along ``path`` from ``start`` [s] for ``duration`` [s]."""
-
-    path: BasePath | None
-    start: float
-    duration: float
-    rest: Point  # where it stands when not moving (the end of the path)
-    pauses: list[tuple[int, int]] = field(default_factory=list)  # robot: paused tick intervals [a, b)
-
-    def moving(self, t: float) -> bool:
-        return self.path is not None and self.start - 1e-9 <= t < self.start + self.duration + self.paused() * TICK
-
-    def paused(self, upto_tick: int | None = None) -> int:
-        """Ticks paused (before ``upto_tick`` if given)."""
-        if upto_tick is None:
-            return sum(b - a for a, b in self.pauses)
-        return sum(max(0, min(b, upto_tick) - a) for a, b in self.pauses if a < upto_tick)
-
-    def progress_time(self, t: float) -> float:
-        """Time spent actually moving by ``t`` [s] (``t`` minus the pauses before it)."""
-        tk = t / TICK
-        lost = sum(max(0.0, min(b, tk) - a) for a, b in self.pauses if a < tk) * TICK
-        return min(max(t - self.start - lost, 0.0), self.duration)
-
-    def position(self, t: float) -> Point:
-        if self.path is None or self.duration <= 0:
-            return self.rest
-        x, y, _ = self.path.at(self.progress_time(t) / self.duration)
-        return (x, y)
+MIN_STEP = 0.03  # [m] per tick: the slowest the robot walks
 
 
 class Avoidance:
     """The actors' base positions over time and the robot's yields (see the module docstring)."""
 
     def __init__(self, enabled: bool = False, clearance: float = DEFAULT_CLEARANCE,
-                 lookahead_s: float = DEFAULT_LOOKAHEAD) -> None:
+                 lookahead_s: float = DEFAULT_LOOKAHEAD, radii: Mapping[str, float] | None = None,
+                 detour: Detour | None = None, slots: Mapping[str, tuple[Point, ...]] | None = None,
+                 route: Route | None = None, straight: Straight | None = None) -> None:
         if not (isinstance(clearance, int | float) and math.isfinite(clearance) and clearance > 0):
             raise ValueError(f"clearance must be a positive distance [m], got {clearance!r}")
         if not (isinstance(lookahead_s, int | float) and math.isfinite(lookahead_s) and lookahead_s > 0):
             raise ValueError(f"lookahead must be a positive time [s], got {lookahead_s!r}")
-        self.enabled = bool(enabled)
+        self.enabled = enabled is True
         self.clearance = float(clearance)
         self.lookahead_s = float(lookahead_s)
+        self.radii = dict(radii or {})
+        self._slots = dict(slots or {})
+        self._route = route
+        self.planner = MovePlanner(self.clearance, self.lookahead_s, detour, route, straight)
         self.travel: dict[str, Travel] = {}
-        self._checked_tick = 0
-        self.min_separation = math.inf
-        self.robot_yield_s = 0.0
+        self.robot: RobotMove | None = None
+        self.reset({})
 
     def reset(self, positions: Mapping[str, Point]) -> None:
         self.travel = {a: Travel(None, 0.0, 0.0, (float(p[0]), float(p[1]))) for a, p in positions.items()}
+        self.robot = None
         self._checked_tick = 0
         self.min_separation = math.inf
+        self.close_s = 0.0  # [s] of sampled time below the clearance
         self.robot_yield_s = 0.0
-        self._sample(0.0)
+        self.planner.detours = 0
+        if positions:
+            self._sample(0.0)
 
-    def start(self, actor: str, t: float, path: BasePath | None, duration: float) -> None:
-        """``actor`` starts an action at ``t``: a move along ``path`` or (``path`` None) standing still."""
-        here = self.travel[actor].position(t)
-        rest = (path.points[-1][0], path.points[-1][1]) if path is not None else here
-        self.travel[actor] = Travel(path, float(t), float(duration), rest)
-        if self.enabled:
-            self._schedule(t)
+    # ------------------------------------------------------------------ what the executors call
+    def start(self, actor: str, t: float, path: BasePath | None, duration: float, to: str | None = None) -> None:
+        """``actor`` starts an action at ``t``: a move along ``path`` (to the place ``to``) or (``path``
+        None) standing still."""
+        here = self.position(actor, t)
+        if actor == "robot" and path is not None:
+            ticks = max(round(duration / TICK), 0)
+            # the speed the planner's duration assumes (a move within one place: a slow walk to another slot)
+            step = max(path.length / ticks, MIN_STEP) if ticks else max(path.length, MIN_STEP)
+            path = self._to_slot(path, here, to, t)
+            self.robot = RobotMove([path], float(t), ticks, step, [(0, 0.0)], goal=path.points[-1])
+            self.travel[actor] = Travel(None, float(t), 0.0, (path.points[-1][0], path.points[-1][1]))
+        elif path is not None:
+            self.travel[actor] = Travel(path, float(t), float(duration), (path.points[-1][0], path.points[-1][1]))
+        else:
+            self.travel[actor] = Travel(None, float(t), 0.0, here, busy_until=float(t + duration))
+        if self.robot is not None:
+            self.planner.plan(self.robot, self.travel.get("human"), t, self.enabled)
 
     def end_of(self, actor: str, nominal_end: float) -> float:
         """The end of ``actor``'s action [s]: nominal plus the robot's waiting."""
-        tr = self.travel.get(actor)
-        if tr is None or tr.path is None or actor != "robot":
+        if actor != "robot" or self.robot is None:
             return nominal_end
-        return nominal_end + tr.paused() * TICK
-
-    def _schedule(self, t0: float) -> None:
-        """Recompute the robot's pauses from ``t0`` on, given both actors' current motions."""
-        robot, human = self.travel.get("robot"), self.travel.get("human")
-        if robot is None or human is None or robot.path is None:
-            return
-        k0 = math.ceil(t0 / TICK - 1e-9)
-        robot.pauses = [(a, min(b, k0)) for a, b in robot.pauses if a < k0]
-        steps = round(self.lookahead_s / TICK)
-        k, waited = k0, 0
-        while True:
-            t = k * TICK
-            if robot.progress_time(t) >= robot.duration - 1e-9 or not human.moving(t):
-                break
-            if waited * TICK >= MAX_YIELD_S:
-                break
-            if self._conflict(robot, human, t, steps):
-                robot.pauses.append((k, k + 1))
-                waited += 1
-            k += 1
-        merged: list[tuple[int, int]] = []
-        for a, b in robot.pauses:
-            if merged and merged[-1][1] == a:
-                merged[-1] = (merged[-1][0], b)
-            elif b > a:
-                merged.append((a, b))
-        robot.pauses = merged
-
-    def _conflict(self, robot: Travel, human: Travel, t: float, steps: int) -> bool:
-        """Would the robot, moving on from ``t``, come closer than the clearance to the human?"""
-        assert robot.path is not None
-        tau = robot.progress_time(t)
-        for j in range(steps + 1):
-            dt = j * TICK
-            rt = min(tau + dt, robot.duration)
-            rx, ry, _ = robot.path.at(rt / robot.duration if robot.duration > 0 else 1.0)
-            hx, hy = human.position(t + dt)
-            if math.hypot(rx - hx, ry - hy) < self.clearance:
-                return True
-        return False
+        return nominal_end + self.robot.extra_ticks * TICK
 
     def advance(self, t: float) -> None:
         """Record separations up to ``t`` [s] (on the tick grid)."""
@@ -151,33 +128,86 @@ class Avoidance:
             self._sample(k * TICK)
         self._checked_tick = max(self._checked_tick, end)
 
-    def _sample(self, t: float) -> None:
-        if "robot" in self.travel and "human" in self.travel:
-            (rx, ry), (hx, hy) = self.travel["robot"].position(t), self.travel["human"].position(t)
-            self.min_separation = min(self.min_separation, math.hypot(rx - hx, ry - hy))
+    def near_ticks(self, t0: float, t1: float, within: float) -> list[float]:
+        """Grid times in (``t0``, ``t1``] [s] at which the centres are closer than ``within`` [m]."""
+        if "robot" not in self.travel or "human" not in self.travel:
+            return []
+        out = []
+        for k in range(math.floor(t0 / TICK + 1e-9) + 1, math.floor(t1 / TICK + 1e-9) + 1):
+            (rx, ry), (hx, hy) = self.position("robot", k * TICK), self.position("human", k * TICK)
+            if math.hypot(rx - hx, ry - hy) < within:
+                out.append(k * TICK)
+        return out
 
     def finish(self, actor: str) -> float:
         """``actor``'s action ended: the robot's waiting in it is added to the yield total; returns it [s]."""
+        if actor == "robot" and self.robot is not None:
+            move, self.robot = self.robot, None
+            waited = move.extra_ticks * TICK
+            self.robot_yield_s += waited
+            x, y, _ = move.pose_at(len(move.track) - 1)
+            self.travel["robot"] = Travel(None, move.start + len(move.track) * TICK, 0.0, (x, y))
+            return waited
         tr = self.travel.get(actor)
-        if tr is None or tr.path is None:
-            return 0.0
-        waited = tr.paused() * TICK if actor == "robot" else 0.0
-        self.robot_yield_s += waited
-        end = tr.start + tr.duration + waited
-        self.travel[actor] = Travel(None, end, 0.0, tr.rest)
-        return waited
+        if tr is not None:
+            end = tr.start + tr.duration if tr.path is not None else tr.busy_until
+            self.travel[actor] = Travel(None, end, 0.0, tr.position(end))
+        return 0.0
 
     def stats(self) -> dict[str, float]:
-        return {"min_separation": round(self.min_separation, 4) if math.isfinite(self.min_separation) else math.inf,
-                "robot_yield_s": round(self.robot_yield_s, 6)}
+        body = self.radii.get("robot", 0.0) + self.radii.get("human", 0.0)
+        sep = round(self.min_separation, 4) if math.isfinite(self.min_separation) else math.inf
+        return {"min_separation": sep, "min_body_separation": round(sep - body, 4) if math.isfinite(sep) else sep,
+                "close_s": round(self.close_s, 3), "robot_yield_s": round(self.robot_yield_s, 6),
+                "detours": float(self.planner.detours)}
 
     def position(self, actor: str, t: float) -> Point:
+        if actor == "robot" and self.robot is not None:
+            x, y, _ = self.robot.pose(t)
+            return (x, y)
         return self.travel[actor].position(t)
 
-    def progress(self, actor: str, t: float) -> float:
-        """Fraction of ``actor``'s current path covered at ``t``."""
-        tr = self.travel[actor]
-        return 1.0 if tr.duration <= 0 else tr.progress_time(t) / tr.duration
+    def pose(self, actor: str, t: float) -> tuple[float, float, float] | None:
+        """``actor``'s base (x, y, yaw) at ``t`` while it moves (None otherwise: the executor's own)."""
+        if actor == "robot" and self.robot is not None:
+            return self.robot.pose(t)
+        tr = self.travel.get(actor)
+        if tr is None or tr.path is None:
+            return None
+        return tr.path.at(min(max((t - tr.start) / tr.duration, 0.0), 1.0) if tr.duration > 0 else 1.0)
+
+    # ------------------------------------------------------------------ the robot's plan
+    def _to_slot(self, path: BasePath, here: Point, to: str | None, t: float) -> BasePath:
+        """The robot's path to the slot of ``to`` farthest from the human (its own slot unless the human
+        stands or is heading near it), from where it actually stands."""
+        goal = path.points[-1]
+        options = self._slots.get(to or "", ())
+        human = self.travel.get("human")
+        if self.enabled and options and human is not None:
+            spots = (human.position(t), human.rest)
+            need = self.clearance + MARGIN
+
+            def room(p: Point) -> float:
+                return min(math.dist(p, h) for h in spots)
+
+            # its own slot if it has room, else the nearest one that has, else the roomiest
+            goal = next((p for p in options if room(p) >= need), max(options, key=room))
+        if self._route is None or (math.dist(here, path.points[0]) < 1e-6 and math.dist(goal, path.points[-1]) < 1e-6):
+            return path
+        pts = self._route(here, goal)
+        return path if pts is None else BasePath(pts, path.yaw0, path.yaw1)
+
+    def destination(self, actor: str = "robot") -> Point | None:
+        """Where the robot's current move ends (None for the human, or when the robot is not moving)."""
+        return None if self.robot is None or actor != "robot" else self.robot.goal
+
+    def _sample(self, t: float) -> None:
+        if "robot" in self.travel and "human" in self.travel:
+            (rx, ry), (hx, hy) = self.position("robot", t), self.position("human", t)
+            d = math.hypot(rx - hx, ry - hy)
+            self.min_separation = min(self.min_separation, d)
+            if d < self.clearance:
+                self.close_s += TICK
 
 
 _PATHS: dict[tuple[str, str], dict[str, dict[tuple[str, str], tuple[Point, ...]]]] = {}
@@ -192,7 +222,21 @@ def household_paths(household: Household, seed: int = 0) -> dict[str, dict[tuple
     if key not in _PATHS:
         plan = floor_plan(household)
         _PATHS[key] = {
-            actor: geometry.travel_paths(plan, approach_points(household, spec.radius), spec.radius, seed,
+            actor: geometry.travel_paths(plan, approach_points(household, spec.radius, actor), spec.radius, seed,
                                          what="approach point of place")
             for actor, spec in household.actors.items()}
     return _PATHS[key]
+
+
+def avoidance_for(household: Household, mode: bool | str, clearance: float) -> Avoidance:
+    """The :class:`Avoidance` of an env's ``avoidance=`` option: True (the robot keeps its distance:
+    slots chosen away from the human, detours around a standing human), ``"watch"`` or False
+    (separations recorded, no adapting)."""
+    radii = {a: spec.radius for a, spec in household.actors.items()}
+    if mode is not True:
+        return Avoidance(False, clearance, radii=radii)
+    from dataplan_env.household.standing import slot_options
+
+    return Avoidance(True, clearance, radii=radii, detour=detour_planner(household),
+                     slots=slot_options(household, clearance), route=route_planner(household),
+                     straight=straight_checker(household))

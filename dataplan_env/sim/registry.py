@@ -82,9 +82,10 @@ def _symbolic(compiled: Compiled, settings: ExecutorSettings) -> Executor:
                              "with sim='symbolic')")
     if not settings.avoidance:
         return SymbolicExecutor(None, compiled.household)
-    from dataplan_env.sim.avoidance import Avoidance  # path geometry: imported only when asked for
+    from dataplan_env.sim.avoidance import avoidance_for  # path geometry: imported only when asked for
 
-    return SymbolicExecutor(Avoidance(True, settings.clearance), compiled.household)
+    return SymbolicExecutor(avoidance_for(compiled.household, settings.avoidance, settings.clearance),
+                            compiled.household)
 
 
 def _mujoco(compiled: Compiled, settings: ExecutorSettings) -> Executor:

@@ -42,7 +42,7 @@ class SymbolicExecutor:
             assert h is not None  # checked in __init__
             self._paths = self._paths or household_paths(h)
             at = actor_places(facts, {a: starts.get(a) or h.actors[a].start for a in _ORDER})
-            self._avoid.reset({a: approach_points(h, h.actors[a].radius)[at[a]] for a in _ORDER})
+            self._avoid.reset({a: approach_points(h, h.actors[a].radius, a)[at[a]] for a in _ORDER})
 
     def start(self, start: ActionStart) -> None:
         self._running[start.actor] = start
@@ -54,7 +54,8 @@ class SymbolicExecutor:
             if a.schema == "move":
                 assert self._paths is not None  # read at reset
                 path = BasePath(self._paths[start.actor][(a.args[1], a.args[2])], 0.0, 0.0)
-            self._avoid.start(start.actor, start.start, path, start.nominal_end - start.start)
+            self._avoid.start(start.actor, start.start, path, start.nominal_end - start.start,
+                              a.args[2] if path is not None else None)
 
     def next_end(self) -> float:
         if self._avoid is not None:
