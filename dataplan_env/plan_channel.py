@@ -30,6 +30,7 @@ class PlanStep:
 class SharedPlan:
     steps: tuple[PlanStep, ...]
     revision: int = 0  # bumped every time the robot replans
+    tasks: tuple[str, ...] = ()  # the task instance ids the plan is made to achieve (() when not said)
 
     def for_actor(self, actor: str) -> tuple[PlanStep, ...]:
         return tuple(s for s in self.steps if s.actor == actor)
@@ -38,4 +39,4 @@ class SharedPlan:
         """This plan with every step's ``action_index`` from ``names`` (actor -> action name -> index);
         a name the env does not know keeps ``None`` (the follower then reports it when it gets there)."""
         return SharedPlan(tuple(replace(s, action_index=names.get(s.actor, {}).get(s.action)) for s in self.steps),
-                          self.revision)
+                          self.revision, self.tasks)

@@ -31,7 +31,7 @@ def _quiet() -> None:
 
 
 def test_human_models_are_registered() -> None:
-    assert HUMANS == ["plan-following", "independent", "random", "idle"]
+    assert HUMANS == ["plan-following", "independent", "collaborative", "random", "idle"]
     for name in HUMANS:
         model = make_human(name)
         assert hasattr(model, "reset") and hasattr(model, "act")

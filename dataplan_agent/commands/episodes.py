@@ -183,7 +183,7 @@ def register(sub: Any) -> None:
     s.add_argument("--household", default=DEFAULT_HOUSEHOLD)
     s.add_argument("--tasks", nargs="+", required=True, help="instance ids or free text")
     s.add_argument("--human", default="plan-following",
-                   choices=("plan-following", "random", "idle", "independent"))
+                   choices=("plan-following", "collaborative", "random", "idle", "independent"))
     s.add_argument("--pickup-failures", type=int, default=0, metavar="K",
                    help="the human's first K pick-up attempts fail")
     s.add_argument("--interrupt", action="append", default=[], metavar="TIME:UTTERANCE[:TASKS]",

@@ -55,8 +55,9 @@ class JointPlan:
         return round(self.schedule.makespan, 1)
 
     def shared_plan(self, revision: int = 0) -> SharedPlan:
+        """The plan for the shared-plan channel, saying which tasks it achieves (its goal's tasks)."""
         return SharedPlan(tuple(PlanStep(s.index, s.actor, s.action.name, s.predecessors, s.start, s.duration)
-                                for s in self.steps), revision)
+                                for s in self.steps), revision, tuple(t for t, _ in self.goal.per_task))
 
     def to_json(self) -> dict[str, Any]:
         return {

@@ -3,7 +3,7 @@ the action vocabulary, durations and the shared-plan channel.  Never the human's
 
 from __future__ import annotations
 
-from dataplan_env.constants import ACTORS
+from dataplan_env.constants import ACTORS, HUMAN
 from dataplan_env.env.episode import Episode
 from dataplan_env.household import Household
 from dataplan_env.plan_channel import SharedPlan
@@ -63,6 +63,14 @@ class EnvView:
     def fluents(self) -> tuple[str, ...]:
         """The true facts now (the same list as ``info["facts"]``)."""
         return self._episode.fluents()
+
+    def tasks_holding(self) -> tuple[str, ...]:
+        """The human's true tasks whose goal holds now (for the human's policy only: the robot never sees
+        the true tasks).  ``info["completed_tasks"]`` keeps a task once done; this drops one undone since."""
+        if self.agent != HUMAN:
+            raise PermissionError("the human's true tasks are not the robot's to see; use info['completed_tasks']")
+        e = self._episode
+        return tuple(task for task, options in e._goal if any(bool(e.truth[ids].all()) for ids in options))
 
     @property
     def shared_plan(self) -> SharedPlan | None:

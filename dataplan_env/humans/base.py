@@ -16,6 +16,7 @@ from dataplan_env.policy import Policy
 HUMAN_MODELS = {
     "plan-following": "dataplan_env.humans.plan_following:PlanFollowingHuman",
     "independent": "dataplan_env.humans.independent:IndependentHuman",
+    "collaborative": "dataplan_env.humans.collaborative:CollaborativeHuman",
     "random": "dataplan_env.humans.random:RandomHuman",
     "idle": "dataplan_env.humans.idle:IdleHuman",
 }

@@ -52,14 +52,16 @@ class IndependentHuman:
         self._cycle = -1
         self.plans_made = 0
 
-    def _replan(self, info: dict[str, Any]) -> None:
-        key = (info["facts"], info["tasks"])
+    def _replan(self, info: dict[str, Any], todo: Sequence[str] | None = None) -> None:
+        tasks = info["tasks"] if todo is None else tuple(todo)
+        key = (info["facts"], tasks)
         if key == self._planned_for:
             return  # nothing changed since the last attempt
         self._planned_for = key
-        self._tasks = info["tasks"]
-        todo = [t for t in info["tasks"] if t not in info["completed_tasks"]] or list(info["tasks"])
-        args = (self._view.household, info["facts"], todo, self._view.agent)
+        self._tasks = tasks
+        if todo is None:
+            todo = [t for t in tasks if t not in info["completed_tasks"]] or list(tasks)
+        args = (self._view.household, info["facts"], list(todo), self._view.agent)
         if self._default:
             plan = self.planner(*args, setting=self.setting or self._view.setting)  # type: ignore[call-arg]
         else:
@@ -67,19 +69,27 @@ class IndependentHuman:
         self._plan = list(plan)
         self.plans_made += 1
 
-    def act(self, observation: dict[str, np.ndarray], info: dict[str, Any]) -> int:
+    def observe(self, info: dict[str, Any]) -> None:
+        """Take this cycle's events in (once per cycle): the own running action ended or failed."""
+        if info["cycle"] == self._cycle:
+            return
+        self._cycle = info["cycle"]
         agent = self._view.agent
-        if info["cycle"] != self._cycle:
-            self._cycle = info["cycle"]
-            for ev in events_of(info):
-                if isinstance(ev, ActionEnded | PickupFailed) and ev.actor == agent and ev.action == self._running:
-                    if isinstance(ev, ActionEnded) and self._plan and self._plan[0] == self._running:
-                        self._plan.pop(0)
-                    self._running = None
-        if info["current_actions"][agent] is not None:
+        for ev in events_of(info):
+            if isinstance(ev, ActionEnded | PickupFailed) and ev.actor == agent and ev.action == self._running:
+                if isinstance(ev, ActionEnded) and self._plan and self._plan[0] == self._running:
+                    self._plan.pop(0)
+                self._running = None
+
+    def choose(self, observation: dict[str, np.ndarray], info: dict[str, Any],
+               todo: Sequence[str] | None = None) -> int:
+        """The next action of a plan for ``todo`` (default: the true tasks not yet completed), replanned when
+        the tasks change, the plan runs out or its next action cannot start; 0 (wait) while busy."""
+        if info["current_actions"][self._view.agent] is not None:
             return 0
-        if info["tasks"] != self._tasks or not self._plan:
-            self._replan(info)
+        tasks = info["tasks"] if todo is None else tuple(todo)
+        if tasks != self._tasks or not self._plan:
+            self._replan(info, todo)
         mask = observation["action_mask"]
         for attempt in range(2):
             if not self._plan:
@@ -89,5 +99,9 @@ class IndependentHuman:
                 self._running = self._plan[0]
                 return k
             if attempt == 0:
-                self._replan(info)
+                self._replan(info, todo)
         return 0
+
+    def act(self, observation: dict[str, np.ndarray], info: dict[str, Any]) -> int:
+        self.observe(info)
+        return self.choose(observation, info)

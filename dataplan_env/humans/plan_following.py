@@ -116,21 +116,29 @@ class PlanFollowingHuman:
     def _plan(self) -> SharedPlan | None:
         return self.fixed_plan if self.fixed_plan is not None else self._view.shared_plan
 
-    def act(self, observation: dict[str, np.ndarray], info: dict[str, Any]) -> int:
+    def sync(self, info: dict[str, Any]) -> PlanTracker | None:
+        """Follow the plan published now (a new revision restarts the tracker) and take this cycle's
+        events in (once per cycle); the tracker, or None while no plan is published."""
         plan = self._plan()
         if plan is None:
-            return 0
-        agent = self._view.agent
+            return None
         if self.tracker is None or self.tracker.plan is not plan:
-            self.tracker = PlanTracker(plan, agent)  # a new revision: follow it from its start
+            self.tracker = PlanTracker(plan, self._view.agent)  # a new revision: follow it from its start
             # the plan was made from the state these events led to: they are not progress on it
             self._cycle = info["cycle"]
-        tracker = self.tracker
         if info["cycle"] != self._cycle:
             self._cycle = info["cycle"]
-            tracker.observe(events_of(info))
-        if info["current_actions"][agent] is not None:
+            self.tracker.observe(events_of(info))
+        return self.tracker
+
+    def act(self, observation: dict[str, np.ndarray], info: dict[str, Any]) -> int:
+        tracker = self.sync(info)
+        if tracker is None or info["current_actions"][self._view.agent] is not None:
             return 0
+        return self.choose(observation, tracker)
+
+    def choose(self, observation: dict[str, np.ndarray], tracker: PlanTracker) -> int:
+        """The next step of the plan when it may start now (its predecessors ended, the mask allows it), else 0."""
         if tracker.failed is not None and not self.retry_failed_pickups:
             tracker.give_up(tracker.failed)
         mask = observation["action_mask"]
