@@ -94,8 +94,8 @@ register("h2", "H2: execution cost, plan length, makespan, anticipating 0-4 task
 register("h3", "H3: zeta, makespan with collaboration / without, 16 initial conditions", "dataplan_agent.bench.h3")
 register("h4", "H4: adaptation to failed human pick-ups vs the paper's non-adaptive agent",
          "dataplan_agent.bench.h4")
-register("preference", "preference change: re-anticipation and the revised goal", "dataplan_agent.bench.preference",
-         cli=False)
+register("preference", "preference change: re-anticipation overlap (first and last) and the revised goal",
+         "dataplan_agent.bench.preference")
 register("preference_anticipation", "re-anticipation overlap after a preference change (H1's sweep)",
          "dataplan_agent.bench.preference:ANTICIPATION", cli=False)
 register("collision", "potential collisions between the actors and the robot yielding",

@@ -29,11 +29,14 @@
    the current state's facts and the time of day advanced by the episode's clock; the new tasks replace
    the anticipated ones and the robot replans for them at the next both-idle cycle.
 
-4. **Wrong anticipation** (``adapt=True``; :mod:`dataplan_agent.policies.evidence`).  A task of the robot's that is
-   achieved without counting among the completed goal tasks is dropped and its variant tried (vacuum
-   instead of mop); a completed task it did not anticipate, or an idle, finished plan while the episode
-   goes on, makes it re-anticipate (the completed tasks as ``just_done``, skipping those done or shown
-   wrong) and replan (reason ``wrong_anticipation``), at most ``max_reanticipations`` times per utterance.
+4. **Wrong anticipation** (``adapt=True``; :class:`~dataplan_agent.policies.belief.TaskBelief` keeps this
+   bookkeeping).  A task of the robot's that is achieved without counting among the completed goal tasks is
+   dropped and its variants tried (vacuum instead of mop, the kitchen instead of the bathroom, juice instead
+   of coffee); a completed task it did not anticipate, or an idle, finished plan while the episode goes on,
+   makes it re-anticipate (the completed tasks as ``just_done``, skipping those shown wrong and those done
+   that hold now) and replan (reason ``wrong_anticipation``), at most ``max_reanticipations`` times per
+   utterance; the answer is kept whole.  A completed goal task that stops holding goes back on the list,
+   and every plan keeps the completed goal tasks that hold true (their literals join its goal).
 
 5. **A human who does not take part** (``adapt=True``).  When nothing runs, the human's part of the
    plan is not finished and the human has started nothing for ``human_idle_s`` of episode time, the
@@ -50,14 +53,16 @@
 
 7. :attr:`DaTAPlanRobot.record` is a frozen :class:`PolicyRecord` for benchmarks: the anticipated tasks,
    every anticipation and every (re)plan with its episode time, reason and planning time, and the totals.
-   A plan that is not found (unsolvable, timeout) leaves the robot waiting; the record keeps its status.
+   When no plan is found for the tasks (unsolvable, timeout), each task without a plan of its own is dropped
+   with a :class:`PlanWarning` and the rest is planned; a replan that would start from the same state for
+   the same tasks as an empty plan just made is not repeated (no zero-length replan loops).
 """
 
 from __future__ import annotations
 
 import time
+import warnings
 from collections.abc import Callable, Sequence
-from dataclasses import replace
 from typing import Any
 
 import numpy as np
@@ -66,6 +71,7 @@ from dataplan_agent.anticipation.base import Anticipator
 from dataplan_agent.fast_downward.aliases import POLICY_BUDGET_S
 from dataplan_agent.fast_downward.driver import Alias
 from dataplan_agent.policies import evidence
+from dataplan_agent.policies.belief import TaskBelief, advance_clock
 from dataplan_agent.policies.record import REASONS, AnticipationRecord, PlanRecord, PolicyRecord
 from dataplan_env.constants import ACTORS
 from dataplan_env.env.events import ActionEnded, ActionStarted, PickupFailed, Utterance, events_of
@@ -76,17 +82,13 @@ from dataplan_env.symbolic.facts import hands_empty
 from dataplan_env.symbolic.pickups import is_pickup
 from dataplan_env.tasks import Goal
 
-__all__ = ["REASONS", "AnticipationRecord", "DaTAPlanRobot", "PlanRecord", "PolicyRecord"]
+__all__ = ["REASONS", "AnticipationRecord", "DaTAPlanRobot", "PlanRecord", "PlanWarning", "PolicyRecord"]
+
+_advance_clock = advance_clock  # its old name here
 
 
-def _advance_clock(time_of_day: str, seconds: float) -> str:
-    """``"HH:MM"`` plus ``seconds`` (wrapping at midnight); ``""`` or a malformed time stays as it is."""
-    try:
-        hours, minutes = (int(x) for x in time_of_day.split(":"))
-    except ValueError:
-        return time_of_day
-    total = (hours * 60 + minutes + int(seconds // 60)) % (24 * 60)
-    return f"{total // 60:02d}:{total % 60:02d}"
+class PlanWarning(UserWarning):
+    """An anticipated task has no plan from the current state; the robot drops it and plans the others."""
 
 
 class DaTAPlanRobot:
@@ -143,26 +145,18 @@ class DaTAPlanRobot:
     def _reset_state(self) -> None:
         self._view: Any = None
         self._rng = np.random.default_rng(0)
-        self._base_context: Any = None
+        self.belief = TaskBelief(self.anticipator, self.k, self.prompting, self.max_reanticipations)
         self._follower: PlanFollowingHuman | None = None
         self._human: PlanTracker | None = None  # the monitor's view of the human part of the plan
         self._human_running: str | None = None
         self._revision = -1
         self._pending: str | None = None  # the reason of a pending replan
         self._pending_since = 0.0  # [s] episode time the pending replan was first wanted
-        self._utterance: str | None = None  # the last utterance heard (the current phase)
-        self._excluded: set[str] = set()  # tasks done or shown wrong in this phase
-        self._variants: set[str] = set()  # variants of missed tasks tried in this phase
-        self._literals: dict[str, tuple[str, ...]] = {}  # task -> the goal literals it was planned with
-        self._reanticipations = 0  # in this phase
-        self._completed: frozenset[str] | None = None  # goal tasks seen completed
-        self._surprises: set[str] = set()  # completed goal tasks that were not anticipated, not yet acted on
-        self._idle_cycles = 0  # consecutive cycles with the plan done and nothing running
+        self._empty_for: tuple[frozenset[str], tuple[str, ...]] | None = None  # (state, tasks) of an empty plan
         self._stalled_since: float | None = None  # [s] since when both actors are seen idle, the human's part not done
         self._solo = False  # the next replan is for the robot alone (the human did not take part)
         self._cycle = -1
         self._anticipated: tuple[str, ...] = ()
-        self._anticipations: list[AnticipationRecord] = []
         self._plans: list[PlanRecord] = []
         self._deviations = 0
 
@@ -170,8 +164,7 @@ class DaTAPlanRobot:
     def reset(self, rng: np.random.Generator, env_view: EnvView) -> None:
         self._reset_state()
         self._rng, self._view = rng, env_view
-        self._base_context = self._initial_context(env_view)
-        self.tasks = self._anticipate(0.0, None)
+        self.tasks = self.belief.start(env_view, self._initial_context(env_view))
         self._anticipated = self.tasks
         self._replan(0.0, "initial", None)
 
@@ -191,7 +184,7 @@ class DaTAPlanRobot:
     # ----------------------------------------------------------------------------------- results
     @property
     def record(self) -> PolicyRecord:
-        return PolicyRecord(self._anticipated, self.tasks, tuple(self._anticipations), tuple(self._plans),
+        return PolicyRecord(self._anticipated, self.tasks, tuple(self.belief.anticipations), tuple(self._plans),
                             self._deviations)
 
     @property
@@ -205,7 +198,6 @@ class DaTAPlanRobot:
     def tracker(self) -> PlanTracker | None:
         return None if self._follower is None else self._follower.tracker
 
-    # ----------------------------------------------------------------------------------- anticipation
     def _initial_context(self, env_view: EnvView) -> Any:
         from dataplan_agent.anticipation import context_from_state, scenario_context
 
@@ -219,52 +211,38 @@ class DaTAPlanRobot:
         return context_from_state(env_view.household, frozenset(env_view.fluents()), time_of_day=self.time_of_day,
                                   description=self.description)
 
-    def _anticipate(self, now: float, utterance: str | None, *, just_done: Sequence[str] = (),
-                    exclude: Sequence[str] = (), wanted: int | None = None) -> tuple[str, ...]:
-        """Ask for ``wanted`` (default ``k``) tasks, plus as many as ``exclude`` holds (dropped after)."""
-        from dataplan_agent.anticipation import build_prompt
-
-        context = self._base_context
-        if utterance is not None:  # the re-anticipation path: the context plus what was said, as of now
-            context = context.with_utterance(utterance, time_of_day=_advance_clock(context.time_of_day, now) or None)
-        if utterance is not None or just_done:
-            context = replace(context, fluents=frozenset(self._view.fluents()),
-                              just_done=tuple(just_done) or context.just_done)
-        wanted = wanted or self.k
-        k = wanted + min(len(exclude), 3 * self.k)
-        t0 = time.perf_counter()
-        result = self.anticipator.anticipate(build_prompt(context, prompting=self.prompting, k=k), k)
-        tasks = tuple(t.instance for t in result.tasks if t.instance not in exclude)[:wanted] \
-            if result.usable else ()
-        self._anticipations.append(AnticipationRecord(now, utterance, tasks, result.status.value,
-                                                      round(time.perf_counter() - t0, 6)))
-        return tasks
-
     # ----------------------------------------------------------------------------------- planning
     def _replan(self, now: float, reason: str, info: dict[str, Any] | None,
                 state: frozenset[str] | None = None) -> None:
         from dataplan_agent.planning import plan_joint
 
         self._pending = None
+        view = self._view
+        start = frozenset(view.fluents() if state is None else state)
+        solo, self._solo = self._solo and "robot" in self.actors and len(self.actors) > 1, False
+        if self._empty_for == (start, self.tasks) and not solo:
+            return  # an empty plan was just made from this very state for these tasks: keep following it
         self._follower, self._human = None, None
         self._stalled_since = None
         t0 = time.perf_counter()
         planner = self._planner or plan_joint
-        view = self._view
-        start = view.fluents() if state is None else state
+        belief = self.belief
 
         def solve(tasks: tuple[str, ...], actors: Sequence[str], goal: Goal | None = None) -> Any:
+            if goal is None:  # the objects first planned with, and the completed goal tasks kept done
+                goal = belief.goal_with_protection(evidence.kept_goal(belief.literals, tasks), tasks,
+                                                   view.household, start)
             return planner(view.household, tasks, actors=actors, setting=view.setting, state=start,
                            alias=self.alias, time_limit_s=self.time_limit_s, budget_s=self.budget_s,
-                           budget_clock="cpu", objective=self.objective,
-                           goal=goal or evidence.kept_goal(self._literals, tasks))  # the objects first planned with
+                           budget_clock="cpu", objective=self.objective, goal=goal)
 
-        solo, self._solo = self._solo and "robot" in self.actors and len(self.actors) > 1, False
         while self.tasks:  # a goal the house cannot pose (no free plate for a 4th dish) drops the last task
             try:
-                self.plan = self._solo_plan(solve, frozenset(start)) if solo else None
+                self.plan = self._solo_plan(solve, start) if solo else None
                 if self.plan is None:
                     self.plan = solve(self.tasks, self.actors)
+                    if not self.plan.solved and len(self.tasks) > 1:
+                        self.plan = self._without_unplannable(solve, now)
                 break
             except ValueError:
                 self.tasks = self.tasks[:-1]
@@ -278,10 +256,11 @@ class DaTAPlanRobot:
         planned = tuple(t for t, _ in self.plan.goal.per_task) if self.plan.solved else self.tasks
         self._plans.append(PlanRecord(now, reason, self._revision, planned, self.plan.status.value,
                                       self.plan.length, self.plan.makespan, self.plan.cost_s, round(elapsed, 6)))
+        self._empty_for = (start, self.tasks) if self.plan.solved and self.plan.length == 0 else None
         if not self.plan.solved:
             self._withdraw(bump=False)  # this revision number is the failed plan's
             return
-        self._literals.update(dict(self.plan.goal.per_task))
+        belief.learn(self.plan.goal.per_task)
         shared: SharedPlan = self.plan.shared_plan(self._revision)
         if "human" in self.actors:
             view.publish_plan(shared)
@@ -289,6 +268,20 @@ class DaTAPlanRobot:
         self._follower.reset(self._rng, view)
         self._human = PlanTracker(shared, "human")
         self._human_running = None  # the follower skips this cycle's events itself (they led to the plan)
+
+    def _without_unplannable(self, solve: Callable[..., Any], now: float) -> Any:
+        """No plan for all the tasks: drop (with a :class:`PlanWarning`) each task with no plan of its own and
+        plan the rest; the failed plan when none is left or the rest has no plan either."""
+        failed = self.plan
+        keep = tuple(t for t in self.tasks if solve((t,), self.actors).solved)
+        dropped = [t for t in self.tasks if t not in keep]
+        if not keep or not dropped:
+            return failed
+        warnings.warn(f"DaTAPlan robot at {now:.1f} s: no plan for {', '.join(dropped)} from the current state "
+                      f"({failed.status.value}); dropped, planning {', '.join(keep)}", PlanWarning, stacklevel=2)
+        self.tasks = keep
+        plan = solve(keep, self.actors)
+        return plan if plan.solved else failed
 
     def _solo_plan(self, solve: Callable[..., Any], state: frozenset[str]) -> Any:
         """The human is not taking part: the robot's plan alone for the anticipated tasks, or for those it
@@ -318,9 +311,7 @@ class DaTAPlanRobot:
         now = float(info["time"])
         for ev in events_of(info):
             if isinstance(ev, Utterance):
-                self._utterance, self._excluded, self._variants = ev.text, set(), set()
-                self._reanticipations = 0
-                self.tasks = self._anticipate(now, self._utterance)
+                self.tasks = self.belief.heard(ev.text, now)
                 self._want_replan("utterance", now, replace_reason=True)
                 continue
             if ev.actor != "human" or self._human is None:
@@ -339,7 +330,10 @@ class DaTAPlanRobot:
                 if is_pickup(ev.action) and any(s.action == ev.action and s.index not in tracker.ended
                                                 for s in tracker.mine):
                     self._deviation("pickup_failed", now)
-        self._check_anticipation(info, now)
+        tasks, replan = self.belief.revise(info, now, self.tasks, self.plan, self.tracker, self._human, self._pending)
+        self.tasks = tasks
+        if replan:
+            self._want_replan("wrong_anticipation", now, replace_reason=True)
         self._check_human_idle(info, now)
 
     def _check_human_idle(self, info: dict[str, Any], now: float) -> None:
@@ -356,37 +350,6 @@ class DaTAPlanRobot:
         elif now - self._stalled_since >= self.human_idle_s:
             self._solo = True
             self._deviation("human_idle", now)
-
-    def _check_anticipation(self, info: dict[str, Any], now: float) -> None:
-        """Act on evidence of a wrong anticipation.  Idle with the plan done for a second cycle: the env
-        neither ended nor jumped to a preference change, so some of the human's tasks are still to do."""
-        completed = frozenset(info["completed_tasks"])
-        self._surprises |= set(evidence.surprises(completed, self._completed or completed, self.tasks))
-        self._completed = completed
-        missed = [t for t in evidence.misses(self.plan, info["facts"], completed) if t not in self._excluded]
-        idle = evidence.plan_done(info["current_actions"], self.tracker, self._human)
-        self._idle_cycles = self._idle_cycles + 1 if idle else 0
-        if self._pending in ("utterance", "wrong_anticipation"):
-            return
-        self._excluded |= set(missed)
-        variants = evidence.alternatives(self._view.household, [t for t in missed if t not in self._variants],
-                                         self._excluded)  # no variants of variants
-        self._variants |= set(variants)
-        kept = [t for t in self.tasks if t not in self._excluded]
-        if (self._surprises or self._idle_cycles >= 2) and self._reanticipations < self.max_reanticipations:
-            self._reanticipations += 1
-            self._excluded |= completed
-            surprised, self._surprises = sorted(self._surprises), set()
-            answer = self._anticipate(now, self._utterance, just_done=surprised or sorted(completed),
-                                      exclude=sorted(self._excluded))
-            kept = [t for t in kept if t not in self._excluded]
-            right = sum(t in completed for t in self.tasks)  # ask for as many as the human seems to miss
-            self.tasks = tuple(dict.fromkeys((*variants, *kept, *answer[: max(2, self.k - right)])))[: self.k]
-            self._want_replan("wrong_anticipation", now, replace_reason=True)
-        elif missed:  # drop what was shown wrong; a variant to try means a new plan
-            self.tasks = tuple(dict.fromkeys((*variants, *kept)))[: self.k]
-            if variants:
-                self._want_replan("wrong_anticipation", now, replace_reason=True)
 
     def _want_replan(self, reason: str, now: float, replace_reason: bool = False) -> None:
         if self._pending is None:

@@ -7,9 +7,11 @@ Two observations show an anticipation was wrong:
 * a *miss*: an anticipated task's goal literals (as the robot's plan posed them) all hold, yet the task
   is not among the completed goal tasks, so it was not one of the human's.
 
-:func:`alternatives` proposes, for each missed task, the other variants of the same task (the same family
-and first parameter: vacuuming the living room instead of mopping it), which the re-anticipation tries
-first: a miss usually gets the task right and the variant wrong. :func:`state_after` is the state the
+:func:`alternatives` proposes, for each missed task, its variants: the same family with one parameter
+changed, the last one first (vacuuming the kitchen instead of mopping it, then mopping the kitchen instead of
+the bathroom; juice instead of coffee; another breakfast dish), which the re-anticipation tries first: a miss
+usually gets the task right and one detail wrong. :func:`holding_literals` tells whether a completed task
+still holds. :func:`state_after` is the state the
 running actions will leave, which a replan that cannot wait for both actors to be idle starts from.
 """
 
@@ -25,7 +27,7 @@ from dataplan_env.tasks import Goal
 if TYPE_CHECKING:
     from dataplan_env.humans.plan_following import PlanTracker
 
-__all__ = ["alternatives", "misses", "plan_done", "state_after", "surprises"]
+__all__ = ["alternatives", "holding_literals", "misses", "plan_done", "state_after", "surprises"]
 
 
 def surprises(completed: Iterable[str], before: Iterable[str], anticipated: Iterable[str]) -> tuple[str, ...]:
@@ -49,7 +51,9 @@ def plan_done(current: dict[str, str | None], robot: PlanTracker | None, human: 
 
 
 def alternatives(household: Household, missed: Sequence[str], excluded: Iterable[str]) -> tuple[str, ...]:
-    """For each missed task, the first other offered variant (same family and first parameter)."""
+    """For each missed task, its variants: per parameter (the last first), the first offered instance of the
+    same family that differs from it in that parameter only (the method, then the room; the dish, then the
+    meal; the drink)."""
     from dataplan_env.tasks.catalogue import instances
 
     skip = set(excluded) | set(missed)
@@ -57,12 +61,32 @@ def alternatives(household: Household, missed: Sequence[str], excluded: Iterable
     out: list[str] = []
     for task in missed:
         family, *params = task.split("/")
-        for candidate in offered:
-            if candidate.family == family and candidate.params[:1] == tuple(params[:1]) \
-                    and candidate.instance not in out:
-                out.append(candidate.instance)
-                break
+        for position in reversed(range(len(params))):
+            for candidate in offered:
+                other = candidate.params
+                if candidate.family == family and len(other) == len(params) and other[position] != params[position] \
+                        and all(a == b for n, (a, b) in enumerate(zip(other, params, strict=True)) if n != position) \
+                        and candidate.instance not in out:
+                    out.append(candidate.instance)
+                    break
     return tuple(out)
+
+
+def holding_literals(household: Household, task: str, facts: frozenset[str],
+                     known: Mapping[str, tuple[str, ...]]) -> tuple[str, ...] | None:
+    """The literals by which ``task`` holds in ``facts``: those it was planned with (``known``) if they all
+    hold, else any way of meeting it posed afresh (another plate, the dishes dirty now); None if none holds.
+    A task the house cannot pose afresh (its bowl is the one holding the dish) counts as holding: ``()``."""
+    from dataplan_env.tasks import goal_for
+    from dataplan_env.tasks.catalogue import instance_by_id
+
+    if task in known and all(lit in facts for lit in known[task]):
+        return known[task]
+    try:
+        goal = goal_for(household, [instance_by_id(household, task)], facts)
+    except ValueError:  # cannot tell: never redo a task on a guess
+        return ()
+    return next((option for option in goal.accepted_for(task) if all(lit in facts for lit in option)), None)
 
 
 def state_after(household: Household, fluents: Iterable[str], running: Iterable[str | None]) -> frozenset[str]:
