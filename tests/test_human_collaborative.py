@@ -86,14 +86,16 @@ def test_uncovered_tasks_are_done_by_the_human_after_its_part_of_the_plan() -> N
     assert not follower.success and tasks[2] not in follower.completed_tasks
 
 
-def test_a_plan_that_claims_nothing_covers_nothing() -> None:
-    # the same joint plan for both tasks, published without saying what it covers (an older robot)
-    robot = PublishingRobot(TASKS, claims=())
-    human = CollaborativeHuman()
-    record = episode(robot, human)
-    assert record.success
-    planned = [s.action for s in robot.shared.for_actor("human")]
-    assert human_started(record)[:len(planned)] == planned
+def test_a_plan_for_none_of_its_open_tasks_is_not_followed() -> None:
+    # the joint plan for both tasks, published saying it covers nothing (or only tasks the human does not want)
+    for claims in ((), ("do_laundry",)):
+        robot = PublishingRobot(TASKS, claims=claims)
+        human = CollaborativeHuman()
+        record = episode(robot, human)
+        started = human_started(record)
+        assert started and human.own_actions == len(started)  # every action its own
+        assert human.plans_made >= 1
+        assert set(TASKS) <= set(record.completed_tasks)
 
 
 def test_with_no_plan_published_the_human_does_its_tasks_alone() -> None:

@@ -107,8 +107,9 @@ def test_evidence_functions() -> None:
     assert evidence.misses(plan, literals, completed=("serve_drink/juice",)) == ()
     assert evidence.misses(plan, (), completed=()) == ()
     variants = evidence.alternatives(h, ["clean_room/livingroom/mop"], excluded=())
-    assert len(variants) == 1 and variants[0].startswith("clean_room/livingroom/") and variants[0] != \
-        "clean_room/livingroom/mop"
+    # another method in the living room first, then mopping another room
+    assert len(variants) == 2 and variants[0].startswith("clean_room/livingroom/") and variants[0] != \
+        "clean_room/livingroom/mop" and variants[1].endswith("/mop") and variants[1] != "clean_room/livingroom/mop"
     state = evidence.state_after(h, [fact("at", "human", "sofa")], ["move human sofa fridge", None])
     assert state == {fact("at", "human", "fridge")}
 

@@ -1,12 +1,13 @@
 """H4: does adaptation to failed human pick-ups pay?  (``dataplan bench h4``)
 
-Goals with 1-4 tasks (``goals_per_count`` each, drawn with ``numpy`` generator ``[seed, n_tasks, j, draw]``
+Goals with 1-4 tasks (``goals_per_count`` each, 20 by default so that every cell has at least 20 trials, drawn with ``numpy`` generator ``[seed, n_tasks, j, draw]``
 among the household's task instances, keeping the first draw whose initial joint plan is solved and gives
 the human at least one pick-up, so that an error can happen) x 1-3 human pick-up errors K. Explicit
 ``goals`` replace the draw. Which pick-ups fail is drawn at random (seeded, generator
 ``[seed, n_tasks, j, K]``): K distinct attempt numbers among the first ``P + K - 1`` human pick-up
 attempts, P being the human's pick-ups in the initial plan (``make(..., pickup_failure_at=...)``); the
-human does not retry a failed pick-up (``PlanFollowingHuman(retry_failed_pickups=False)``).
+human, the benchmarks' collaborative one (it follows the plan and does what the plan leaves out), does not
+retry a failed pick-up (``CollaborativeHuman(retry_failed_pickups=False)``).
 
 Paired episodes on the same seed and failures, both planning for the goal's tasks with
 :class:`~dataplan_agent.policies.dataplan.DaTAPlanRobot` (a fixed "anticipator" returns them, so anticipation plays
@@ -26,16 +27,17 @@ may give the remaining pick-ups to the robot, so fewer than K errors may occur (
 how many did).
 
 ``trials.csv``: one row per (household, goal, K); ``summary.csv``: per (household, n_tasks, K) and per
-n_tasks over all K (``errors = "all"``, the paper's last column): mean and std of the fraction over the
-trials whose adaptive run reached the goal (the paper's adaptive runs all did; "the adaptive run's time"
-is undefined otherwise, so those trials are counted in ``adaptive_failed`` instead), and the adaptive
-success rate over all trials.
+n_tasks over all K (``errors = "all"``, the paper's last column): mean, std and 95 % confidence interval
+(Student t) of the fraction over the trials whose adaptive run reached the goal (the paper's adaptive runs
+all did; "the adaptive run's time" is undefined otherwise, so those trials are counted in
+``adaptive_failed`` instead), and the adaptive success rate over all trials.  The ``all`` rows also carry
+the least-squares slope of the fraction on K with its 95 % interval: the fraction *falls* with the number
+of errors when the whole interval is below zero (:mod:`dataplan_agent.bench.stats`).
 """
 
 from __future__ import annotations
 
 import argparse
-import itertools
 from collections.abc import Sequence
 from dataclasses import dataclass, fields
 from pathlib import Path
@@ -80,7 +82,7 @@ class GoalAnticipator:
 class H4Config:
     households: tuple[Household, ...]
     task_counts: tuple[int, ...] = (1, 2, 3, 4)
-    goals_per_count: int = 4
+    goals_per_count: int = 20
     errors: tuple[int, ...] = (1, 2, 3)
     goals: tuple[tuple[str, ...], ...] = ()  # explicit goals instead of the seeded draw
     seed: int = 0
@@ -135,6 +137,11 @@ class H4Summary:
     adaptive_failed: int  # trials whose adaptive run did not reach the goal (left out of the fraction)
     fraction: float | None
     fraction_std: float | None
+    fraction_ci_low: float | None  # 95 % confidence interval of the mean fraction
+    fraction_ci_high: float | None
+    slope: float | None  # "all" rows: the fraction's change per extra error (least squares over the trials)
+    slope_ci_low: float | None  # its 95 % interval (entirely below 0: the fraction falls with K)
+    slope_ci_high: float | None
     adaptive_success: float | None
     replans: float | None
     baseline_replans: float | None
@@ -204,7 +211,7 @@ class _Unit:
 def _episode(unit: _Unit, adapt: bool, max_time: float) -> tuple[Any, Any]:
     import dataplan_env
     from dataplan_env.env.runner import run_episode
-    from dataplan_env.humans.plan_following import PlanFollowingHuman
+    from dataplan_env.humans.collaborative import CollaborativeHuman
 
     config = unit.config
     env = dataplan_env.make("household-v0", household=unit.household, tasks=unit.tasks, setting=config.setting,
@@ -213,7 +220,7 @@ def _episode(unit: _Unit, adapt: bool, max_time: float) -> tuple[Any, Any]:
                             "description": "H4 goal"}
     anticipator = GoalAnticipator(unit.tasks)
     robot = DaTAPlanRobot(anticipator, adapt=True, **opts) if adapt else LateReplanningRobot(anticipator, **opts)
-    record = run_episode(env, {"robot": robot, "human": PlanFollowingHuman(retry_failed_pickups=False)},
+    record = run_episode(env, {"robot": robot, "human": CollaborativeHuman(retry_failed_pickups=False)},
                          seed=config.seed)
     return record, robot.record
 
@@ -257,10 +264,17 @@ def run_h4(config: H4Config, out_dir: str | Path, options: RunOptions | None = N
 
 
 def _summary(household: str, n_tasks: int, errors: str, rs: Sequence[dict[str, str]]) -> H4Summary:
+    from dataplan_agent.bench.stats import mean_ci, slope_ci
+
     paired = [r for r in rs if r["adaptive_success"] == "True"]
-    frac, sd = mean_std([float(r["fraction"]) for r in paired])
+    fractions = [float(r["fraction"]) for r in paired]
+    frac, sd = mean_std(fractions)
+    trend = slope_ci([float(r["errors"]) for r in paired], fractions) if errors == "all" else None
+    low, high = mean_ci(fractions)
     spans = [float(r["adaptive_makespan_s"]) for r in rs if r["adaptive_makespan_s"] != ""]
-    return H4Summary(household, n_tasks, errors, len(paired), len(rs) - len(paired), frac, sd,
+    return H4Summary(household, n_tasks, errors, len(paired), len(rs) - len(paired), frac, sd, low, high,
+                     None if trend is None else trend.slope, None if trend is None else trend.low,
+                     None if trend is None else trend.high,
                      mean_std([float(r["adaptive_success"] == "True") for r in rs])[0],
                      mean_std([float(r["adaptive_replans"]) for r in rs])[0],
                      mean_std([float(r["baseline_replans"]) for r in rs])[0], mean_std(spans)[0],
@@ -294,7 +308,8 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
 
     add_sweep_arguments(p, 10.0)
     p.add_argument("--task-counts", type=int, nargs="+", default=[1, 2, 3, 4], help="tasks per goal")
-    p.add_argument("--goals-per-count", type=int, default=4, help="goals per task count (default 4)")
+    p.add_argument("--goals-per-count", type=int, default=20,
+                   help="goals per task count, i.e. trials per (tasks, errors) cell (default 20)")
     p.add_argument("--errors", type=int, nargs="+", default=[1, 2, 3], help="failed human pick-ups K")
     p.add_argument("--goal", action="append",
                    help="an explicit goal, comma-separated task ids (repeatable; replaces the seeded draw)")
@@ -311,12 +326,16 @@ def from_args(args: argparse.Namespace, households: tuple[Household, ...]) -> H4
 
 
 def suite(context: SuiteContext, out: Path) -> None:
-    """``bench all``: 4 goals of 1-4 tasks, 1-3 errors (``--quick``: 1 goal of 1-2 tasks, 1-2 errors)."""
+    """``bench all``: 20 goals of 1-4 tasks, 1-3 errors (``--quick``: 1 goal of 1-2 tasks, 1-2 errors)."""
     q = context.quick
     run_h4(H4Config(households=context.households, task_counts=(1, 2) if q else (1, 2, 3, 4),
-                    goals_per_count=1 if q else 4, errors=(1, 2) if q else (1, 2, 3),
+                    goals_per_count=1 if q else 20, errors=(1, 2) if q else (1, 2, 3),
                     alias=context.alias, time_limit_s=2 * context.time_limit_s), out,
            context.options)
+
+
+def _ci(r: dict[str, str]) -> str:
+    return "-" if r["fraction_ci_low"] == "" else f"[{num(r['fraction_ci_low'])}, {num(r['fraction_ci_high'])}]"
 
 
 def section(rows: Rows) -> Table:
@@ -328,25 +347,33 @@ def section(rows: Rows) -> Table:
         else:
             ref = paper.H4.get((int(r["n_tasks"]), int(r["errors"])))
             paper_cell = "-" if ref is None else f"{ref[0]:.3f} ± {ref[1]:.3f}"
+        trend = "-" if r["slope"] == "" else \
+            f"{float(r['slope']):+.3f} [{float(r['slope_ci_low']):+.3f}, {float(r['slope_ci_high']):+.3f}]"
         out.append([r["household"], r["n_tasks"], r["errors"], r["n"], r["adaptive_failed"],
-                    pm(r["fraction"], r["fraction_std"]), paper_cell, num(r["adaptive_success"]), num(r["replans"]),
-                    num(r["baseline_replans"])])
+                    pm(r["fraction"], r["fraction_std"]), _ci(r), trend, paper_cell, num(r["adaptive_success"]),
+                    num(r["replans"]), num(r["baseline_replans"])])
     return ("H4: fraction of the goal's tasks done without adaptation, in the adaptive run's time",
-            ["household", "tasks", "errors", "n", "adaptive failed", "fraction (ours)", "paper",
-             "adaptive success", "adaptive replans", "baseline replans"], out)
+            ["household", "tasks", "errors", "n", "adaptive failed", "fraction (ours)", "95 % CI",
+             "slope per error [95 % CI]", "paper", "adaptive success", "adaptive replans", "baseline replans"], out)
 
 
 def differences(rows: Rows) -> list[str]:
+    """Per household and goal size: does the fraction fall with the number of errors (the slope's 95 % CI)?"""
     out = []
-    for household in dict.fromkeys(r["household"] for r in rows):
-        for n in sorted({int(r["n_tasks"]) for r in rows if r["household"] == household}):
-            series = [(int(r["errors"]), float(r["fraction"])) for r in rows
-                      if r["household"] == household and int(r["n_tasks"]) == n and r["errors"] != "all"
-                      and r["fraction"] != ""]
-            values = [f for _, f in sorted(series)]
-            falls = all(a >= b for a, b in itertools.pairwise(values))
-            out.append(f"H4 {household}, {n} task(s): fraction by errors {', '.join(f'{v:.2f}' for v in values)}: "
-                       f"{'does not rise' if falls else 'does NOT fall monotonically'} as errors increase.")
+    for r in rows:
+        if r["errors"] != "all":
+            continue
+        cells = [x for x in rows if x["household"] == r["household"] and x["n_tasks"] == r["n_tasks"]
+                 and x["errors"] != "all" and x["fraction"] != ""]
+        values = ", ".join(f"K={x['errors']}: {num(x['fraction'], 2)} {_ci(x)}" for x in cells)
+        if r["slope"] == "":
+            out.append(f"H4 {r['household']}, {r['n_tasks']} task(s): {values}; too few trials for a trend.")
+            continue
+        low, high = float(r["slope_ci_low"]), float(r["slope_ci_high"])
+        verdict = "falls" if high < 0 else "rises" if low > 0 else "shows no trend (the interval holds 0)"
+        out.append(f"H4 {r['household']}, {r['n_tasks']} task(s), n={r['n']}: {values}; slope "
+                   f"{float(r['slope']):+.3f} per error, 95 % CI [{low:+.3f}, {high:+.3f}]: the fraction {verdict} "
+                   "as errors increase.")
     return out
 
 

@@ -129,20 +129,29 @@ def _grid(rows: Rows, household: str, setting: str, rooms: list[str], column: st
 
 
 def h4_bars(rows: Rows, path: Path) -> Path | None:
-    """Bars per (tasks, errors): ours per household and the paper's, with std error bars."""
+    """Bars per (tasks, errors): ours per household with their 95 % confidence intervals, and the paper's
+    with its std (the paper gives no interval)."""
     rows = [r for r in rows if r["errors"] != "all" and r["fraction"] != ""]
     keys = sorted({(int(r["n_tasks"]), int(r["errors"])) for r in rows})
     if not keys:
         return None
+
+    def bar(r: dict[str, str]) -> tuple[float, float, float]:  # mean, the distances down and up to the CI
+        mean = float(r["fraction"])
+        if r.get("fraction_ci_low", "") == "":
+            return mean, 0.0, 0.0
+        return mean, mean - float(r["fraction_ci_low"]), float(r["fraction_ci_high"]) - mean
+
     households = list(dict.fromkeys(r["household"] for r in rows))
-    series = [(h, {(int(r["n_tasks"]), int(r["errors"])): (float(r["fraction"]), float(r["fraction_std"] or 0))
-                   for r in rows if r["household"] == h}) for h in households]
-    series.append(("paper", {k: v for k, v in paper.H4.items() if k in keys}))
+    series = [(f"{h} (95 % CI)", {(int(r["n_tasks"]), int(r["errors"])): bar(r) for r in rows if r["household"] == h})
+              for h in households]
+    series.append(("paper (± std)", {k: (m, sd, sd) for k, (m, sd) in paper.H4.items() if k in keys}))
     width = 0.8 / len(series)
     fig, ax = plt.subplots(figsize=(max(6.0, 0.7 * len(keys) * len(series)), 4))
     for i, (label, data) in enumerate(series):
         xs = [j + i * width for j, k in enumerate(keys) if k in data]
-        ax.bar(xs, [data[k][0] for k in keys if k in data], width, yerr=[data[k][1] for k in keys if k in data],
+        shown = [data[k] for k in keys if k in data]
+        ax.bar(xs, [m for m, _, _ in shown], width, yerr=[[d for _, d, _ in shown], [u for _, _, u in shown]],
                capsize=2, label=label)
     ax.set_xticks([j + 0.4 - width / 2 for j in range(len(keys))], [f"{n}t/{e}e" for n, e in keys], fontsize=8)
     ax.set_ylim(0, 1.1)

@@ -63,6 +63,7 @@ class TaskBelief:
         self.reanticipations = 0
         self._surprises: set[str] = set()  # completed goal tasks that were not anticipated, not yet acted on
         self.idle_cycles = 0  # consecutive cycles with the plan done and nothing running
+        self._held: set[str] = set()  # the completed goal tasks that held at the last revision
 
     def start(self, view: Any, context: Any) -> tuple[str, ...]:
         """The first anticipation, from ``context`` (the scenario's, or one built from the state)."""
@@ -148,6 +149,7 @@ class TaskBelief:
             return tasks, False
         done = self.holding(facts)
         undone = sorted(self.completed - done)  # goal tasks the human wants that stopped holding
+        came_undone, self._held = bool(self._held - done), done
         self.shown_wrong |= set(missed)
         variants = evidence.alternatives(self._view.household, [t for t in missed if t not in self.variants],
                                          self.shown_wrong | self.variants | done)  # no variants of variants
@@ -160,9 +162,9 @@ class TaskBelief:
                               exclude=self.shown_wrong | self.holding(facts, phase=False))
             new = _unique(undone, variants, answer, kept)
             return new[:len(undone) + len(variants) + self.k], True
-        if missed or (undone and not set(undone) <= set(tasks)):  # drop what was shown wrong; redo what came undone
+        if missed or came_undone:  # drop what was shown wrong; redo what came undone
             new = _unique(undone, variants, kept)[:len(undone) + len(variants) + self.k]
-            return new, bool(variants) or not set(undone) <= set(tasks)
+            return new, bool(variants) or came_undone
         return tasks, False
 
     def goal_with_protection(self, goal: Goal | None, tasks: Sequence[str], household: Any,

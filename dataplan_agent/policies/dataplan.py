@@ -38,7 +38,11 @@
    utterance; the answer is kept whole.  A completed goal task that stops holding goes back on the list,
    and every plan keeps the completed goal tasks that hold true (their literals join its goal).
 
-5. **A human who does not take part** (``adapt=True``).  When nothing runs, the human's part of the
+5. **A human who does not take part** (``adapt=True``).  A human who starts an unplanned action right after a
+   replan made for the same reason is doing its own tasks: the robot then plans for itself alone, and the
+   human's actions are no deviations while the plan has no steps left for it.  When the robot's own next
+   step is ready but not allowed (the human took or used what it needs) for ``human_idle_s / 4``, it
+   replans (reason ``robot_blocked``).  When nothing runs, the human's part of the
    plan is not finished and the human has started nothing for ``human_idle_s`` of episode time, the
    human is not following the plan (a human doing its own tasks may be stuck, for instance on an item
    the robot holds, while the robot waits for its planned steps: nobody would act again).  The robot
@@ -155,6 +159,7 @@ class DaTAPlanRobot:
         self._empty_for: tuple[frozenset[str], tuple[str, ...]] | None = None  # (state, tasks) of an empty plan
         self._stalled_since: float | None = None  # [s] since when both actors are seen idle, the human's part not done
         self._solo = False  # the next replan is for the robot alone (the human did not take part)
+        self._blocked_since: float | None = None  # [s] since when the robot's ready next step is not allowed
         self._cycle = -1
         self._anticipated: tuple[str, ...] = ()
         self._plans: list[PlanRecord] = []
@@ -179,7 +184,25 @@ class DaTAPlanRobot:
                 return 0  # start nothing new; replan once nothing runs (see the module docstring)
             state = evidence.state_after(self._view.household, self._view.fluents(), current.values()) if busy else None
             self._replan(float(info["time"]), self._pending, info, state)
-        return 0 if self._follower is None else int(self._follower.act(observation, info))
+        action = 0 if self._follower is None else int(self._follower.act(observation, info))
+        if self.adapt:
+            self._check_blocked(action, info)
+        return action
+
+    def _check_blocked(self, action: int, info: dict[str, Any]) -> None:
+        """The robot idle with its next step ready but not allowed for ``human_idle_s / 4``: replan."""
+        tracker = self.tracker
+        step = None if tracker is None or action or info["current_actions"]["robot"] is not None \
+            else tracker.next_step()
+        if step is None or not tracker or not tracker.ready(step) or self._pending is not None:
+            self._blocked_since = None
+            return
+        now = float(info["time"])
+        if self._blocked_since is None:
+            self._blocked_since = now
+        elif now - self._blocked_since >= self.human_idle_s / 4:
+            self._blocked_since = None
+            self._want_replan("robot_blocked", now)
 
     # ----------------------------------------------------------------------------------- results
     @property
@@ -319,7 +342,9 @@ class DaTAPlanRobot:
             tracker = self._human
             if isinstance(ev, ActionStarted):
                 expected = tracker.next_step()
-                if self._human_running is None and (expected is None or expected.action != ev.action):
+                if self._human_running is None and expected is not None and expected.action != ev.action:
+                    # doing its own tasks again right after a replan for that: plan for the robot alone
+                    self._solo = bool(self._plans) and self._plans[-1].reason == "unexpected_action"
                     self._deviation("unexpected_action", now)
                 self._human_running = ev.action
             elif isinstance(ev, ActionEnded):

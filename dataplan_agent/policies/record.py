@@ -5,10 +5,11 @@ from __future__ import annotations
 from dataclasses import dataclass
 from typing import Any
 
-REASONS = ("initial", "pickup_failed", "unexpected_action", "utterance", "wrong_anticipation", "human_idle")
+REASONS = ("initial", "pickup_failed", "unexpected_action", "utterance", "wrong_anticipation", "human_idle",
+           "robot_blocked")
 """Why a plan was made: at reset, a failed human pick-up, the human starting an unplanned action, a
 preference change, evidence that the anticipated tasks were wrong, a human idle while the robot waits
-for its planned steps."""
+for its planned steps, the robot's own next step not allowed for a while (the human changed the state)."""
 
 
 @dataclass(frozen=True)
