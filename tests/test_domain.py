@@ -25,8 +25,8 @@ HOUSEHOLDS = ("household-1", "household-2")
 TYPES = {"actor", "room", "place", "appliance", "item", "container", "food", "fruit", "vegetable", "drink",
          "clothes", "electronics", "medicine", "tool", "decoration", "stationery", "plant", "count"}  # and object
 N_PREDICATES = 104
-N_SCHEMAS = 49
-N_ACTIONS = 93  # the paper's way: one action per (schema, actor able to do it)
+N_SCHEMAS = 50  # 49 until issue 18 added empty-out (a glass filled once can take another drink)
+N_ACTIONS = 95  # the paper's way: one action per (schema, actor able to do it)
 # capability predicate -> (who has it, the schemas it gates)
 CAPABILITY_SCHEMAS = {
     "can-slice": (("human",), ("slice",)),
@@ -47,7 +47,8 @@ COVER = [
     "clean_room/kitchen/sweep", "clean_room/kitchen/wipe", "clean_room/kitchen/air", "throw_leftovers",
     "store_remaining_food", "decorate", "dust_electronics", "extinguish_fire",
 ]
-ALTERNATIVES = {"vacuum", "auto-vacuum", "unplug", "throw-away"}  # exercised by test_alternatives_are_planned
+ALTERNATIVES = {"vacuum", "auto-vacuum", "unplug", "throw-away", "empty-out"}  # exercised by test_alternatives_are_planned
+# and test_a_filled_glass_is_emptied_for_another_drink
 
 
 def _schemas(plan) -> set[str]:
@@ -172,3 +173,20 @@ def test_new_states_chain_in_order() -> None:
     assert "(peeled potato)" in goal and "(heated lasagna)" in goal
     assert "(unpeeled potato)" in initial_fluents(h)
     assert instance_by_id(h, "serve_food/dinner/leftovers").params == ("dinner", "leftovers")
+
+
+def test_a_filled_glass_is_emptied_for_another_drink() -> None:
+    # every glass and mug already holds water: only tipping one out (then washing it) frees it for coke
+    from dataplan_env.household import load_household
+
+    h = load_household("household-1")
+    drinkware = [c.name for c in h.containers() if c.kind in ("glass", "mug")]
+    state = set(initial_fluents(h)) - {f"(empty {c})" for c in drinkware} - {f"(dirty {c})" for c in drinkware}
+    state |= {f"(poured water {c})" for c in drinkware} | {f"(clean {c})" for c in drinkware}
+    plan = plan_joint(h, ["serve_drink/coke"], state=state, alias="lama-first")
+    assert plan.solved, plan.message
+    names = [s.action.name for s in sorted(plan.steps, key=lambda s: s.start)]
+    emptied = next(i for i, n in enumerate(names) if n.startswith("empty-out"))
+    glass = names[emptied].split()[3]
+    assert any(n.startswith(f"wash-dish {names[emptied].split()[1]} {glass}") for n in names[emptied:])
+    assert any(n.startswith("pour") and f" coke {glass} " in f" {n} " for n in names[emptied:])

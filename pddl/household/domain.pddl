@@ -2,9 +2,10 @@
 ;
 ; Every action is parameterised by the acting actor (?a - actor).  Where only one actor can do an
 ; action, a static capability predicate says so (can-slice, can-iron, can-peel, can-light: the human
-; only; can-auto-vacuum: the robot only).  Census: 19 types (18 + object), 104 predicates, 49 action
-; schemas; counted per actor as the paper counts (one action per actor that can do it) that is 93
-; actions: 44 both actors (88), 4 human-only, 1 robot-only.  Costs are
+; only; can-auto-vacuum: the robot only).  Census: 19 types (18 + object), 104 predicates, 50 action
+; schemas; counted per actor as the paper counts (one action per actor that can do it) that is 95
+; actions: 45 both actors (90), 4 human-only, 1 robot-only (empty-out, added in issue 18, is not one of
+; the paper's: without it a glass filled once could never take another drink).  Costs are
 ; durations in tenths of a second, given per actor by static functions that the problem writer fills
 ; in from the household geometry and cost factors; the planner minimises their sum.
 ; "No collaboration" is this same domain with a single actor object.
@@ -179,6 +180,7 @@
     (peel-time ?a - actor ?i - item) - number
     (slice-time ?a - actor ?i - item) - number
     (pour-time ?a - actor ?i - item) - number
+    (empty-out-time ?a - actor ?c - container) - number
     (wrap-time ?a - actor ?i - item) - number
     (sort-pills-time ?a - actor ?m - medicine) - number
     (throw-away-time ?a - actor ?i - item) - number
@@ -374,6 +376,14 @@
                        (can-place ?c ?p) (can-place ?i ?p) (not (dirty ?c)) (accessible ?p))
     :effect (and (poured ?i ?c) (not (empty ?c))
                  (increase (total-cost) (pour-time ?a ?i))))
+
+  ; Tip a drink out at the sink: the glass or mug is empty again, and dirty (wash it before pouring again),
+  ; so a drinkware item filled once can be reused for another drink.
+  (:action empty-out
+    :parameters (?a - actor ?i - item ?c - container ?p - place)
+    :precondition (and (at ?a ?p) (sink ?p) (holding ?a ?c) (drinkware ?c) (poured ?i ?c))
+    :effect (and (not (poured ?i ?c)) (empty ?c) (dirty ?c) (not (clean ?c))
+                 (increase (total-cost) (empty-out-time ?a ?c))))
 
   ; Sort the day's doses from the medicine pack into the pill box.
   (:action sort-pills
