@@ -64,7 +64,7 @@ def test_the_lookup_check_catches_calls_and_the_cli_entry_is_where_they_are() ->
 def test_the_registered_benchmarks_in_order() -> None:
     assert BENCHMARKS.names() == ("h1", "h2", "h3", "h4", "preference", "preference_anticipation", "collision",
                                   "collaboration")
-    assert BENCHMARKS.commands() == ("h1", "h2", "h3", "h4", "collaboration")
+    assert BENCHMARKS.commands() == ("h1", "h2", "h3", "h4", "preference", "collaboration")
     for name in BENCHMARKS.names():
         benchmark = BENCHMARKS[name]
         assert isinstance(benchmark, Benchmark) and benchmark.name == name

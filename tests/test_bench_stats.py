@@ -29,3 +29,26 @@ def test_slope_ci_says_whether_y_falls_with_x() -> None:
     assert slope_ci([1, 1, 1], [0.0, 0.5, 1.0]) is None
     with pytest.raises(ValueError, match="length"):
         slope_ci([1, 2], [0.0])
+
+
+def test_h4_summary_carries_the_cis_and_the_trend_over_errors() -> None:
+    from dataplan_agent.bench.h4 import differences, summarise_h4
+
+    fractions = {1: (1.0, 0.5, 0.5), 2: (0.5, 0.0, 0.5), 3: (0.0, 0.0, 0.5)}
+    rows = [{"household": "household-1", "n_tasks": "2", "errors": str(k), "adaptive_success": "True",
+             "fraction": str(f), "adaptive_makespan_s": "100.0", "adaptive_replans": "1", "baseline_replans": "1",
+             "adaptive_planning_s": "0.5"} for k, fs in fractions.items() for f in fs]
+    rows.append({**rows[0], "adaptive_success": "False", "fraction": "0.0"})  # left out of the fraction
+    summary = {s.errors: s for s in summarise_h4(rows)}
+    one = summary["1"]
+    # mean 2/3, sd 0.288675, sem 1/6, t(0.975, 2) = 4.302653: 2/3 +- 0.717109
+    assert one.n == 3 and one.adaptive_failed == 1 and one.fraction == pytest.approx(2 / 3)
+    assert one.fraction_ci_low == pytest.approx(-0.050442, abs=1e-5)
+    assert one.fraction_ci_high == pytest.approx(1.383776, abs=1e-5) and one.slope is None
+    every = summary["all"]
+    # 9 points: slope -1.5 / 6 = -0.25; SSE 0.513889, s 0.270949, se 0.110615, t(0.975, 7) = 2.364624
+    assert every.slope == pytest.approx(-0.25)
+    assert every.slope_ci_low == pytest.approx(-0.511563, abs=1e-5)
+    assert every.slope_ci_high == pytest.approx(0.011563, abs=1e-5)
+    text = differences([{k: "" if v is None else str(v) for k, v in vars(s).items()} for s in summarise_h4(rows)])
+    assert len(text) == 1 and "shows no trend" in text[0] and "-0.250" in text[0]
