@@ -7,9 +7,9 @@ import statistics
 from pathlib import Path
 
 import pytest
+from test_bench_h2_h4 import check_files, close, resumes, run
 
 from dataplan_agent.bench import preference
-from test_bench_h2_h4 import check_files, close, resumes, run
 
 
 def test_bench_preference_one_scenario(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
