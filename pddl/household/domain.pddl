@@ -381,7 +381,7 @@
   ; so a drinkware item filled once can be reused for another drink.
   (:action empty-out
     :parameters (?a - actor ?i - item ?c - container ?p - place)
-    :precondition (and (at ?a ?p) (sink ?p) (holding ?a ?c) (drinkware ?c) (poured ?i ?c))
+    :precondition (and (at ?a ?p) (sink ?p) (holding ?a ?c) (drinkware ?c) (pourable ?i) (fits ?i ?c) (poured ?i ?c))
     :effect (and (not (poured ?i ?c)) (empty ?c) (dirty ?c) (not (clean ?c))
                  (increase (total-cost) (empty-out-time ?a ?c))))
 
