@@ -22,4 +22,9 @@ DEFAULT_HOUSEHOLD = "household-1"
 DEFAULT_CLEARANCE = 0.8
 """[m] centre-to-centre separation the robot keeps from a moving human when avoidance is on."""
 
-__all__ = ["ACTORS", "DEFAULT_CLEARANCE", "DEFAULT_HOUSEHOLD", "DEFAULT_SETTING", "HUMAN", "ROBOT", "SETTINGS"]
+BENCH_HUMAN = "collaborative"
+"""The human model the benchmarks run with (``dataplan_env.humans.collaborative``): it follows the robot's
+published plan and does the tasks the plan leaves out; ``"plan-following"`` only ever does the plan."""
+
+__all__ = ["ACTORS", "BENCH_HUMAN", "DEFAULT_CLEARANCE", "DEFAULT_HOUSEHOLD", "DEFAULT_SETTING", "HUMAN", "ROBOT",
+           "SETTINGS"]

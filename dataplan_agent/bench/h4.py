@@ -52,7 +52,7 @@ from dataplan_agent.bench.runner import RunOptions, run_sweep
 from dataplan_agent.fast_downward.driver import Alias
 from dataplan_agent.policies.dataplan import DaTAPlanRobot
 from dataplan_agent.policies.late_replanning import LateReplanningRobot
-from dataplan_env.constants import DEFAULT_SETTING, SETTINGS
+from dataplan_env.constants import BENCH_HUMAN, DEFAULT_SETTING, SETTINGS
 from dataplan_env.household import Household
 
 __all__ = ["BENCHMARK", "GoalAnticipator", "H4Config", "H4Summary", "H4Trial", "failure_attempts",
@@ -211,7 +211,7 @@ class _Unit:
 def _episode(unit: _Unit, adapt: bool, max_time: float) -> tuple[Any, Any]:
     import dataplan_env
     from dataplan_env.env.runner import run_episode
-    from dataplan_env.humans.collaborative import CollaborativeHuman
+    from dataplan_env.humans import make_human
 
     config = unit.config
     env = dataplan_env.make("household-v0", household=unit.household, tasks=unit.tasks, setting=config.setting,
@@ -220,8 +220,8 @@ def _episode(unit: _Unit, adapt: bool, max_time: float) -> tuple[Any, Any]:
                             "description": "H4 goal"}
     anticipator = GoalAnticipator(unit.tasks)
     robot = DaTAPlanRobot(anticipator, adapt=True, **opts) if adapt else LateReplanningRobot(anticipator, **opts)
-    record = run_episode(env, {"robot": robot, "human": CollaborativeHuman(retry_failed_pickups=False)},
-                         seed=config.seed)
+    human = make_human(BENCH_HUMAN, retry_failed_pickups=False)
+    record = run_episode(env, {"robot": robot, "human": human}, seed=config.seed)
     return record, robot.record
 
 

@@ -39,13 +39,13 @@ from dataplan_agent.bench.protocol import (
 from dataplan_agent.bench.records import SEP, TrialLog, mean_std, provenance, read_rows, table
 from dataplan_agent.bench.runner import RunOptions, run_sweep
 from dataplan_agent.fast_downward.driver import Alias
+from dataplan_env.constants import BENCH_HUMAN
 from dataplan_env.household import Household
 
 __all__ = ["ANTICIPATION", "BENCHMARK", "PrefConfig", "PrefSummary", "PrefTrial", "format_preference", "run_preference", "summarise_preference"]
 
 KEY = ("household", "scenario", "llm", "human", "seed", "alias", "time_limit_s")
-DEFAULT_HUMAN = "collaborative"
-"""The human of the preference experiment (and the benchmarks): follows the plan, does what it leaves out."""
+DEFAULT_HUMAN = BENCH_HUMAN  # the benchmarks' human: follows the plan, does what it leaves out
 TIMING_COLUMNS = ("planning_s", "wall_s")
 
 
