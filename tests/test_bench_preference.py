@@ -43,3 +43,18 @@ def test_bench_preference_refuses_a_bad_limit(tmp_path: Path) -> None:
     from dataplan_agent.cli import main
 
     assert main(["bench", "preference", "--out", str(tmp_path), "--limit", "0"]) != 0
+
+
+def test_preference_summary_and_differences_from_rows() -> None:
+    trial = {"household": "household-1", "llm": "offline", "human": "collaborative"}
+    rows = [{**trial, "overlap_first": "1.0", "overlap_last": "0.5", "revised_goal_reached": "True"},
+            {**trial, "overlap_first": "0.5", "overlap_last": "0.0", "revised_goal_reached": "False"}]
+    (summary,) = preference.summarise_preference(rows)
+    assert (summary.n, summary.overlap_first, summary.overlap_first_std) == (2, 0.75, 0.25)
+    assert (summary.overlap_last, summary.revised_goal_reached) == (0.25, 0.5)
+    cells = {k: "" if v is None else str(v) for k, v in vars(summary).items()}
+    (line,) = preference.differences([cells])
+    assert "first re-anticipation overlap 0.75 against the paper's 0.98" in line and "50%" in line
+    title, header, table_rows = preference.section([cells])
+    assert "first after the utterance" in title
+    assert header[4:6] == ["overlap first", "overlap last"] and table_rows[0][4] == "0.750 ± 0.250"

@@ -237,6 +237,21 @@ def section(rows: Rows) -> Table:
              "paper overlap (Claude)"], out)
 
 
+def differences(rows: Rows) -> list[str]:
+    """The first re-anticipation's overlap against the paper's, and the episodes that missed the revised goal."""
+    paper_overlap = paper.REPROMPT_OVERLAP["claude"]
+    out = []
+    for r in rows:
+        if "part" in r or r["overlap_first"] == "":
+            continue
+        reached = float(r["revised_goal_reached"])
+        out.append(f"Preference change, {r['household']} ({r['llm']} anticipator, {r['human']} human, n={r['n']}): "
+                   f"first re-anticipation overlap {float(r['overlap_first']):.2f} against the paper's "
+                   f"{paper_overlap:.2f} (Claude); the revised goal reached in {reached:.0%} of the episodes"
+                   + ("." if reached == 1.0 else " (the others end at max_time)."))
+    return out
+
+
 def _suite_anticipation(context: SuiteContext, out: Path) -> None:
     from dataplan_agent.bench.h1_cli import run_promptings
 
@@ -247,6 +262,7 @@ BENCHMARK = Benchmark(name="preference", run=run_preference, summary_header=SUMM
                       add_arguments=add_arguments, from_args=from_args,
                       title=lambda args: (f"Preference change: {args.llm} anticipator, {args.human} human, "
                                           f"seed {args.seed}, {args.alias}"),
-                      default_households=("household-1", "household-2"), suite=suite, load=_load, section=section)
+                      default_households=("household-1", "household-2"), suite=suite, load=_load, section=section,
+                      differences=differences)
 ANTICIPATION = Benchmark(name="preference_anticipation", suite=_suite_anticipation, folder="preference/anticipation")
 """H1's sweep over the preference-change scenarios (re-anticipation only); shown in the preference section."""
