@@ -139,3 +139,29 @@ def test_an_empty_plan_is_not_made_again_from_the_same_state() -> None:
     for t in (1.0, 2.0, 3.0):
         robot._replan(t, "wrong_anticipation", None)  # the state has not changed: the old robot replanned each time
     assert len(calls) == 1 and len(robot.record.plans) == 1
+
+
+def test_a_planned_task_undone_on_the_way_needs_no_new_plan() -> None:
+    # H4 goal 4/12: the plan moves the laptop off the set desk to charge it, then back; the old check
+    # replanned every 7 s of episode time, each new plan undoing the desk again
+    belief, view = belief_for(("setup_office_table",))
+    on_desk = fact("on", "laptop", "working_table")
+    belief.learn([("setup_office_table", (on_desk,))])
+    facts = frozenset(view.fluents()) | {on_desk}
+    done = ("setup_office_table",)
+
+    @dataclass
+    class Plan:
+        solved: bool = True
+        goal: Any = None
+
+    from dataplan_env.tasks import Goal
+
+    plan = Plan(goal=Goal((on_desk,), (), (("setup_office_table", (on_desk,)), ("charge_devices", ()))))
+    tasks = ("setup_office_table", "charge_devices")
+    belief.revise(info(done, facts), 1.0, tasks, plan, None, None, None)
+    _, replan = belief.revise(info(done, facts - {on_desk}), 2.0, tasks, plan, None, None, None)
+    assert not replan  # the plan puts it back
+    belief.revise(info(done, facts), 3.0, tasks, None, None, None, None)
+    _, replan = belief.revise(info(done, facts - {on_desk}), 4.0, tasks, None, None, None, None)
+    assert replan  # no plan for it: it has to be redone

@@ -149,7 +149,10 @@ class TaskBelief:
             return tasks, False
         done = self.holding(facts)
         undone = sorted(self.completed - done)  # goal tasks the human wants that stopped holding
-        came_undone, self._held = bool(self._held - done), done
+        # a task the current plan is for may be undone on the way (the laptop leaves the desk to charge): only
+        # one outside the plan coming undone needs a new plan
+        planned = {t for t, _ in plan.goal.per_task} if plan is not None and getattr(plan, "solved", False) else set()
+        came_undone, self._held = bool(self._held - done - planned), done
         self.shown_wrong |= set(missed)
         variants = evidence.alternatives(self._view.household, [t for t in missed if t not in self.variants],
                                          self.shown_wrong | self.variants | done)  # no variants of variants
