@@ -54,10 +54,12 @@ def test_every_part_wrote_trials_and_summary(suite: Path) -> None:
 def test_h3_table_matches_the_trials(suite: Path) -> None:
     trials = read(suite / "h3" / "trials.csv")
     rows = table(suite / "report.md", "H3")
-    assert len(rows) == 2 * 2 * 2  # settings x robot rooms x human rooms (quick)
+    assert len(rows) == 2 * 2 * 2 * 2  # objectives x settings x robot rooms x human rooms (quick)
+    assert {r["objective"] for r in rows} == {"cost", "makespan"}
     for r in rows:
-        mine = [t for t in trials if (t["setting"], t["robot_room"], t["human_room"]) ==
-                (r["setting"], r["robot room"], r["human room"])]
+        mine = [t for t in trials if (t["objective"], t["setting"], t["robot_room"], t["human_room"]) ==
+                (r["objective"], r["setting"], r["robot room"], r["human room"])]
+        assert mine, r
         for column, cell in (("zeta_best", "zeta best assignment"), ("zeta_fixed", "zeta fixed assignment"),
                              ("zeta_cost_best", "cost zeta best")):
             values = [float(t[column]) for t in mine if t[column]]

@@ -81,7 +81,8 @@ def test_demo_preference_change_needs_the_closed_loop(capsys, policy: str, succe
     assert "utterance  Guests are coming over tonight." in out
     assert ("re-anticipated at 1200.0 s" in out) is success
     # the closed loop may also correct a wrong evening anticipation before the utterance
-    assert ("utterance at 1200.0 s)" in out) is success
+    replans = next((line for line in out.splitlines() if line.startswith("replans:")), "")
+    assert ("utterance at 1200.0 s" in replans) is success, replans  # later replans may follow it
     assert f"success {success}" in out
 
 
