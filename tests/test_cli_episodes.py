@@ -82,7 +82,8 @@ def test_demo_preference_change_needs_the_closed_loop(capsys, policy: str, succe
     assert ("re-anticipated at 1200.0 s" in out) is success
     # the closed loop may also correct a wrong evening anticipation before the utterance
     replans = next((line for line in out.splitlines() if line.startswith("replans:")), "")
-    assert ("utterance at 1200.0 s" in replans) is success, replans  # later replans may follow it
+    # the utterance (1200 s) is acted on when the robot's running action ends; later replans may follow
+    assert ("utterance at 12" in replans) is success, replans
     assert f"success {success}" in out
 
 
