@@ -22,7 +22,9 @@ demo: $(BIN)/dataplan
 test: $(BIN)/dataplan
 	$(BIN)/ruff check dataplan_env dataplan_agent benchmarks tests
 	$(BIN)/mypy
-	$(BIN)/python -m pytest -q
+	# one worker per core (`-n auto`); a test module stays on one worker, so its module fixtures (a quick
+	# `bench all`, a trained policy) are built once
+	$(BIN)/python -m pytest -q -n auto --dist loadscope
 
 # the [rl] extra (torch CPU build first, then sb3-contrib and SuperSuit); `make demo` never installs it
 rl: $(VENV)/.rl-installed

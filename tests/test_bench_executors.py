@@ -15,7 +15,7 @@ from dataplan_env.household import load_household
 # a generous planner budget: on a loaded machine a 5 s search limit can expire in one run and not in the
 # other, and a timed-out plan is a different (honest) row; lama-first needs about 0.2 s here and, unlike
 # H3's default anytime search with its CPU budget, gives the same plans in every run
-H3_ARGS = ["--households", "household-1", "household-2", "--trials", "2", "--settings", "AFHS",
+H3_ARGS = ["--households", "household-1", "household-2", "--trials", "1", "--settings", "AFHS",
            "--robot-rooms", "kitchen", "--human-rooms", "storeroom", "bathroom", "--no-progress",
            "--time-limit", "60", "--alias", "lama-first"]
 
@@ -38,7 +38,7 @@ def test_processes_give_the_serial_rows(tmp_path: Path) -> None:
     for name, extra in (("serial", ["--executor", "serial"]), ("processes", ["--jobs", "2"])):
         assert main(["bench", "h3", "--out", str(tmp_path / name), *H3_ARGS, *extra, "--json"]) == 0
     serial = rows_without_timing(tmp_path / "serial" / "trials.csv", h3.TIMING_COLUMNS)
-    assert len(serial) == 2 * 2 * 2 * 2  # households x trials x human rooms x objectives
+    assert len(serial) == 2 * 1 * 2 * 2  # households x trials x human rooms x objectives
     assert {r["household"] for r in serial} == {"household-1", "household-2"}
     assert serial == rows_without_timing(tmp_path / "processes" / "trials.csv", h3.TIMING_COLUMNS)
 

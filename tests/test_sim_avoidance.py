@@ -106,7 +106,7 @@ OPEN = geometry.FloorPlan((12.0, 6.0), (geometry.Room("hall", geometry.Rect(0.0,
 
 def open_floor(enabled: bool = True) -> Avoidance:
     def detour(start, goal, discs):
-        found = geometry.plan_path_around(OPEN, start, goal, 0.3, discs, seed=0, time_limit_s=0.5)
+        found = geometry.plan_path_around(OPEN, start, goal, 0.3, discs, seed=0)
         return None if found is None else found.points
 
     def straight(a, b):

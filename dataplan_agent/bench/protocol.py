@@ -159,7 +159,7 @@ def add_sweep_arguments(p: argparse.ArgumentParser, time_limit: float | None, ou
         p.add_argument("--out", required=True,
                        help="directory for trials.csv and summary.csv (resumed if present)")
     p.add_argument("--alias", choices=("lama-first", "lama"), default="lama-first",
-                   help="Fast Downward configuration (default lama-first)")
+                   help="Fast Downward configuration (default %(default)s)")
     if time_limit is not None:
         p.add_argument("--time-limit", type=float, default=time_limit,
                        help=f"planner time budget per call [s] (default {time_limit:g})")

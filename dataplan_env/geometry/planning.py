@@ -46,6 +46,7 @@ MOTION_RESOLUTION = 1e-3  # fraction of the space extent; only used by OMPL util
 DEFAULT_TIME_LIMIT_S = 1.0  # [s] per RRTConnect attempt
 RETRY_FACTOR = 5.0  # the retry gets this many times the first limit
 DEFAULT_RESTARTS = 2  # independent RRTConnect seeds per blocked pair; the shortest path wins
+DETOUR_ITERATIONS = 8000  # RRTConnect iterations of a detour search (a failing one takes about 30-50 ms)
 
 
 class BlockedPointError(BadInputError, ValueError):
@@ -113,8 +114,12 @@ def _motion_validator_class() -> type:
     return ExactMotionValidator
 
 
-def _ompl_path(model: CollisionModel, start: Point, goal: Point, seed: int, time_limit_s: float) -> list[Point] | None:
-    """One seeded RRTConnect run plus ``simplifyMax``; None if no exact solution within the limit."""
+def _ompl_path(model: CollisionModel, start: Point, goal: Point, seed: int, time_limit_s: float,
+               iterations: int | None = None) -> list[Point] | None:
+    """One seeded RRTConnect run plus ``simplifyMax``; None if no exact solution within the limit.
+
+    With ``iterations`` the run stops after that many planner iterations (``time_limit_s`` is then only a
+    safety bound), so its result does not depend on how loaded the machine is."""
     ob, og, ou = _ompl()
     level = ou.getLogLevel()
     ou.setLogLevel(ou.LogLevel.LOG_NONE)  # re-seeding logs a spurious error; failures are raised by us
@@ -140,7 +145,17 @@ def _ompl_path(model: CollisionModel, start: Point, goal: Point, seed: int, time
         g[0], g[1] = goal
         ss.setStartAndGoalStates(s, g)
         ss.setPlanner(og.RRTConnect(si))
-        status = ss.solve(time_limit_s)
+        if iterations is None:
+            status = ss.solve(time_limit_s)
+        else:
+            left = [iterations]
+
+            def spent() -> bool:
+                left[0] -= 1
+                return left[0] < 0
+
+            status = ss.solve(ob.plannerOrTerminationCondition(ob.PlannerTerminationCondition(spent),
+                                                               ob.timedPlannerTerminationCondition(time_limit_s)))
         if status.getStatus() != ob.PlannerStatus.PlannerStatusType.EXACT_SOLUTION:
             return None
         path = ss.getSolutionPath()
@@ -238,10 +253,15 @@ class _AroundDiscs:
 
 
 def plan_path_around(plan: FloorPlan, start: Point, goal: Point, radius: float,
-                     discs: tuple[tuple[Point, float], ...], seed: int, time_limit_s: float = 0.05) -> Path | None:
+                     discs: tuple[tuple[Point, float], ...], seed: int, iterations: int = DETOUR_ITERATIONS,
+                     time_limit_s: float = 5.0) -> Path | None:
     """A collision-free path for a disc of ``radius`` [m] that also keeps its centre out of ``discs``
     ((centre, radius) [m]: a standing person to walk around), by one seeded RRTConnect run plus
-    tightening; None when there is none within ``time_limit_s`` [s] (or an end is not free)."""
+    tightening; None when there is none within ``iterations`` planner iterations (or an end is not free).
+
+    The run is bounded by iterations, not time: the keep-distance rule calls this at every tick of a
+    move, and both executors (and a loaded machine) must get the same detours.  ``time_limit_s`` [s] is
+    only a safety bound, far above what the iterations take (about 50 ms for a search that fails)."""
     model = _AroundDiscs(collision_model(plan, float(radius) + CLEARANCE), discs)
     if not (model.point_free(*start) and model.point_free(*goal)):
         return None
@@ -249,7 +269,8 @@ def plan_path_around(plan: FloorPlan, start: Point, goal: Point, radius: float,
     def ok(p: Point, q: Point) -> bool:
         return model.segment_free(p[0], p[1], q[0], q[1])
 
-    pts = [start, goal] if ok(start, goal) else _ompl_path(model, start, goal, seed, time_limit_s)  # type: ignore[arg-type]
+    pts = [start, goal] if ok(start, goal) else _ompl_path(model, start, goal, seed, time_limit_s,  # type: ignore[arg-type]
+                                                           iterations)
     if pts is None:
         return None
     pts = tighten(pts, ok)
