@@ -19,11 +19,11 @@ $(BIN)/dataplan: pyproject.toml
 demo: $(BIN)/dataplan
 	$(BIN)/dataplan demo
 
+# the suite runs one worker per core, at most 4 (each holds about 0.5 GB); a test module stays on one
+# worker, so its module fixtures (a quick `bench all`, a trained policy) are built once
 test: $(BIN)/dataplan
 	$(BIN)/ruff check dataplan_env dataplan_agent benchmarks tests
 	$(BIN)/mypy
-	# one worker per core, at most 4 (each holds about 0.5 GB); a test module stays on one worker, so its
-	# module fixtures (a quick `bench all`, a trained policy) are built once
 	$(BIN)/python -m pytest -q -n auto --maxprocesses 4 --dist loadscope
 
 # the [rl] extra (torch CPU build first, then sb3-contrib and SuperSuit); `make demo` never installs it
