@@ -48,6 +48,7 @@ from dataplan_env.sim.keep_distance import (
     Route,
     Straight,
     Travel,
+    aside_spot,
     detour_planner,
     route_planner,
     straight_checker,
@@ -60,6 +61,7 @@ if TYPE_CHECKING:
 __all__ = ["MARGIN", "MAX_YIELD_S", "RESERVE_S", "TICK", "Avoidance", "avoidance_for", "household_paths"]
 
 DEFAULT_LOOKAHEAD = 1.5  # [s]
+DEFAULT_STEP = 0.05  # [m] per tick: the robot's speed stepping aside before its first move
 MIN_STEP = 0.03  # [m] per tick: the slowest the robot walks
 
 
@@ -80,6 +82,7 @@ class Avoidance:
         self.radii = dict(radii or {})
         self._slots = dict(slots or {})
         self._route = route
+        self._straight = straight
         self.planner = MovePlanner(self.clearance, self.lookahead_s, detour, route, straight)
         self.travel: dict[str, Travel] = {}
         self.robot: RobotMove | None = None
@@ -93,6 +96,12 @@ class Avoidance:
         self.close_s = 0.0  # [s] of sampled time below the clearance
         self.robot_yield_s = 0.0
         self.planner.detours = 0
+        self._home: Point | None = None  # the robot's standing point at its place (it returns there to work)
+        self._busy_from = math.nan  # [s] start of the robot's running non-move action (nan: none)
+        self._paused = 0  # ticks that action was paused by earlier steps aside
+        self._step = DEFAULT_STEP  # [m] per tick: the robot's speed on its last move
+        if "robot" in self.travel:
+            self._home = self.travel["robot"].rest
         if positions:
             self._sample(0.0)
 
@@ -108,17 +117,28 @@ class Avoidance:
             path = self._to_slot(path, here, to, t)
             self.robot = RobotMove([path], float(t), ticks, step, [(0, 0.0)], goal=path.points[-1])
             self.travel[actor] = Travel(None, float(t), 0.0, (path.points[-1][0], path.points[-1][1]))
+            self._step, self._busy_from, self._paused = step, math.nan, 0
+        elif actor == "robot":  # works where it stands: first back from a spot aside, the action paused meanwhile
+            home = self._home or here
+            self.travel[actor] = Travel(None, float(t), 0.0, home, busy_until=float(t + duration))
+            self._busy_from, self._paused = float(t), 0
+            if self.enabled and math.dist(here, home) > 1e-6:
+                self._aside_move(t, here, home)
         elif path is not None:
             self.travel[actor] = Travel(path, float(t), float(duration), (path.points[-1][0], path.points[-1][1]))
         else:
             self.travel[actor] = Travel(None, float(t), 0.0, here, busy_until=float(t + duration))
         if self.robot is not None:
             self.planner.plan(self.robot, self.travel.get("human"), t, self.enabled)
+        if self.enabled:
+            self._step_aside(t)
 
     def end_of(self, actor: str, nominal_end: float) -> float:
         """The end of ``actor``'s action [s]: nominal plus the robot's waiting."""
-        if actor != "robot" or self.robot is None:
+        if actor != "robot":
             return nominal_end
+        if self.robot is None or self.robot.aside:
+            return nominal_end + self._paused_ticks() * TICK
         return nominal_end + self.robot.extra_ticks * TICK
 
     def advance(self, t: float) -> None:
@@ -142,12 +162,16 @@ class Avoidance:
     def finish(self, actor: str) -> float:
         """``actor``'s action ended: the robot's waiting in it is added to the yield total; returns it [s]."""
         if actor == "robot" and self.robot is not None:
-            move, self.robot = self.robot, None
-            waited = move.extra_ticks * TICK
+            waited = (self._paused_ticks() if self.robot.aside else self.robot.extra_ticks) * TICK
+            move, self.robot, self._busy_from, self._paused = self.robot, None, math.nan, 0
             self.robot_yield_s += waited
             x, y, _ = move.pose_at(len(move.track) - 1)
             self.travel["robot"] = Travel(None, move.start + len(move.track) * TICK, 0.0, (x, y))
+            if not move.aside:
+                self._home = (x, y)
             return waited
+        if actor == "robot":
+            self._busy_from, self._paused = math.nan, 0
         tr = self.travel.get(actor)
         if tr is not None:
             end = tr.start + tr.duration if tr.path is not None else tr.busy_until
@@ -177,6 +201,54 @@ class Avoidance:
         return tr.path.at(min(max((t - tr.start) / tr.duration, 0.0), 1.0) if tr.duration > 0 else 1.0)
 
     # ------------------------------------------------------------------ the robot's plan
+    def _paused_ticks(self) -> int:
+        """Ticks the robot's running non-move action has spent away from its spot (stepping aside and back)."""
+        if math.isnan(self._busy_from):
+            return 0
+        move = self.robot
+        if move is None or not move.aside:
+            return self._paused
+        before = max(round((self._busy_from - move.start) / TICK), 0)
+        return self._paused + max(len(move.track) - 1 - before, 0)
+
+    def _step_aside(self, t: float) -> None:
+        """A robot that is not moving steps off the human's way: when the human's remaining walk (and, for
+        an idle robot, where it will stand) comes within the clearance of the robot, the robot goes to
+        the nearest spot clear of all of it (:func:`aside_spot`) by the same tick rule; a working robot
+        pauses its action and comes back once the human has passed, an idle one stays there."""
+        human, robot = self.travel.get("human"), self.travel.get("robot")
+        move = self.robot
+        if human is None or robot is None or self._straight is None:
+            return
+        if move is not None and not (move.aside and move.start + (len(move.track) - 1) * TICK <= t + 1e-9):
+            return  # moving, or already stepping aside (replanned above)
+        busy = not math.isnan(self._busy_from)
+        if busy and not human.moving(t):
+            return  # a standing human near a working robot: the places' spacing locks keep that apart
+        here = self.position("robot", t)
+        need = self.clearance + MARGIN
+        end = human.start + human.duration if human.moving(t) else t
+        ahead = [human.position(t + j * TICK) for j in range(math.ceil((end - t) / TICK) + 2)] + [human.rest]
+        if min(math.dist(here, h) for h in ahead) >= need:
+            return
+        spot = aside_spot(here, ahead, need + 0.1, self._straight)
+        if spot is None:
+            return
+        if move is not None:  # an earlier step aside that has ended
+            self._paused = self._paused_ticks()
+            self.robot = None
+        self._aside_move(t, here, spot, back=self._home if busy else None)
+
+    def _aside_move(self, t: float, here: Point, spot: Point, back: Point | None = None) -> None:
+        """The robot's body from ``here`` to ``spot`` (and on ``back`` to where it works), planned tick by
+        tick against the human like a move (not an action of its own)."""
+        yaw = self.robot.pose(t)[2] if self.robot is not None else 0.0
+        paths = [BasePath((here, spot), yaw, yaw)] + ([BasePath((spot, back), yaw, yaw)] if back is not None else [])
+        if self.robot is not None and self.robot.aside and not math.isnan(self._busy_from):
+            self._paused = self._paused_ticks()
+        self.robot = RobotMove(paths, float(t), 0, self._step, [(0, 0.0)], goal=back or spot, aside=True)
+        self.planner.plan(self.robot, self.travel.get("human"), t, True)
+
     def _to_slot(self, path: BasePath, here: Point, to: str | None, t: float) -> BasePath:
         """The robot's path to the slot of ``to`` farthest from the human (its own slot unless the human
         stands or is heading near it), from where it actually stands."""

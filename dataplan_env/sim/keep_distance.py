@@ -65,6 +65,7 @@ class RobotMove:
     goal: Point = (math.nan, math.nan)  # where the move ends (the last path ends here unless it is an escape)
     detours_tried: set[tuple[Point, bool]] = field(default_factory=set)  # (human position, narrow) tried
     escapes: int = 0  # steps aside off the human's way so far
+    aside: bool = False  # not a move: the robot stepping off the human's path from where it stands, and back
 
     def pose_at(self, i: int) -> tuple[float, float, float]:
         k, s = self.track[min(max(i, 0), len(self.track) - 1)]
@@ -177,22 +178,11 @@ class MovePlanner:
             return False
         here = self._xy(move, move.track[-1])
         ahead = [human.position(t + j * TICK) for j in range(0, reserve + 2, 2)] + [human.rest]
-        best: tuple[float, Point] | None = None
-        for r in ASIDE_RADII:
-            for j in range(16):
-                a = 2 * math.pi * j / 16
-                p = (here[0] + r * math.cos(a), here[1] + r * math.sin(a))
-                room = min(math.dist(p, h) for h in ahead)
-                if room < need + 0.1 or (best is not None and r >= best[0]):
-                    continue
-                if self._straight is not None and self._straight(here, p):  # a straight step aside
-                    best = (r, p)
-            if best is not None:
-                break
+        best = aside_spot(here, ahead, need + 0.1, self._straight)
         if best is None:
             return False
         move.escapes += 1
-        aside = BasePath((here, best[1]), move.paths[-1].at_distance(move.track[-1][1])[2], move.paths[0].yaw1)
+        aside = BasePath((here, best), move.paths[-1].at_distance(move.track[-1][1])[2], move.paths[0].yaw1)
         move.paths.append(aside)
         move.track.append((len(move.paths) - 1, min(move.step, aside.length)))
         return True
@@ -255,6 +245,22 @@ class MovePlanner:
         move.track[-1] = (len(move.paths) - 1, 0.0)
         self.detours += 1
         return True
+
+
+def aside_spot(here: Point, avoid: list[Point], room: float, straight: Straight) -> Point | None:
+    """The nearest spot (rings of :data:`ASIDE_RADII`, 16 directions) at least ``room`` [m] from every
+    point of ``avoid`` that the robot reaches in a straight line from ``here`` (None: none fits)."""
+    for r in ASIDE_RADII:
+        best: tuple[float, Point] | None = None
+        for j in range(16):
+            a = 2 * math.pi * j / 16
+            p = (here[0] + r * math.cos(a), here[1] + r * math.sin(a))
+            gap = min(math.dist(p, h) for h in avoid)
+            if gap >= room and (best is None or gap > best[0]) and straight(here, p):
+                best = (gap, p)
+        if best is not None:
+            return best[1]
+    return None
 
 
 def detour_planner(household: Household, seed: int = 0) -> Detour:

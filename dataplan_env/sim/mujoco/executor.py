@@ -316,9 +316,10 @@ class MujocoExecutor:
     # ------------------------------------------------------------------ poses
     def _base_at(self, actor: str, t: float) -> tuple[float, float, float]:
         act = self.acts[actor]
-        if act is None or act.path is None:
-            return self.base[actor]
-        return self.avoidance.pose(actor, t) or act.path.at(1.0)  # the moves as the avoidance plans them
+        planned = self.avoidance.pose(actor, t)  # the moves (and the robot's steps aside) as the avoidance plans them
+        if planned is not None:
+            return planned
+        return self.base[actor] if act is None or act.path is None else act.path.at(1.0)
 
     def _write_actors(self, t: float) -> None:
         qpos = self.data.qpos
