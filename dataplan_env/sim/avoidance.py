@@ -100,6 +100,7 @@ class Avoidance:
         self._busy_from = math.nan  # [s] start of the robot's running non-move action (nan: none)
         self._paused = 0  # ticks that action was paused by earlier steps aside
         self._step = DEFAULT_STEP  # [m] per tick: the robot's speed on its last move
+        self._robot_to: str | None = None  # the place the robot's current move goes to
         if "robot" in self.travel:
             self._home = self.travel["robot"].rest
         if positions:
@@ -115,6 +116,7 @@ class Avoidance:
             # the speed the planner's duration assumes (a move within one place: a slow walk to another slot)
             step = max(path.length / ticks, MIN_STEP) if ticks else max(path.length, MIN_STEP)
             path = self._to_slot(path, here, to, t)
+            self._robot_to = to
             self.robot = RobotMove([path], float(t), ticks, step, [(0, 0.0)], goal=path.points[-1])
             self.travel[actor] = Travel(None, float(t), 0.0, (path.points[-1][0], path.points[-1][1]))
             self._step, self._busy_from, self._paused = step, math.nan, 0
@@ -128,6 +130,8 @@ class Avoidance:
             self.travel[actor] = Travel(path, float(t), float(duration), (path.points[-1][0], path.points[-1][1]))
         else:
             self.travel[actor] = Travel(None, float(t), 0.0, here, busy_until=float(t + duration))
+        if self.enabled and actor == "human":
+            self._retarget(t)
         if self.robot is not None:
             self.planner.plan(self.robot, self.travel.get("human"), t, self.enabled)
         if self.enabled:
@@ -249,21 +253,44 @@ class Avoidance:
         self.robot = RobotMove(paths, float(t), 0, self._step, [(0, 0.0)], goal=back or spot, aside=True)
         self.planner.plan(self.robot, self.travel.get("human"), t, True)
 
+    def _slot(self, to: str | None, t: float) -> Point | None:
+        """The slot of place ``to`` the robot heads for: its own if it has room from where the human is
+        and where it will stand, else the nearest one that has, else the roomiest (None: no slots)."""
+        options = self._slots.get(to or "", ())
+        human = self.travel.get("human")
+        if not (self.enabled and options and human is not None):
+            return None
+        spots = (human.position(t), human.rest)
+        need = self.clearance + MARGIN
+
+        def room(p: Point) -> float:
+            return min(math.dist(p, h) for h in spots)
+
+        return next((p for p in options if room(p) >= need), max(options, key=room))
+
+    def _retarget(self, t: float) -> None:
+        """The human started something while the robot walks: if it now stands (or heads) too close to
+        the slot the robot walks to, the robot heads for another slot of that place from where it is."""
+        move = self.robot
+        goal = self._slot(self._robot_to, t) if move is not None and not move.aside else None
+        if move is None or goal is None or math.dist(goal, move.goal) < 1e-6 or self._route is None:
+            return
+        i = max(math.ceil((t - move.start) / TICK - 1e-9), 0)
+        del move.track[i + 1:]
+        x, y, yaw = move.pose_at(i)
+        pts = self._route((x, y), goal)
+        if pts is None:
+            return
+        del move.paths[move.track[-1][0] + 1:]
+        move.paths.append(BasePath(pts, yaw, move.paths[0].yaw1))
+        move.track[-1] = (len(move.paths) - 1, 0.0)
+        move.goal = goal
+        self.travel["robot"] = Travel(None, move.start, 0.0, goal)
+
     def _to_slot(self, path: BasePath, here: Point, to: str | None, t: float) -> BasePath:
         """The robot's path to the slot of ``to`` farthest from the human (its own slot unless the human
         stands or is heading near it), from where it actually stands."""
-        goal = path.points[-1]
-        options = self._slots.get(to or "", ())
-        human = self.travel.get("human")
-        if self.enabled and options and human is not None:
-            spots = (human.position(t), human.rest)
-            need = self.clearance + MARGIN
-
-            def room(p: Point) -> float:
-                return min(math.dist(p, h) for h in spots)
-
-            # its own slot if it has room, else the nearest one that has, else the roomiest
-            goal = next((p for p in options if room(p) >= need), max(options, key=room))
+        goal = self._slot(to, t) or path.points[-1]
         if self._route is None or (math.dist(here, path.points[0]) < 1e-6 and math.dist(goal, path.points[-1]) < 1e-6):
             return path
         pts = self._route(here, goal)

@@ -151,8 +151,10 @@ class MovePlanner:
             if stands:  # an idle human no detour passes: go on past it
                 move.track.append(fwd)
                 continue
-            options = [fwd, (k, s), back] if not stands else [fwd, (k, s)]
-            move.track.append(max(options, key=lambda o: self._closest(move, o, human, t, reserve)))
+            # nothing keeps the clearance: whichever of going on, waiting or backing up, kept up, stays farthest
+            ways = (1, 0, -1) if not stands else (1, 0)
+            way = max(ways, key=lambda w: self._closest(move, k, s, w, human, t, reserve))
+            move.track.append((fwd, (k, s), back)[ways.index(way)])
 
     def _resume(self, move: RobotMove, human: Travel, t: float, look: int, reserve: int, need: float,
                 force: bool = False) -> bool:
@@ -221,9 +223,16 @@ class MovePlanner:
         return all(math.hypot(x - hx, y - hy) >= need
                    for hx, hy in (human.position(t + j * TICK) for j in range(1, steps + 2)))
 
-    def _closest(self, move: RobotMove, at: tuple[int, float], human: Travel, t: float, steps: int) -> float:
-        x, y = self._xy(move, at)
-        return min(math.hypot(x - hx, y - hy) for hx, hy in (human.position(t + j * TICK) for j in range(1, steps + 2)))
+    def _closest(self, move: RobotMove, k: int, s: float, way: int, human: Travel, t: float, steps: int) -> float:
+        """The closest the human comes over ``steps`` ticks while the robot keeps going ``way`` (1 forward,
+        0 waiting, -1 back) along its path from arc length ``s``."""
+        path = move.paths[k]
+        out = math.inf
+        for j in range(1, steps + 2):
+            x, y, _ = path.at_distance(min(max(s + way * j * move.step, 0.0), path.length))
+            hx, hy = human.position(t + j * TICK)
+            out = min(out, math.hypot(x - hx, y - hy))
+        return out
 
     def _try_detour(self, move: RobotMove, human: Travel, t: float, need: float, narrow: bool = False) -> bool:
         """Switch to an OMPL path around the standing human, keeping ``need`` (``narrow``: the widest

@@ -152,9 +152,10 @@ class InterferenceIndex:
 def spacing_locks(household: Household, actions: Sequence[GroundAction], clearance: float) -> list[frozenset[str]]:
     """Places as resources for two bodies: extra lock tokens per action, so that :func:`overlap_forbidden`
     keeps apart (never overlapping in time) a robot working at a place and the human working at one
-    whose standing point is within ``clearance`` [m] of the robot's slot there, or walking past it
-    (its travel path comes that close), and the same with the roles swapped (the robot walking past a
-    working human).  Two moves are left to the robot's avoidance (:mod:`dataplan_env.sim.avoidance`).
+    whose standing point is within ``clearance`` [m] of the robot's slot there, and the robot walking
+    past a working human (its travel path comes that close).  Two moves, and the human walking past a
+    working robot (which pauses and steps off the human's path), are left to the robot's avoidance
+    (:mod:`dataplan_env.sim.avoidance`): locking them would hold the human for the robot's whole action.
 
     A token names one such pair (``"@robot:p|human:q"``, ``"@robot:p|human:a>b"``, ...): both actions of
     a pair hold it, so the lock rule forbids exactly these overlaps.  Standing points and paths are the
@@ -192,7 +193,7 @@ def spacing_locks(household: Household, actions: Sequence[GroundAction], clearan
             if math.dist(rp, hq) < clearance:
                 at["robot"][p].add(f"@robot:{p}|human:{q}")
                 at["human"][q].add(f"@robot:{p}|human:{q}")
-    for walker in stand:
+    for walker in ("robot",):  # a human walking past a working robot: the robot pauses and steps aside
         worker = other[walker]
         names = list(stand[worker])
         pts = np.array([stand[worker][n] for n in names], dtype=float)

@@ -120,6 +120,9 @@ class MujocoExecutor:
             self.avoidance.start(actor, start.start, None, duration)
             self._plan_arm(act)
         self.acts[actor] = act
+        robot = self.acts["robot"]
+        if robot is not None and robot.kind == "move":  # the human's start may have sent the robot to another slot
+            robot.stand = self.avoidance.destination("robot")
 
     def next_end(self) -> float:
         return min(self.end_of(a) for a in ACTORS)
