@@ -73,32 +73,36 @@ def test_make_with_avoidance_runs_in_the_spaced_household() -> None:
 
 
 def test_places_are_resources_only_with_spacing() -> None:
+    """The robot walking past a working human is locked out (``@human:p|robot:a>b`` tokens); the human
+    walking past a working robot is not (the robot pauses and steps aside, tests/test_sim_step_aside.py)."""
     base = load_household("household-1")
     h = spaced(base, CLEARANCE)
     c = compiled_for(h, "HFAS")
     g = c.grounding
-    robot_at = approach_points(h, 0.3, "robot")["dining_table"]
-    pick = g.action("pick robot potato dining_table h1 h0") if "pick robot potato dining_table h1 h0" in {
-        a.name for a in g.actions} else next(a for a in c.actions if a.actor == "robot" and a.schema == "pick"
-                                             and "dining_table" in a.args)
+    human_at = approach_points(h, 0.25, "human")["dining_table"]
+    work = next(a for a in c.actions if a.actor == "human" and a.schema == "pick" and "dining_table" in a.args)
+    robot_pick = next(a for a in c.actions if a.actor == "robot" and a.schema == "pick" and "dining_table" in a.args)
     locks = dict(zip((a.name for a in c.actions), spacing_locks(h, c.actions, CLEARANCE), strict=True))
-    paths = geometry.travel_paths(floor_plan(h), approach_points(h, 0.25, "human"), 0.25, 0,
+    paths = geometry.travel_paths(floor_plan(h), approach_points(h, 0.3, "robot"), 0.3, 0,
                                   what="approach point of place")
 
-    def passes(line) -> bool:  # the human's path comes within the clearance of the robot's slot
+    def passes(line) -> bool:  # the robot's path comes within the clearance of the human's point
         pts = np.array(line)
         fine = [pts[i] + u * (pts[i + 1] - pts[i]) for i in range(len(pts) - 1) for u in np.linspace(0, 1, 50)]
-        return min(math.dist(robot_at, p) for p in fine) < CLEARANCE
+        return min(math.dist(human_at, p) for p in fine) < CLEARANCE
 
-    moves = [a for a in c.actions if a.actor == "human" and a.schema == "move"]
+    moves = [a for a in c.actions if a.actor == "robot" and a.schema == "move"]
     near = [m for m in moves if passes(paths[(m.args[1], m.args[2])])]
     far = [m for m in moves if not passes(paths[(m.args[1], m.args[2])])]
     assert near and far
     for m in near[:20] + far[:20]:
-        blocked = c.conflict(c.actions.index(pick), c.actions.index(m))
-        assert blocked == (m in near) or overlap_forbidden(footprint(pick, g.is_place), footprint(m, g.is_place)), m.name
-    assert all(locks[m.name] for m in near) and not any(locks[m.name] & locks[pick.name] for m in far)
-    plain = compiled_for(base, "HFAS")  # without spacing: walking past a working robot is allowed
-    bp = plain.grounding.action(pick.name)
-    assert not any(plain.conflict(plain.actions.index(bp), plain.actions.index(plain.grounding.action(m.name)))
-                   for m in near[:20] if not overlap_forbidden(footprint(bp, g.is_place), footprint(m, g.is_place)))
+        blocked = c.conflict(c.actions.index(m), c.actions.index(work))
+        assert blocked == (m in near) or overlap_forbidden(footprint(work, g.is_place), footprint(m, g.is_place)), m.name
+    assert all(locks[m.name] & locks[work.name] for m in near)
+    assert not any(locks[m.name] & locks[work.name] for m in far)
+    human_moves = [a for a in c.actions if a.actor == "human" and a.schema == "move"]
+    assert not any(locks[m.name] & locks[robot_pick.name] for m in human_moves)  # walking past a working robot
+    plain = compiled_for(base, "HFAS")  # without spacing: walking past a working human is allowed
+    bw = plain.grounding.action(work.name)
+    assert not any(plain.conflict(plain.actions.index(plain.grounding.action(m.name)), plain.actions.index(bw))
+                   for m in near[:20] if not overlap_forbidden(footprint(bw, g.is_place), footprint(m, g.is_place)))

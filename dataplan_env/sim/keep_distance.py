@@ -131,8 +131,13 @@ class MovePlanner:
                 continue
             fwd = (k, min(s + move.step, path.length))
             back = (k, max(s - move.step, 0.0))
-            if self._clear_moving(move, fwd, human, t, look, need) and self._clear_still(move, fwd, human, t, reserve,
-                                                                                          need):
+            if move.aside:  # stepping aside (or back): on only if the rest of the way and then standing there are clear
+                rest = math.ceil((path.length - fwd[1]) / move.step - 1e-9)
+                go = self._clear_moving(move, fwd, human, t, rest + reserve, need)
+            else:
+                go = self._clear_moving(move, fwd, human, t, look, need) and self._clear_still(move, fwd, human, t,
+                                                                                               reserve, need)
+            if go:
                 move.track.append(fwd)
                 continue
             if stands and self._try_detour(move, human, t, need):
