@@ -50,6 +50,7 @@ from dataplan_env.sim.keep_distance import (
     Travel,
     aside_spot,
     detour_planner,
+    remaining_walk,
     route_planner,
     straight_checker,
 )
@@ -231,8 +232,7 @@ class Avoidance:
             return  # a standing human near a working robot: the places' spacing locks keep that apart
         here = self.position("robot", t)
         need = self.clearance + MARGIN
-        end = human.start + human.duration if human.moving(t) else t
-        ahead = [human.position(t + j * TICK) for j in range(math.ceil((end - t) / TICK) + 2)] + [human.rest]
+        ahead = remaining_walk(human, t)
         if min(math.dist(here, h) for h in ahead) >= need:
             return
         spot = aside_spot(here, ahead, need + 0.1, self._straight)

@@ -179,13 +179,12 @@ class MovePlanner:
         return False
 
     def _escape(self, move: RobotMove, human: Travel, t: float, reserve: int, need: float) -> bool:
-        """Step aside to the nearest free spot clear of the human's next ``reserve`` ticks (at most 3
+        """Step aside to the nearest free spot clear of the human's whole remaining walk (at most 3
         times per move): the robot waits off the human's path, then goes on (:meth:`_resume`)."""
         if self._straight is None or move.escapes >= MAX_ESCAPES:
             return False
         here = self._xy(move, move.track[-1])
-        ahead = [human.position(t + j * TICK) for j in range(0, reserve + 2, 2)] + [human.rest]
-        best = aside_spot(here, ahead, need + 0.1, self._straight)
+        best = aside_spot(here, remaining_walk(human, t, reserve), need + 0.1, self._straight)
         if best is None:
             return False
         move.escapes += 1
@@ -259,6 +258,14 @@ class MovePlanner:
         move.track[-1] = (len(move.paths) - 1, 0.0)
         self.detours += 1
         return True
+
+
+def remaining_walk(human: Travel, t: float, at_least: int = 0) -> list[Point]:
+    """Where the human will be from ``t`` [s] on: every other tick of the rest of its walk (at least
+    ``at_least`` ticks ahead), and where it ends."""
+    end = human.start + human.duration if human.moving(t) else t
+    ticks = max(math.ceil((end - t) / TICK - 1e-9), at_least)
+    return [human.position(t + j * TICK) for j in range(0, ticks + 2, 2)] + [human.rest]
 
 
 def aside_spot(here: Point, avoid: list[Point], room: float, straight: Straight) -> Point | None:
