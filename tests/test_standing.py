@@ -6,7 +6,6 @@ from __future__ import annotations
 import hashlib
 import math
 
-import numpy as np
 import pytest
 
 import dataplan_env
@@ -73,36 +72,32 @@ def test_make_with_avoidance_runs_in_the_spaced_household() -> None:
 
 
 def test_places_are_resources_only_with_spacing() -> None:
-    """The robot walking past a working human is locked out (``@human:p|robot:a>b`` tokens); the human
-    walking past a working robot is not (the robot pauses and steps aside, tests/test_sim_step_aside.py)."""
+    """A robot working at a place and the human working where its point is within the clearance of the
+    robot's slot never overlap; walking past is left to the avoidance (moves hold no token)."""
     base = load_household("household-1")
     h = spaced(base, CLEARANCE)
     c = compiled_for(h, "HFAS")
     g = c.grounding
-    human_at = approach_points(h, 0.25, "human")["dining_table"]
-    work = next(a for a in c.actions if a.actor == "human" and a.schema == "pick" and "dining_table" in a.args)
-    robot_pick = next(a for a in c.actions if a.actor == "robot" and a.schema == "pick" and "dining_table" in a.args)
+    robot_at = approach_points(h, 0.3, "robot")
+    human_at = approach_points(h, 0.25, "human")
     locks = dict(zip((a.name for a in c.actions), spacing_locks(h, c.actions, CLEARANCE), strict=True))
-    paths = geometry.travel_paths(floor_plan(h), approach_points(h, 0.3, "robot"), 0.3, 0,
-                                  what="approach point of place")
+    robot_work = [a for a in c.actions if a.actor == "robot" and a.schema == "pick"]
+    human_work = [a for a in c.actions if a.actor == "human" and a.schema == "pick"]
 
-    def passes(line) -> bool:  # the robot's path comes within the clearance of the human's point
-        pts = np.array(line)
-        fine = [pts[i] + u * (pts[i + 1] - pts[i]) for i in range(len(pts) - 1) for u in np.linspace(0, 1, 50)]
-        return min(math.dist(human_at, p) for p in fine) < CLEARANCE
+    def place(a) -> str:
+        return a.args[2]  # pick <actor> <item> <place> ...
 
-    moves = [a for a in c.actions if a.actor == "robot" and a.schema == "move"]
-    near = [m for m in moves if passes(paths[(m.args[1], m.args[2])])]
-    far = [m for m in moves if not passes(paths[(m.args[1], m.args[2])])]
-    assert near and far
-    for m in near[:20] + far[:20]:
-        blocked = c.conflict(c.actions.index(m), c.actions.index(work))
-        assert blocked == (m in near) or overlap_forbidden(footprint(work, g.is_place), footprint(m, g.is_place)), m.name
-    assert all(locks[m.name] & locks[work.name] for m in near)
-    assert not any(locks[m.name] & locks[work.name] for m in far)
-    human_moves = [a for a in c.actions if a.actor == "human" and a.schema == "move"]
-    assert not any(locks[m.name] & locks[robot_pick.name] for m in human_moves)  # walking past a working robot
-    plain = compiled_for(base, "HFAS")  # without spacing: walking past a working human is allowed
-    bw = plain.grounding.action(work.name)
-    assert not any(plain.conflict(plain.actions.index(plain.grounding.action(m.name)), plain.actions.index(bw))
-                   for m in near[:20] if not overlap_forbidden(footprint(bw, g.is_place), footprint(m, g.is_place)))
+    close = [(r, w) for r in robot_work for w in human_work
+             if math.dist(robot_at[place(r)], human_at[place(w)]) < CLEARANCE]
+    apart = [(r, w) for r in robot_work for w in human_work
+             if math.dist(robot_at[place(r)], human_at[place(w)]) >= CLEARANCE]
+    assert close and apart
+    for r, w in close[:30] + apart[:30]:
+        plain_rule = overlap_forbidden(footprint(r, g.is_place), footprint(w, g.is_place))
+        assert c.conflict(c.actions.index(r), c.actions.index(w)) == ((r, w) in close or plain_rule), (r.name, w.name)
+        assert bool(locks[r.name] & locks[w.name]) == ((r, w) in close)
+    assert not any(locks[a.name] for a in c.actions if a.schema == "move")
+    plain = compiled_for(base, "HFAS")  # without spacing: working side by side is allowed
+    r, w = next((r, w) for r, w in close if not overlap_forbidden(footprint(r, g.is_place), footprint(w, g.is_place)))
+    assert not plain.conflict(plain.actions.index(plain.grounding.action(r.name)),
+                              plain.actions.index(plain.grounding.action(w.name)))

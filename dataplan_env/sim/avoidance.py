@@ -15,9 +15,19 @@ takes the first of these that keeps at least ``clearance`` [m] between the centr
 4. a **detour** planned with OMPL around a standing human (the human's disc inflated by the
    clearance is an obstacle, :func:`detour`), once per standing human;
 
-otherwise it does whichever of forward / wait / back keeps the largest distance.  A standing human
-that is busy is waited for (until its action ends, at most :data:`MAX_YIELD_S`); an idle one that no
-detour passes is passed as closely as the path allows (the robot cannot know when it will leave).  A
+otherwise it does whichever of forward / wait / back, kept up over :data:`RESERVE_S`, keeps the largest
+distance.  A **robot that is not moving** steps off the human's way too: when the human starts
+something and its remaining walk (or, for an idle robot, where it will stand) comes within the
+clearance of the robot, the robot goes to the nearest spot clear of all of it (rings of 0.5-1.8 m,
+reached in a straight line) by the same tick rule.  An idle robot stays there (its next move starts
+from there; its next action in place first walks back); a working robot pauses its action and comes
+back once the human has passed, and the action ends later by the time away (the executor contract
+lets an action end later than nominal, never earlier).  When the human starts something while the
+robot walks, the robot re-picks the slot it heads for if the human now stands or heads near it.
+
+A standing human that is busy is waited for (until its action ends, at most :data:`MAX_YIELD_S`); an
+idle one that no detour passes is waited for :data:`IDLE_WAIT_S`, then passed as widely as the room
+allows (the robot cannot know when it will leave).  A
 move never waits longer than :data:`MAX_YIELD_S` in all: then it goes on regardless.  Its end is
 nominal plus the ticks it did not advance (waits, back-ups and the extra length of a detour).
 
@@ -37,6 +47,7 @@ from typing import TYPE_CHECKING
 
 from dataplan_env.constants import DEFAULT_CLEARANCE
 from dataplan_env.sim.keep_distance import (
+    IDLE_WAIT_S,
     MARGIN,
     MAX_YIELD_S,
     RESERVE_S,
@@ -59,7 +70,7 @@ from dataplan_env.sim.motion import BasePath
 if TYPE_CHECKING:
     from dataplan_env.household import Household
 
-__all__ = ["MARGIN", "MAX_YIELD_S", "RESERVE_S", "TICK", "Avoidance", "avoidance_for", "household_paths"]
+__all__ = ["IDLE_WAIT_S", "MARGIN", "MAX_YIELD_S", "RESERVE_S", "TICK", "Avoidance", "avoidance_for", "household_paths"]
 
 DEFAULT_LOOKAHEAD = 1.5  # [s]
 DEFAULT_STEP = 0.05  # [m] per tick: the robot's speed stepping aside before its first move

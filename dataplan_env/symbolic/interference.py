@@ -14,7 +14,7 @@ locks: each actor has its own ``(hands-free a n)`` facts.
 
 Two bodies need room: when the robot keeps its distance (``make(..., avoidance=True)``),
 :func:`spacing_locks` adds places as resources to the locks (a robot working where the human works
-close by, or walks past, and the reverse), in the same index.
+close by), in the same index.
 """
 
 from __future__ import annotations
@@ -152,61 +152,27 @@ class InterferenceIndex:
 def spacing_locks(household: Household, actions: Sequence[GroundAction], clearance: float) -> list[frozenset[str]]:
     """Places as resources for two bodies: extra lock tokens per action, so that :func:`overlap_forbidden`
     keeps apart (never overlapping in time) a robot working at a place and the human working at one
-    whose standing point is within ``clearance`` [m] of the robot's slot there, and the robot walking
-    past a working human (its travel path comes that close).  Two moves, and the human walking past a
-    working robot (which pauses and steps off the human's path), are left to the robot's avoidance
-    (:mod:`dataplan_env.sim.avoidance`): locking them would hold the human for the robot's whole action.
+    whose standing point is within ``clearance`` [m] of the robot's slot there.  Moves hold no token:
+    one actor walking past the other is left to the robot's avoidance (:mod:`dataplan_env.sim.avoidance`:
+    a working robot pauses and steps off the human's way, a walking robot waits for or walks around a
+    working human), which holds it up only while the two are close; a lock would hold the walker for
+    the worker's whole action (measured: 1.5-1.7x the makespan of some two-task goals).
 
-    A token names one such pair (``"@robot:p|human:q"``, ``"@robot:p|human:a>b"``, ...): both actions of
-    a pair hold it, so the lock rule forbids exactly these overlaps.  Standing points and paths are the
-    household's (the robot's own slots when it has them, :mod:`dataplan_env.household.standing`).
+    A token names one such pair (``"@robot:p|human:q"``): both actions hold it, so the lock rule forbids
+    exactly these overlaps.  Standing points are the household's (the robot's own slots when it has
+    them, :mod:`dataplan_env.household.standing`).
     """
     import math
 
-    import numpy as np
+    from dataplan_env.layout import approach_points
 
-    from dataplan_env.geometry import travel_paths
-    from dataplan_env.layout import approach_points, floor_plan
-
-    plan = floor_plan(household)
     stand = {a: approach_points(household, household.actors[a].radius, a) for a in ACTORS}
-    paths = {a: travel_paths(plan, stand[a], household.actors[a].radius, 0, what="approach point of place")
-             for a in ACTORS}
-
-    def near(points: np.ndarray, line: Sequence[tuple[float, float]]) -> np.ndarray:
-        """Bool per point: within ``clearance`` of the polyline (all segments at once)."""
-        seg = np.asarray(line, dtype=float)
-        a, b = seg[:-1], seg[1:]
-        if len(a) == 0:
-            return np.linalg.norm(points - seg[0], axis=1) < clearance
-        d = b - a
-        n2 = np.maximum((d * d).sum(axis=1), 1e-18)
-        u = np.clip((((points[:, None, :] - a[None]) * d[None]).sum(axis=2)) / n2[None], 0.0, 1.0)
-        closest = a[None] + u[..., None] * d[None]
-        return np.asarray((np.linalg.norm(points[:, None, :] - closest, axis=2) < clearance).any(axis=1))
-
-    other = {"robot": "human", "human": "robot"}
     at: dict[str, dict[str, set[str]]] = {a: {p: set() for p in stand[a]} for a in stand}  # worker's tokens
-    walk: dict[str, dict[tuple[str, str], set[str]]] = {a: {} for a in stand}  # walker's tokens
     for p, rp in stand["robot"].items():
         for q, hq in stand["human"].items():
             if math.dist(rp, hq) < clearance:
                 at["robot"][p].add(f"@robot:{p}|human:{q}")
                 at["human"][q].add(f"@robot:{p}|human:{q}")
-    for walker in ("robot",):  # a human walking past a working robot: the robot pauses and steps aside
-        worker = other[walker]
-        names = list(stand[worker])
-        pts = np.array([stand[worker][n] for n in names], dtype=float)
-        for (a, b), line in paths[walker].items():
-            for p in (names[i] for i in np.flatnonzero(near(pts, line))):
-                token = f"@{worker}:{p}|{walker}:{a}>{b}"
-                at[worker][p].add(token)
-                walk[walker].setdefault((a, b), set()).add(token)
-    out = []
-    for action in actions:
-        actor = action.actor
-        if action.schema == "move":
-            out.append(frozenset(walk[actor].get((action.args[1], action.args[2]), ())))
-        else:
-            out.append(frozenset(t for x in action.args[1:] if x in at[actor] for t in at[actor][x]))
-    return out
+    return [frozenset() if action.schema == "move" else
+            frozenset(t for x in action.args[1:] if x in at[action.actor] for t in at[action.actor][x])
+            for action in actions]
