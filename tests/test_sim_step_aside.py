@@ -77,6 +77,11 @@ def test_a_working_robot_pauses_steps_aside_and_comes_back() -> None:
     assert av.position("robot", end) == pytest.approx((6.0, 3.0))  # back where it works
     # the action ends later by exactly the time away: 2 x 1.1 m at the default 0.05 m per tick is 4.4 s, plus waiting
     assert end - 20.0 >= 2 * 1.1 / 0.05 * TICK - 1e-6
+    # the action's own clock stops while it is away (the MuJoCo arm follows it): 0 before the human comes
+    assert av.away_s(2.0) == 0.0 and av.away_s(end) == pytest.approx(end - 20.0)
+    assert av.wall_time("robot", 1.0) == 1.0  # an event before the pause happens on time
+    assert av.wall_time("robot", 19.0) == pytest.approx(19.0 + end - 20.0)  # one after it, later by the pause
+    assert av.wall_time("human", 19.0) == 19.0
     assert av.finish("robot") == pytest.approx(end - 20.0)
     assert av.stats()["robot_yield_s"] == pytest.approx(end - 20.0)
 

@@ -227,6 +227,27 @@ class Avoidance:
         before = max(round((self._busy_from - move.start) / TICK), 0)
         return self._paused + max(len(move.track) - 1 - before, 0)
 
+    def away_s(self, t: float) -> float:
+        """[s] the robot's running non-move action has been paused (away from its spot) before ``t``: its
+        own clock reads ``t - away_s(t)`` (the MuJoCo arm's keyframes follow that clock)."""
+        move = self.robot
+        if math.isnan(self._busy_from) or move is None or not move.aside:
+            return self._paused * TICK if not math.isnan(self._busy_from) else 0.0
+        first = max(round((self._busy_from - move.start) / TICK), 0)
+        upto = min(max(math.floor((t - move.start) / TICK + 1e-9), first), len(move.track) - 1)
+        return (self._paused + upto - first) * TICK
+
+    def wall_time(self, actor: str, t: float) -> float:
+        """When the running action of ``actor`` reaches ``t`` [s] on its own clock (see :meth:`away_s`)."""
+        if actor != "robot" or math.isnan(self._busy_from):
+            return t
+        t += self._paused * TICK
+        move = self.robot
+        if move is not None and move.aside and t > max(move.start, self._busy_from) + 1e-9:
+            first = max(round((self._busy_from - move.start) / TICK), 0)
+            t += max(len(move.track) - 1 - first, 0) * TICK
+        return t
+
     def _step_aside(self, t: float) -> None:
         """A robot that is not moving steps off the human's way: when the human's remaining walk (and, for
         an idle robot, where it will stand) comes within the clearance of the robot, the robot goes to

@@ -17,6 +17,7 @@ Phases are fractions of the action's nominal duration (:mod:`dataplan_env.sim.mo
 from __future__ import annotations
 
 import math
+from collections.abc import Callable
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -62,6 +63,18 @@ class Act:
 
     def fraction(self, t: float) -> float:
         return 0.0 if self.duration <= 0 else min(max((t - self.start) / self.duration, 0.0), 1.0)
+
+
+def event_at(act: Act, wall_time: Callable[[str, float], float]) -> float | None:
+    """When ``act``'s hand event happens [s]: at its own clock's event time, later by the robot's pauses
+    (a working robot stepping aside, :meth:`dataplan_env.sim.avoidance.Avoidance.wall_time`)."""
+    e = act.event_time
+    return None if e is None else wall_time(act.actor, e)
+
+
+def own_clock(act: Act, t: float, away_s: Callable[[float], float]) -> float:
+    """``act``'s own clock at ``t`` [s]: a working robot's arm pauses while it steps aside."""
+    return t - away_s(t) if act.actor == "robot" and act.kind != "move" else t
 
 
 def effects_of(atoms: tuple[Atom, ...], add: tuple[int, ...], delete: tuple[int, ...]

@@ -115,13 +115,11 @@ class MujocoExecutor:
             act.path = BasePath(pts, base[2], self.scene.places[target].approach[actor][2])
             act.place = target
             self.avoidance.start(actor, start.start, act.path, duration, target)
-            act.stand = self.avoidance.destination(actor)  # the robot's slot away from the human (None: the place's)
         else:
             self.avoidance.start(actor, start.start, None, duration)
             self._plan_arm(act)
         self.acts[actor] = act
-        robot = self.acts["robot"]
-        if robot is not None and robot.kind == "move":  # the human's start may have sent the robot to another slot
+        if (robot := self.acts["robot"]) is not None and robot.kind == "move":  # its slot (re-picked at any start)
             robot.stand = self.avoidance.destination("robot")
 
     def next_end(self) -> float:
@@ -135,7 +133,7 @@ class MujocoExecutor:
 
     def advance(self, t: float) -> list[ActionEnd]:
         times = sorted({e for act in self.acts.values() if act is not None and not act.fired
-                        and (e := act.event_time) is not None and self.t < e <= t + 1e-9})
+                        and (e := acting.event_at(act, self.avoidance.wall_time)) is not None and self.t < e <= t + 1e-9})
         near = set(self.avoidance.near_ticks(self.t, t, WATCH_WITHIN))  # where the bodies are measured
         frames = set(self.recorder.frame_times(self.t, t)) if self.recorder is not None else set()
         times = sorted(set(times) | near | frames)
@@ -144,7 +142,7 @@ class MujocoExecutor:
             if tt in near:
                 self.separation.sample(self.data)
             for act in self.acts.values():
-                if act is not None and not act.fired and act.event_time is not None and act.event_time <= tt + 1e-9:
+                if act is not None and not act.fired and (e := acting.event_at(act, self.avoidance.wall_time)) is not None and e <= tt + 1e-9:
                     self._event(act)
             if self.recorder is not None and tt in self.recorder.pending:
                 self.recorder.capture(self, tt)
@@ -320,15 +318,13 @@ class MujocoExecutor:
     def _base_at(self, actor: str, t: float) -> tuple[float, float, float]:
         act = self.acts[actor]
         planned = self.avoidance.pose(actor, t)  # the moves (and the robot's steps aside) as the avoidance plans them
-        if planned is not None:
-            return planned
-        return self.base[actor] if act is None or act.path is None else act.path.at(1.0)
+        return planned or (self.base[actor] if act is None or act.path is None else act.path.at(1.0))
 
     def _write_actors(self, t: float) -> None:
         qpos = self.data.qpos
         for actor in ACTORS:
             act = self.acts[actor]
-            q = self.q[actor] if act is None else act.keys.at(act.fraction(t))
+            q = self.q[actor] if act is None else act.keys.at(act.fraction(acting.own_clock(act, t, self.avoidance.away_s)))
             full = q.copy()
             full[0:3] = self._base_at(actor, t)
             qpos[self.scene.actor_qadr[actor]] = full[self.qmap[actor]]
