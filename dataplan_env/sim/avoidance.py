@@ -100,7 +100,7 @@ class Avoidance:
         self.robot: RobotMove | None = None
         self.reset({})
 
-    def reset(self, positions: Mapping[str, Point]) -> None:
+    def reset(self, positions: Mapping[str, Point], robot_yaw: float = 0.0) -> None:
         self.travel = {a: Travel(None, 0.0, 0.0, (float(p[0]), float(p[1]))) for a, p in positions.items()}
         self.robot = None
         self._checked_tick = 0
@@ -109,6 +109,7 @@ class Avoidance:
         self.robot_yield_s = 0.0
         self.planner.detours = 0
         self._home: Point | None = None  # the robot's standing point at its place (it returns there to work)
+        self._home_yaw = float(robot_yaw)  # [rad] its heading there (a step aside ends facing the same way)
         self._busy_from = math.nan  # [s] start of the robot's running non-move action (nan: none)
         self._paused = 0  # ticks that action was paused by earlier steps aside
         self._step = DEFAULT_STEP  # [m] per tick: the robot's speed on its last move
@@ -184,7 +185,7 @@ class Avoidance:
             x, y, _ = move.pose_at(len(move.track) - 1)
             self.travel["robot"] = Travel(None, move.start + len(move.track) * TICK, 0.0, (x, y))
             if not move.aside:
-                self._home = (x, y)
+                self._home, self._home_yaw = (x, y), move.pose_at(len(move.track) - 1)[2]
             return waited
         if actor == "robot":
             self._busy_from, self._paused = math.nan, 0
@@ -278,8 +279,8 @@ class Avoidance:
     def _aside_move(self, t: float, here: Point, spot: Point, back: Point | None = None) -> None:
         """The robot's body from ``here`` to ``spot`` (and on ``back`` to where it works), planned tick by
         tick against the human like a move (not an action of its own)."""
-        yaw = self.robot.pose(t)[2] if self.robot is not None else 0.0
-        paths = [BasePath((here, spot), yaw, yaw)] + ([BasePath((spot, back), yaw, yaw)] if back is not None else [])
+        yaw, home = (self.robot.pose(t)[2] if self.robot is not None else self._home_yaw), self._home_yaw
+        paths = [BasePath((here, spot), yaw, home)] + ([BasePath((spot, back), home, home)] if back is not None else [])
         if self.robot is not None and self.robot.aside and not math.isnan(self._busy_from):
             self._paused = self._paused_ticks()
         self.robot = RobotMove(paths, float(t), 0, self._step, [(0, 0.0)], goal=back or spot, aside=True)

@@ -89,7 +89,7 @@ class MujocoExecutor:
         self.base = {a: self.scene.places[at[a]].approach[a] for a in ACTORS}
         self.q = {a: self.ik[a].rest.copy() for a in ACTORS}
         self.placements.reset(tuple(facts))
-        self.avoidance.reset({a: self.base[a][:2] for a in ACTORS})
+        self.avoidance.reset({a: self.base[a][:2] for a in ACTORS}, robot_yaw=self.base["robot"][2])
         self.separation.reset()
         self._write_actors(0.0)
         mj.mj_kinematics(self.model, self.data)
