@@ -7,7 +7,8 @@ paired DaTAPlan episodes (robot + plan-following human) are run:
   at the places' default standing points, the robot never yields); the actors' separation is recorded.
   A *potential collision* is a trial whose minimum centre separation is below ``clearance`` (0.8 m).
 * **avoiding** (``avoidance=True``): the robot keeps its distance (its own standing slots,
-  :mod:`dataplan_env.household.standing`; waits, back-ups and detours, :mod:`dataplan_env.sim.avoidance`).
+  :mod:`dataplan_env.household.standing`; waits, back-ups, detours, and steps aside when idle or
+  working, :mod:`dataplan_env.sim.avoidance`).
 
 Per trial: both minimum separations on centres and on bodies [m] (symbolic sim: the actors' discs,
 centres minus both radii; ``sim="mujoco"``: the closest pair of robot and human geoms), the time spent
