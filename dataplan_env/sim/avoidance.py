@@ -73,6 +73,7 @@ if TYPE_CHECKING:
 __all__ = ["IDLE_WAIT_S", "MARGIN", "MAX_YIELD_S", "RESERVE_S", "TICK", "Avoidance", "avoidance_for", "household_paths"]
 
 DEFAULT_LOOKAHEAD = 1.5  # [s]
+IDLE_BERTH = 0.4  # [m] an idle robot keeps clearance + this from a standing human
 DEFAULT_STEP = 0.05  # [m] per tick: the robot's speed stepping aside before its first move
 MIN_STEP = 0.03  # [m] per tick: the slowest the robot walks
 
@@ -137,6 +138,8 @@ class Avoidance:
             home = self._home or here
             self.travel[actor] = Travel(None, float(t), 0.0, home, busy_until=float(t + duration))
             self._busy_from, self._paused = float(t), 0
+            if self.robot is not None and self.robot.aside:  # an idle step aside ends here
+                self.robot = None
             if self.enabled and math.dist(here, home) > 1e-6:
                 self._aside_move(t, here, home)
         elif path is not None:
@@ -180,12 +183,17 @@ class Avoidance:
         """``actor``'s action ended: the robot's waiting in it is added to the yield total; returns it [s]."""
         if actor == "robot" and self.robot is not None:
             waited = (self._paused_ticks() if self.robot.aside else self.robot.extra_ticks) * TICK
+            # when it ends: a move at its last tick, an action in place at its nominal end plus the pause
+            end = self.travel["robot"].busy_until + waited if self.robot.aside else \
+                self.robot.start + (len(self.robot.track) - 1) * TICK
             move, self.robot, self._busy_from, self._paused = self.robot, None, math.nan, 0
             self.robot_yield_s += waited
             x, y, _ = move.pose_at(len(move.track) - 1)
             self.travel["robot"] = Travel(None, move.start + len(move.track) * TICK, 0.0, (x, y))
             if not move.aside:
                 self._home, self._home_yaw = (x, y), move.pose_at(len(move.track) - 1)[2]
+            if self.enabled:  # idle now: off the human's way if it is close
+                self._step_aside(end)
             return waited
         if actor == "robot":
             self._busy_from, self._paused = math.nan, 0
@@ -193,6 +201,8 @@ class Avoidance:
         if tr is not None:
             end = tr.start + tr.duration if tr.path is not None else tr.busy_until
             self.travel[actor] = Travel(None, end, 0.0, tr.position(end))
+            if actor == "robot" and self.enabled:
+                self._step_aside(end)
         return 0.0
 
     def stats(self) -> dict[str, float]:
@@ -264,7 +274,8 @@ class Avoidance:
         if busy and not human.moving(t):
             return  # a standing human near a working robot: the places' spacing locks keep that apart
         here = self.position("robot", t)
-        need = self.clearance + MARGIN
+        # an idle robot also keeps a wider berth from a standing human, who may turn and walk past it any time
+        need = self.clearance + MARGIN + (IDLE_BERTH if not busy and not human.moving(t) else 0.0)
         ahead = remaining_walk(human, t)
         if min(math.dist(here, h) for h in ahead) >= need:
             return
