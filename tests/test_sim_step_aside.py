@@ -108,3 +108,18 @@ def test_a_walking_robot_takes_another_slot_when_the_human_comes_to_stand_at_its
     end = av.end_of("robot", 16.0)
     av.advance(end)
     assert av.position("robot", end) == pytest.approx((10.0, 5.0)) and av.stats()["min_separation"] >= CLEARANCE
+
+
+def test_an_idle_robot_keeps_a_wider_berth_from_a_standing_human_and_a_working_one_does_not() -> None:
+    from dataplan_env.sim.avoidance import IDLE_BERTH
+
+    av = open_floor()
+    av.reset({"robot": (6.0, 3.0), "human": (6.0, 4.0)})  # 1.0 m apart: the clearance, not the idle berth
+    av.start("human", 1.0, None, 10.0)  # the human starts working where it stands
+    av.advance(8.0)
+    assert math.dist(av.position("robot", 8.0), (6.0, 4.0)) >= CLEARANCE + IDLE_BERTH
+    busy = open_floor()
+    busy.reset({"robot": (6.0, 3.0), "human": (6.0, 4.0)})
+    busy.start("robot", 0.0, None, 20.0)
+    busy.start("human", 1.0, None, 10.0)
+    assert busy.position("robot", 8.0) == (6.0, 3.0) and busy.end_of("robot", 20.0) == 20.0

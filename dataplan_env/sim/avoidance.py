@@ -19,7 +19,8 @@ otherwise it does whichever of forward / wait / back, kept up over :data:`RESERV
 distance.  A **robot that is not moving** steps off the human's way too: when the human starts
 something and its remaining walk (or, for an idle robot, where it will stand) comes within the
 clearance of the robot, the robot goes to the nearest spot clear of all of it (rings of 0.5-1.8 m,
-reached in a straight line) by the same tick rule.  An idle robot stays there (its next move starts
+reached in a straight line) by the same tick rule; an idle robot also keeps :data:`IDLE_BERTH` more
+from a standing human (checked too when it becomes idle).  An idle robot stays there (its next move starts
 from there; its next action in place first walks back); a working robot pauses its action and comes
 back once the human has passed, and the action ends later by the time away (the executor contract
 lets an action end later than nominal, never earlier).  When the human starts something while the
