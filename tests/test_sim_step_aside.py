@@ -123,3 +123,11 @@ def test_an_idle_robot_keeps_a_wider_berth_from_a_standing_human_and_a_working_o
     busy.start("robot", 0.0, None, 20.0)
     busy.start("human", 1.0, None, 10.0)
     assert busy.position("robot", 8.0) == (6.0, 3.0) and busy.end_of("robot", 20.0) == 20.0
+
+
+def test_finishing_while_an_idle_robot_is_aside_is_harmless() -> None:
+    av = open_floor()  # the MuJoCo executor finishes every actor when an episode is cut
+    av.reset({"robot": (6.0, 3.0), "human": (1.0, 3.0)})
+    walk_through(av)
+    assert av.finish("robot") == 0.0 and av.finish("human") == 0.0
+    assert av.stats()["robot_yield_s"] == 0.0

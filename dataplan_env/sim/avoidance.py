@@ -182,6 +182,8 @@ class Avoidance:
 
     def finish(self, actor: str) -> float:
         """``actor``'s action ended: the robot's waiting in it is added to the yield total; returns it [s]."""
+        if actor == "robot" and self.robot is not None and self.robot.aside and math.isnan(self._busy_from):
+            return 0.0  # an idle robot aside (the episode was cut): no action of its own ended
         if actor == "robot" and self.robot is not None:
             waited = (self._paused_ticks() if self.robot.aside else self.robot.extra_ticks) * TICK
             # when it ends: a move at its last tick, an action in place at its nominal end plus the pause
