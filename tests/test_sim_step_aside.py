@@ -131,3 +131,6 @@ def test_finishing_while_an_idle_robot_is_aside_is_harmless() -> None:
     walk_through(av)
     assert av.finish("robot") == 0.0 and av.finish("human") == 0.0
     assert av.stats()["robot_yield_s"] == 0.0
+    idle = open_floor()
+    idle.reset({"robot": (6.0, 3.0), "human": (1.0, 3.0)})
+    assert idle.finish("robot") == 0.0 and idle.position("robot", 1.0) == (6.0, 3.0)  # idle, nothing aside

@@ -204,7 +204,7 @@ class Avoidance:
         if tr is not None:
             end = tr.start + tr.duration if tr.path is not None else tr.busy_until
             self.travel[actor] = Travel(None, end, 0.0, tr.position(end))
-            if actor == "robot" and self.enabled:
+            if actor == "robot" and self.enabled and math.isfinite(end):  # not when an idle robot is cut
                 self._step_aside(end)
         return 0.0
 
