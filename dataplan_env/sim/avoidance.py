@@ -15,9 +15,20 @@ takes the first of these that keeps at least ``clearance`` [m] between the centr
 4. a **detour** planned with OMPL around a standing human (the human's disc inflated by the
    clearance is an obstacle, :func:`detour`), once per standing human;
 
-otherwise it does whichever of forward / wait / back keeps the largest distance.  A standing human
-that is busy is waited for (until its action ends, at most :data:`MAX_YIELD_S`); an idle one that no
-detour passes is passed as closely as the path allows (the robot cannot know when it will leave).  A
+otherwise it does whichever of forward / wait / back, kept up over :data:`RESERVE_S`, keeps the largest
+distance.  A **robot that is not moving** steps off the human's way too: when the human starts
+something and its remaining walk (or, for an idle robot, where it will stand) comes within the
+clearance of the robot, the robot goes to the nearest spot clear of all of it (rings of 0.5-1.8 m,
+reached in a straight line) by the same tick rule; an idle robot also keeps :data:`IDLE_BERTH` more
+from a standing human (checked too when it becomes idle).  An idle robot stays there (its next move starts
+from there; its next action in place first walks back); a working robot pauses its action and comes
+back once the human has passed, and the action ends later by the time away (the executor contract
+lets an action end later than nominal, never earlier).  When the human starts something while the
+robot walks, the robot re-picks the slot it heads for if the human now stands or heads near it.
+
+A standing human that is busy is waited for (until its action ends, at most :data:`MAX_YIELD_S`); an
+idle one that no detour passes is waited for :data:`IDLE_WAIT_S`, then passed as widely as the room
+allows (the robot cannot know when it will leave).  A
 move never waits longer than :data:`MAX_YIELD_S` in all: then it goes on regardless.  Its end is
 nominal plus the ticks it did not advance (waits, back-ups and the extra length of a detour).
 
@@ -37,6 +48,7 @@ from typing import TYPE_CHECKING
 
 from dataplan_env.constants import DEFAULT_CLEARANCE
 from dataplan_env.sim.keep_distance import (
+    IDLE_WAIT_S,
     MARGIN,
     MAX_YIELD_S,
     RESERVE_S,
@@ -48,7 +60,9 @@ from dataplan_env.sim.keep_distance import (
     Route,
     Straight,
     Travel,
+    aside_spot,
     detour_planner,
+    remaining_walk,
     route_planner,
     straight_checker,
 )
@@ -57,9 +71,11 @@ from dataplan_env.sim.motion import BasePath
 if TYPE_CHECKING:
     from dataplan_env.household import Household
 
-__all__ = ["MARGIN", "MAX_YIELD_S", "RESERVE_S", "TICK", "Avoidance", "avoidance_for", "household_paths"]
+__all__ = ["IDLE_WAIT_S", "MARGIN", "MAX_YIELD_S", "RESERVE_S", "TICK", "Avoidance", "avoidance_for", "household_paths"]
 
 DEFAULT_LOOKAHEAD = 1.5  # [s]
+IDLE_BERTH = 0.4  # [m] an idle robot keeps clearance + this from a standing human
+DEFAULT_STEP = 0.05  # [m] per tick: the robot's speed stepping aside before its first move
 MIN_STEP = 0.03  # [m] per tick: the slowest the robot walks
 
 
@@ -80,12 +96,13 @@ class Avoidance:
         self.radii = dict(radii or {})
         self._slots = dict(slots or {})
         self._route = route
+        self._straight = straight
         self.planner = MovePlanner(self.clearance, self.lookahead_s, detour, route, straight)
         self.travel: dict[str, Travel] = {}
         self.robot: RobotMove | None = None
         self.reset({})
 
-    def reset(self, positions: Mapping[str, Point]) -> None:
+    def reset(self, positions: Mapping[str, Point], robot_yaw: float = 0.0) -> None:
         self.travel = {a: Travel(None, 0.0, 0.0, (float(p[0]), float(p[1]))) for a, p in positions.items()}
         self.robot = None
         self._checked_tick = 0
@@ -93,6 +110,14 @@ class Avoidance:
         self.close_s = 0.0  # [s] of sampled time below the clearance
         self.robot_yield_s = 0.0
         self.planner.detours = 0
+        self._home: Point | None = None  # the robot's standing point at its place (it returns there to work)
+        self._home_yaw = float(robot_yaw)  # [rad] its heading there (a step aside ends facing the same way)
+        self._busy_from = math.nan  # [s] start of the robot's running non-move action (nan: none)
+        self._paused = 0  # ticks that action was paused by earlier steps aside
+        self._step = DEFAULT_STEP  # [m] per tick: the robot's speed on its last move
+        self._robot_to: str | None = None  # the place the robot's current move goes to
+        if "robot" in self.travel:
+            self._home = self.travel["robot"].rest
         if positions:
             self._sample(0.0)
 
@@ -106,19 +131,35 @@ class Avoidance:
             # the speed the planner's duration assumes (a move within one place: a slow walk to another slot)
             step = max(path.length / ticks, MIN_STEP) if ticks else max(path.length, MIN_STEP)
             path = self._to_slot(path, here, to, t)
+            self._robot_to = to
             self.robot = RobotMove([path], float(t), ticks, step, [(0, 0.0)], goal=path.points[-1])
             self.travel[actor] = Travel(None, float(t), 0.0, (path.points[-1][0], path.points[-1][1]))
+            self._step, self._busy_from, self._paused = step, math.nan, 0
+        elif actor == "robot":  # works where it stands: first back from a spot aside, the action paused meanwhile
+            home = self._home or here
+            self.travel[actor] = Travel(None, float(t), 0.0, home, busy_until=float(t + duration))
+            self._busy_from, self._paused = float(t), 0
+            if self.robot is not None and self.robot.aside:  # an idle step aside ends here
+                self.robot = None
+            if self.enabled and math.dist(here, home) > 1e-6:
+                self._aside_move(t, here, home)
         elif path is not None:
             self.travel[actor] = Travel(path, float(t), float(duration), (path.points[-1][0], path.points[-1][1]))
         else:
             self.travel[actor] = Travel(None, float(t), 0.0, here, busy_until=float(t + duration))
+        if self.enabled and actor == "human":
+            self._retarget(t)
         if self.robot is not None:
             self.planner.plan(self.robot, self.travel.get("human"), t, self.enabled)
+        if self.enabled:
+            self._step_aside(t)
 
     def end_of(self, actor: str, nominal_end: float) -> float:
         """The end of ``actor``'s action [s]: nominal plus the robot's waiting."""
-        if actor != "robot" or self.robot is None:
+        if actor != "robot":
             return nominal_end
+        if self.robot is None or self.robot.aside:
+            return nominal_end + self._paused_ticks() * TICK
         return nominal_end + self.robot.extra_ticks * TICK
 
     def advance(self, t: float) -> None:
@@ -141,17 +182,30 @@ class Avoidance:
 
     def finish(self, actor: str) -> float:
         """``actor``'s action ended: the robot's waiting in it is added to the yield total; returns it [s]."""
+        if actor == "robot" and self.robot is not None and self.robot.aside and math.isnan(self._busy_from):
+            return 0.0  # an idle robot aside (the episode was cut): no action of its own ended
         if actor == "robot" and self.robot is not None:
-            move, self.robot = self.robot, None
-            waited = move.extra_ticks * TICK
+            waited = (self._paused_ticks() if self.robot.aside else self.robot.extra_ticks) * TICK
+            # when it ends: a move at its last tick, an action in place at its nominal end plus the pause
+            end = self.travel["robot"].busy_until + waited if self.robot.aside else \
+                self.robot.start + (len(self.robot.track) - 1) * TICK
+            move, self.robot, self._busy_from, self._paused = self.robot, None, math.nan, 0
             self.robot_yield_s += waited
             x, y, _ = move.pose_at(len(move.track) - 1)
             self.travel["robot"] = Travel(None, move.start + len(move.track) * TICK, 0.0, (x, y))
+            if not move.aside:
+                self._home, self._home_yaw = (x, y), move.pose_at(len(move.track) - 1)[2]
+            if self.enabled:  # idle now: off the human's way if it is close
+                self._step_aside(end)
             return waited
+        if actor == "robot":
+            self._busy_from, self._paused = math.nan, 0
         tr = self.travel.get(actor)
         if tr is not None:
             end = tr.start + tr.duration if tr.path is not None else tr.busy_until
             self.travel[actor] = Travel(None, end, 0.0, tr.position(end))
+            if actor == "robot" and self.enabled and math.isfinite(end):  # not when an idle robot is cut
+                self._step_aside(end)
         return 0.0
 
     def stats(self) -> dict[str, float]:
@@ -177,21 +231,113 @@ class Avoidance:
         return tr.path.at(min(max((t - tr.start) / tr.duration, 0.0), 1.0) if tr.duration > 0 else 1.0)
 
     # ------------------------------------------------------------------ the robot's plan
+    def _paused_ticks(self) -> int:
+        """Ticks the robot's running non-move action has spent away from its spot (stepping aside and back)."""
+        if math.isnan(self._busy_from):
+            return 0
+        move = self.robot
+        if move is None or not move.aside:
+            return self._paused
+        before = max(round((self._busy_from - move.start) / TICK), 0)
+        return self._paused + max(len(move.track) - 1 - before, 0)
+
+    def away_s(self, t: float) -> float:
+        """[s] the robot's running non-move action has been paused (away from its spot) before ``t``: its
+        own clock reads ``t - away_s(t)`` (the MuJoCo arm's keyframes follow that clock)."""
+        move = self.robot
+        if math.isnan(self._busy_from) or move is None or not move.aside:
+            return self._paused * TICK if not math.isnan(self._busy_from) else 0.0
+        first = max(round((self._busy_from - move.start) / TICK), 0)
+        upto = min(max(math.floor((t - move.start) / TICK + 1e-9), first), len(move.track) - 1)
+        return (self._paused + upto - first) * TICK
+
+    def wall_time(self, actor: str, t: float) -> float:
+        """When the running action of ``actor`` reaches ``t`` [s] on its own clock (see :meth:`away_s`)."""
+        if actor != "robot" or math.isnan(self._busy_from):
+            return t
+        t += self._paused * TICK
+        move = self.robot
+        if move is not None and move.aside and t > max(move.start, self._busy_from) + 1e-9:
+            first = max(round((self._busy_from - move.start) / TICK), 0)
+            t += max(len(move.track) - 1 - first, 0) * TICK
+        return t
+
+    def _step_aside(self, t: float) -> None:
+        """A robot that is not moving steps off the human's way: when the human's remaining walk (and, for
+        an idle robot, where it will stand) comes within the clearance of the robot, the robot goes to
+        the nearest spot clear of all of it (:func:`aside_spot`) by the same tick rule; a working robot
+        pauses its action and comes back once the human has passed, an idle one stays there."""
+        human, robot = self.travel.get("human"), self.travel.get("robot")
+        move = self.robot
+        if human is None or robot is None or self._straight is None:
+            return
+        if move is not None and not (move.aside and move.start + (len(move.track) - 1) * TICK <= t + 1e-9):
+            return  # moving, or already stepping aside (replanned above)
+        busy = not math.isnan(self._busy_from)
+        if busy and not human.moving(t):
+            return  # a standing human near a working robot: the places' spacing locks keep that apart
+        here = self.position("robot", t)
+        # an idle robot also keeps a wider berth from a standing human, who may turn and walk past it any time
+        need = self.clearance + MARGIN + (IDLE_BERTH if not busy and not human.moving(t) else 0.0)
+        ahead = remaining_walk(human, t)
+        if min(math.dist(here, h) for h in ahead) >= need:
+            return
+        spot = aside_spot(here, ahead, need + 0.1, self._straight)
+        if spot is None:
+            return
+        if move is not None:  # an earlier step aside that has ended
+            self._paused = self._paused_ticks()
+            self.robot = None
+        self._aside_move(t, here, spot, back=self._home if busy else None)
+
+    def _aside_move(self, t: float, here: Point, spot: Point, back: Point | None = None) -> None:
+        """The robot's body from ``here`` to ``spot`` (and on ``back`` to where it works), planned tick by
+        tick against the human like a move (not an action of its own)."""
+        yaw, home = (self.robot.pose(t)[2] if self.robot is not None else self._home_yaw), self._home_yaw
+        paths = [BasePath((here, spot), yaw, home)] + ([BasePath((spot, back), home, home)] if back is not None else [])
+        if self.robot is not None and self.robot.aside and not math.isnan(self._busy_from):
+            self._paused = self._paused_ticks()
+        self.robot = RobotMove(paths, float(t), 0, self._step, [(0, 0.0)], goal=back or spot, aside=True)
+        self.planner.plan(self.robot, self.travel.get("human"), t, True)
+
+    def _slot(self, to: str | None, t: float) -> Point | None:
+        """The slot of place ``to`` the robot heads for: its own if it has room from where the human is
+        and where it will stand, else the nearest one that has, else the roomiest (None: no slots)."""
+        options = self._slots.get(to or "", ())
+        human = self.travel.get("human")
+        if not (self.enabled and options and human is not None):
+            return None
+        spots = (human.position(t), human.rest)
+        need = self.clearance + MARGIN
+
+        def room(p: Point) -> float:
+            return min(math.dist(p, h) for h in spots)
+
+        return next((p for p in options if room(p) >= need), max(options, key=room))
+
+    def _retarget(self, t: float) -> None:
+        """The human started something while the robot walks: if it now stands (or heads) too close to
+        the slot the robot walks to, the robot heads for another slot of that place from where it is."""
+        move = self.robot
+        goal = self._slot(self._robot_to, t) if move is not None and not move.aside else None
+        if move is None or goal is None or math.dist(goal, move.goal) < 1e-6 or self._route is None:
+            return
+        i = max(math.ceil((t - move.start) / TICK - 1e-9), 0)
+        del move.track[i + 1:]
+        x, y, yaw = move.pose_at(i)
+        pts = self._route((x, y), goal)
+        if pts is None:
+            return
+        del move.paths[move.track[-1][0] + 1:]
+        move.paths.append(BasePath(pts, yaw, move.paths[0].yaw1))
+        move.track[-1] = (len(move.paths) - 1, 0.0)
+        move.goal = goal
+        self.travel["robot"] = Travel(None, move.start, 0.0, goal)
+
     def _to_slot(self, path: BasePath, here: Point, to: str | None, t: float) -> BasePath:
         """The robot's path to the slot of ``to`` farthest from the human (its own slot unless the human
         stands or is heading near it), from where it actually stands."""
-        goal = path.points[-1]
-        options = self._slots.get(to or "", ())
-        human = self.travel.get("human")
-        if self.enabled and options and human is not None:
-            spots = (human.position(t), human.rest)
-            need = self.clearance + MARGIN
-
-            def room(p: Point) -> float:
-                return min(math.dist(p, h) for h in spots)
-
-            # its own slot if it has room, else the nearest one that has, else the roomiest
-            goal = next((p for p in options if room(p) >= need), max(options, key=room))
+        goal = self._slot(to, t) or path.points[-1]
         if self._route is None or (math.dist(here, path.points[0]) < 1e-6 and math.dist(goal, path.points[-1]) < 1e-6):
             return path
         pts = self._route(here, goal)

@@ -65,6 +65,7 @@ class RobotMove:
     goal: Point = (math.nan, math.nan)  # where the move ends (the last path ends here unless it is an escape)
     detours_tried: set[tuple[Point, bool]] = field(default_factory=set)  # (human position, narrow) tried
     escapes: int = 0  # steps aside off the human's way so far
+    aside: bool = False  # not a move: the robot stepping off the human's path from where it stands, and back
 
     def pose_at(self, i: int) -> tuple[float, float, float]:
         k, s = self.track[min(max(i, 0), len(self.track) - 1)]
@@ -130,8 +131,13 @@ class MovePlanner:
                 continue
             fwd = (k, min(s + move.step, path.length))
             back = (k, max(s - move.step, 0.0))
-            if self._clear_moving(move, fwd, human, t, look, need) and self._clear_still(move, fwd, human, t, reserve,
-                                                                                          need):
+            if move.aside:  # stepping aside (or back): on only if the rest of the way and then standing there are clear
+                rest = math.ceil((path.length - fwd[1]) / move.step - 1e-9)
+                go = self._clear_moving(move, fwd, human, t, rest + reserve, need)
+            else:
+                go = self._clear_moving(move, fwd, human, t, look, need) and self._clear_still(move, fwd, human, t,
+                                                                                               reserve, need)
+            if go:
                 move.track.append(fwd)
                 continue
             if stands and self._try_detour(move, human, t, need):
@@ -150,8 +156,10 @@ class MovePlanner:
             if stands:  # an idle human no detour passes: go on past it
                 move.track.append(fwd)
                 continue
-            options = [fwd, (k, s), back] if not stands else [fwd, (k, s)]
-            move.track.append(max(options, key=lambda o: self._closest(move, o, human, t, reserve)))
+            # nothing keeps the clearance: whichever of going on, waiting or backing up, kept up, stays farthest
+            ways = (1, 0, -1) if not stands else (1, 0)
+            way = max(ways, key=lambda w: self._closest(move, k, s, w, human, t, reserve))
+            move.track.append((fwd, (k, s), back)[ways.index(way)])
 
     def _resume(self, move: RobotMove, human: Travel, t: float, look: int, reserve: int, need: float,
                 force: bool = False) -> bool:
@@ -171,28 +179,16 @@ class MovePlanner:
         return False
 
     def _escape(self, move: RobotMove, human: Travel, t: float, reserve: int, need: float) -> bool:
-        """Step aside to the nearest free spot clear of the human's next ``reserve`` ticks (at most 3
+        """Step aside to the nearest free spot clear of the human's whole remaining walk (at most 3
         times per move): the robot waits off the human's path, then goes on (:meth:`_resume`)."""
         if self._straight is None or move.escapes >= MAX_ESCAPES:
             return False
         here = self._xy(move, move.track[-1])
-        ahead = [human.position(t + j * TICK) for j in range(0, reserve + 2, 2)] + [human.rest]
-        best: tuple[float, Point] | None = None
-        for r in ASIDE_RADII:
-            for j in range(16):
-                a = 2 * math.pi * j / 16
-                p = (here[0] + r * math.cos(a), here[1] + r * math.sin(a))
-                room = min(math.dist(p, h) for h in ahead)
-                if room < need + 0.1 or (best is not None and r >= best[0]):
-                    continue
-                if self._straight is not None and self._straight(here, p):  # a straight step aside
-                    best = (r, p)
-            if best is not None:
-                break
+        best = aside_spot(here, remaining_walk(human, t, reserve), need + 0.1, self._straight)
         if best is None:
             return False
         move.escapes += 1
-        aside = BasePath((here, best[1]), move.paths[-1].at_distance(move.track[-1][1])[2], move.paths[0].yaw1)
+        aside = BasePath((here, best), move.paths[-1].at_distance(move.track[-1][1])[2], move.paths[0].yaw1)
         move.paths.append(aside)
         move.track.append((len(move.paths) - 1, min(move.step, aside.length)))
         return True
@@ -231,9 +227,16 @@ class MovePlanner:
         return all(math.hypot(x - hx, y - hy) >= need
                    for hx, hy in (human.position(t + j * TICK) for j in range(1, steps + 2)))
 
-    def _closest(self, move: RobotMove, at: tuple[int, float], human: Travel, t: float, steps: int) -> float:
-        x, y = self._xy(move, at)
-        return min(math.hypot(x - hx, y - hy) for hx, hy in (human.position(t + j * TICK) for j in range(1, steps + 2)))
+    def _closest(self, move: RobotMove, k: int, s: float, way: int, human: Travel, t: float, steps: int) -> float:
+        """The closest the human comes over ``steps`` ticks while the robot keeps going ``way`` (1 forward,
+        0 waiting, -1 back) along its path from arc length ``s``."""
+        path = move.paths[k]
+        out = math.inf
+        for j in range(1, steps + 2):
+            x, y, _ = path.at_distance(min(max(s + way * j * move.step, 0.0), path.length))
+            hx, hy = human.position(t + j * TICK)
+            out = min(out, math.hypot(x - hx, y - hy))
+        return out
 
     def _try_detour(self, move: RobotMove, human: Travel, t: float, need: float, narrow: bool = False) -> bool:
         """Switch to an OMPL path around the standing human, keeping ``need`` (``narrow``: the widest
@@ -255,6 +258,30 @@ class MovePlanner:
         move.track[-1] = (len(move.paths) - 1, 0.0)
         self.detours += 1
         return True
+
+
+def remaining_walk(human: Travel, t: float, at_least: int = 0) -> list[Point]:
+    """Where the human will be from ``t`` [s] on: every other tick of the rest of its walk (at least
+    ``at_least`` ticks ahead), and where it ends."""
+    end = human.start + human.duration if human.moving(t) else t
+    ticks = max(math.ceil((end - t) / TICK - 1e-9), at_least)
+    return [human.position(t + j * TICK) for j in range(0, ticks + 2, 2)] + [human.rest]
+
+
+def aside_spot(here: Point, avoid: list[Point], room: float, straight: Straight) -> Point | None:
+    """The nearest spot (rings of :data:`ASIDE_RADII`, 16 directions) at least ``room`` [m] from every
+    point of ``avoid`` that the robot reaches in a straight line from ``here`` (None: none fits)."""
+    for r in ASIDE_RADII:
+        best: tuple[float, Point] | None = None
+        for j in range(16):
+            a = 2 * math.pi * j / 16
+            p = (here[0] + r * math.cos(a), here[1] + r * math.sin(a))
+            gap = min(math.dist(p, h) for h in avoid)
+            if gap >= room and (best is None or gap > best[0]) and straight(here, p):
+                best = (gap, p)
+        if best is not None:
+            return best[1]
+    return None
 
 
 def detour_planner(household: Household, seed: int = 0) -> Detour:

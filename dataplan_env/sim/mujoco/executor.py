@@ -89,7 +89,7 @@ class MujocoExecutor:
         self.base = {a: self.scene.places[at[a]].approach[a] for a in ACTORS}
         self.q = {a: self.ik[a].rest.copy() for a in ACTORS}
         self.placements.reset(tuple(facts))
-        self.avoidance.reset({a: self.base[a][:2] for a in ACTORS})
+        self.avoidance.reset({a: self.base[a][:2] for a in ACTORS}, robot_yaw=self.base["robot"][2])
         self.separation.reset()
         self._write_actors(0.0)
         mj.mj_kinematics(self.model, self.data)
@@ -115,11 +115,12 @@ class MujocoExecutor:
             act.path = BasePath(pts, base[2], self.scene.places[target].approach[actor][2])
             act.place = target
             self.avoidance.start(actor, start.start, act.path, duration, target)
-            act.stand = self.avoidance.destination(actor)  # the robot's slot away from the human (None: the place's)
         else:
             self.avoidance.start(actor, start.start, None, duration)
             self._plan_arm(act)
         self.acts[actor] = act
+        if (robot := self.acts["robot"]) is not None and robot.kind == "move":  # its slot (re-picked at any start)
+            robot.stand = self.avoidance.destination("robot")
 
     def next_end(self) -> float:
         return min(self.end_of(a) for a in ACTORS)
@@ -132,7 +133,7 @@ class MujocoExecutor:
 
     def advance(self, t: float) -> list[ActionEnd]:
         times = sorted({e for act in self.acts.values() if act is not None and not act.fired
-                        and (e := act.event_time) is not None and self.t < e <= t + 1e-9})
+                        and (e := acting.event_at(act, self.avoidance.wall_time)) is not None and self.t < e <= t + 1e-9})
         near = set(self.avoidance.near_ticks(self.t, t, WATCH_WITHIN))  # where the bodies are measured
         frames = set(self.recorder.frame_times(self.t, t)) if self.recorder is not None else set()
         times = sorted(set(times) | near | frames)
@@ -141,7 +142,7 @@ class MujocoExecutor:
             if tt in near:
                 self.separation.sample(self.data)
             for act in self.acts.values():
-                if act is not None and not act.fired and act.event_time is not None and act.event_time <= tt + 1e-9:
+                if act is not None and not act.fired and (e := acting.event_at(act, self.avoidance.wall_time)) is not None and e <= tt + 1e-9:
                     self._event(act)
             if self.recorder is not None and tt in self.recorder.pending:
                 self.recorder.capture(self, tt)
@@ -316,15 +317,14 @@ class MujocoExecutor:
     # ------------------------------------------------------------------ poses
     def _base_at(self, actor: str, t: float) -> tuple[float, float, float]:
         act = self.acts[actor]
-        if act is None or act.path is None:
-            return self.base[actor]
-        return self.avoidance.pose(actor, t) or act.path.at(1.0)  # the moves as the avoidance plans them
+        planned = self.avoidance.pose(actor, t)  # the moves (and the robot's steps aside) as the avoidance plans them
+        return planned or (self.base[actor] if act is None or act.path is None else act.path.at(1.0))
 
     def _write_actors(self, t: float) -> None:
         qpos = self.data.qpos
         for actor in ACTORS:
             act = self.acts[actor]
-            q = self.q[actor] if act is None else act.keys.at(act.fraction(t))
+            q = self.q[actor] if act is None else act.keys.at(act.fraction(acting.own_clock(act, t, self.avoidance.away_s)))
             full = q.copy()
             full[0:3] = self._base_at(actor, t)
             qpos[self.scene.actor_qadr[actor]] = full[self.qmap[actor]]
