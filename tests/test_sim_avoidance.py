@@ -120,6 +120,23 @@ def robot_track(av: Avoidance, t0: float, t1: float) -> list[tuple[float, float]
     return [av.position("robot", t0 + k * TICK) for k in range(round((t1 - t0) / TICK) + 1)]
 
 
+def test_a_detour_round_a_standing_person_is_taut_and_independent_of_earlier_ompl_runs() -> None:
+    from ompl import util
+
+    disc = ((6.0, 3.0), 1.0)  # keep the robot's centre 1 m from a person standing on the straight line
+    first = geometry.plan_path_around(OPEN, (1.0, 3.0), (11.0, 3.0), 0.3, (disc,), seed=0)
+    util.RNG().uniform01()  # OMPL's shared seed sequence moves on (as any earlier RRTConnect run does)
+    second = geometry.plan_path_around(OPEN, (1.0, 3.0), (11.0, 3.0), 0.3, (disc,), seed=0)
+    assert first is not None and second is not None and first.points == second.points
+    # the taut path: two tangents of length sqrt(5^2 - 1^2) and the arc between the tangent points
+    taut = 2 * math.sqrt(24.0) + (math.pi - 2 * math.acos(0.2))
+    assert taut - 1e-9 <= first.length <= taut + 0.05
+    for (x0, y0), (x1, y1) in zip(first.points, first.points[1:]):
+        for k in range(101):
+            x, y = x0 + (x1 - x0) * k / 100, y0 + (y1 - y0) * k / 100
+            assert math.hypot(x - 6.0, y - 3.0) >= 1.0 - 1e-9
+
+
 def test_a_standing_human_on_the_way_is_walked_around_at_the_clearance() -> None:
     av = open_floor()
     av.reset({"robot": (1.0, 3.0), "human": (6.0, 3.0)})  # the human stands idle on the straight line

@@ -46,6 +46,8 @@ MOTION_RESOLUTION = 1e-3  # fraction of the space extent; only used by OMPL util
 DEFAULT_TIME_LIMIT_S = 1.0  # [s] per RRTConnect attempt
 RETRY_FACTOR = 5.0  # the retry gets this many times the first limit
 DEFAULT_RESTARTS = 2  # independent RRTConnect seeds per blocked pair; the shortest path wins
+RING_POINTS = 16  # via points on a ring round each keep-out disc (the deterministic detour's candidates)
+RING_MARGIN = 0.02  # [m] how far outside a keep-out disc its ring of via points lies
 DETOUR_ITERATIONS = 8000  # RRTConnect iterations of a detour search (a failing one takes about 30-50 ms)
 
 
@@ -234,30 +236,63 @@ class _AroundDiscs:
     """A collision model plus round keep-out discs (centre, radius) [m], for :func:`plan_path_around`."""
 
     def __init__(self, model: CollisionModel, discs: tuple[tuple[Point, float], ...]) -> None:
-        self._model, self._discs = model, discs
+        self._model, self.discs = model, discs
         self.width, self.height, self.radius = model.width, model.height, model.radius
 
     def point_free(self, x: float, y: float) -> bool:
-        return self._model.point_free(x, y) and all(math.hypot(x - c[0], y - c[1]) >= r for c, r in self._discs)
+        return self._model.point_free(x, y) and all(math.hypot(x - c[0], y - c[1]) >= r for c, r in self.discs)
 
     def segment_free(self, x0: float, y0: float, x1: float, y1: float) -> bool:
         if not self._model.segment_free(x0, y0, x1, y1):
             return False
         dx, dy = x1 - x0, y1 - y0
         n2 = dx * dx + dy * dy
-        for (cx, cy), r in self._discs:
+        for (cx, cy), r in self.discs:
             u = 0.0 if n2 < 1e-18 else min(max(((cx - x0) * dx + (cy - y0) * dy) / n2, 0.0), 1.0)
             if math.hypot(x0 + u * dx - cx, y0 + u * dy - cy) < r:
                 return False
         return True
 
 
+def _ring_detour(model: _AroundDiscs, start: Point, goal: Point) -> list[Point] | None:
+    """The shortest path start -> one or two via points -> goal, the via points on rings just outside the
+    keep-out discs (and clear of the walls), every segment free; None if no such path exists.
+
+    Deterministic, so a detour does not depend on what OMPL sampled earlier in the process (OMPL's
+    global seed can be set only before its first random number; later runs draw from a shared sequence).
+    """
+    ring: list[Point] = []
+    for (cx, cy), r in model.discs:
+        rho = (r + RING_MARGIN) / math.cos(math.pi / RING_POINTS)  # the polygon's edges stay outside the disc
+        for k in range(RING_POINTS):
+            a = 2 * math.pi * k / RING_POINTS
+            q = (cx + rho * math.cos(a), cy + rho * math.sin(a))
+            if model.point_free(*q):
+                ring.append(q)
+    free = model.segment_free
+    best: list[Point] | None = None
+    best_len = math.inf
+    from_start = [q for q in ring if free(start[0], start[1], q[0], q[1])]
+    to_goal = {q for q in ring if free(q[0], q[1], goal[0], goal[1])}
+    for a in from_start:
+        head = math.dist(start, a)
+        if a in to_goal and head + math.dist(a, goal) < best_len:
+            best, best_len = [start, a, goal], head + math.dist(a, goal)
+        for b in to_goal:
+            length = head + math.dist(a, b) + math.dist(b, goal)
+            if length < best_len and a != b and free(a[0], a[1], b[0], b[1]):
+                best, best_len = [start, a, b, goal], length
+    return best
+
+
 def plan_path_around(plan: FloorPlan, start: Point, goal: Point, radius: float,
                      discs: tuple[tuple[Point, float], ...], seed: int, iterations: int = DETOUR_ITERATIONS,
                      time_limit_s: float = 5.0) -> Path | None:
     """A collision-free path for a disc of ``radius`` [m] that also keeps its centre out of ``discs``
-    ((centre, radius) [m]: a standing person to walk around), by one seeded RRTConnect run plus
-    tightening; None when there is none within ``iterations`` planner iterations (or an end is not free).
+    ((centre, radius) [m]: a standing person to walk around), then tightened: the straight line if it is
+    free, else the shortest way through one or two points round the discs (:func:`_ring_detour`), else
+    one seeded RRTConnect run; None when there is none within ``iterations`` planner iterations (or an
+    end is not free).
 
     The run is bounded by iterations, not time: the keep-distance rule calls this at every tick of a
     move, and both executors (and a loaded machine) must get the same detours.  ``time_limit_s`` [s] is
@@ -269,8 +304,9 @@ def plan_path_around(plan: FloorPlan, start: Point, goal: Point, radius: float,
     def ok(p: Point, q: Point) -> bool:
         return model.segment_free(p[0], p[1], q[0], q[1])
 
-    pts = [start, goal] if ok(start, goal) else _ompl_path(model, start, goal, seed, time_limit_s,  # type: ignore[arg-type]
-                                                           iterations)
+    pts = [start, goal] if ok(start, goal) else _ring_detour(model, start, goal)
+    if pts is None:  # a detour round the corners too: OMPL (seeded, but see _ring_detour)
+        pts = _ompl_path(model, start, goal, seed, time_limit_s, iterations)  # type: ignore[arg-type]
     if pts is None:
         return None
     pts = tighten(pts, ok)
