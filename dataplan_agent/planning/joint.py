@@ -29,6 +29,7 @@ from dataplan_agent.planning import state as plan_state
 from dataplan_agent.planning.assignments import merge_by_time
 from dataplan_agent.planning.candidates import Candidate, SubSolver
 from dataplan_agent.planning.durations import costed_operators
+from dataplan_agent.planning.improve import IMPROVE_BUDGET_S, improve
 from dataplan_agent.planning.joint_plan import JointPlan
 from dataplan_agent.planning.problem import write_problem
 from dataplan_agent.planning.schedule import Schedule, schedule
@@ -86,7 +87,7 @@ def plan_joint(household: Household | str, tasks: Iterable[str | TaskInstance], 
                save_dir: Path | None = None, goal: Goal | None = None,
                budget_s: float | None = None, chain: bool = True, encoding: str = "multi-valued",
                budget_clock: str = "wall", focus: bool | None = None,
-               sub_budget_s: float = SUB_BUDGET_S) -> JointPlan:
+               sub_budget_s: float = SUB_BUDGET_S, improve_s: float = IMPROVE_BUDGET_S) -> JointPlan:
     """Plan for ``tasks`` from ``state`` (fluent atoms; default: the household's initial state).
 
     ``objective="cost"`` minimises the paper's C(pi), the sum of durations, within the budget: the
@@ -165,6 +166,7 @@ def plan_joint(household: Household | str, tasks: Iterable[str | TaskInstance], 
     tried = [_evaluate(p, label, s) for label, s in _searched(result, steps, alias, p) + more]
     if objective == "makespan" and len(actors) == 2:
         tried += _interleaved(p, tried)
+        tried += _improved(p, tried, improve_s)
     status, best, message, summary = _choose(tried, result, objective)
     return _saved(_finish(p, status, best, message, result, timings, summary), save)
 
@@ -253,6 +255,20 @@ def _interleaved(p: _Problem, tried: Sequence[_Evaluated]) -> list[_Evaluated]:
             seen.add(steps)
             out.append(_evaluate(p, f"{c.label}, interleaved by start time", steps))
     return out
+
+
+def _improved(p: _Problem, tried: Sequence[_Evaluated], budget_s: float) -> list[_Evaluated]:
+    """The shortest valid candidate improved by the plan-space local search
+    (:mod:`~dataplan_agent.planning.improve`: steps handed over between the actors and reordered)
+    within ``budget_s`` CPU seconds, re-validated by replay and scheduled like every candidate."""
+    valid = [c for c in tried if c.schedule is not None]
+    if not valid or budget_s <= 0:
+        return []
+    best = min(valid, key=lambda c: (_makespan(c), c.tenths))
+    found = improve(p.g, p.durations, p.init, p.goal_ids, best.steps, budget_s)
+    if found is None:
+        return []
+    return [_evaluate(p, f"{best.label}, improved by local search ({found.moves} moves)", found.steps)]
 
 
 def _choose(tried: Sequence[_Evaluated], result: PlanResult, objective: str
