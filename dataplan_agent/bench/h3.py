@@ -88,6 +88,7 @@ class H3Config:
     alias: Alias = "lama"
     time_limit_s: float = 5.0  # the planner's budget per call [s]
     sub_budget_s: float = 0.1  # CPU seconds of each own-actor plan's anytime search (baseline and joint alike)
+    improve_s: float = 0.5  # CPU seconds of the makespan objective's plan-space local search (planning.improve)
 
     def __post_init__(self) -> None:
         if self.trials < 1 or self.tasks_per_goal < 1:
@@ -209,7 +210,7 @@ def _run_unit(unit: _Unit) -> list[H3Trial]:
             t0 = time.perf_counter()
             joint = plan_joint(household, unit.goal, setting=unit.setting, starts=starts, objective=objective,
                                goal=goal, alias=config.alias, time_limit_s=config.time_limit_s,
-                               budget_clock="cpu", sub_budget_s=config.sub_budget_s)
+                               budget_clock="cpu", sub_budget_s=config.sub_budget_s, improve_s=config.improve_s)
             ok = joint.solved
             span, cost = (joint.makespan, joint.cost_s) if ok else (None, None)
             rows.append(H3Trial(

@@ -25,15 +25,15 @@ Every returned plan is re-validated by the caller (replay on the env's semantics
 from __future__ import annotations
 
 import time
-from collections.abc import Sequence
+from collections.abc import Iterator, Sequence
 from dataclasses import dataclass
+from typing import NamedTuple
 
 from dataplan_env.constants import ACTORS
 from dataplan_env.symbolic.durations import Durations
 from dataplan_env.symbolic.facts import HANDS
 from dataplan_env.symbolic.ground import GroundAction, Grounding
 from dataplan_env.symbolic.interference import Footprint, footprint, overlap_forbidden
-from dataplan_env.symbolic.replay import applicable, apply
 
 __all__ = ["IMPROVE_BUDGET_S", "MAX_RUN", "Improved", "improve", "realize"]
 
@@ -60,46 +60,71 @@ def _free_hands(g: Grounding, facts: Sequence[int]) -> int:
     return sum(int(atom[2][1:]) for f in facts if (atom := g.atoms[f])[0] == "hands-free" and atom[2] in HANDS)
 
 
+class _Variant(NamedTuple):
+    """One ground action with what :func:`realize` checks and applies, as sets (built once per action)."""
+
+    action: GroundAction
+    needs: frozenset[int]  # positive preconditions except the actor's own place
+    forbids: frozenset[int]
+    add: frozenset[int]
+    delete: frozenset[int]
+    seconds: float
+    footprint: Footprint
+
+
 class _Index:
-    """The grounding's actions by key, its moves, each action's place, footprint and duration (built once)."""
+    """The grounding's actions by key, its moves, each key's place and hand change (built once, lazily)."""
 
     def __init__(self, g: Grounding, durations: Durations) -> None:
-        self.variants: dict[Key, list[GroundAction]] = {}
-        self.moves: dict[tuple[str, str, str], GroundAction] = {}
-        self.place: dict[Key, str | None] = {}
-        self.hands: dict[Key, int] = {}  # change of the actor's free hands
+        self.g, self.durations = g, durations
+        self._actions: dict[Key, list[GroundAction]] = {}
+        self.moves: dict[tuple[str, str, str], _Variant] = {}
+        self._moves: dict[tuple[str, ...], GroundAction] = {}
         for a in g.actions:
             if a.schema == "move":
-                self.moves[a.args] = a
-                continue
-            k = _key(a)
-            if k not in self.variants:
-                self.variants[k] = []
-                at = [g.atoms[f] for f in a.pre_pos if g.atoms[f][:2] == ("at", a.actor)]
-                self.place[k] = at[0][2] if at else None
-                self.hands[k] = _free_hands(g, a.add) - _free_hands(g, a.delete)
-            self.variants[k].append(a)
-        self.g, self.durations = g, durations
-        self._fp: dict[str, Footprint] = {}
-        self._sec: dict[str, float] = {}
-        self.locations = {(atom[1], f) for f, atom in enumerate(g.atoms) if atom[0] == "at" and atom[1] in ACTORS}
+                self._moves[a.args] = a
+            else:
+                self._actions.setdefault(_key(a), []).append(a)
+        self._variants: dict[Key, tuple[str | None, int, tuple[_Variant, ...]]] = {}
+        atoms = g.atoms
+        self.locations = {(atom[1], f) for f, atom in enumerate(atoms) if atom[0] == "at" and atom[1] in ACTORS}
 
-    def footprint(self, a: GroundAction) -> Footprint:
-        fp = self._fp.get(a.name)
-        if fp is None:
-            fp = self._fp[a.name] = footprint(a, self.g.is_place)
-        return fp
+    def _variant(self, a: GroundAction, skip: frozenset[int] = frozenset()) -> _Variant:
+        return _Variant(a, frozenset(a.pre_pos) - skip, frozenset(a.pre_neg), frozenset(a.add), frozenset(a.delete),
+                        self.durations.seconds[self.durations.index(a)], footprint(a, self.g.is_place))
 
-    def seconds(self, a: GroundAction) -> float:
-        s = self._sec.get(a.name)
-        if s is None:
-            s = self._sec[a.name] = self.durations.seconds[self.durations.index(a)]
-        return s
+    def of(self, k: Key) -> tuple[str | None, int, tuple[_Variant, ...]] | None:
+        """(the place the actor must be at, the change of its free hands, the ground variants) of a key."""
+        found = self._variants.get(k)
+        if found is None:
+            actions = self._actions.get(k)
+            if actions is None:
+                return None
+            g, a = self.g, actions[0]
+            at = [f for f in a.pre_pos if g.atoms[f][:2] == ("at", a.actor)]
+            place = g.atoms[at[0]][2] if at else None
+            hands = _free_hands(g, a.add) - _free_hands(g, a.delete)
+            found = self._variants[k] = (place, hands, tuple(self._variant(v, frozenset(at)) for v in actions))
+        return found
+
+    def move(self, actor: str, origin: str, target: str) -> _Variant | None:
+        key = (actor, origin, target)
+        found = self.moves.get(key)
+        if found is None:
+            action = self._moves.get(key)
+            if action is None:
+                return None
+            found = self.moves[key] = self._variant(action)
+        return found
+
+    def hands(self, k: Key) -> int:
+        found = self.of(k)
+        return found[1] if found is not None else 0
 
     def swapped(self, k: Key) -> Key | None:
         """The other actor's version of a step, or ``None`` if it has no such action."""
         other = (k[0], _other(k[1]), *k[2:])
-        return other if other in self.variants else None
+        return other if other in self._actions else None
 
 
 _INDEXES: dict[tuple[int, int], _Index] = {}
@@ -127,10 +152,10 @@ class Improved:
 
 
 def realize(ix: _Index, queues: Queues, init: frozenset[int], goal: Sequence[int], cutoff: float = float("inf")
-            ) -> tuple[tuple[GroundAction, ...], float, float] | None:
-    """(steps, makespan, cost) of the queues interleaved by earliest start with direct moves inserted,
+            ) -> tuple[tuple[GroundAction, ...], float, float, frozenset[int]] | None:
+    """(steps, makespan, cost, end state) of the queues interleaved by earliest start with direct moves inserted,
     or ``None`` if stuck, the goal is unmet or a step would end after ``cutoff``."""
-    state = init
+    state = set(init)
     loc = {a: ix.g.atoms[f][2] for a, f in ix.locations if f in init}
     pos = dict.fromkeys(ACTORS, 0)
     free = dict.fromkeys(ACTORS, 0.0)
@@ -138,52 +163,48 @@ def realize(ix: _Index, queues: Queues, init: frozenset[int], goal: Sequence[int
     out: list[GroundAction] = []
     cost = 0.0
     total = sum(len(q) for q in queues.values())
-    placed = 0
-    while placed < total:
+    for _ in range(total):
         best = None
         for rank, a in enumerate(ACTORS):
             if pos[a] >= len(queues[a]):
                 continue
-            k = queues[a][pos[a]]
-            need, t, st, walk = ix.place.get(k), free[a], state, None
-            if k not in ix.variants:
+            entry = ix.of(queues[a][pos[a]])
+            if entry is None:
                 return None
-            if need is not None and need != loc.get(a):
-                walk = ix.moves.get((a, loc.get(a, ""), need))
+            need, _hands, variants = entry
+            t, walk = free[a], None
+            if need is not None and need != loc[a]:
+                walk = ix.move(a, loc[a], need)
                 if walk is None:
                     return None
-                st = apply(walk, state)
-                t += ix.seconds(walk)
-            step = next((v for v in ix.variants[k] if applicable(v, st)), None)
+                t += walk.seconds
+            step = next((v for v in variants if v.needs <= state and not v.forbids & state), None)
             if step is None:
                 continue
-            fp = ix.footprint(step)
+            fp = step.footprint
             start = max([t, *(end for other, end in done[_other(a)] if end > t and overlap_forbidden(other, fp))])
             if best is None or (start, rank) < best[0]:
-                best = ((start, rank), a, walk, step, fp)
+                best = ((start, rank), a, walk, step)
         if best is None:
             return None
-        (start, _rank), a, walk, step, fp = best
-        if walk is not None:
-            w0 = free[a]
-            done[a].append((ix.footprint(walk), w0 + ix.seconds(walk)))
-            out.append(walk)
-            cost += ix.seconds(walk)
-            state = apply(walk, state)
-            loc[a] = walk.args[2]
-        end = start + ix.seconds(step)
+        (start, _rank), a, walk, step = best
+        end = start + step.seconds
         if end > cutoff:
             return None
-        done[a].append((fp, end))
+        for v, v_end in ((walk, free[a] + walk.seconds if walk else 0.0), (step, end)):
+            if v is not None:
+                done[a].append((v.footprint, v_end))
+                out.append(v.action)
+                cost += v.seconds
+                state -= v.delete
+                state |= v.add
+        if walk is not None:
+            loc[a] = walk.action.args[2]
         free[a] = end
-        out.append(step)
-        cost += ix.seconds(step)
-        state = apply(step, state)
         pos[a] += 1
-        placed += 1
     if not all(f in state for f in goal):
         return None
-    return tuple(out), max(free.values()), cost
+    return tuple(out), max(free.values()), cost, frozenset(state)
 
 
 def _runs(ix: _Index, queue: tuple[Key, ...]) -> list[tuple[int, int]]:
@@ -192,14 +213,28 @@ def _runs(ix: _Index, queue: tuple[Key, ...]) -> list[tuple[int, int]]:
     for i in range(len(queue)):
         hands = 0
         for n in range(1, min(MAX_RUN, len(queue) - i) + 1):
-            hands += ix.hands[queue[i + n - 1]]
+            hands += ix.hands(queue[i + n - 1])
             if n <= 2 or hands == 0:
                 out.append((i, n))
     return out
 
 
-def _neighbours(ix: _Index, q: Queues, first: str):  # type: ignore[no-untyped-def]
-    """Every hand-over and reorder of a run, those of actor ``first`` first (a generator of queues)."""
+def _put_downs(ix: _Index, queue: tuple[Key, ...], actor: str, held: Sequence[str]) -> Iterator[tuple[Key, ...]]:
+    """``queue`` with a ``place`` of an item the actor still holds at the end, after any step from its
+    last use on, where that step is done (no extra walk): its hands are then free for other work."""
+    for item in held:
+        last = max((i for i, k in enumerate(queue) if item in k[2:]), default=-1)
+        for i in range(max(last, 0), len(queue)):
+            where = ix.of(queue[i])
+            key = ("place", actor, item, where[0], "*", "*") if where is not None and where[0] else None
+            if key is not None and ix.of(key) is not None:
+                yield queue[:i + 1] + (key,) + queue[i + 1:]
+
+
+def _neighbours(ix: _Index, q: Queues, first: str, held: dict[str, list[str]]) -> Iterator[tuple[bool, Queues]]:
+    """Every hand-over and reorder of a run, those of actor ``first`` first, then the put-downs (each with
+    whether it is a put-down: one is kept when it does not lengthen the schedule, so that a later
+    hand-over can use the freed hands)."""
     for a in (first, _other(first)):
         b = _other(a)
         mine = q[a]
@@ -209,45 +244,52 @@ def _neighbours(ix: _Index, q: Queues, first: str):  # type: ignore[no-untyped-d
             if all(k is not None for k in given):
                 theirs = q[b]
                 for j in range(len(theirs) + 1):
-                    yield {a: rest, b: theirs[:j] + tuple(given) + theirs[j:]}  # type: ignore[arg-type]
+                    yield False, {a: rest, b: theirs[:j] + tuple(k for k in given if k is not None) + theirs[j:]}
             for j in range(len(rest) + 1):
                 if j != i:
-                    yield {a: rest[:j] + run + rest[j:], b: q[b]}
+                    yield False, {a: rest[:j] + run + rest[j:], b: q[b]}
+    for a in ACTORS:
+        for queue in _put_downs(ix, q[a], a, held[a]):
+            yield True, {a: queue, _other(a): q[_other(a)]}
 
 
 def improve(g: Grounding, durations: Durations, init: frozenset[int], goal: Sequence[int],
-            steps: Sequence[GroundAction], budget_s: float = IMPROVE_BUDGET_S) -> Improved | None:
-    """The local search from ``steps`` (a valid plan); ``None`` if it found nothing shorter."""
-    deadline = time.process_time() + budget_s
+            steps: Sequence[GroundAction], budget_s: float = IMPROVE_BUDGET_S, bound: float = float("inf"),
+            deadline: float | None = None) -> Improved | None:
+    """The local search from ``steps`` (a valid plan) until ``deadline`` (``time.process_time``; default
+    ``budget_s`` from now); ``None`` if it found nothing shorter than ``bound`` (default: the start)."""
+    deadline = time.process_time() + budget_s if deadline is None else deadline
     ix = _index(g, durations)
     q = queues_of(steps)
     found = realize(ix, q, init, goal)
     if found is None:
         return None
-    current, span, cost = found
-    start_span = span
+    current, span, cost, end = found
+    bound = min(bound, span)
     moves = evaluated = 0
     improved = True
     while improved and time.process_time() < deadline:
         improved = False
         last = max(ACTORS, key=lambda a: _last_end(ix, current, a))
-        for cand in _neighbours(ix, q, last):
+        held = {a: [ix.g.atoms[f][2] for f in end if ix.g.atoms[f][:2] == ("holding", a)] for a in ACTORS}
+        for put_down, cand in _neighbours(ix, q, last, held):
             if time.process_time() >= deadline:
                 break
             evaluated += 1
             got = realize(ix, cand, init, goal, cutoff=span + 1e-6)
             if got is None:
                 continue
-            if got[1] < span - 0.05 or (got[1] <= span + 1e-6 and got[2] < cost - 0.05):
-                q, (current, span, cost) = cand, got
+            if got[1] < span - 0.05 or (got[1] <= span + 1e-6 and (put_down or got[2] < cost - 0.05)):
+                q, (current, span, cost, end) = cand, got
                 moves += 1
                 improved = True
                 break
-    if span >= start_span - 0.05:
+    if span >= bound - 0.05:
         return None
     return Improved(current, span, cost, moves, evaluated)
 
 
 def _last_end(ix: _Index, steps: Sequence[GroundAction], actor: str) -> float:
     """How long ``actor``'s steps take back to back (a cheap proxy for who ends last)."""
-    return sum(ix.seconds(s) for s in steps if s.actor == actor)
+    seconds, index = ix.durations.seconds, ix.durations.index
+    return sum(seconds[index(s)] for s in steps if s.actor == actor)

@@ -50,6 +50,8 @@ ACTOR_SETS = {"both": ACTORS, ROBOT: (ROBOT,), HUMAN: (HUMAN,)}
 ALIASES = ("lama", "lama-first")
 OBJECTIVES = ("cost", "makespan")
 DEFAULT_BUDGET_S = 0.2
+IMPROVE_STARTS = 3
+"""The makespan objective's local search starts from at most this many of the shortest candidates."""
 """Wall seconds the default anytime search may spend improving its first plan (``budget_s``), counted
 from the search's start; the one place this number is set (CLI help and benchmarks read it)."""
 
@@ -258,17 +260,24 @@ def _interleaved(p: _Problem, tried: Sequence[_Evaluated]) -> list[_Evaluated]:
 
 
 def _improved(p: _Problem, tried: Sequence[_Evaluated], budget_s: float) -> list[_Evaluated]:
-    """The shortest valid candidate improved by the plan-space local search
-    (:mod:`~dataplan_agent.planning.improve`: steps handed over between the actors and reordered)
-    within ``budget_s`` CPU seconds, re-validated by replay and scheduled like every candidate."""
-    valid = [c for c in tried if c.schedule is not None]
-    if not valid or budget_s <= 0:
-        return []
-    best = min(valid, key=lambda c: (_makespan(c), c.tenths))
-    found = improve(p.g, p.durations, p.init, p.goal_ids, best.steps, budget_s)
-    if found is None:
-        return []
-    return [_evaluate(p, f"{best.label}, improved by local search ({found.moves} moves)", found.steps)]
+    """The shortest valid candidates improved by the plan-space local search
+    (:mod:`~dataplan_agent.planning.improve`: steps handed over between the actors and reordered), one
+    start after the other (at most :data:`IMPROVE_STARTS`) until ``budget_s`` CPU seconds are spent, each
+    result re-validated by replay and scheduled like every candidate."""
+    deadline = time.process_time() + budget_s
+    starts = sorted((c for c in tried if c.schedule is not None), key=lambda c: (_makespan(c), c.tenths))
+    seen: set[tuple[GroundAction, ...]] = set()
+    out = []
+    for c in starts:
+        if len(seen) == IMPROVE_STARTS or time.process_time() >= deadline:
+            break
+        if c.steps in seen:
+            continue
+        seen.add(c.steps)
+        found = improve(p.g, p.durations, p.init, p.goal_ids, c.steps, bound=_makespan(c), deadline=deadline)
+        if found is not None:
+            out.append(_evaluate(p, f"{c.label}, improved by local search ({found.moves} moves)", found.steps))
+    return out
 
 
 def _choose(tried: Sequence[_Evaluated], result: PlanResult, objective: str
