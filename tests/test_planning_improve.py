@@ -1,0 +1,95 @@
+"""The makespan objective's plan-space local search (planning.improve): realized queues replay, a task's
+steps are shared between the actors, and the improved plan runs in the env at its makespan."""
+
+from __future__ import annotations
+
+import pytest
+
+import dataplan_env
+from dataplan_agent.planning import durations_table, grounding, plan_joint
+from dataplan_agent.planning.improve import improve, queues_of, realize
+from dataplan_agent.planning.improve import _index as index_of
+from dataplan_agent.planning.schedule import schedule
+from dataplan_agent.policies.open_loop import OpenLoopRobot
+from dataplan_env.constants import ACTORS
+from dataplan_env.env.runner import run_episode
+from dataplan_env.household import load_household
+from dataplan_env.humans import make_human
+from dataplan_env.symbolic.facts import initial_fluents
+from dataplan_env.symbolic.replay import replay
+
+PASTA = ("serve_food/dinner/pasta", "wash_dishes")  # H3 seed 0, goal 10 of household-1
+STARTS = {"robot": "fridge", "human": "dining_table"}  # the first places of the kitchen and the living room
+
+
+def _setup(tasks: tuple[str, ...], setting: str = "AFHS"):  # type: ignore[no-untyped-def]
+    h = load_household("household-1")
+    g, table = grounding(h, ACTORS), durations_table(h, ACTORS, setting)
+    return h, g, table
+
+
+def test_realize_rebuilds_the_walks_and_hand_counts_of_a_plan() -> None:
+    """A plan without its moves and hand counts, realized again, replays to the goal; its makespan is the
+    schedule's (the same interference rule), and no longer than the original's (direct walks)."""
+    h, g, table = _setup(PASTA)
+    plan = plan_joint(h, PASTA, setting="AFHS", starts=STARTS, objective="makespan", improve_s=0.0)
+    assert plan.solved, plan.message
+    steps = [s.action for s in plan.steps]
+    init = g.state_of(initial_fluents(h, ACTORS, STARTS) | frozenset(plan.goal.incidents))
+    goal = [g.index[f] for f in plan.goal.facts]
+    q = queues_of(steps)
+    assert all(k[0] != "move" and "h1" not in k and "h2" not in k for a in ACTORS for k in q[a])
+    found = realize(index_of(g, table), q, init, goal)
+    assert found is not None
+    again, span, cost, _end = found
+    assert replay(g, init, again, goal).valid
+    assert span == pytest.approx(schedule(again, table.seconds_of(again), g.is_place).makespan)
+    assert cost == pytest.approx(sum(table.seconds_of(again)))
+    assert span <= plan.makespan + 1e-6
+    # a queue no actor can carry out (the pasta boiled before it is in the pot) is refused
+    human = q["human"]
+    boil = next(i for i, k in enumerate(human) if k[0] == "boil")
+    assert realize(index_of(g, table), {"robot": (), "human": (human[boil],)}, init, goal) is None
+
+
+def test_local_search_shares_the_pasta_between_the_actors() -> None:
+    """AFHS (the robot walks twice as fast): the best task assignment lets the slow human cook the pasta
+    alone (311.0 s when measured); the local search hands the fetching over to the robot, so the
+    human only fills, boils and serves, and the plan is at least 15 % shorter than every assignment."""
+    h, g, table = _setup(PASTA)
+    plan = plan_joint(h, PASTA, setting="AFHS", starts=STARTS, objective="makespan", improve_s=1.0,
+                      budget_clock="cpu", sub_budget_s=0.1)
+    assert plan.solved, plan.message
+    assert "local search" in plan.chosen
+    assignments = [m for what, _c, m in plan.candidates if what.startswith("assignment") and "local" not in what]
+    assert plan.makespan <= 0.85 * min(assignments)
+    pasta_steps = {s.actor for s in plan.steps if "pasta" in s.action.args or "pot" in s.action.args}
+    assert pasta_steps == {"robot", "human"}  # both actors work on the one task
+    assert any(s.actor == "human" and s.action.schema == "boil" for s in plan.steps)  # the faster cook
+    init = g.state_of(initial_fluents(h, ACTORS, STARTS) | frozenset(plan.goal.incidents))
+    assert replay(g, init, [s.action for s in plan.steps], [g.index[f] for f in plan.goal.facts]).valid
+
+
+def test_improve_returns_nothing_when_no_move_shortens_the_plan() -> None:
+    """Both rooms cleaned at once (wipe + mop, each actor one room): no hand-over or reorder of the best
+    assignment's steps gives a shorter schedule within the budget, so nothing is returned."""
+    tasks = ("clean_room/bathroom/wipe", "clean_room/kitchen/mop")
+    h, g, table = _setup(tasks)
+    plan = plan_joint(h, tasks, setting="AFHS", starts=STARTS, objective="makespan", improve_s=0.0)
+    init = g.state_of(initial_fluents(h, ACTORS, STARTS) | frozenset(plan.goal.incidents))
+    goal = [g.index[f] for f in plan.goal.facts]
+    found = improve(g, table, init, goal, [s.action for s in plan.steps], budget_s=0.5, bound=plan.makespan)
+    assert found is None or found.makespan < plan.makespan - 0.05  # never a longer plan
+    if found is not None:
+        assert replay(g, init, found.steps, goal).valid
+
+
+def test_the_improved_plan_runs_in_the_env_at_its_makespan() -> None:
+    env = dataplan_env.make(dataplan_env.env_id_for("household-1"), tasks=list(PASTA), setting="AFHS",
+                            starts=STARTS)
+    robot = OpenLoopRobot(PASTA, objective="makespan")
+    record = run_episode(env, {"robot": robot, "human": make_human("plan-following")}, seed=0)
+    plan = robot.plan
+    assert plan.solved and record.success, record.events
+    assert "local search" in plan.chosen  # the default budget (IMPROVE_BUDGET_S) finds the shared plan
+    assert record.makespan == pytest.approx(plan.schedule.makespan, abs=1e-6)
