@@ -1,6 +1,7 @@
-"""Planning time of ``objective="makespan"`` calls: every task assignment, weighted joint plans, interleaving.
+"""Planning time of ``objective="makespan"`` calls: every task assignment, handoffs, interleaving, local search.
 
     python benchmarks/makespan_speed.py [--goals 20] [--seed 0] [--sizes 2 4] [--households household-1 ...]
+                                        [--improve-s 0.15]
 
 One warm process per run (the planning state is loaded once first).  For each household and goal size,
 random goals (the sampler of ``planning_speed.py``) are planned with the default search (anytime LAMA,
@@ -26,6 +27,7 @@ from planning_speed import sample_goals
 
 from dataplan_agent.fast_downward.driver import FastDownward
 from dataplan_agent.planning import plan_joint
+from dataplan_agent.planning.improve import IMPROVE_BUDGET_S
 from dataplan_agent.planning.subplans import clear_subplans
 from dataplan_env.household import load_household
 
@@ -42,6 +44,8 @@ def main() -> None:
     ap.add_argument("--seed", type=int, default=0)
     ap.add_argument("--sizes", type=int, nargs="+", default=[2, 4])
     ap.add_argument("--households", nargs="+", default=["household-1", "household-2"])
+    ap.add_argument("--improve-s", type=float, default=IMPROVE_BUDGET_S,
+                    help=f"CPU seconds of the local search (default {IMPROVE_BUDGET_S}, the product's; 0: off)")
     args = ap.parse_args()
     print(f"load average (1, 5, 15 min) at the start: {' '.join(f'{x:.2f}' for x in os.getloadavg())}")
     print(f"{'household':12} {'tasks':>5} {'solved':>7} {'median wall s':>14} {'p90 wall s':>11} "
@@ -55,7 +59,7 @@ def main() -> None:
                 clear_subplans()
                 planner = FastDownward()  # an empty result cache: nothing reused from the previous goal
                 c0, t0 = _cpu(), time.perf_counter()
-                plan = plan_joint(h, goal, objective="makespan", planner=planner)
+                plan = plan_joint(h, goal, objective="makespan", planner=planner, improve_s=args.improve_s)
                 walls.append(time.perf_counter() - t0)
                 cpus.append(_cpu() - c0)
                 counts.append(len(plan.candidates))
