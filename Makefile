@@ -5,7 +5,7 @@ VENV := .venv
 BIN := $(VENV)/bin
 export MUJOCO_GL ?= egl
 
-.PHONY: demo test lint bench rl clean
+.PHONY: demo test lint bench rl reference clean
 
 $(BIN)/dataplan: pyproject.toml
 	$(PYTHON) -m venv $(VENV)
@@ -30,6 +30,13 @@ rl: $(VENV)/.rl-installed
 $(VENV)/.rl-installed: $(BIN)/dataplan
 	$(BIN)/pip install --quiet torch==2.13.0
 	$(BIN)/pip install --quiet -e ".[dev,rl]"
+	touch $@
+
+# the [reference] extra: Aries through unified-planning, H3's reference planner (benchmarks/h3_reference.py)
+reference: $(VENV)/.reference-installed
+
+$(VENV)/.reference-installed: $(BIN)/dataplan
+	$(BIN)/pip install --quiet -e ".[dev,reference]"
 	touch $@
 
 bench: $(BIN)/dataplan

@@ -7,8 +7,7 @@ import pytest
 
 import dataplan_env
 from dataplan_agent.planning import durations_table, grounding, plan_joint
-from dataplan_agent.planning.improve import improve, queues_of, realize
-from dataplan_agent.planning.improve import _index as index_of
+from dataplan_agent.planning.improve import improve, index_of, queues_of, realize
 from dataplan_agent.planning.schedule import schedule
 from dataplan_agent.policies.open_loop import OpenLoopRobot
 from dataplan_env.constants import ACTORS
@@ -56,7 +55,7 @@ def test_local_search_shares_the_pasta_between_the_actors() -> None:
     """AFHS (the robot walks twice as fast): the best task assignment lets the slow human cook the pasta
     alone (311.0 s when measured); the local search hands the fetching over to the robot, so the
     human only fills, boils and serves, and the plan is at least 15 % shorter than every assignment."""
-    h, g, table = _setup(PASTA)
+    h, g, _table = _setup(PASTA)
     plan = plan_joint(h, PASTA, setting="AFHS", starts=STARTS, objective="makespan", improve_s=1.0,
                       budget_clock="cpu", sub_budget_s=0.1)
     assert plan.solved, plan.message

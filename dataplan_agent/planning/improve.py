@@ -35,7 +35,7 @@ from dataplan_env.symbolic.facts import HANDS
 from dataplan_env.symbolic.ground import GroundAction, Grounding
 from dataplan_env.symbolic.interference import Footprint, footprint, overlap_forbidden
 
-__all__ = ["IMPROVE_BUDGET_S", "MAX_RUN", "Improved", "improve", "realize"]
+__all__ = ["IMPROVE_BUDGET_S", "MAX_RUN", "Improved", "improve", "index_of", "queues_of", "realize"]
 
 IMPROVE_BUDGET_S = 0.15
 """CPU seconds of local search per improved plan (the main process's own time, not Fast Downward's)."""
@@ -130,7 +130,8 @@ class _Index:
 _INDEXES: dict[tuple[int, int], _Index] = {}
 
 
-def _index(g: Grounding, durations: Durations) -> _Index:
+def index_of(g: Grounding, durations: Durations) -> _Index:
+    """The index of ``g`` and its durations (built once per process)."""
     key = (id(g), id(durations))
     found = _INDEXES.get(key)
     if found is None or found.g is not g or found.durations is not durations:
@@ -259,7 +260,7 @@ def improve(g: Grounding, durations: Durations, init: frozenset[int], goal: Sequ
     """The local search from ``steps`` (a valid plan) until ``deadline`` (``time.process_time``; default
     ``budget_s`` from now); ``None`` if it found nothing shorter than ``bound`` (default: the start)."""
     deadline = time.process_time() + budget_s if deadline is None else deadline
-    ix = _index(g, durations)
+    ix = index_of(g, durations)
     q = queues_of(steps)
     found = realize(ix, q, init, goal)
     if found is None:
