@@ -19,9 +19,11 @@ durative-action version of the joint domain (the optional ``reference`` extra; `
 
 from __future__ import annotations
 
+import csv
 import threading
 from collections.abc import Iterable, Sequence
 from dataclasses import dataclass
+from pathlib import Path
 from typing import Any
 
 from dataplan_env import paths
@@ -30,7 +32,7 @@ from dataplan_env.symbolic.durations import Durations
 from dataplan_env.symbolic.facts import HANDS, split_fact
 from dataplan_env.symbolic.ground import GroundAction, Grounding
 
-__all__ = ["ReferenceResult", "available", "durative_problem", "reference_makespan", "solve"]
+__all__ = ["ReferenceResult", "available", "durative_problem", "reference_makespan", "reference_table", "solve"]
 
 PREFIX = "o-"  # object names of the problem text: several objects share a predicate's or action's name
 SHARED_TYPES = ("place", "appliance", "room", "count", "actor")  # never locked (the actor: ``busy``)
@@ -196,3 +198,24 @@ def reference_makespan(g: Grounding, durations: Durations, fluents: Iterable[str
                                None if aries_span is None else aries_span / 10)
     span = schedule(ground, durations.seconds_of(ground), g.is_place).makespan
     return ReferenceResult(round(span, 1), "", count, None if aries_span is None else round(aries_span / 10, 1))
+
+
+def reference_table(root: Path) -> tuple[str, list[str], list[list[str]]] | None:
+    """The report's reference rows from ``root/h3-reference/trials.csv`` (``benchmarks/h3_reference.py``),
+    one per cell: how many goals Aries solved in its budget, our mean zeta against it, why not (None if
+    that file is absent)."""
+    path = root / "h3-reference" / "trials.csv"
+    if not path.is_file():
+        return None
+    with open(path, newline="", encoding="utf-8") as f:
+        rows = list(csv.DictReader(f))
+    out = []
+    for key in dict.fromkeys((r["household"], r["setting"], r["robot_room"], r["human_room"]) for r in rows):
+        mine = [r for r in rows if (r["household"], r["setting"], r["robot_room"], r["human_room"]) == key]
+        zetas = [float(r["zeta_reference"]) for r in mine if r["zeta_reference"]]
+        reasons = sorted({r["reference_reason"] for r in mine if r["reference_reason"]})
+        out.append([*key, str(len(mine)), str(len(zetas)), f"{sum(zetas) / len(zetas):.3f}" if zetas else "-",
+                    str(sum(z < 1 for z in zetas)), mine[0]["budget_s"], "; ".join(reasons) or "-"])
+    return ("H3 reference: our makespan plan against Aries (up-aries, durative domain) on the same goals",
+            ["household", "setting", "robot room", "human room", "goals", "Aries solved", "mean zeta vs Aries",
+             "ours shorter", "Aries budget s", "why not solved"], out)

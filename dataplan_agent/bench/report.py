@@ -14,6 +14,7 @@ import json
 from pathlib import Path
 from typing import Any
 
+from dataplan_agent.bench.h3_reference import reference_table
 from dataplan_agent.bench.protocol import Rows, Table, num, pm
 from dataplan_agent.bench.registry import BENCHMARKS
 
@@ -73,6 +74,9 @@ def write_report(out_dir: str | Path) -> Path:
     for name, table in tables(parts).items():
         lines += ["", markdown(table)]
         lines += [line for path in figures.get(name, []) for line in ("", f"![{name}](figures/{path.name})")]
+        reference = reference_table(root) if name == "h3" else None  # benchmarks/h3_reference.py's rows
+        if reference is not None:
+            lines += ["", markdown(reference)]
     path = root / "report.md"
     path.write_text("\n".join(lines) + "\n", encoding="utf-8")
     return path
