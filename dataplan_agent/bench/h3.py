@@ -13,8 +13,10 @@ zeta = makespan with collaboration / makespan without (< 1: collaboration pays).
   ``makespan``, the headline), anytime LAMA with the default budget counted in CPU seconds so that
   reruns agree more closely.  With ``makespan`` every assignment below is one of its candidates (the
   very same own plans, read from the sub-plan cache), so ``zeta_best <= 1`` by construction; handoffs
-  inside a task and the joint search's plans can make it shorter (``zeta_best < 0.98``: work sharing
-  or coordination that no assignment achieves).
+  inside a task, the joint search's plans and the plan-space local search (steps handed over between
+  the actors, ``improve_s`` CPU seconds: :mod:`~dataplan_agent.planning.improve`) can make it shorter
+  (``zeta_best < 0.98``: work sharing or coordination that no assignment achieves).  The reference
+  planner (Aries) runs beside it on one cell: ``benchmarks/h3_reference.py``.
 * **Without collaboration, the paper's baseline** ("plans were generated separately for the human and the
   agent with the corresponding domain description only containing the human-specific and the
   agent-specific actions"): each task is assigned to one actor; each actor is planned *alone*, with its
