@@ -6,14 +6,17 @@ from __future__ import annotations
 
 import pytest
 
-from dataplan_agent.bench.h3_reference import available, durative_problem, reference_makespan
+import csv
+from pathlib import Path
+
+from dataplan_agent.bench.h3_reference import available, durative_problem, reference_makespan, reference_table
 from dataplan_agent.planning import durations_table, grounding, plan_joint, resolve_tasks
 from dataplan_env.constants import ACTORS
 from dataplan_env.household import load_household
 from dataplan_env.symbolic.facts import initial_fluents
 from dataplan_env.tasks import goal_for
 
-pytestmark = pytest.mark.skipif(available() is not None, reason=str(available()))
+needs_extra = pytest.mark.skipif(available() is not None, reason=str(available()))
 
 TASK = ("clean_room/kitchen/air",)
 STARTS = {"robot": "fridge", "human": "dining_table"}
@@ -29,6 +32,7 @@ def _case():  # type: ignore[no-untyped-def]
     return g, table, fluents, goal, ours
 
 
+@needs_extra
 def test_the_durative_problem_has_integer_durations_locks_and_the_makespan_metric() -> None:
     g, table, fluents, goal, ours = _case()
     problem = durative_problem(g, fluents, goal.facts, table, [[s.action for s in ours.steps]])
@@ -43,6 +47,7 @@ def test_the_durative_problem_has_integer_durations_locks_and_the_makespan_metri
     assert "o-fridge" in names and not any(n.startswith("o-egg") for n in names)
 
 
+@needs_extra
 @pytest.mark.slow
 def test_aries_plan_replays_and_is_scheduled_like_ours() -> None:
     g, table, fluents, goal, ours = _case()
@@ -50,3 +55,26 @@ def test_aries_plan_replays_and_is_scheduled_like_ours() -> None:
     assert ref.plans >= 1, ref.reason
     assert ref.makespan is not None, ref.reason  # it replayed on the project's semantics
     assert ref.makespan >= 0.5 * ours.makespan  # a single room aired: no plan is twice as fast
+
+
+def test_the_report_rows_count_solved_goals_and_average_zeta_over_them(tmp_path: Path) -> None:
+    """Hand-made rows: 2 goals Aries solved (our zeta 0.5 and 0.9), 1 it did not: one report row."""
+    folder = tmp_path / "h3-reference"
+    folder.mkdir()
+    cell = {"household": "household-1", "setting": "AFHS", "robot_room": "kitchen", "human_room": "livingroom",
+            "budget_s": "60.0"}
+    rows = [{**cell, "zeta_reference": "0.5", "reference_reason": ""},
+            {**cell, "zeta_reference": "0.9", "reference_reason": ""},
+            {**cell, "zeta_reference": "", "reference_reason": "no plan within 60 s"}]
+    with open(folder / "trials.csv", "w", newline="") as f:
+        w = csv.DictWriter(f, list(rows[0]))
+        w.writeheader()
+        w.writerows(rows)
+    table = reference_table(tmp_path)
+    assert table is not None
+    _title, header, body = table
+    assert dict(zip(header, body[0], strict=True)) == {
+        "household": "household-1", "setting": "AFHS", "robot room": "kitchen", "human room": "livingroom",
+        "goals": "3", "Aries solved": "2", "mean zeta vs Aries": "0.700", "ours shorter": "2",
+        "Aries budget s": "60.0", "why not solved": "no plan within 60 s"}
+    assert reference_table(tmp_path / "absent") is None
