@@ -4,10 +4,10 @@ Skipped when the extra is not installed (``make reference``)."""
 
 from __future__ import annotations
 
-import pytest
-
 import csv
 from pathlib import Path
+
+import pytest
 
 from dataplan_agent.bench.h3_reference import available, durative_problem, reference_makespan, reference_table
 from dataplan_agent.planning import durations_table, grounding, plan_joint, resolve_tasks
