@@ -1,6 +1,6 @@
 """H3's reference planner (Aries through unified-planning, the optional ``reference`` extra): the
 durative problem it gets, and a plan of it replayed and scheduled by the project's semantics.
-Skipped when the extra is not installed (``make reference``)."""
+The two that need Aries are skipped when the extra is not installed (``make reference``)."""
 
 from __future__ import annotations
 
