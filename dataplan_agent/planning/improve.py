@@ -174,8 +174,8 @@ def realize(ix: _Index, queues: Queues, init: frozenset[int], goal: Sequence[int
                 return None
             need, _hands, variants = entry
             t, walk = free[a], None
-            if need is not None and need != loc[a]:
-                walk = ix.move(a, loc[a], need)
+            if need is not None and need != loc.get(a):
+                walk = ix.move(a, loc[a], need) if a in loc else None
                 if walk is None:
                     return None
                 t += walk.seconds
