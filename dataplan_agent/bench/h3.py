@@ -13,8 +13,10 @@ zeta = makespan with collaboration / makespan without (< 1: collaboration pays).
   ``makespan``, the headline), anytime LAMA with the default budget counted in CPU seconds so that
   reruns agree more closely.  With ``makespan`` every assignment below is one of its candidates (the
   very same own plans, read from the sub-plan cache), so ``zeta_best <= 1`` by construction; handoffs
-  inside a task and the joint search's plans can make it shorter (``zeta_best < 0.98``: work sharing
-  or coordination that no assignment achieves).
+  inside a task, the joint search's plans and the plan-space local search (steps handed over between
+  the actors, ``improve_s`` CPU seconds: :mod:`~dataplan_agent.planning.improve`) can make it shorter
+  (``zeta_best < 0.98``: work sharing or coordination that no assignment achieves).  The reference
+  planner (Aries) runs beside it on one cell: ``benchmarks/h3_reference.py``.
 * **Without collaboration, the paper's baseline** ("plans were generated separately for the human and the
   agent with the corresponding domain description only containing the human-specific and the
   agent-specific actions"): each task is assigned to one actor; each actor is planned *alone*, with its
@@ -88,6 +90,7 @@ class H3Config:
     alias: Alias = "lama"
     time_limit_s: float = 5.0  # the planner's budget per call [s]
     sub_budget_s: float = 0.1  # CPU seconds of each own-actor plan's anytime search (baseline and joint alike)
+    improve_s: float = 0.5  # CPU seconds of the makespan objective's plan-space local search (planning.improve)
 
     def __post_init__(self) -> None:
         if self.trials < 1 or self.tasks_per_goal < 1:
@@ -209,7 +212,7 @@ def _run_unit(unit: _Unit) -> list[H3Trial]:
             t0 = time.perf_counter()
             joint = plan_joint(household, unit.goal, setting=unit.setting, starts=starts, objective=objective,
                                goal=goal, alias=config.alias, time_limit_s=config.time_limit_s,
-                               budget_clock="cpu", sub_budget_s=config.sub_budget_s)
+                               budget_clock="cpu", sub_budget_s=config.sub_budget_s, improve_s=config.improve_s)
             ok = joint.solved
             span, cost = (joint.makespan, joint.cost_s) if ok else (None, None)
             rows.append(H3Trial(

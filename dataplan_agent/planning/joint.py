@@ -29,6 +29,7 @@ from dataplan_agent.planning import state as plan_state
 from dataplan_agent.planning.assignments import merge_by_time
 from dataplan_agent.planning.candidates import Candidate, SubSolver
 from dataplan_agent.planning.durations import costed_operators
+from dataplan_agent.planning.improve import IMPROVE_BUDGET_S, improve
 from dataplan_agent.planning.joint_plan import JointPlan
 from dataplan_agent.planning.problem import write_problem
 from dataplan_agent.planning.schedule import Schedule, schedule
@@ -49,6 +50,8 @@ ACTOR_SETS = {"both": ACTORS, ROBOT: (ROBOT,), HUMAN: (HUMAN,)}
 ALIASES = ("lama", "lama-first")
 OBJECTIVES = ("cost", "makespan")
 DEFAULT_BUDGET_S = 0.2
+IMPROVE_STARTS = 3
+"""The makespan objective's local search starts from at most this many of the shortest candidates."""
 """Wall seconds the default anytime search may spend improving its first plan (``budget_s``), counted
 from the search's start; the one place this number is set (CLI help and benchmarks read it)."""
 
@@ -86,7 +89,7 @@ def plan_joint(household: Household | str, tasks: Iterable[str | TaskInstance], 
                save_dir: Path | None = None, goal: Goal | None = None,
                budget_s: float | None = None, chain: bool = True, encoding: str = "multi-valued",
                budget_clock: str = "wall", focus: bool | None = None,
-               sub_budget_s: float = SUB_BUDGET_S) -> JointPlan:
+               sub_budget_s: float = SUB_BUDGET_S, improve_s: float = IMPROVE_BUDGET_S) -> JointPlan:
     """Plan for ``tasks`` from ``state`` (fluent atoms; default: the household's initial state).
 
     ``objective="cost"`` minimises the paper's C(pi), the sum of durations, within the budget: the
@@ -165,6 +168,7 @@ def plan_joint(household: Household | str, tasks: Iterable[str | TaskInstance], 
     tried = [_evaluate(p, label, s) for label, s in _searched(result, steps, alias, p) + more]
     if objective == "makespan" and len(actors) == 2:
         tried += _interleaved(p, tried)
+        tried += _improved(p, tried, improve_s)
     status, best, message, summary = _choose(tried, result, objective)
     return _saved(_finish(p, status, best, message, result, timings, summary), save)
 
@@ -252,6 +256,27 @@ def _interleaved(p: _Problem, tried: Sequence[_Evaluated]) -> list[_Evaluated]:
         if steps is not None and steps not in seen:
             seen.add(steps)
             out.append(_evaluate(p, f"{c.label}, interleaved by start time", steps))
+    return out
+
+
+def _improved(p: _Problem, tried: Sequence[_Evaluated], budget_s: float) -> list[_Evaluated]:
+    """The shortest valid candidates improved by the plan-space local search
+    (:mod:`~dataplan_agent.planning.improve`: steps handed over between the actors and reordered), one
+    start after the other (at most :data:`IMPROVE_STARTS`) until ``budget_s`` CPU seconds are spent, each
+    result re-validated by replay and scheduled like every candidate."""
+    deadline = time.process_time() + budget_s
+    starts = sorted((c for c in tried if c.schedule is not None), key=lambda c: (_makespan(c), c.tenths))
+    seen: set[tuple[GroundAction, ...]] = set()
+    out = []
+    for c in starts:
+        if len(seen) == IMPROVE_STARTS or time.process_time() >= deadline:
+            break
+        if c.steps in seen:
+            continue
+        seen.add(c.steps)
+        found = improve(p.g, p.durations, p.init, p.goal_ids, c.steps, bound=_makespan(c), deadline=deadline)
+        if found is not None:
+            out.append(_evaluate(p, f"{c.label}, improved by local search ({found.moves} moves)", found.steps))
     return out
 
 
