@@ -265,8 +265,8 @@ def _ring_detour(model: _AroundDiscs, start: Point, goal: Point) -> list[Point] 
     for (cx, cy), r in model.discs:
         rho = (r + RING_MARGIN) / math.cos(math.pi / RING_POINTS)  # the polygon's edges stay outside the disc
         for k in range(RING_POINTS):
-            a = 2 * math.pi * k / RING_POINTS
-            q = (cx + rho * math.cos(a), cy + rho * math.sin(a))
+            angle = 2 * math.pi * k / RING_POINTS
+            q = (cx + rho * math.cos(angle), cy + rho * math.sin(angle))
             if model.point_free(*q):
                 ring.append(q)
     free = model.segment_free
