@@ -186,7 +186,8 @@ def plan_path(
     RRTConnect runs (each limited to ``time_limit_s`` [s]; a failed run is retried once with
     ``retry_time_limit_s`` [s], default ``RETRY_FACTOR`` x ``time_limit_s``) and the corner-roadmap
     route, after OMPL simplification and tightening (see the module docstring).  The same ``seed``
-    gives the same path.  Raises :class:`BlockedPointError` if an end is not free and
+    gives the same path within a process; ``restarts=0`` takes the corner roadmap's route alone when
+    there is one (one RRTConnect run otherwise), which does not depend on what OMPL sampled before.  Raises :class:`BlockedPointError` if an end is not free and
     :class:`NoPathError` if no path is found.
     """
     start = (float(start[0]), float(start[1]))
@@ -207,7 +208,7 @@ def plan_path(
     if best is not None:
         best = tighten(best, ok, rounds=SCREEN_ROUNDS)
     best_len = math.inf if best is None else polyline_length(best)
-    for k in range(max(1, restarts)):
+    for k in range(restarts if best is not None else max(1, restarts)):  # 0: the roadmap's route if any
         pts = _ompl_path(model, start, goal, derive_seed(seed, k), time_limit_s)
         if pts is None:
             pts = _ompl_path(model, start, goal, derive_seed(seed, k, "retry"), retry)

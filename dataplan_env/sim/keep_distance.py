@@ -303,7 +303,8 @@ _ROUTES: dict[tuple[str, int], dict[tuple[float, ...], tuple[Point, ...] | None]
 
 
 def route_planner(household: Household, seed: int = 0) -> Route:
-    """Collision-free robot paths between any two free points (OMPL, cached per pair of points)."""
+    """Collision-free robot paths between any two free points, cached per pair of points: the corner
+    roadmap's taut route (deterministic, whatever the process planned before), OMPL only where it has none."""
     from dataplan_env import geometry
     from dataplan_env.layout import floor_plan
 
@@ -314,10 +315,12 @@ def route_planner(household: Household, seed: int = 0) -> Route:
         _ROUTES.pop(next(iter(_ROUTES)))
 
     def route(start: Point, goal: Point) -> tuple[Point, ...] | None:
-        key = (round(start[0], 3), round(start[1], 3), round(goal[0], 3), round(goal[1], 3))
-        if key not in memo:
+        key = (*start, *goal)  # exact: a rounded key would hand a route planned from a neighbouring point
+        if key not in memo:  # to whichever query came second, so results would depend on the order of trials
+            if len(memo) > 4096:
+                memo.clear()
             try:
-                memo[key] = geometry.plan_path(plan, start, goal, radius, seed, time_limit_s=0.05, restarts=1).points
+                memo[key] = geometry.plan_path(plan, start, goal, radius, seed, time_limit_s=0.05, restarts=0).points
             except (geometry.NoPathError, geometry.BlockedPointError):
                 memo[key] = None
         return memo[key]
