@@ -76,12 +76,12 @@ def main() -> None:
     for r in rows:
         if not r["fixed_makespan_s"] or not r["joint_makespan_s"]:
             continue
-        h = load_household(r["household"])
-        g = grounding(h, ACTORS)
-        table = durations_table(h, ACTORS, r["setting"])
         tasks = tuple(r["tasks"].split(";"))
         key = (r["household"], r["setting"], r["robot_start"], r["human_start"], *tasks)
         if key not in cache:
+            h = load_household(r["household"])
+            g = grounding(h, ACTORS)
+            table = durations_table(h, ACTORS, r["setting"])
             goal = goal_for(h, resolve_tasks(h, tasks), initial_fluents(h))
             starts = {"robot": r["robot_start"], "human": r["human_start"]}
             init = g.state_of(initial_fluents(h, ACTORS, starts) | frozenset(goal.incidents))

@@ -21,7 +21,7 @@ PASTA = ("serve_food/dinner/pasta", "wash_dishes")  # H3 seed 0, goal 10 of hous
 STARTS = {"robot": "fridge", "human": "dining_table"}  # the first places of the kitchen and the living room
 
 
-def _setup(tasks: tuple[str, ...], setting: str = "AFHS"):  # type: ignore[no-untyped-def]
+def _setup(setting: str = "AFHS"):  # type: ignore[no-untyped-def]
     h = load_household("household-1")
     g, table = grounding(h, ACTORS), durations_table(h, ACTORS, setting)
     return h, g, table
@@ -30,7 +30,7 @@ def _setup(tasks: tuple[str, ...], setting: str = "AFHS"):  # type: ignore[no-un
 def test_realize_rebuilds_the_walks_and_hand_counts_of_a_plan() -> None:
     """A plan without its moves and hand counts, realized again, replays to the goal; its makespan is the
     schedule's (the same interference rule), and no longer than the original's (direct walks)."""
-    h, g, table = _setup(PASTA)
+    h, g, table = _setup()
     plan = plan_joint(h, PASTA, setting="AFHS", starts=STARTS, objective="makespan", improve_s=0.0)
     assert plan.solved, plan.message
     steps = [s.action for s in plan.steps]
@@ -55,7 +55,7 @@ def test_local_search_shares_the_pasta_between_the_actors() -> None:
     """AFHS (the robot walks twice as fast): the best task assignment lets the slow human cook the pasta
     alone (311.0 s when measured); the local search hands the fetching over to the robot, so the
     human only fills, boils and serves, and the plan is at least 15 % shorter than every assignment."""
-    h, g, _table = _setup(PASTA)
+    h, g, _table = _setup()
     plan = plan_joint(h, PASTA, setting="AFHS", starts=STARTS, objective="makespan", improve_s=1.0,
                       budget_clock="cpu", sub_budget_s=0.1)
     assert plan.solved, plan.message
@@ -71,16 +71,16 @@ def test_local_search_shares_the_pasta_between_the_actors() -> None:
 
 def test_improve_returns_nothing_when_no_move_shortens_the_plan() -> None:
     """Both rooms cleaned at once (wipe + mop, each actor one room): no hand-over or reorder of the best
-    assignment's steps gives a shorter schedule within the budget, so nothing is returned."""
+    assignment's steps gives a shorter schedule: the search runs out of moves (in about 1 s, well inside its
+    10 s budget) and returns nothing."""
     tasks = ("clean_room/bathroom/wipe", "clean_room/kitchen/mop")
-    h, g, table = _setup(tasks)
+    h, g, table = _setup()
     plan = plan_joint(h, tasks, setting="AFHS", starts=STARTS, objective="makespan", improve_s=0.0)
     init = g.state_of(initial_fluents(h, ACTORS, STARTS) | frozenset(plan.goal.incidents))
     goal = [g.index[f] for f in plan.goal.facts]
-    found = improve(g, table, init, goal, [s.action for s in plan.steps], budget_s=0.5, bound=plan.makespan)
-    assert found is None or found.makespan < plan.makespan - 0.05  # never a longer plan
-    if found is not None:
-        assert replay(g, init, found.steps, goal).valid
+    found = improve(g, table, init, goal, [s.action for s in plan.steps], budget_s=10.0, bound=plan.makespan)
+    assert plan.solved
+    assert found is None
 
 
 def test_the_improved_plan_runs_in_the_env_at_its_makespan() -> None:

@@ -134,7 +134,7 @@ def index_of(g: Grounding, durations: Durations) -> _Index:
     """The index of ``g`` and its durations (built once per process)."""
     key = (id(g), id(durations))
     found = _INDEXES.get(key)
-    if found is None or found.g is not g or found.durations is not durations:
+    if found is None:  # the index holds g and durations, so their ids stay theirs
         found = _INDEXES[key] = _Index(g, durations)
     return found
 

@@ -50,10 +50,10 @@ ACTOR_SETS = {"both": ACTORS, ROBOT: (ROBOT,), HUMAN: (HUMAN,)}
 ALIASES = ("lama", "lama-first")
 OBJECTIVES = ("cost", "makespan")
 DEFAULT_BUDGET_S = 0.2
-IMPROVE_STARTS = 3
-"""The makespan objective's local search starts from at most this many of the shortest candidates."""
 """Wall seconds the default anytime search may spend improving its first plan (``budget_s``), counted
 from the search's start; the one place this number is set (CLI help and benchmarks read it)."""
+IMPROVE_STARTS = 3
+"""The makespan objective's local search starts from at most this many of the shortest candidates."""
 
 
 def grounding(household: Household, actors: tuple[str, ...]) -> Grounding:

@@ -21,8 +21,11 @@ Pipeline of :func:`plan_path` (all lengths in metres [m], times in seconds [s]):
 4. :class:`NoPathError` if no candidate exists.
 
 Planning uses ``radius + CLEARANCE`` so that returned paths are free for ``radius`` with a margin
-against rounding.  OMPL's RNG is seeded from ``seed`` before each attempt, so results are
-reproducible (within and across processes) as long as an attempt finishes inside its time limit.
+against rounding.  OMPL's RNG is seeded from ``seed`` before each attempt, but OMPL takes a seed only
+before its first random number in a process; later attempts draw from one shared sequence, so an
+RRTConnect result depends on what the process planned before (and on the load, where a time limit
+ends it).  The travel distances are computed once and cached; the keep-distance detours
+(:func:`plan_path_around`) and routes (``restarts=0``) use OMPL only where no deterministic way exists.
 """
 
 from __future__ import annotations
@@ -124,7 +127,7 @@ def _ompl_path(model: CollisionModel, start: Point, goal: Point, seed: int, time
     safety bound), so its result does not depend on how loaded the machine is."""
     ob, og, ou = _ompl()
     level = ou.getLogLevel()
-    ou.setLogLevel(ou.LogLevel.LOG_NONE)  # re-seeding logs a spurious error; failures are raised by us
+    ou.setLogLevel(ou.LogLevel.LOG_NONE)  # a re-seed (ignored after the first) logs an error; ours are raised
     try:
         ou.RNG.setSeed(seed)
         space = ob.RealVectorStateSpace(2)
@@ -186,8 +189,9 @@ def plan_path(
     RRTConnect runs (each limited to ``time_limit_s`` [s]; a failed run is retried once with
     ``retry_time_limit_s`` [s], default ``RETRY_FACTOR`` x ``time_limit_s``) and the corner-roadmap
     route, after OMPL simplification and tightening (see the module docstring).  The same ``seed``
-    gives the same path within a process; ``restarts=0`` takes the corner roadmap's route alone when
-    there is one (one RRTConnect run otherwise), which does not depend on what OMPL sampled before.  Raises :class:`BlockedPointError` if an end is not free and
+    gives the same path in the same process history (see the module docstring); ``restarts=0`` takes the
+    corner roadmap's route alone when there is one (one RRTConnect run otherwise), which does not depend
+    on what OMPL sampled before.  Raises :class:`BlockedPointError` if an end is not free and
     :class:`NoPathError` if no path is found.
     """
     start = (float(start[0]), float(start[1]))
@@ -278,7 +282,7 @@ def _ring_detour(model: _AroundDiscs, start: Point, goal: Point) -> list[Point] 
     for a in from_start:
         head = math.dist(start, a)
         if a in to_goal and head + math.dist(a, goal) < best_len:
-            best, best_len = [start, a, goal], head + math.dist(a, goal)
+            best, best_len = [start, a, goal], head + math.dist(a, goal)  # one via point
         for b in to_goal:
             length = head + math.dist(a, b) + math.dist(b, goal)
             if length < best_len and a != b and free(a[0], a[1], b[0], b[1]):
