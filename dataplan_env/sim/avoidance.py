@@ -253,8 +253,8 @@ class Avoidance:
 
     def wall_time(self, actor: str, t: float) -> float:
         """When the running action of ``actor`` reaches ``t`` [s] on its own clock (see :meth:`away_s`)."""
-        if actor != "robot" or math.isnan(self._busy_from):
-            return t
+        if actor != "robot" or not self.enabled or math.isnan(self._busy_from):
+            return t  # only a robot that steps aside (avoidance on) pauses its action
         t += self._paused * TICK
         move = self.robot
         if move is not None and move.aside and t > max(move.start, self._busy_from) + 1e-9:
@@ -295,8 +295,6 @@ class Avoidance:
         tick against the human like a move (not an action of its own)."""
         yaw, home = (self.robot.pose(t)[2] if self.robot is not None else self._home_yaw), self._home_yaw
         paths = [BasePath((here, spot), yaw, home)] + ([BasePath((spot, back), home, home)] if back is not None else [])
-        if self.robot is not None and self.robot.aside and not math.isnan(self._busy_from):
-            self._paused = self._paused_ticks()
         self.robot = RobotMove(paths, float(t), 0, self._step, [(0, 0.0)], goal=back or spot, aside=True)
         self.planner.plan(self.robot, self.travel.get("human"), t, True)
 

@@ -157,7 +157,7 @@ class MovePlanner:
                 move.track.append(fwd)
                 continue
             # nothing keeps the clearance: whichever of going on, waiting or backing up, kept up, stays farthest
-            ways = (1, 0, -1) if not stands else (1, 0)
+            ways = (1, 0, -1)
             way = max(ways, key=lambda w: self._closest(move, k, s, w, human, t, reserve))
             move.track.append((fwd, (k, s), back)[ways.index(way)])
 

@@ -19,6 +19,7 @@ close by), in the same index.
 
 from __future__ import annotations
 
+import math
 from collections.abc import Callable, Iterable, Sequence
 from itertools import chain
 from typing import TYPE_CHECKING, NamedTuple
@@ -162,8 +163,6 @@ def spacing_locks(household: Household, actions: Sequence[GroundAction], clearan
     exactly these overlaps.  Standing points are the household's (the robot's own slots when it has
     them, :mod:`dataplan_env.household.standing`).
     """
-    import math
-
     from dataplan_env.layout import approach_points
 
     stand = {a: approach_points(household, household.actors[a].radius, a) for a in ACTORS}
