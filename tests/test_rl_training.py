@@ -43,6 +43,11 @@ def test_the_run_logs_every_phase_and_keeps_the_chosen_checkpoint(trained: tuple
     chosen = out / "checkpoints" / document["chosen_checkpoint"]
     assert chosen.read_bytes() == (out / "model.zip").read_bytes()
     assert json.loads((out / "run.json").read_text())["config"]["tasks"] == ["serve_drink/juice"]
+    # stable-baselines3's own statistics: one row per PPO update (2048 steps of 2 envs x 256)
+    with (out / "ppo" / "progress.csv").open() as handle:
+        updates = list(csv.DictReader(handle))
+    assert [int(u["time/total_timesteps"]) for u in updates] == [512, 1024, 1536, 2048]
+    assert all(np.isfinite(float(u["train/value_loss"])) for u in updates[1:])
 
 
 def test_the_saved_model_round_trips_and_respects_the_masks(trained: tuple[Path, dict], tmp_path: Path) -> None:

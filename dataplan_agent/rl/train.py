@@ -5,6 +5,8 @@
 * ``learning_curve.csv``: one row per BC epoch and per validation (phase, environment steps, loss,
   accuracy, validation success and return, wall and CPU seconds since the start);
 * ``checkpoints/bc.zip`` and ``checkpoints/ppo_<steps>.zip`` (MaskablePPO files);
+* ``ppo/progress.csv``: stable-baselines3's own statistics per PPO update (losses, entropy, KL, clip
+  fraction, explained variance);
 * ``model.zip``: the checkpoint with the best validation success (ties: the later one), and
   ``run.json``: the config, the timings and which checkpoint was chosen.
 
@@ -41,6 +43,7 @@ def train(config: TrainConfig, out: str | Path, *, progress: bool = True) -> dic
     require_rl()
     import torch
     from sb3_contrib import MaskablePPO
+    from stable_baselines3.common.logger import configure
     from stable_baselines3.common.vec_env import DummyVecEnv
     from tqdm import tqdm
 
@@ -73,6 +76,7 @@ def train(config: TrainConfig, out: str | Path, *, progress: bool = True) -> dic
                         ent_coef=0.0, seed=config.seed, device="cpu", verbose=0,
                         policy_kwargs={"net_arch": {"pi": list(config.net), "vf": list(config.net)},
                                        "activation_fn": torch.nn.ReLU})  # tanh plateaus at ~85 % BC accuracy
+    model.set_logger(configure(str(out / "ppo"), ["csv"]))  # else SB3 makes a folder in the temp dir per run
     success, ret = success_rate(model, config, val_seeds)
     row(phase="init", env_steps=0, val_success=success, val_return=round(ret, 4))
     with tqdm(total=config.bc_epochs, desc="behaviour cloning", disable=not progress) as bar:
