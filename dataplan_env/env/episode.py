@@ -33,7 +33,7 @@ from dataplan_env.env.observer import Observer
 from dataplan_env.env.records import Executed, Running, fact_set
 from dataplan_env.household import Household
 from dataplan_env.plan_channel import SharedPlan
-from dataplan_env.sim.base import ActionEnd, ActionStart, Executor, Outcome
+from dataplan_env.sim.base import ActionEnd, ActionStart, Executor, Outcome, ReadsPlan
 from dataplan_env.sim.outcomes import OutcomeMismatchError, PickupOutcomes, outcome_disagrees
 from dataplan_env.sim.symbolic import SymbolicExecutor
 from dataplan_env.symbolic.facts import initial_fluents
@@ -148,6 +148,8 @@ class Episode:
         if not isinstance(plan, SharedPlan):
             raise TypeError(f"publish_plan expects a dataplan_env.plan_channel.SharedPlan, got {type(plan).__name__}")
         self.shared_plan = plan.indexed(self.compiled.names)  # followers read indices, not names
+        if isinstance(self.executor, ReadsPlan):  # the robot's body reserves the human's next walk
+            self.executor.plan_published(self.shared_plan, self.t)
 
     def advance(self, choices: Mapping[str, int], notes: tuple[Event, ...] = ()
                 ) -> tuple[float, bool, bool]:

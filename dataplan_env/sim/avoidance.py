@@ -66,10 +66,12 @@ from dataplan_env.sim.keep_distance import (
     route_planner,
     straight_checker,
 )
+from dataplan_env.sim.anticipate import PlanWatch
 from dataplan_env.sim.motion import BasePath
 
 if TYPE_CHECKING:
     from dataplan_env.household import Household
+    from dataplan_env.plan_channel import SharedPlan
 
 __all__ = ["IDLE_WAIT_S", "MARGIN", "MAX_YIELD_S", "RESERVE_S", "TICK", "Avoidance", "avoidance_for", "household_paths"]
 
@@ -85,7 +87,8 @@ class Avoidance:
     def __init__(self, enabled: bool = False, clearance: float = DEFAULT_CLEARANCE,
                  lookahead_s: float = DEFAULT_LOOKAHEAD, radii: Mapping[str, float] | None = None,
                  detour: Detour | None = None, slots: Mapping[str, tuple[Point, ...]] | None = None,
-                 route: Route | None = None, straight: Straight | None = None) -> None:
+                 route: Route | None = None, straight: Straight | None = None,
+                 walks: Mapping[tuple[str, str], tuple[Point, ...]] | None = None) -> None:
         if not (isinstance(clearance, int | float) and math.isfinite(clearance) and clearance > 0):
             raise ValueError(f"clearance must be a positive distance [m], got {clearance!r}")
         if not (isinstance(lookahead_s, int | float) and math.isfinite(lookahead_s) and lookahead_s > 0):
@@ -100,6 +103,8 @@ class Avoidance:
         self.planner = MovePlanner(self.clearance, self.lookahead_s, detour, route, straight)
         self.travel: dict[str, Travel] = {}
         self.robot: RobotMove | None = None
+        self._walks = dict(walks or {})  # the human's paths between places: its next walk by the plan
+        self.watch = PlanWatch()
         self.reset({})
 
     def reset(self, positions: Mapping[str, Point], robot_yaw: float = 0.0) -> None:
@@ -116,16 +121,20 @@ class Avoidance:
         self._paused = 0  # ticks that action was paused by earlier steps aside
         self._step = DEFAULT_STEP  # [m] per tick: the robot's speed on its last move
         self._robot_to: str | None = None  # the place the robot's current move goes to
+        self.watch.publish(None)
         if "robot" in self.travel:
             self._home = self.travel["robot"].rest
         if positions:
             self._sample(0.0)
 
     # ------------------------------------------------------------------ what the executors call
-    def start(self, actor: str, t: float, path: BasePath | None, duration: float, to: str | None = None) -> None:
-        """``actor`` starts an action at ``t``: a move along ``path`` (to the place ``to``) or (``path``
-        None) standing still."""
+    def start(self, actor: str, t: float, path: BasePath | None, duration: float, to: str | None = None,
+              action: str | None = None) -> None:
+        """``actor`` starts an action (ground name ``action``) at ``t``: a move along ``path`` (to the
+        place ``to``) or (``path`` None) standing still."""
         here = self.position(actor, t)
+        if action is not None:
+            self.watch.started(actor, action)
         if actor == "robot" and path is not None:
             ticks = max(round(duration / TICK), 0)
             # the speed the planner's duration assumes (a move within one place: a slow walk to another slot)
@@ -147,6 +156,8 @@ class Avoidance:
             self.travel[actor] = Travel(path, float(t), float(duration), (path.points[-1][0], path.points[-1][1]))
         else:
             self.travel[actor] = Travel(None, float(t), 0.0, here, busy_until=float(t + duration))
+        if self.enabled:
+            self._foresee(t)
         if self.enabled and actor == "human":
             self._retarget(t)
         if self.robot is not None:
@@ -180,8 +191,24 @@ class Avoidance:
                 out.append(k * TICK)
         return out
 
+    def expect(self, plan: SharedPlan | None, t: float) -> None:
+        """The robot published ``plan`` at ``t`` [s]: the human's next walk is read off it (and reserved)."""
+        self.watch.publish(plan)
+        if self.enabled:
+            self._foresee(t)
+            if self.robot is not None:
+                self.planner.plan(self.robot, self.travel.get("human"), t, True)
+            self._step_aside(t)
+
     def finish(self, actor: str) -> float:
         """``actor``'s action ended: the robot's waiting in it is added to the yield total; returns it [s]."""
+        self.watch.ended(actor)
+        waited = self._finish(actor)
+        if self.enabled and actor == "human":
+            self._foresee(self.travel["human"].start)
+        return waited
+
+    def _finish(self, actor: str) -> float:
         if actor == "robot" and self.robot is not None and self.robot.aside and math.isnan(self._busy_from):
             return 0.0  # an idle robot aside (the episode was cut): no action of its own ended
         if actor == "robot" and self.robot is not None:
@@ -262,6 +289,22 @@ class Avoidance:
             t += max(len(move.track) - 1 - first, 0) * TICK
         return t
 
+    def _foresee(self, t: float) -> None:
+        """The human's next walk by the published plan, on its :class:`Travel` (the robot reserves it)."""
+        human, move = self.travel.get("human"), self.robot
+        if human is None:
+            return
+        human_free = human.start + human.duration if human.moving(t) else max(human.busy_until, t)
+        if move is not None and not move.aside:
+            robot_free = move.start + max(len(move.track) - 1, move.nominal_ticks) * TICK
+        else:
+            robot_free = max(self.travel["robot"].busy_until + self._paused_ticks() * TICK, t)
+        nxt = self.watch.next_walk(t, human_free, robot_free, move is not None and not move.aside)
+        pts = self._walks.get((nxt.origin, nxt.to)) if nxt is not None else None
+        human.then = BasePath(pts, 0.0, 0.0) if nxt is not None and pts else None
+        human.then_at = nxt.earliest if nxt is not None and pts else math.inf
+        human.then_s = nxt.duration if nxt is not None and pts else 0.0
+
     def _step_aside(self, t: float) -> None:
         """A robot that is not moving steps off the human's way: when the human's remaining walk (and, for
         an idle robot, where it will stand) comes within the clearance of the robot, the robot goes to
@@ -273,16 +316,23 @@ class Avoidance:
             return
         if move is not None and not (move.aside and move.start + (len(move.track) - 1) * TICK <= t + 1e-9):
             return  # moving, or already stepping aside (replanned above)
+        self._foresee(t)
         busy = not math.isnan(self._busy_from)
-        if busy and not human.moving(t):
+        if not human.moving(t) and math.isfinite(human.then_at) and human.then_at - RESERVE_S > t:  # leave just before
+            t = human.then_at - RESERVE_S
+            if busy and t >= robot.busy_until + self._paused_ticks() * TICK:
+                return  # idle by then: it steps aside when its action ends
+        if busy and not human.moving(t) and not human.reserves(t, t + RESERVE_S):
             return  # a standing human near a working robot: the places' spacing locks keep that apart
         here = self.position("robot", t)
         # an idle robot also keeps a wider berth from a standing human, who may turn and walk past it any time
-        need = self.clearance + MARGIN + (IDLE_BERTH if not busy and not human.moving(t) else 0.0)
+        berth = IDLE_BERTH if not busy and not human.moving(t) else 0.0
+        need = self.clearance + MARGIN
         ahead = remaining_walk(human, t)
-        if min(math.dist(here, h) for h in ahead) >= need:
+        if min(math.dist(here, h) for h in ahead) >= need + berth:
             return
-        spot = aside_spot(here, ahead, need + 0.1, self._straight)
+        spot = aside_spot(here, ahead, need + berth + 0.1, self._straight) or \
+            (aside_spot(here, ahead, need + 0.1, self._straight) if berth else None)
         if spot is None:
             return
         if move is not None:  # an earlier step aside that has ended
@@ -308,8 +358,8 @@ class Avoidance:
         spots = (human.position(t), human.rest)
         need = self.clearance + MARGIN
 
-        def room(p: Point) -> float:
-            return min(math.dist(p, h) for h in spots)
+        def room(p: Point) -> float:  # from where the human is, will stand, and its next walk
+            return min(min(math.dist(p, h) for h in spots), human.walk_gap(p))
 
         return next((p for p in options if room(p) >= need), max(options, key=room))
 
@@ -383,4 +433,4 @@ def avoidance_for(household: Household, mode: bool | str, clearance: float) -> A
 
     return Avoidance(True, clearance, radii=radii, detour=detour_planner(household),
                      slots=slot_options(household, clearance), route=route_planner(household),
-                     straight=straight_checker(household))
+                     straight=straight_checker(household), walks=household_paths(household)["human"])

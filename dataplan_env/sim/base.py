@@ -26,6 +26,7 @@ from typing import Any, NamedTuple, Protocol, runtime_checkable
 
 import numpy as np
 
+from dataplan_env.plan_channel import SharedPlan
 from dataplan_env.symbolic.ground import GroundAction
 
 
@@ -89,6 +90,14 @@ class Executor(Protocol):
 
     def close(self) -> None:
         """Release simulator resources (renderers, ...)."""
+
+
+@runtime_checkable
+class ReadsPlan(Protocol):
+    """An executor whose robot reads the published joint plan (the human's next walk, reserved)."""
+
+    def plan_published(self, plan: SharedPlan, t: float) -> None:
+        """The robot published ``plan`` at ``t`` [s] (:meth:`~dataplan_env.env.episode.Episode.publish_plan`)."""
 
 
 class ExecutorSettings(Protocol):

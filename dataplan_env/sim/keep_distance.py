@@ -5,6 +5,7 @@ it uses.  Units: metres [m], seconds [s].
 
 from __future__ import annotations
 
+import itertools
 import math
 from collections.abc import Callable
 from dataclasses import dataclass, field
@@ -41,9 +42,24 @@ class Travel:
     duration: float
     rest: Point
     busy_until: float = -math.inf
+    then: BasePath | None = None  # the human's next walk by the published plan (reserved by the robot)
+    then_at: float = math.inf  # [s] the earliest it can set off on it
+    then_s: float = 0.0  # [s] its planned duration
 
     def moving(self, t: float) -> bool:
         return self.path is not None and self.start - 1e-9 <= t < self.start + self.duration
+
+    def reserves(self, t0: float, t1: float) -> bool:
+        """Whether the next walk is reserved at some time in [``t0``, ``t1``]: from its earliest start
+        until it could have ended (plus :data:`RESERVE_S`: the human may set off a little later)."""
+        return self.then is not None and t1 >= self.then_at - 1e-9 and t0 <= self.then_at + self.then_s + RESERVE_S
+
+    def walk_gap(self, p: Point) -> float:
+        """[m] from ``p`` to the next walk's polyline (inf: none)."""
+        if self.then is None:
+            return math.inf
+        return min(_segment_gap(p, a, b) for a, b in itertools.pairwise(self.then.points)) \
+            if len(self.then.points) > 1 else math.dist(p, self.then.points[0])
 
     def position(self, t: float) -> Point:
         if self.path is None or self.duration <= 0:
@@ -51,6 +67,14 @@ class Travel:
         u = min(max((t - self.start) / self.duration, 0.0), 1.0)
         x, y, _ = self.path.at(u)
         return (x, y)
+
+
+def _segment_gap(p: Point, a: Point, b: Point) -> float:
+    (px, py), (ax, ay), (bx, by) = p, a, b
+    dx, dy = bx - ax, by - ay
+    den = dx * dx + dy * dy
+    u = 0.0 if den <= 1e-12 else min(max(((px - ax) * dx + (py - ay) * dy) / den, 0.0), 1.0)
+    return math.hypot(px - ax - u * dx, py - ay - u * dy)
 
 
 @dataclass
@@ -124,7 +148,8 @@ class MovePlanner:
             t = move.start + (len(move.track) - 1) * TICK
             k, s = move.track[-1]
             path = move.paths[k]
-            stands = not human.moving(t) and not human.moving(t + reserve * TICK)
+            stands = not human.moving(t) and not human.moving(t + reserve * TICK) \
+                and not human.reserves(t, t + reserve * TICK)
             if move.at_path_end() and not move.arrived():  # stepped aside: go on once the way is clear
                 if not self._resume(move, human, t, look, reserve, need, force=stands):
                     move.track.append((k, s))
@@ -224,6 +249,8 @@ class MovePlanner:
                      need: float) -> bool:
         """Standing at ``at`` keeps ``need`` from where the human will be over ``steps`` ticks."""
         x, y = self._xy(move, at)
+        if human.reserves(t, t + (steps + 1) * TICK) and human.walk_gap((x, y)) < need:
+            return False  # on the human's next walk: not a place to wait (nor to step into) before it sets off
         return all(math.hypot(x - hx, y - hy) >= need
                    for hx, hy in (human.position(t + j * TICK) for j in range(1, steps + 2)))
 
@@ -262,10 +289,14 @@ class MovePlanner:
 
 def remaining_walk(human: Travel, t: float, at_least: int = 0) -> list[Point]:
     """Where the human will be from ``t`` [s] on: every other tick of the rest of its walk (at least
-    ``at_least`` ticks ahead), and where it ends."""
+    ``at_least`` ticks ahead), and where it ends; and its next walk while reserved (every 0.1 m)."""
     end = human.start + human.duration if human.moving(t) else t
     ticks = max(math.ceil((end - t) / TICK - 1e-9), at_least)
-    return [human.position(t + j * TICK) for j in range(0, ticks + 2, 2)] + [human.rest]
+    out = [human.position(t + j * TICK) for j in range(0, ticks + 2, 2)] + [human.rest]
+    if human.then is not None and human.reserves(t, t + RESERVE_S):
+        n = max(math.ceil(human.then.length / 0.1), 1)
+        out += [(x, y) for x, y, _ in (human.then.at_distance(human.then.length * j / n) for j in range(n + 1))]
+    return out
 
 
 def aside_spot(here: Point, avoid: list[Point], room: float, straight: Straight) -> Point | None:

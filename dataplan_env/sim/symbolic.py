@@ -16,6 +16,7 @@ from dataplan_env.symbolic.facts import actor_places
 
 if TYPE_CHECKING:
     from dataplan_env.household import Household
+    from dataplan_env.plan_channel import SharedPlan
     from dataplan_env.sim.avoidance import Avoidance, Point
 
 _ORDER = ACTORS
@@ -55,7 +56,11 @@ class SymbolicExecutor:
                 assert self._paths is not None  # read at reset
                 path = BasePath(self._paths[start.actor][(a.args[1], a.args[2])], 0.0, 0.0)
             self._avoid.start(start.actor, start.start, path, start.nominal_end - start.start,
-                              a.args[2] if path is not None else None)
+                              a.args[2] if path is not None else None, a.name)
+
+    def plan_published(self, plan: SharedPlan, t: float) -> None:
+        if self._avoid is not None:
+            self._avoid.expect(plan, t)
 
     def next_end(self) -> float:
         if self._avoid is not None:

@@ -40,6 +40,7 @@ from dataplan_env.symbolic.pickups import is_pickup
 
 if TYPE_CHECKING:
     from dataplan_env.env.compiled import Compiled
+    from dataplan_env.plan_channel import SharedPlan
 
 
 class MujocoExecutor:
@@ -114,13 +115,16 @@ class MujocoExecutor:
             pts = self.paths[actor][(a.args[1], target)]
             act.path = BasePath(pts, base[2], self.scene.places[target].approach[actor][2])
             act.place = target
-            self.avoidance.start(actor, start.start, act.path, duration, target)
+            self.avoidance.start(actor, start.start, act.path, duration, target, a.name)
         else:
-            self.avoidance.start(actor, start.start, None, duration)
+            self.avoidance.start(actor, start.start, None, duration, action=a.name)
             self._plan_arm(act)
         self.acts[actor] = act
         if (robot := self.acts["robot"]) is not None and robot.kind == "move":  # its slot (re-picked at any start)
             robot.stand = self.avoidance.destination("robot")
+
+    def plan_published(self, plan: SharedPlan, t: float) -> None:
+        self.avoidance.expect(plan, t)
 
     def next_end(self) -> float:
         return min(self.end_of(a) for a in ACTORS)
