@@ -349,13 +349,13 @@ class Avoidance:
         self.planner.plan(self.robot, self.travel.get("human"), t, True)
 
     def _slot(self, to: str | None, t: float) -> Point | None:
-        """The slot of place ``to`` the robot heads for: its own if it has room from where the human is
-        and where it will stand, else the nearest one that has, else the roomiest (None: no slots)."""
+        """The slot of place ``to`` the robot heads for: its own if it has room from where the human will
+        stand and its next walk, else the nearest one that has, else the roomiest (None: no slots)."""
         options = self._slots.get(to or "", ())
         human = self.travel.get("human")
         if not (self.enabled and options and human is not None):
             return None
-        spots = (human.position(t), human.rest)
+        spots = (human.rest,)  # where it will stand (a walk passing the slot is long gone when the robot arrives)
         need = self.clearance + MARGIN
 
         def room(p: Point) -> float:  # from where the human is, will stand, and its next walk

@@ -160,8 +160,8 @@ class MovePlanner:
                 rest = math.ceil((path.length - fwd[1]) / move.step - 1e-9)
                 go = self._clear_moving(move, fwd, human, t, rest + reserve, need)
             else:
-                go = self._clear_moving(move, fwd, human, t, look, need) and self._clear_still(move, fwd, human, t,
-                                                                                               reserve, need)
+                go = self._clear_moving(move, fwd, human, t, look, need) and self._clear_still(
+                    move, fwd, human, t, reserve, need, walk=False) and self._through_walk(move, fwd, human, t, need)
             if go:
                 move.track.append(fwd)
                 continue
@@ -181,10 +181,30 @@ class MovePlanner:
             if stands:  # an idle human no detour passes: go on past it
                 move.track.append(fwd)
                 continue
+            if not human.moving(t) and human.then is not None and human.walk_gap(self._xy(move, (k, s))) < need:
+                way = self._off_walk(move, k, s, human, need)  # on the human's next walk: leave it the shorter way
+                move.track.append(fwd if way == 1 else back if way == -1 else (k, s))  # (or wait, not deeper in)
+                continue
             # nothing keeps the clearance: whichever of going on, waiting or backing up, kept up, stays farthest
             ways = (1, 0, -1)
             way = max(ways, key=lambda w: self._closest(move, k, s, w, human, t, reserve))
             move.track.append((fwd, (k, s), back)[ways.index(way)])
+
+    def _off_walk(self, move: RobotMove, k: int, s: float, human: Travel, need: float) -> int | None:
+        """On the human's reserved next walk (before it sets off): 1 if going on along the path leaves
+        it sooner than backing up, -1 if backing up does (None: neither leaves it)."""
+        path = move.paths[k]
+        best: tuple[float, int] | None = None
+        for way, end in ((1, path.length), (-1, 0.0)):
+            d = 0.0
+            while d <= abs(end - s) + 1e-9:
+                x, y, _ = path.at_distance(s + way * d)
+                if human.walk_gap((x, y)) >= need:
+                    if best is None or d < best[0]:
+                        best = (d, way)
+                    break
+                d += max(move.step, 0.05)
+        return None if best is None else best[1]
 
     def _resume(self, move: RobotMove, human: Travel, t: float, look: int, reserve: int, need: float,
                 force: bool = False) -> bool:
@@ -245,12 +265,28 @@ class MovePlanner:
                 return False
         return True
 
+    def _through_walk(self, move: RobotMove, at: tuple[int, float], human: Travel, t: float, need: float) -> bool:
+        """Going on to ``at`` (reached at t + TICK) keeps off the human's reserved next walk: ``at`` is off
+        it, or the robot, going on along its path, is off it again before the human can set off."""
+        if human.then is None or t > human.then_at + human.then_s + RESERVE_S:
+            return True
+        k, s = at
+        path = move.paths[k]
+        for j in range(max(math.floor((human.then_at - t) / TICK) - 1, 0)):
+            x, y, _ = path.at_distance(s + j * move.step)
+            if human.walk_gap((x, y)) >= need:
+                return True
+            if s + j * move.step >= path.length:
+                return False  # its goal is on the walk: it waits off the walk until the human has passed
+        return False
+
     def _clear_still(self, move: RobotMove, at: tuple[int, float], human: Travel, t: float, steps: int,
-                     need: float) -> bool:
-        """Standing at ``at`` keeps ``need`` from where the human will be over ``steps`` ticks."""
+                     need: float, walk: bool = True) -> bool:
+        """Standing at ``at`` keeps ``need`` from where the human will be over ``steps`` ticks (``walk``:
+        and off the human's next walk while it is reserved)."""
         x, y = self._xy(move, at)
-        if human.reserves(t, t + (steps + 1) * TICK) and human.walk_gap((x, y)) < need:
-            return False  # on the human's next walk: not a place to wait (nor to step into) before it sets off
+        if walk and human.reserves(t, t + (steps + 1) * TICK) and human.walk_gap((x, y)) < need:
+            return False  # on the human's next walk: not a place to wait before it sets off
         return all(math.hypot(x - hx, y - hy) >= need
                    for hx, hy in (human.position(t + j * TICK) for j in range(1, steps + 2)))
 

@@ -153,11 +153,14 @@ class InterferenceIndex:
 def spacing_locks(household: Household, actions: Sequence[GroundAction], clearance: float) -> list[frozenset[str]]:
     """Places as resources for two bodies: extra lock tokens per action, so that :func:`overlap_forbidden`
     keeps apart (never overlapping in time) a robot working at a place and the human working at one
-    whose standing point is within ``clearance`` [m] of the robot's slot there.  Moves hold no token:
-    one actor walking past the other is left to the robot's avoidance (:mod:`dataplan_env.sim.avoidance`:
+    whose standing point is within ``clearance`` [m] of the robot's slot there.  The human's move *to*
+    such a place holds its tokens too (the human would stand there, next to the working robot, the
+    human never yields; household-2's counter line, where a sink point is 0.16 m from the dish rack's
+    robot slot).  Walking past is left to the robot's avoidance (:mod:`dataplan_env.sim.avoidance`:
     a working robot pauses and steps off the human's way, a walking robot waits for or walks around a
-    working human), which holds it up only while the two are close; a lock would hold the walker for
-    the worker's whole action (measured: 1.5-1.7x the makespan of some two-task goals).
+    working human), which holds it up only while the two are close; a lock on every move would hold the
+    walker for the worker's whole action (measured: 1.5-1.7x the makespan of some two-task goals), and
+    the robot's own moves hold none (it waits off a working human's place by itself).
 
     A token names one such pair (``"@robot:p|human:q"``): both actions hold it, so the lock rule forbids
     exactly these overlaps.  Standing points are the household's (the robot's own slots when it has
@@ -172,6 +175,8 @@ def spacing_locks(household: Household, actions: Sequence[GroundAction], clearan
             if math.dist(rp, hq) < clearance:
                 at["robot"][p].add(f"@robot:{p}|human:{q}")
                 at["human"][q].add(f"@robot:{p}|human:{q}")
-    return [frozenset() if action.schema == "move" else
-            frozenset(t for x in action.args[1:] if x in at[action.actor] for t in at[action.actor][x])
-            for action in actions]
+    def tokens(actor: str, places: Iterable[str]) -> frozenset[str]:
+        return frozenset(t for x in places if x in at[actor] for t in at[actor][x])
+
+    return [(tokens("human", action.args[2:3]) if action.actor == "human" else frozenset())
+            if action.schema == "move" else tokens(action.actor, action.args[1:]) for action in actions]
