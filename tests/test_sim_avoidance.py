@@ -12,7 +12,8 @@ import dataplan_env
 from dataplan_env import geometry
 from dataplan_env.household import load_household
 from dataplan_env.household.standing import spaced
-from dataplan_env.sim.avoidance import Avoidance, household_paths
+from dataplan_env.sim.avoidance import Avoidance
+from dataplan_env.sim.avoidance_setup import household_paths
 from dataplan_env.sim.keep_distance import TICK, Travel
 from dataplan_env.sim.motion import BasePath
 

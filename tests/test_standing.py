@@ -72,8 +72,9 @@ def test_make_with_avoidance_runs_in_the_spaced_household() -> None:
 
 
 def test_places_are_resources_only_with_spacing() -> None:
-    """A robot working at a place and the human working where its point is within the clearance of the
-    robot's slot never overlap; walking past is left to the avoidance (moves hold no token)."""
+    """A robot working at a place and the human working (or walking to stand) where its point is within
+    the clearance of the robot's slot never overlap; walking past is left to the avoidance (the robot's
+    moves hold no token)."""
     base = load_household("household-1")
     h = spaced(base, CLEARANCE)
     c = compiled_for(h, "HFAS")
@@ -96,7 +97,12 @@ def test_places_are_resources_only_with_spacing() -> None:
         plain_rule = overlap_forbidden(footprint(r, g.is_place), footprint(w, g.is_place))
         assert c.conflict(c.actions.index(r), c.actions.index(w)) == ((r, w) in close or plain_rule), (r.name, w.name)
         assert bool(locks[r.name] & locks[w.name]) == ((r, w) in close)
-    assert not any(locks[a.name] for a in c.actions if a.schema == "move")
+    assert not any(locks[a.name] for a in c.actions if a.schema == "move" and a.actor == "robot")
+    for r, w in close[:30]:  # the human's walk to the place it works at holds that place's tokens
+        walk = next(a for a in c.actions if a.actor == "human" and a.schema == "move" and a.args[2] == place(w))
+        assert locks[walk.name] == locks[w.name] and c.conflict(c.actions.index(r), c.actions.index(walk))
+    far = next(a for a in c.actions if a.actor == "human" and a.schema == "move" and not locks[a.name])
+    assert all(math.dist(robot_at[p], human_at[far.args[2]]) >= CLEARANCE for p in robot_at)
     plain = compiled_for(base, "HFAS")  # without spacing: working side by side is allowed
     r, w = next((r, w) for r, w in close if not overlap_forbidden(footprint(r, g.is_place), footprint(w, g.is_place)))
     assert not plain.conflict(plain.actions.index(plain.grounding.action(r.name)),

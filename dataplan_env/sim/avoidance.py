@@ -47,6 +47,7 @@ from collections.abc import Mapping
 from typing import TYPE_CHECKING
 
 from dataplan_env.constants import DEFAULT_CLEARANCE
+from dataplan_env.sim.anticipate import PlanWatch
 from dataplan_env.sim.keep_distance import (
     IDLE_WAIT_S,
     MARGIN,
@@ -61,19 +62,14 @@ from dataplan_env.sim.keep_distance import (
     Straight,
     Travel,
     aside_spot,
-    detour_planner,
     remaining_walk,
-    route_planner,
-    straight_checker,
 )
-from dataplan_env.sim.anticipate import PlanWatch
 from dataplan_env.sim.motion import BasePath
 
 if TYPE_CHECKING:
-    from dataplan_env.household import Household
     from dataplan_env.plan_channel import SharedPlan
 
-__all__ = ["IDLE_WAIT_S", "MARGIN", "MAX_YIELD_S", "RESERVE_S", "TICK", "Avoidance", "avoidance_for", "household_paths"]
+__all__ = ["IDLE_WAIT_S", "MARGIN", "MAX_YIELD_S", "RESERVE_S", "TICK", "Avoidance"]
 
 DEFAULT_LOOKAHEAD = 1.5  # [s]
 IDLE_BERTH = 0.4  # [m] an idle robot keeps clearance + this from a standing human
@@ -402,35 +398,3 @@ class Avoidance:
             self.min_separation = min(self.min_separation, d)
             if d < self.clearance:
                 self.close_s += TICK
-
-
-_PATHS: dict[tuple[str, str], dict[str, dict[tuple[str, str], tuple[Point, ...]]]] = {}
-
-
-def household_paths(household: Household, seed: int = 0) -> dict[str, dict[tuple[str, str], tuple[Point, ...]]]:
-    """``{actor: {(from, to): polyline}}`` between approach points: the paths behind the travel costs."""
-    from dataplan_env import geometry
-    from dataplan_env.layout import approach_points, floor_plan
-
-    key = (household.fingerprint, str(seed))
-    if key not in _PATHS:
-        plan = floor_plan(household)
-        _PATHS[key] = {
-            actor: geometry.travel_paths(plan, approach_points(household, spec.radius, actor), spec.radius, seed,
-                                         what="approach point of place")
-            for actor, spec in household.actors.items()}
-    return _PATHS[key]
-
-
-def avoidance_for(household: Household, mode: bool | str, clearance: float) -> Avoidance:
-    """The :class:`Avoidance` of an env's ``avoidance=`` option: True (the robot keeps its distance:
-    slots chosen away from the human, detours around a standing human), ``"watch"`` or False
-    (separations recorded, no adapting)."""
-    radii = {a: spec.radius for a, spec in household.actors.items()}
-    if mode is not True:
-        return Avoidance(False, clearance, radii=radii)
-    from dataplan_env.household.standing import slot_options
-
-    return Avoidance(True, clearance, radii=radii, detour=detour_planner(household),
-                     slots=slot_options(household, clearance), route=route_planner(household),
-                     straight=straight_checker(household), walks=household_paths(household)["human"])

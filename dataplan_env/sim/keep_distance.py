@@ -9,12 +9,8 @@ import itertools
 import math
 from collections.abc import Callable
 from dataclasses import dataclass, field
-from typing import TYPE_CHECKING
 
 from dataplan_env.sim.motion import BasePath
-
-if TYPE_CHECKING:
-    from dataplan_env.household import Household
 
 TICK = 0.1  # [s] grid of the robot's moves
 RESERVE_S = 4.0  # [s] of the human's walking ahead that the robot keeps clear of
@@ -349,56 +345,3 @@ def aside_spot(here: Point, avoid: list[Point], room: float, straight: Straight)
         if best is not None:
             return best[1]
     return None
-
-
-def detour_planner(household: Household, seed: int = 0) -> Detour:
-    """OMPL paths for the robot that keep its centre out of keep-out discs (a standing human)."""
-    from dataplan_env import geometry
-    from dataplan_env.layout import floor_plan
-
-    plan = floor_plan(household)
-    radius = household.actors["robot"].radius
-
-    def plan_around(start: Point, goal: Point, discs: Discs) -> tuple[Point, ...] | None:
-        found = geometry.plan_path_around(plan, start, goal, radius, discs, seed)
-        return None if found is None else found.points
-
-    return plan_around
-
-
-_ROUTES: dict[tuple[str, int], dict[tuple[float, ...], tuple[Point, ...] | None]] = {}
-
-
-def route_planner(household: Household, seed: int = 0) -> Route:
-    """Collision-free robot paths between any two free points, cached per pair of points: the corner
-    roadmap's taut route (deterministic, whatever the process planned before), OMPL only where it has none."""
-    from dataplan_env import geometry
-    from dataplan_env.layout import floor_plan
-
-    plan = floor_plan(household)
-    radius = household.actors["robot"].radius
-    memo = _ROUTES.setdefault((household.fingerprint, seed), {})
-    if len(_ROUTES) > 8:
-        _ROUTES.pop(next(iter(_ROUTES)))
-
-    def route(start: Point, goal: Point) -> tuple[Point, ...] | None:
-        key = (*start, *goal)  # exact: a rounded key would hand a route planned from a neighbouring point
-        if key not in memo:  # to whichever query came second, so results would depend on the order of trials
-            if len(memo) > 4096:
-                memo.clear()
-            try:
-                memo[key] = geometry.plan_path(plan, start, goal, radius, seed, time_limit_s=0.05, restarts=0).points
-            except (geometry.NoPathError, geometry.BlockedPointError):
-                memo[key] = None
-        return memo[key]
-
-    return route
-
-
-def straight_checker(household: Household) -> Straight:
-    """Whether the robot's disc can go straight from one point to another (walls and furniture)."""
-    from dataplan_env.geometry.collision import collision_model
-    from dataplan_env.layout import floor_plan
-
-    model = collision_model(floor_plan(household), household.actors["robot"].radius + 1e-3)
-    return lambda a, b: model.point_free(*b) and model.segment_free(a[0], a[1], b[0], b[1])

@@ -82,7 +82,7 @@ def _symbolic(compiled: Compiled, settings: ExecutorSettings) -> Executor:
                              "with sim='symbolic')")
     if not settings.avoidance:
         return SymbolicExecutor(None, compiled.household)
-    from dataplan_env.sim.avoidance import avoidance_for  # path geometry: imported only when asked for
+    from dataplan_env.sim.avoidance_setup import avoidance_for  # path geometry: imported only when asked for
 
     return SymbolicExecutor(avoidance_for(compiled.household, settings.avoidance, settings.clearance),
                             compiled.household)

@@ -37,7 +37,7 @@ class SymbolicExecutor:
         self._running = {a: None for a in _ORDER}
         if self._avoid is not None:
             from dataplan_env.layout import approach_points
-            from dataplan_env.sim.avoidance import household_paths
+            from dataplan_env.sim.avoidance_setup import household_paths
 
             h = self._household
             assert h is not None  # checked in __init__

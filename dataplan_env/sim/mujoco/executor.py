@@ -22,13 +22,14 @@ import numpy as np
 
 from dataplan_env.constants import ACTORS
 from dataplan_env.progress import first_run_notice
-from dataplan_env.sim.avoidance import avoidance_for, household_paths
+from dataplan_env.sim.avoidance_setup import avoidance_for, household_paths
 from dataplan_env.sim.base import ActionEnd, ActionStart, Outcome
 from dataplan_env.sim.motion import BasePath, hold
 from dataplan_env.sim.mujoco import acting
 from dataplan_env.sim.mujoco.acting import Act
+from dataplan_env.sim.mujoco.arm_plan import plan_arm
 from dataplan_env.sim.mujoco.checks import GRASP_TOLERANCE, EmbodimentMismatch, physical_check
-from dataplan_env.sim.mujoco.ik import CARRY, ArmIK, qpos_map
+from dataplan_env.sim.mujoco.ik import ArmIK, qpos_map
 from dataplan_env.sim.mujoco.options import CAMERAS, FAILURE_SOURCES, MODES, MujocoOptions
 from dataplan_env.sim.mujoco.render import FrameRenderer, Recorder
 from dataplan_env.sim.mujoco.scene import ROOTS, Scene, build_scene
@@ -208,47 +209,9 @@ class MujocoExecutor:
             self._frames = None
 
     # ------------------------------------------------------------------ acting
-    def _item_pos(self, item: str) -> np.ndarray:
-        return self.data.xpos[self.scene.item_body[item]].copy()  # type: ignore[no-any-return]
-
     def _plan_arm(self, act: Act) -> None:
-        actor, ik, base = act.actor, self.ik[act.actor], act.base
-        q_now = self.q[actor]
-        up = np.array([0.0, 0.0, acting.APPROACH_HEIGHT])
-        if act.kind == "grasp" and act.item is not None:
-            target = self._item_pos(act.item)
-            act.start_z = float(target[2])
-            if act.fail:
-                c, s = math.cos(base[2]), math.sin(base[2])
-                target = target + acting.MISS_OFFSET * np.array([-s, c, 0.0])
-            above, at = ik.solve(base, target + up, q_now), ik.solve(base, target, q_now)
-            high = target[2] + 0.08 > CARRY[actor][2]  # a high shelf: carry the item where it was lifted to
-            back = ik.rest if act.fail else above.q if high else ik.carry
-            act.keys = acting.reach_keys(q_now, above.q, at.q, back)
-            act.ik_error = max(above.error, at.error)
-        elif act.kind == "release" and act.item is not None:
-            target = self._release_target(act)
-            grip = self.data.site_xpos[self.scene.grip_site[actor]]
-            target = target + (grip - self._item_pos(act.item))
-            above, at = ik.solve(base, target + up, q_now), ik.solve(base, target, q_now)
-            act.keys = acting.reach_keys(q_now, above.q, at.q, ik.rest)
-            act.ik_error = max(above.error, at.error)
-        elif not self.placements.held_by(actor):
-            info = self.scene.places[act.place]
-            x, y = info.slots[0]
-            over = ik.solve(base, np.array([x, y, info.shape.height + acting.GESTURE_HEIGHT]), q_now)
-            act.keys = acting.gesture_keys(q_now, over.q) if over.ok else hold(q_now)
-
-    def _release_target(self, act: Act) -> np.ndarray:
-        assert act.item is not None
-        kind, where = act.dest if act.dest is not None else ("place", act.place)
-        if kind == "in":
-            index = len(self.placements.contents(where))
-            return self._item_pos(where) + self.placements.inside_offset(act.item, where, index)
-        near = self.base[act.actor][:2]
-        slot = self.placements.free_slot(where, near)
-        act.extra["slot"] = slot
-        return self.placements.slot_pose(act.item, where, slot)
+        plan_arm(act, self.ik[act.actor], self.q[act.actor], self.data, self.scene, self.placements,
+                 self.base[act.actor][:2])
 
     def _event(self, act: Act) -> None:
         """The hand closes (grasp), opens (release) or an item drops (scrape) at the act's event time."""
