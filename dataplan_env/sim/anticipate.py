@@ -38,7 +38,13 @@ class PlanWatch:
         self._ended: set[int] = set()
         self._running: dict[str, int] = {}
 
-    def started(self, actor: str, action: str) -> None:
+    @property
+    def knows(self) -> bool:
+        """Whether a plan with steps is being followed."""
+        return bool(self._steps)
+
+    def started(self, actor: str, action: str | None) -> None:
+        """``actor`` started ``action`` (a ground action name; None: unnamed, not a step of the plan)."""
         step = next((s for s in self._steps if s.actor == actor and s.action == action
                      and s.index not in self._started), None)
         if step is not None:

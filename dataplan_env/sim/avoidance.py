@@ -3,41 +3,41 @@
 Both actors travel along the polylines their travel costs came from
 (:func:`dataplan_env.geometry.travel_paths`).  The human walks at constant speed over its action's
 duration and never yields.  The robot's move is planned tick by tick against the human's predicted
-motion (its current move, at its speed; a standing human stays where it is).  At every tick the robot
-takes the first of these that keeps at least ``clearance`` [m] between the centres (plus
-:data:`MARGIN`):
+motion: its current move, and its **next walk** as the published joint plan has it
+(:mod:`dataplan_env.sim.anticipate`: the plan-following human does what the plan says, from the
+earliest time it can set off).  The robot *reserves* that walk: it does not wait on it, enters it only
+if it is off again before the human can set off (or reaches its goal :data:`RESERVE_S` before), and
+leaves it the shorter way if it is on it.  At every tick the robot takes the first of these that
+keeps at least ``clearance`` [m] between the centres (plus :data:`MARGIN`):
 
-1. **forward** along its path, if moving on keeps the clearance over the next ``lookahead_s`` and
-   the spot it reaches stays clear of the human's next :data:`RESERVE_S` of walking (it reserves the
-   human's remaining path: it does not step into a door or corridor the human is about to use);
+1. **forward** along its path, if moving on keeps the clearance over the next ``lookahead_s``, the
+   spot it reaches stays clear of the human's next :data:`RESERVE_S` of walking, and off the reserved walk;
 2. **wait** where it is, if the human's next :data:`RESERVE_S` of walking stays clear of it;
-3. **back up** along its path (out of a door the human is coming through);
+3. **back up** along its path (out of a door the human is coming through), or step aside;
 4. a **detour** planned with OMPL around a standing human (the human's disc inflated by the
-   clearance is an obstacle, :func:`detour`), once per standing human;
+   clearance is an obstacle), once per standing human;
 
 otherwise it does whichever of forward / wait / back, kept up over :data:`RESERVE_S`, keeps the largest
-distance.  A **robot that is not moving** steps off the human's way too: when the human starts
-something and its remaining walk (or, for an idle robot, where it will stand) comes within the
-clearance of the robot, the robot goes to the nearest spot clear of all of it (rings of 0.5-1.8 m,
-reached in a straight line) by the same tick rule; an idle robot also keeps :data:`IDLE_BERTH` more
-from a standing human (checked too when it becomes idle).  An idle robot stays there (its next move starts
-from there; its next action in place first walks back); a working robot pauses its action and comes
-back once the human has passed, and the action ends later by the time away (the executor contract
-lets an action end later than nominal, never earlier).  When the human starts something while the
-robot walks, the robot re-picks the slot it heads for if the human now stands or heads near it.
+distance.  A **robot that is not moving** steps off the human's way too: when the human's remaining
+walk, its reserved next walk (from :data:`RESERVE_S` before it can start) or, for an idle robot, where
+it will stand comes within the clearance, the robot goes to the nearest spot clear of all of it
+(rings of 0.5-1.8 m, reached in a straight line) by the same tick rule; an idle robot also keeps
+:data:`IDLE_BERTH` more from a standing human.  An idle robot stays there; a working robot pauses its
+action and comes back once the human has passed, and the action ends later by the time away (the
+executor contract lets an action end later than nominal, never earlier).  The slot the robot heads
+for is re-picked off where the human will stand and its next walk when the human starts something.
 
 A standing human that is busy is waited for (until its action ends, at most :data:`MAX_YIELD_S`); an
-idle one that no detour passes is waited for :data:`IDLE_WAIT_S`, then passed as widely as the room
-allows (the robot cannot know when it will leave).  A
-move never waits longer than :data:`MAX_YIELD_S` in all: then it goes on regardless.  Its end is
-nominal plus the ticks it did not advance (waits, back-ups and the extra length of a detour).
+idle one that no detour passes is waited for :data:`IDLE_WAIT_S` (not at all when the plan keeps it
+there until the robot has done something), then passed as widely as the room allows.  A move never
+waits longer than :data:`MAX_YIELD_S` in all.  Its end is nominal plus the ticks it did not advance.
 
 Both :class:`~dataplan_env.sim.symbolic.SymbolicExecutor` and the MuJoCo executor drive one
-:class:`Avoidance`, so they report identical ends, yields and separations.  With ``enabled=False``
-the robot never adapts but separations are still recorded (``avoidance="watch"``).  Separations are
-kept on centres and on the actors' discs (``min_body_separation``: centres minus both radii; the MuJoCo
-executor also measures its geoms, :mod:`dataplan_env.sim.mujoco.separation`).
-Units: metres [m], seconds [s].
+:class:`Avoidance` (and pass it the published plan), so they report identical ends, yields and
+separations.  With ``enabled=False`` the robot never adapts but separations are still recorded
+(``avoidance="watch"``).  Separations are kept on centres and on the actors' discs
+(``min_body_separation``: centres minus both radii; the MuJoCo executor also measures its geoms,
+:mod:`dataplan_env.sim.mujoco.separation`).  Units: metres [m], seconds [s].
 """
 
 from __future__ import annotations
@@ -129,8 +129,7 @@ class Avoidance:
         """``actor`` starts an action (ground name ``action``) at ``t``: a move along ``path`` (to the
         place ``to``) or (``path`` None) standing still."""
         here = self.position(actor, t)
-        if action is not None:
-            self.watch.started(actor, action)
+        self.watch.started(actor, action)
         if actor == "robot" and path is not None:
             ticks = max(round(duration / TICK), 0)
             # the speed the planner's duration assumes (a move within one place: a slow walk to another slot)
@@ -300,6 +299,7 @@ class Avoidance:
         human.then = BasePath(pts, 0.0, 0.0) if nxt is not None and pts else None
         human.then_at = nxt.earliest if nxt is not None and pts else math.inf
         human.then_s = nxt.duration if nxt is not None and pts else 0.0
+        human.stays = nxt is None and self.watch.knows and not human.moving(t)
 
     def _step_aside(self, t: float) -> None:
         """A robot that is not moving steps off the human's way: when the human's remaining walk (and, for

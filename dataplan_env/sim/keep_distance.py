@@ -41,6 +41,7 @@ class Travel:
     then: BasePath | None = None  # the human's next walk by the published plan (reserved by the robot)
     then_at: float = math.inf  # [s] the earliest it can set off on it
     then_s: float = 0.0  # [s] its planned duration
+    stays: bool = False  # the plan keeps the human where it is until the robot has done something
 
     def moving(self, t: float) -> bool:
         return self.path is not None and self.start - 1e-9 <= t < self.start + self.duration
@@ -163,7 +164,8 @@ class MovePlanner:
                 continue
             if stands and self._try_detour(move, human, t, need):
                 continue
-            waits = human.busy_until > t or t < human.start + IDLE_WAIT_S  # busy, or idle only briefly so far
+            # busy, or idle only briefly so far; not a human the plan keeps where it is (it waits for the robot)
+            waits = not human.stays and (human.busy_until > t or t < human.start + IDLE_WAIT_S)
             if self._clear_still(move, (k, s), human, t, reserve, need) and (not stands or waits):
                 move.track.append((k, s))  # wait: the human passes, or finishes its action here
                 continue
@@ -263,18 +265,23 @@ class MovePlanner:
 
     def _through_walk(self, move: RobotMove, at: tuple[int, float], human: Travel, t: float, need: float) -> bool:
         """Going on to ``at`` (reached at t + TICK) keeps off the human's reserved next walk: ``at`` is off
-        it, or the robot, going on along its path, is off it again before the human can set off."""
+        it, or the robot, going on along its path, is off it again before the human can set off, or
+        reaches its goal :data:`RESERVE_S` before that (and steps aside from there in time)."""
         if human.then is None or t > human.then_at + human.then_s + RESERVE_S:
             return True
         k, s = at
         path = move.paths[k]
-        for j in range(max(math.floor((human.then_at - t) / TICK) - 1, 0)):
-            x, y, _ = path.at_distance(s + j * move.step)
+        d = 0.0
+        while True:  # along the path every 0.1 m, until the time runs out
+            when = t + TICK * (1 + d / move.step)
+            if when > human.then_at:
+                return False
+            x, y, _ = path.at_distance(s + d)
             if human.walk_gap((x, y)) >= need:
                 return True
-            if s + j * move.step >= path.length:
-                return False  # its goal is on the walk: it waits off the walk until the human has passed
-        return False
+            if s + d >= path.length - 1e-9:  # its goal (or spot aside) is on the walk
+                return math.dist(path.points[-1], move.goal) < 1e-6 and when <= human.then_at - RESERVE_S
+            d = min(d + 0.1, path.length - s)
 
     def _clear_still(self, move: RobotMove, at: tuple[int, float], human: Travel, t: float, steps: int,
                      need: float, walk: bool = True) -> bool:
