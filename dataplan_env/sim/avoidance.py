@@ -62,6 +62,7 @@ from dataplan_env.sim.keep_distance import (
     Straight,
     Travel,
     aside_spot,
+    polyline_gap,
     remaining_walk,
 )
 from dataplan_env.sim.motion import BasePath
@@ -89,13 +90,8 @@ class Avoidance:
             raise ValueError(f"clearance must be a positive distance [m], got {clearance!r}")
         if not (isinstance(lookahead_s, int | float) and math.isfinite(lookahead_s) and lookahead_s > 0):
             raise ValueError(f"lookahead must be a positive time [s], got {lookahead_s!r}")
-        self.enabled = enabled is True
-        self.clearance = float(clearance)
-        self.lookahead_s = float(lookahead_s)
-        self.radii = dict(radii or {})
-        self._slots = dict(slots or {})
-        self._route = route
-        self._straight = straight
+        self.enabled, self.clearance, self.lookahead_s = enabled is True, float(clearance), float(lookahead_s)
+        self.radii, self._slots, self._route, self._straight = dict(radii or {}), dict(slots or {}), route, straight
         self.planner = MovePlanner(self.clearance, self.lookahead_s, detour, route, straight)
         self.travel: dict[str, Travel] = {}
         self.robot: RobotMove | None = None
@@ -107,9 +103,7 @@ class Avoidance:
         self.travel = {a: Travel(None, 0.0, 0.0, (float(p[0]), float(p[1]))) for a, p in positions.items()}
         self.robot = None
         self._checked_tick = 0
-        self.min_separation = math.inf
-        self.close_s = 0.0  # [s] of sampled time below the clearance
-        self.robot_yield_s = 0.0
+        self.min_separation, self.close_s, self.robot_yield_s = math.inf, 0.0, 0.0  # close_s: [s] below the clearance
         self.planner.detours = 0
         self._home: Point | None = None  # the robot's standing point at its place (it returns there to work)
         self._home_yaw = float(robot_yaw)  # [rad] its heading there (a step aside ends facing the same way)
@@ -344,26 +338,28 @@ class Avoidance:
         self.robot = RobotMove(paths, float(t), 0, self._step, [(0, 0.0)], goal=back or spot, aside=True)
         self.planner.plan(self.robot, self.travel.get("human"), t, True)
 
-    def _slot(self, to: str | None, t: float) -> Point | None:
-        """The slot of place ``to`` the robot heads for: its own if it has room from where the human will
-        stand and its next walk, else the nearest one that has, else the roomiest (None: no slots)."""
+    def _slot(self, to: str | None, here: Point) -> Point | None:
+        """The slot of place ``to`` the robot heads for from ``here``: the first (its own first) with room
+        from where the human will stand and its next walk, and whose route from ``here`` passes where the
+        human will stand by that much; else the first with room; else the roomiest (None: no slots)."""
         options = self._slots.get(to or "", ())
         human = self.travel.get("human")
         if not (self.enabled and options and human is not None):
             return None
-        spots = (human.rest,)  # where it will stand (a walk passing the slot is long gone when the robot arrives)
         need = self.clearance + MARGIN
 
-        def room(p: Point) -> float:  # from where the human is, will stand, and its next walk
-            return min(min(math.dist(p, h) for h in spots), human.walk_gap(p))
+        def room(p: Point) -> float:  # (a walk passing the slot now is long gone when the robot arrives)
+            return min(math.dist(p, human.rest), human.walk_gap(p))
 
-        return next((p for p in options if room(p) >= need), max(options, key=room))
+        roomy = [p for p in options if room(p) >= need]
+        passes = (p for p in roomy if self._route is None or polyline_gap(human.rest, self._route(here, p)) >= need)
+        return next(passes, roomy[0] if roomy else max(options, key=room))
 
     def _retarget(self, t: float) -> None:
         """The human started something while the robot walks: if it now stands (or heads) too close to
         the slot the robot walks to, the robot heads for another slot of that place from where it is."""
         move = self.robot
-        goal = self._slot(self._robot_to, t) if move is not None and not move.aside else None
+        goal = self._slot(self._robot_to, self.position("robot", t)) if move is not None and not move.aside else None
         if move is None or goal is None or math.dist(goal, move.goal) < 1e-6 or self._route is None:
             return
         i = max(math.ceil((t - move.start) / TICK - 1e-9), 0)
@@ -381,7 +377,7 @@ class Avoidance:
     def _to_slot(self, path: BasePath, here: Point, to: str | None, t: float) -> BasePath:
         """The robot's path to the slot of ``to`` farthest from the human (its own slot unless the human
         stands or is heading near it), from where it actually stands."""
-        goal = self._slot(to, t) or path.points[-1]
+        goal = self._slot(to, here) or path.points[-1]
         if self._route is None or (math.dist(here, path.points[0]) < 1e-6 and math.dist(goal, path.points[-1]) < 1e-6):
             return path
         pts = self._route(here, goal)

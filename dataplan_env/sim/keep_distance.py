@@ -53,10 +53,7 @@ class Travel:
 
     def walk_gap(self, p: Point) -> float:
         """[m] from ``p`` to the next walk's polyline (inf: none)."""
-        if self.then is None:
-            return math.inf
-        return min(_segment_gap(p, a, b) for a, b in itertools.pairwise(self.then.points)) \
-            if len(self.then.points) > 1 else math.dist(p, self.then.points[0])
+        return math.inf if self.then is None else polyline_gap(p, self.then.points)
 
     def position(self, t: float) -> Point:
         if self.path is None or self.duration <= 0:
@@ -64,6 +61,15 @@ class Travel:
         u = min(max((t - self.start) / self.duration, 0.0), 1.0)
         x, y, _ = self.path.at(u)
         return (x, y)
+
+
+def polyline_gap(p: Point, points: tuple[Point, ...] | None) -> float:
+    """[m] from ``p`` to the polyline ``points`` (inf: None or empty)."""
+    if not points:
+        return math.inf
+    if len(points) == 1:
+        return math.dist(p, points[0])
+    return min(_segment_gap(p, a, b) for a, b in itertools.pairwise(points))
 
 
 def _segment_gap(p: Point, a: Point, b: Point) -> float:
