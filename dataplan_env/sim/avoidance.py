@@ -6,7 +6,7 @@ duration and never yields.  The robot's move is planned tick by tick against the
 motion: its current move, and its **next walk** as the published joint plan has it
 (:mod:`dataplan_env.sim.anticipate`: the plan-following human does what the plan says, from the
 earliest time it can set off).  The robot *reserves* that walk: it does not wait on it, enters it only
-if it is off again before the human can set off (or reaches its goal :data:`RESERVE_S` before), and
+if it is off again before the human can set off (or reaches its goal 2 x :data:`RESERVE_S` before), and
 leaves it the shorter way if it is on it.  At every tick the robot takes the first of these that
 keeps at least ``clearance`` [m] between the centres (plus :data:`MARGIN`):
 
@@ -321,8 +321,9 @@ class Avoidance:
         ahead = remaining_walk(human, t)
         if min(math.dist(here, h) for h in ahead) >= need + berth:
             return
-        spot = aside_spot(here, ahead, need + berth + 0.1, self._straight) or \
-            (aside_spot(here, ahead, need + 0.1, self._straight) if berth else None)
+        now = human.position(t)
+        spot = aside_spot(here, ahead, need + berth + 0.1, self._straight, now) or \
+            (aside_spot(here, ahead, need + 0.1, self._straight, now) if berth else None)
         if spot is None:
             return
         if move is not None:  # an earlier step aside that has ended

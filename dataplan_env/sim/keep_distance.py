@@ -18,7 +18,7 @@ MARGIN = 0.02  # [m] kept on top of the clearance (the grid and interpolation be
 MAX_YIELD_S = 120.0  # [s] a single move never waits longer (then it continues regardless)
 KEEP_FALLBACK = (0.7, 0.6, 0.5, 0.4)  # [m] centre distances a detour tries when the clearance does not fit
 IDLE_WAIT_S = 20.0  # [s] how long the robot waits for an idle human in its way that no detour passes
-ASIDE_RADII = (0.5, 0.8, 1.1, 1.4, 1.8)  # [m] how far a step aside may go
+ASIDE_RADII = (0.5, 0.8, 1.1, 1.4, 1.8, 2.2, 2.6)  # [m] how far a step aside may go
 MAX_ESCAPES = 3  # steps aside per move
 
 Point = tuple[float, float]
@@ -187,7 +187,9 @@ class MovePlanner:
                 continue
             if not human.moving(t) and human.then is not None and human.walk_gap(self._xy(move, (k, s))) < need:
                 way = self._off_walk(move, k, s, human, need)  # on the human's next walk: leave it the shorter way
-                move.track.append(fwd if way == 1 else back if way == -1 else (k, s))  # (or wait, not deeper in)
+                step = fwd if way == 1 else back if way == -1 else (k, s)  # (or wait, not deeper in)
+                near = math.dist(self._xy(move, step), human.position(t)) < need  # not past the standing human
+                move.track.append((k, s) if near else step)
                 continue
             # nothing keeps the clearance: whichever of going on, waiting or backing up, kept up, stays farthest
             ways = (1, 0, -1)
@@ -233,7 +235,7 @@ class MovePlanner:
         if self._straight is None or move.escapes >= MAX_ESCAPES:
             return False
         here = self._xy(move, move.track[-1])
-        best = aside_spot(here, remaining_walk(human, t, reserve), need + 0.1, self._straight)
+        best = aside_spot(here, remaining_walk(human, t, reserve), need + 0.1, self._straight, human.position(t))
         if best is None:
             return False
         move.escapes += 1
@@ -272,7 +274,8 @@ class MovePlanner:
     def _through_walk(self, move: RobotMove, at: tuple[int, float], human: Travel, t: float, need: float) -> bool:
         """Going on to ``at`` (reached at t + TICK) keeps off the human's reserved next walk: ``at`` is off
         it, or the robot, going on along its path, is off it again before the human can set off, or
-        reaches its goal :data:`RESERVE_S` before that (and steps aside from there in time)."""
+        reaches its goal 2 x :data:`RESERVE_S` before that (it steps aside from there in time: it may
+        be held up on the way)."""
         if human.then is None or t > human.then_at + human.then_s + RESERVE_S:
             return True
         k, s = at
@@ -286,7 +289,7 @@ class MovePlanner:
             if human.walk_gap((x, y)) >= need:
                 return True
             if s + d >= path.length - 1e-9:  # its goal (or spot aside) is on the walk
-                return math.dist(path.points[-1], move.goal) < 1e-6 and when <= human.then_at - RESERVE_S
+                return math.dist(path.points[-1], move.goal) < 1e-6 and when <= human.then_at - 2 * RESERVE_S
             d = min(d + 0.1, path.length - s)
 
     def _clear_still(self, move: RobotMove, at: tuple[int, float], human: Travel, t: float, steps: int,
@@ -344,16 +347,20 @@ def remaining_walk(human: Travel, t: float, at_least: int = 0) -> list[Point]:
     return out
 
 
-def aside_spot(here: Point, avoid: list[Point], room: float, straight: Straight) -> Point | None:
+def aside_spot(here: Point, avoid: list[Point], room: float, straight: Straight, past: Point | None = None
+               ) -> Point | None:
     """The nearest spot (rings of :data:`ASIDE_RADII`, 16 directions) at least ``room`` [m] from every
-    point of ``avoid`` that the robot reaches in a straight line from ``here`` (None: none fits)."""
+    point of ``avoid`` that the robot reaches in a straight line from ``here`` (None: none fits), the
+    line never nearer to ``past`` (a standing human) than ``room`` or than ``here`` is now."""
+    keep = min(room, math.dist(here, past)) - 1e-9 if past is not None else 0.0
     for r in ASIDE_RADII:
         best: tuple[float, Point] | None = None
         for j in range(16):
             a = 2 * math.pi * j / 16
             p = (here[0] + r * math.cos(a), here[1] + r * math.sin(a))
             gap = min(math.dist(p, h) for h in avoid)
-            if gap >= room and (best is None or gap > best[0]) and straight(here, p):
+            if gap >= room and (best is None or gap > best[0]) and straight(here, p) \
+                    and (past is None or _segment_gap(past, here, p) >= keep):
                 best = (gap, p)
         if best is not None:
             return best[1]
