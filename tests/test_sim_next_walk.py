@@ -114,3 +114,31 @@ def test_a_robot_that_is_off_the_walk_before_the_human_sets_off_crosses_it() -> 
     _, y = av.position("robot", 4.0)
     assert y >= 3.0 + CLEARANCE
     assert end < 6.0  # at most a few ticks at the walk's edge; waiting for the human would end after 6.9 s
+
+
+def test_the_robot_heads_for_a_slot_whose_route_does_not_pass_the_standing_human() -> None:
+    slots = {"p": ((7.0, 3.0), (5.0, 4.5))}  # its own slot is 1 m past the human, the other 1.8 m aside
+    av = Avoidance(True, CLEARANCE, radii={"robot": 0.3, "human": 0.25}, route=lambda a, b: (a, b),
+                   straight=lambda a, b: True, slots=slots)
+    av.reset({"robot": (2.0, 3.0), "human": (6.0, 3.0)})  # the straight way to (7, 3) runs through the human
+    av.start("robot", 0.0, BasePath(((2.0, 3.0), (7.0, 3.0)), 0.0, 0.0), 10.0, "p")
+    assert av.destination() == (5.0, 4.5)
+    av.reset({"robot": (2.0, 3.0), "human": (6.0, 0.5)})  # the human stands 2.5 m off the way: its own slot
+    av.start("robot", 0.0, BasePath(((2.0, 3.0), (7.0, 3.0)), 0.0, 0.0), 10.0, "p")
+    assert av.destination() == (7.0, 3.0)
+
+
+def test_an_idle_human_the_plan_keeps_in_place_is_not_waited_for() -> None:
+    """No detour fits (no planner): the robot waits 20 s for an idle human in its way, unless the plan says
+    the human waits for the robot (its next step needs the robot's wipe, not started yet)."""
+    ends = {}
+    for published in (False, True):
+        av = Avoidance(True, CLEARANCE, radii={"robot": 0.3, "human": 0.25}, route=lambda a, b: (a, b),
+                       straight=lambda a, b: True)
+        av.reset({"robot": (2.0, 3.0), "human": (6.0, 3.0)})
+        if published:
+            av.expect(plan(gate=(1,)), 0.0)
+        av.start("robot", 0.0, BasePath(((2.0, 3.0), (10.0, 3.0)), 0.0, 0.0), 8.0, "c")
+        ends[published] = av.end_of("robot", 8.0)
+    assert ends[False] >= 8.0 + 20.0 - 5.0  # held up by the idle wait (it starts 3.2 m short of the human)
+    assert ends[True] == pytest.approx(8.0)  # goes on past at once: waiting would not make the human leave
