@@ -1,6 +1,7 @@
 """How the robot keeps its distance during a move: the tick-by-tick choice of
-:mod:`dataplan_env.sim.avoidance` (forward, wait, back up, step aside, detour), and the OMPL planners
-it uses.  Units: metres [m], seconds [s].
+:mod:`dataplan_env.sim.avoidance` (forward, wait, back up, step aside, detour, and keeping off the
+human's reserved next walk), the human's predicted motion (:class:`Travel`) and the spots aside.  The
+OMPL planners it calls are built in :mod:`dataplan_env.sim.avoidance_setup`.  Units: metres [m], seconds [s].
 """
 
 from __future__ import annotations
