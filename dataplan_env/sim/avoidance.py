@@ -3,41 +3,41 @@
 Both actors travel along the polylines their travel costs came from
 (:func:`dataplan_env.geometry.travel_paths`).  The human walks at constant speed over its action's
 duration and never yields.  The robot's move is planned tick by tick against the human's predicted
-motion (its current move, at its speed; a standing human stays where it is).  At every tick the robot
-takes the first of these that keeps at least ``clearance`` [m] between the centres (plus
-:data:`MARGIN`):
+motion: its current move, and its **next walk** as the published joint plan has it
+(:mod:`dataplan_env.sim.anticipate`: the plan-following human does what the plan says, from the
+earliest time it can set off).  The robot *reserves* that walk: it does not wait on it, enters it only
+if it is off again before the human can set off (or reaches its goal 2 x :data:`RESERVE_S` before), and
+leaves it the shorter way if it is on it.  At every tick the robot takes the first of these that
+keeps at least ``clearance`` [m] between the centres (plus :data:`MARGIN`):
 
-1. **forward** along its path, if moving on keeps the clearance over the next ``lookahead_s`` and
-   the spot it reaches stays clear of the human's next :data:`RESERVE_S` of walking (it reserves the
-   human's remaining path: it does not step into a door or corridor the human is about to use);
+1. **forward** along its path, if moving on keeps the clearance over the next ``lookahead_s``, the
+   spot it reaches stays clear of the human's next :data:`RESERVE_S` of walking, and off the reserved walk;
 2. **wait** where it is, if the human's next :data:`RESERVE_S` of walking stays clear of it;
-3. **back up** along its path (out of a door the human is coming through);
+3. **back up** along its path (out of a door the human is coming through), or step aside;
 4. a **detour** planned with OMPL around a standing human (the human's disc inflated by the
-   clearance is an obstacle, :func:`detour`), once per standing human;
+   clearance is an obstacle), once per standing human;
 
 otherwise it does whichever of forward / wait / back, kept up over :data:`RESERVE_S`, keeps the largest
-distance.  A **robot that is not moving** steps off the human's way too: when the human starts
-something and its remaining walk (or, for an idle robot, where it will stand) comes within the
-clearance of the robot, the robot goes to the nearest spot clear of all of it (rings of 0.5-1.8 m,
-reached in a straight line) by the same tick rule; an idle robot also keeps :data:`IDLE_BERTH` more
-from a standing human (checked too when it becomes idle).  An idle robot stays there (its next move starts
-from there; its next action in place first walks back); a working robot pauses its action and comes
-back once the human has passed, and the action ends later by the time away (the executor contract
-lets an action end later than nominal, never earlier).  When the human starts something while the
-robot walks, the robot re-picks the slot it heads for if the human now stands or heads near it.
+distance.  A **robot that is not moving** steps off the human's way too: when the human's remaining
+walk, its reserved next walk (from :data:`RESERVE_S` before it can start) or, for an idle robot, where
+it will stand comes within the clearance, the robot goes to the nearest spot clear of all of it
+(rings of 0.5-1.8 m, reached in a straight line) by the same tick rule; an idle robot also keeps
+:data:`IDLE_BERTH` more from a standing human.  An idle robot stays there; a working robot pauses its
+action and comes back once the human has passed, and the action ends later by the time away (the
+executor contract lets an action end later than nominal, never earlier).  The slot the robot heads
+for is re-picked off where the human will stand and its next walk when the human starts something.
 
 A standing human that is busy is waited for (until its action ends, at most :data:`MAX_YIELD_S`); an
-idle one that no detour passes is waited for :data:`IDLE_WAIT_S`, then passed as widely as the room
-allows (the robot cannot know when it will leave).  A
-move never waits longer than :data:`MAX_YIELD_S` in all: then it goes on regardless.  Its end is
-nominal plus the ticks it did not advance (waits, back-ups and the extra length of a detour).
+idle one that no detour passes is waited for :data:`IDLE_WAIT_S` (not at all when the plan keeps it
+there until the robot has done something), then passed as widely as the room allows.  A move never
+waits longer than :data:`MAX_YIELD_S` in all.  Its end is nominal plus the ticks it did not advance.
 
 Both :class:`~dataplan_env.sim.symbolic.SymbolicExecutor` and the MuJoCo executor drive one
-:class:`Avoidance`, so they report identical ends, yields and separations.  With ``enabled=False``
-the robot never adapts but separations are still recorded (``avoidance="watch"``).  Separations are
-kept on centres and on the actors' discs (``min_body_separation``: centres minus both radii; the MuJoCo
-executor also measures its geoms, :mod:`dataplan_env.sim.mujoco.separation`).
-Units: metres [m], seconds [s].
+:class:`Avoidance` (and pass it the published plan), so they report identical ends, yields and
+separations.  With ``enabled=False`` the robot never adapts but separations are still recorded
+(``avoidance="watch"``).  Separations are kept on centres and on the actors' discs
+(``min_body_separation``: centres minus both radii; the MuJoCo executor also measures its geoms,
+:mod:`dataplan_env.sim.mujoco.separation`).  Units: metres [m], seconds [s].
 """
 
 from __future__ import annotations
@@ -47,6 +47,7 @@ from collections.abc import Mapping
 from typing import TYPE_CHECKING
 
 from dataplan_env.constants import DEFAULT_CLEARANCE
+from dataplan_env.sim.anticipate import PlanWatch
 from dataplan_env.sim.keep_distance import (
     IDLE_WAIT_S,
     MARGIN,
@@ -61,17 +62,15 @@ from dataplan_env.sim.keep_distance import (
     Straight,
     Travel,
     aside_spot,
-    detour_planner,
+    polyline_gap,
     remaining_walk,
-    route_planner,
-    straight_checker,
 )
 from dataplan_env.sim.motion import BasePath
 
 if TYPE_CHECKING:
-    from dataplan_env.household import Household
+    from dataplan_env.plan_channel import SharedPlan
 
-__all__ = ["IDLE_WAIT_S", "MARGIN", "MAX_YIELD_S", "RESERVE_S", "TICK", "Avoidance", "avoidance_for", "household_paths"]
+__all__ = ["IDLE_WAIT_S", "MARGIN", "MAX_YIELD_S", "RESERVE_S", "TICK", "Avoidance"]
 
 DEFAULT_LOOKAHEAD = 1.5  # [s]
 IDLE_BERTH = 0.4  # [m] an idle robot keeps clearance + this from a standing human
@@ -85,30 +84,26 @@ class Avoidance:
     def __init__(self, enabled: bool = False, clearance: float = DEFAULT_CLEARANCE,
                  lookahead_s: float = DEFAULT_LOOKAHEAD, radii: Mapping[str, float] | None = None,
                  detour: Detour | None = None, slots: Mapping[str, tuple[Point, ...]] | None = None,
-                 route: Route | None = None, straight: Straight | None = None) -> None:
+                 route: Route | None = None, straight: Straight | None = None,
+                 walks: Mapping[tuple[str, str], tuple[Point, ...]] | None = None) -> None:
         if not (isinstance(clearance, int | float) and math.isfinite(clearance) and clearance > 0):
             raise ValueError(f"clearance must be a positive distance [m], got {clearance!r}")
         if not (isinstance(lookahead_s, int | float) and math.isfinite(lookahead_s) and lookahead_s > 0):
             raise ValueError(f"lookahead must be a positive time [s], got {lookahead_s!r}")
-        self.enabled = enabled is True
-        self.clearance = float(clearance)
-        self.lookahead_s = float(lookahead_s)
-        self.radii = dict(radii or {})
-        self._slots = dict(slots or {})
-        self._route = route
-        self._straight = straight
+        self.enabled, self.clearance, self.lookahead_s = enabled is True, float(clearance), float(lookahead_s)
+        self.radii, self._slots, self._route, self._straight = dict(radii or {}), dict(slots or {}), route, straight
         self.planner = MovePlanner(self.clearance, self.lookahead_s, detour, route, straight)
         self.travel: dict[str, Travel] = {}
         self.robot: RobotMove | None = None
+        self._walks = dict(walks or {})  # the human's paths between places: its next walk by the plan
+        self.watch = PlanWatch()
         self.reset({})
 
     def reset(self, positions: Mapping[str, Point], robot_yaw: float = 0.0) -> None:
         self.travel = {a: Travel(None, 0.0, 0.0, (float(p[0]), float(p[1]))) for a, p in positions.items()}
         self.robot = None
         self._checked_tick = 0
-        self.min_separation = math.inf
-        self.close_s = 0.0  # [s] of sampled time below the clearance
-        self.robot_yield_s = 0.0
+        self.min_separation, self.close_s, self.robot_yield_s = math.inf, 0.0, 0.0  # close_s: [s] below the clearance
         self.planner.detours = 0
         self._home: Point | None = None  # the robot's standing point at its place (it returns there to work)
         self._home_yaw = float(robot_yaw)  # [rad] its heading there (a step aside ends facing the same way)
@@ -116,16 +111,19 @@ class Avoidance:
         self._paused = 0  # ticks that action was paused by earlier steps aside
         self._step = DEFAULT_STEP  # [m] per tick: the robot's speed on its last move
         self._robot_to: str | None = None  # the place the robot's current move goes to
+        self.watch.publish(None)
         if "robot" in self.travel:
             self._home = self.travel["robot"].rest
         if positions:
             self._sample(0.0)
 
     # ------------------------------------------------------------------ what the executors call
-    def start(self, actor: str, t: float, path: BasePath | None, duration: float, to: str | None = None) -> None:
-        """``actor`` starts an action at ``t``: a move along ``path`` (to the place ``to``) or (``path``
-        None) standing still."""
+    def start(self, actor: str, t: float, path: BasePath | None, duration: float, to: str | None = None,
+              action: str | None = None) -> None:
+        """``actor`` starts an action (ground name ``action``) at ``t``: a move along ``path`` (to the
+        place ``to``) or (``path`` None) standing still."""
         here = self.position(actor, t)
+        self.watch.started(actor, action)
         if actor == "robot" and path is not None:
             ticks = max(round(duration / TICK), 0)
             # the speed the planner's duration assumes (a move within one place: a slow walk to another slot)
@@ -147,6 +145,8 @@ class Avoidance:
             self.travel[actor] = Travel(path, float(t), float(duration), (path.points[-1][0], path.points[-1][1]))
         else:
             self.travel[actor] = Travel(None, float(t), 0.0, here, busy_until=float(t + duration))
+        if self.enabled:
+            self._foresee(t)
         if self.enabled and actor == "human":
             self._retarget(t)
         if self.robot is not None:
@@ -180,8 +180,24 @@ class Avoidance:
                 out.append(k * TICK)
         return out
 
+    def expect(self, plan: SharedPlan | None, t: float) -> None:
+        """The robot published ``plan`` at ``t`` [s]: the human's next walk is read off it (and reserved)."""
+        self.watch.publish(plan)
+        if self.enabled:
+            self._foresee(t)
+            if self.robot is not None:
+                self.planner.plan(self.robot, self.travel.get("human"), t, True)
+            self._step_aside(t)
+
     def finish(self, actor: str) -> float:
         """``actor``'s action ended: the robot's waiting in it is added to the yield total; returns it [s]."""
+        self.watch.ended(actor)
+        waited = self._finish(actor)
+        if self.enabled and actor == "human":
+            self._foresee(self.travel["human"].start)
+        return waited
+
+    def _finish(self, actor: str) -> float:
         if actor == "robot" and self.robot is not None and self.robot.aside and math.isnan(self._busy_from):
             return 0.0  # an idle robot aside (the episode was cut): no action of its own ended
         if actor == "robot" and self.robot is not None:
@@ -262,6 +278,23 @@ class Avoidance:
             t += max(len(move.track) - 1 - first, 0) * TICK
         return t
 
+    def _foresee(self, t: float) -> None:
+        """The human's next walk by the published plan, on its :class:`Travel` (the robot reserves it)."""
+        human, move = self.travel.get("human"), self.robot
+        if human is None:
+            return
+        human_free = human.start + human.duration if human.moving(t) else max(human.busy_until, t)
+        if move is not None and not move.aside:
+            robot_free = move.start + max(len(move.track) - 1, move.nominal_ticks) * TICK
+        else:
+            robot_free = max(self.travel["robot"].busy_until + self._paused_ticks() * TICK, t)
+        nxt = self.watch.next_walk(t, human_free, robot_free, move is not None and not move.aside)
+        pts = self._walks.get((nxt.origin, nxt.to)) if nxt is not None else None
+        human.then = BasePath(pts, 0.0, 0.0) if nxt is not None and pts else None
+        human.then_at = nxt.earliest if nxt is not None and pts else math.inf
+        human.then_s = nxt.duration if nxt is not None and pts else 0.0
+        human.stays = nxt is None and self.watch.knows and not human.moving(t)
+
     def _step_aside(self, t: float) -> None:
         """A robot that is not moving steps off the human's way: when the human's remaining walk (and, for
         an idle robot, where it will stand) comes within the clearance of the robot, the robot goes to
@@ -273,16 +306,24 @@ class Avoidance:
             return
         if move is not None and not (move.aside and move.start + (len(move.track) - 1) * TICK <= t + 1e-9):
             return  # moving, or already stepping aside (replanned above)
+        self._foresee(t)
         busy = not math.isnan(self._busy_from)
-        if busy and not human.moving(t):
+        if not human.moving(t) and math.isfinite(human.then_at) and human.then_at - RESERVE_S > t:  # leave just before
+            t = human.then_at - RESERVE_S
+            if busy and t >= robot.busy_until + self._paused_ticks() * TICK:
+                return  # idle by then: it steps aside when its action ends
+        if busy and not human.moving(t) and not human.reserves(t, t + RESERVE_S):
             return  # a standing human near a working robot: the places' spacing locks keep that apart
         here = self.position("robot", t)
         # an idle robot also keeps a wider berth from a standing human, who may turn and walk past it any time
-        need = self.clearance + MARGIN + (IDLE_BERTH if not busy and not human.moving(t) else 0.0)
+        berth = IDLE_BERTH if not busy and not human.moving(t) else 0.0
+        need = self.clearance + MARGIN
         ahead = remaining_walk(human, t)
-        if min(math.dist(here, h) for h in ahead) >= need:
+        if min(math.dist(here, h) for h in ahead) >= need + berth:
             return
-        spot = aside_spot(here, ahead, need + 0.1, self._straight)
+        now = human.position(t)
+        spot = aside_spot(here, ahead, need + berth + 0.1, self._straight, now) or \
+            (aside_spot(here, ahead, need + 0.1, self._straight, now) if berth else None)
         if spot is None:
             return
         if move is not None:  # an earlier step aside that has ended
@@ -298,26 +339,28 @@ class Avoidance:
         self.robot = RobotMove(paths, float(t), 0, self._step, [(0, 0.0)], goal=back or spot, aside=True)
         self.planner.plan(self.robot, self.travel.get("human"), t, True)
 
-    def _slot(self, to: str | None, t: float) -> Point | None:
-        """The slot of place ``to`` the robot heads for: its own if it has room from where the human is
-        and where it will stand, else the nearest one that has, else the roomiest (None: no slots)."""
+    def _slot(self, to: str | None, here: Point) -> Point | None:
+        """The slot of place ``to`` the robot heads for from ``here``: the first (its own first) with room
+        from where the human will stand and its next walk, and whose route from ``here`` passes where the
+        human will stand by that much; else the first with room; else the roomiest (None: no slots)."""
         options = self._slots.get(to or "", ())
         human = self.travel.get("human")
         if not (self.enabled and options and human is not None):
             return None
-        spots = (human.position(t), human.rest)
         need = self.clearance + MARGIN
 
-        def room(p: Point) -> float:
-            return min(math.dist(p, h) for h in spots)
+        def room(p: Point) -> float:  # (a walk passing the slot now is long gone when the robot arrives)
+            return min(math.dist(p, human.rest), human.walk_gap(p))
 
-        return next((p for p in options if room(p) >= need), max(options, key=room))
+        roomy = [p for p in options if room(p) >= need]
+        passes = (p for p in roomy if self._route is None or polyline_gap(human.rest, self._route(here, p)) >= need)
+        return next(passes, roomy[0] if roomy else max(options, key=room))
 
     def _retarget(self, t: float) -> None:
         """The human started something while the robot walks: if it now stands (or heads) too close to
         the slot the robot walks to, the robot heads for another slot of that place from where it is."""
         move = self.robot
-        goal = self._slot(self._robot_to, t) if move is not None and not move.aside else None
+        goal = self._slot(self._robot_to, self.position("robot", t)) if move is not None and not move.aside else None
         if move is None or goal is None or math.dist(goal, move.goal) < 1e-6 or self._route is None:
             return
         i = max(math.ceil((t - move.start) / TICK - 1e-9), 0)
@@ -335,7 +378,7 @@ class Avoidance:
     def _to_slot(self, path: BasePath, here: Point, to: str | None, t: float) -> BasePath:
         """The robot's path to the slot of ``to`` farthest from the human (its own slot unless the human
         stands or is heading near it), from where it actually stands."""
-        goal = self._slot(to, t) or path.points[-1]
+        goal = self._slot(to, here) or path.points[-1]
         if self._route is None or (math.dist(here, path.points[0]) < 1e-6 and math.dist(goal, path.points[-1]) < 1e-6):
             return path
         pts = self._route(here, goal)
@@ -352,35 +395,3 @@ class Avoidance:
             self.min_separation = min(self.min_separation, d)
             if d < self.clearance:
                 self.close_s += TICK
-
-
-_PATHS: dict[tuple[str, str], dict[str, dict[tuple[str, str], tuple[Point, ...]]]] = {}
-
-
-def household_paths(household: Household, seed: int = 0) -> dict[str, dict[tuple[str, str], tuple[Point, ...]]]:
-    """``{actor: {(from, to): polyline}}`` between approach points: the paths behind the travel costs."""
-    from dataplan_env import geometry
-    from dataplan_env.layout import approach_points, floor_plan
-
-    key = (household.fingerprint, str(seed))
-    if key not in _PATHS:
-        plan = floor_plan(household)
-        _PATHS[key] = {
-            actor: geometry.travel_paths(plan, approach_points(household, spec.radius, actor), spec.radius, seed,
-                                         what="approach point of place")
-            for actor, spec in household.actors.items()}
-    return _PATHS[key]
-
-
-def avoidance_for(household: Household, mode: bool | str, clearance: float) -> Avoidance:
-    """The :class:`Avoidance` of an env's ``avoidance=`` option: True (the robot keeps its distance:
-    slots chosen away from the human, detours around a standing human), ``"watch"`` or False
-    (separations recorded, no adapting)."""
-    radii = {a: spec.radius for a, spec in household.actors.items()}
-    if mode is not True:
-        return Avoidance(False, clearance, radii=radii)
-    from dataplan_env.household.standing import slot_options
-
-    return Avoidance(True, clearance, radii=radii, detour=detour_planner(household),
-                     slots=slot_options(household, clearance), route=route_planner(household),
-                     straight=straight_checker(household))

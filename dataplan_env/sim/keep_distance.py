@@ -1,19 +1,17 @@
 """How the robot keeps its distance during a move: the tick-by-tick choice of
-:mod:`dataplan_env.sim.avoidance` (forward, wait, back up, step aside, detour), and the OMPL planners
-it uses.  Units: metres [m], seconds [s].
+:mod:`dataplan_env.sim.avoidance` (forward, wait, back up, step aside, detour, and keeping off the
+human's reserved next walk), the human's predicted motion (:class:`Travel`) and the spots aside.  The
+OMPL planners it calls are built in :mod:`dataplan_env.sim.avoidance_setup`.  Units: metres [m], seconds [s].
 """
 
 from __future__ import annotations
 
+import itertools
 import math
 from collections.abc import Callable
 from dataclasses import dataclass, field
-from typing import TYPE_CHECKING
 
 from dataplan_env.sim.motion import BasePath
-
-if TYPE_CHECKING:
-    from dataplan_env.household import Household
 
 TICK = 0.1  # [s] grid of the robot's moves
 RESERVE_S = 4.0  # [s] of the human's walking ahead that the robot keeps clear of
@@ -21,7 +19,7 @@ MARGIN = 0.02  # [m] kept on top of the clearance (the grid and interpolation be
 MAX_YIELD_S = 120.0  # [s] a single move never waits longer (then it continues regardless)
 KEEP_FALLBACK = (0.7, 0.6, 0.5, 0.4)  # [m] centre distances a detour tries when the clearance does not fit
 IDLE_WAIT_S = 20.0  # [s] how long the robot waits for an idle human in its way that no detour passes
-ASIDE_RADII = (0.5, 0.8, 1.1, 1.4, 1.8)  # [m] how far a step aside may go
+ASIDE_RADII = (0.5, 0.8, 1.1, 1.4, 1.8, 2.2, 2.6)  # [m] how far a step aside may go
 MAX_ESCAPES = 3  # steps aside per move
 
 Point = tuple[float, float]
@@ -41,9 +39,22 @@ class Travel:
     duration: float
     rest: Point
     busy_until: float = -math.inf
+    then: BasePath | None = None  # the human's next walk by the published plan (reserved by the robot)
+    then_at: float = math.inf  # [s] the earliest it can set off on it
+    then_s: float = 0.0  # [s] its planned duration
+    stays: bool = False  # the plan keeps the human where it is until the robot has done something
 
     def moving(self, t: float) -> bool:
         return self.path is not None and self.start - 1e-9 <= t < self.start + self.duration
+
+    def reserves(self, t0: float, t1: float) -> bool:
+        """Whether the next walk is reserved at some time in [``t0``, ``t1``]: from its earliest start
+        until it could have ended (plus :data:`RESERVE_S`: the human may set off a little later)."""
+        return self.then is not None and t1 >= self.then_at - 1e-9 and t0 <= self.then_at + self.then_s + RESERVE_S
+
+    def walk_gap(self, p: Point) -> float:
+        """[m] from ``p`` to the next walk's polyline (inf: none)."""
+        return math.inf if self.then is None else polyline_gap(p, self.then.points)
 
     def position(self, t: float) -> Point:
         if self.path is None or self.duration <= 0:
@@ -51,6 +62,23 @@ class Travel:
         u = min(max((t - self.start) / self.duration, 0.0), 1.0)
         x, y, _ = self.path.at(u)
         return (x, y)
+
+
+def polyline_gap(p: Point, points: tuple[Point, ...] | None) -> float:
+    """[m] from ``p`` to the polyline ``points`` (inf: None or empty)."""
+    if not points:
+        return math.inf
+    if len(points) == 1:
+        return math.dist(p, points[0])
+    return min(_segment_gap(p, a, b) for a, b in itertools.pairwise(points))
+
+
+def _segment_gap(p: Point, a: Point, b: Point) -> float:
+    (px, py), (ax, ay), (bx, by) = p, a, b
+    dx, dy = bx - ax, by - ay
+    den = dx * dx + dy * dy
+    u = 0.0 if den <= 1e-12 else min(max(((px - ax) * dx + (py - ay) * dy) / den, 0.0), 1.0)
+    return math.hypot(px - ax - u * dx, py - ay - u * dy)
 
 
 @dataclass
@@ -124,7 +152,8 @@ class MovePlanner:
             t = move.start + (len(move.track) - 1) * TICK
             k, s = move.track[-1]
             path = move.paths[k]
-            stands = not human.moving(t) and not human.moving(t + reserve * TICK)
+            stands = not human.moving(t) and not human.moving(t + reserve * TICK) \
+                and not human.reserves(t, t + reserve * TICK)
             if move.at_path_end() and not move.arrived():  # stepped aside: go on once the way is clear
                 if not self._resume(move, human, t, look, reserve, need, force=stands):
                     move.track.append((k, s))
@@ -135,14 +164,15 @@ class MovePlanner:
                 rest = math.ceil((path.length - fwd[1]) / move.step - 1e-9)
                 go = self._clear_moving(move, fwd, human, t, rest + reserve, need)
             else:
-                go = self._clear_moving(move, fwd, human, t, look, need) and self._clear_still(move, fwd, human, t,
-                                                                                               reserve, need)
+                go = self._clear_moving(move, fwd, human, t, look, need) and self._clear_still(
+                    move, fwd, human, t, reserve, need, walk=False) and self._through_walk(move, fwd, human, t, need)
             if go:
                 move.track.append(fwd)
                 continue
             if stands and self._try_detour(move, human, t, need):
                 continue
-            waits = human.busy_until > t or t < human.start + IDLE_WAIT_S  # busy, or idle only briefly so far
+            # busy, or idle only briefly so far; not a human the plan keeps where it is (it waits for the robot)
+            waits = not human.stays and (human.busy_until > t or t < human.start + IDLE_WAIT_S)
             if self._clear_still(move, (k, s), human, t, reserve, need) and (not stands or waits):
                 move.track.append((k, s))  # wait: the human passes, or finishes its action here
                 continue
@@ -156,10 +186,32 @@ class MovePlanner:
             if stands:  # an idle human no detour passes: go on past it
                 move.track.append(fwd)
                 continue
+            if not human.moving(t) and human.then is not None and human.walk_gap(self._xy(move, (k, s))) < need:
+                way = self._off_walk(move, k, s, human, need)  # on the human's next walk: leave it the shorter way
+                step = fwd if way == 1 else back if way == -1 else (k, s)  # (or wait, not deeper in)
+                near = math.dist(self._xy(move, step), human.position(t)) < need  # not past the standing human
+                move.track.append((k, s) if near else step)
+                continue
             # nothing keeps the clearance: whichever of going on, waiting or backing up, kept up, stays farthest
             ways = (1, 0, -1)
             way = max(ways, key=lambda w: self._closest(move, k, s, w, human, t, reserve))
             move.track.append((fwd, (k, s), back)[ways.index(way)])
+
+    def _off_walk(self, move: RobotMove, k: int, s: float, human: Travel, need: float) -> int | None:
+        """On the human's reserved next walk (before it sets off): 1 if going on along the path leaves
+        it sooner than backing up, -1 if backing up does (None: neither leaves it)."""
+        path = move.paths[k]
+        best: tuple[float, int] | None = None
+        for way, end in ((1, path.length), (-1, 0.0)):
+            d = 0.0
+            while d <= abs(end - s) + 1e-9:
+                x, y, _ = path.at_distance(s + way * d)
+                if human.walk_gap((x, y)) >= need:
+                    if best is None or d < best[0]:
+                        best = (d, way)
+                    break
+                d += max(move.step, 0.05)
+        return None if best is None else best[1]
 
     def _resume(self, move: RobotMove, human: Travel, t: float, look: int, reserve: int, need: float,
                 force: bool = False) -> bool:
@@ -184,7 +236,7 @@ class MovePlanner:
         if self._straight is None or move.escapes >= MAX_ESCAPES:
             return False
         here = self._xy(move, move.track[-1])
-        best = aside_spot(here, remaining_walk(human, t, reserve), need + 0.1, self._straight)
+        best = aside_spot(here, remaining_walk(human, t, reserve), need + 0.1, self._straight, human.position(t))
         if best is None:
             return False
         move.escapes += 1
@@ -220,10 +272,34 @@ class MovePlanner:
                 return False
         return True
 
+    def _through_walk(self, move: RobotMove, at: tuple[int, float], human: Travel, t: float, need: float) -> bool:
+        """Going on to ``at`` (reached at t + TICK) keeps off the human's reserved next walk: ``at`` is off
+        it, or the robot, going on along its path, is off it again before the human can set off, or
+        reaches its goal 2 x :data:`RESERVE_S` before that (it steps aside from there in time: it may
+        be held up on the way)."""
+        if human.then is None or t > human.then_at + human.then_s + RESERVE_S:
+            return True
+        k, s = at
+        path = move.paths[k]
+        d = 0.0
+        while True:  # along the path every 0.1 m, until the time runs out
+            when = t + TICK * (1 + d / move.step)
+            if when > human.then_at:
+                return False
+            x, y, _ = path.at_distance(s + d)
+            if human.walk_gap((x, y)) >= need:
+                return True
+            if s + d >= path.length - 1e-9:  # its goal (or spot aside) is on the walk
+                return math.dist(path.points[-1], move.goal) < 1e-6 and when <= human.then_at - 2 * RESERVE_S
+            d = min(d + 0.1, path.length - s)
+
     def _clear_still(self, move: RobotMove, at: tuple[int, float], human: Travel, t: float, steps: int,
-                     need: float) -> bool:
-        """Standing at ``at`` keeps ``need`` from where the human will be over ``steps`` ticks."""
+                     need: float, walk: bool = True) -> bool:
+        """Standing at ``at`` keeps ``need`` from where the human will be over ``steps`` ticks (``walk``:
+        and off the human's next walk while it is reserved)."""
         x, y = self._xy(move, at)
+        if walk and human.reserves(t, t + (steps + 1) * TICK) and human.walk_gap((x, y)) < need:
+            return False  # on the human's next walk: not a place to wait before it sets off
         return all(math.hypot(x - hx, y - hy) >= need
                    for hx, hy in (human.position(t + j * TICK) for j in range(1, steps + 2)))
 
@@ -262,76 +338,31 @@ class MovePlanner:
 
 def remaining_walk(human: Travel, t: float, at_least: int = 0) -> list[Point]:
     """Where the human will be from ``t`` [s] on: every other tick of the rest of its walk (at least
-    ``at_least`` ticks ahead), and where it ends."""
+    ``at_least`` ticks ahead), and where it ends; and its next walk while reserved (every 0.1 m)."""
     end = human.start + human.duration if human.moving(t) else t
     ticks = max(math.ceil((end - t) / TICK - 1e-9), at_least)
-    return [human.position(t + j * TICK) for j in range(0, ticks + 2, 2)] + [human.rest]
+    out = [human.position(t + j * TICK) for j in range(0, ticks + 2, 2)] + [human.rest]
+    if human.then is not None and human.reserves(t, t + RESERVE_S):
+        n = max(math.ceil(human.then.length / 0.1), 1)
+        out += [(x, y) for x, y, _ in (human.then.at_distance(human.then.length * j / n) for j in range(n + 1))]
+    return out
 
 
-def aside_spot(here: Point, avoid: list[Point], room: float, straight: Straight) -> Point | None:
+def aside_spot(here: Point, avoid: list[Point], room: float, straight: Straight, past: Point | None = None
+               ) -> Point | None:
     """The nearest spot (rings of :data:`ASIDE_RADII`, 16 directions) at least ``room`` [m] from every
-    point of ``avoid`` that the robot reaches in a straight line from ``here`` (None: none fits)."""
+    point of ``avoid`` that the robot reaches in a straight line from ``here`` (None: none fits), the
+    line never nearer to ``past`` (a standing human) than ``room`` or than ``here`` is now."""
+    keep = min(room, math.dist(here, past)) - 1e-9 if past is not None else 0.0
     for r in ASIDE_RADII:
         best: tuple[float, Point] | None = None
         for j in range(16):
             a = 2 * math.pi * j / 16
             p = (here[0] + r * math.cos(a), here[1] + r * math.sin(a))
             gap = min(math.dist(p, h) for h in avoid)
-            if gap >= room and (best is None or gap > best[0]) and straight(here, p):
+            if gap >= room and (best is None or gap > best[0]) and straight(here, p) \
+                    and (past is None or _segment_gap(past, here, p) >= keep):
                 best = (gap, p)
         if best is not None:
             return best[1]
     return None
-
-
-def detour_planner(household: Household, seed: int = 0) -> Detour:
-    """OMPL paths for the robot that keep its centre out of keep-out discs (a standing human)."""
-    from dataplan_env import geometry
-    from dataplan_env.layout import floor_plan
-
-    plan = floor_plan(household)
-    radius = household.actors["robot"].radius
-
-    def plan_around(start: Point, goal: Point, discs: Discs) -> tuple[Point, ...] | None:
-        found = geometry.plan_path_around(plan, start, goal, radius, discs, seed)
-        return None if found is None else found.points
-
-    return plan_around
-
-
-_ROUTES: dict[tuple[str, int], dict[tuple[float, ...], tuple[Point, ...] | None]] = {}
-
-
-def route_planner(household: Household, seed: int = 0) -> Route:
-    """Collision-free robot paths between any two free points, cached per pair of points: the corner
-    roadmap's taut route (deterministic, whatever the process planned before), OMPL only where it has none."""
-    from dataplan_env import geometry
-    from dataplan_env.layout import floor_plan
-
-    plan = floor_plan(household)
-    radius = household.actors["robot"].radius
-    memo = _ROUTES.setdefault((household.fingerprint, seed), {})
-    if len(_ROUTES) > 8:
-        _ROUTES.pop(next(iter(_ROUTES)))
-
-    def route(start: Point, goal: Point) -> tuple[Point, ...] | None:
-        key = (*start, *goal)  # exact: a rounded key would hand a route planned from a neighbouring point
-        if key not in memo:  # to whichever query came second, so results would depend on the order of trials
-            if len(memo) > 4096:
-                memo.clear()
-            try:
-                memo[key] = geometry.plan_path(plan, start, goal, radius, seed, time_limit_s=0.05, restarts=0).points
-            except (geometry.NoPathError, geometry.BlockedPointError):
-                memo[key] = None
-        return memo[key]
-
-    return route
-
-
-def straight_checker(household: Household) -> Straight:
-    """Whether the robot's disc can go straight from one point to another (walls and furniture)."""
-    from dataplan_env.geometry.collision import collision_model
-    from dataplan_env.layout import floor_plan
-
-    model = collision_model(floor_plan(household), household.actors["robot"].radius + 1e-3)
-    return lambda a, b: model.point_free(*b) and model.segment_free(a[0], a[1], b[0], b[1])
