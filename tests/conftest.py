@@ -1,4 +1,4 @@
-"""Test-wide settings: keep the caches inside the checkout, never in the user's home."""
+"""Test-wide settings: keep the caches inside the checkout, never in the user's home; headless rendering."""
 
 from __future__ import annotations
 
@@ -14,3 +14,7 @@ os.environ.setdefault("DATAPLAN_CACHE_DIR", str(Path(__file__).resolve().parent.
 # machine; tests that check a command's stderr line by line must not see them.  test_progress and
 # test_fresh_machine test the notices themselves with their own thresholds.
 os.environ.setdefault("DATAPLAN_NOTICE_AFTER_S", "100000")
+# MuJoCo's default GL backend (GLFW) needs a display and aborts the whole process without one; the
+# Makefile exports MUJOCO_GL=egl, and a plain `pytest` run gets the same (a value set outside wins).
+if not os.environ.get("DISPLAY"):
+    os.environ.setdefault("MUJOCO_GL", "egl")
