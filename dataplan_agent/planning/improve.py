@@ -24,6 +24,7 @@ Every returned plan is re-validated by the caller (replay on the env's semantics
 
 from __future__ import annotations
 
+import random
 import time
 from collections.abc import Iterator, Sequence
 from dataclasses import dataclass
@@ -41,6 +42,14 @@ IMPROVE_BUDGET_S = 0.15
 """CPU seconds of local search per improved plan (the main process's own time, not Fast Downward's)."""
 MAX_RUN = 8
 """Longest run of steps moved at once (longer than two only when it leaves the actor's hands as found)."""
+ILS_ROUNDS = 8
+"""Iterated local search: stop after this many kicks in a row that led to nothing better."""
+KICK_MOVES = 2
+"""Random hand-overs or reorders per kick."""
+KICK_SLACK = 1.3
+"""A kick may lengthen the makespan up to this factor (a worse plan is the way out of a local optimum)."""
+KICK_TRIES = 30
+"""Random neighbours drawn per kick move before giving up (most unrealizable ones fail fast)."""
 
 Key = tuple[str, ...]
 """A step without its actor's hand counts: (schema, actor, other arguments with each count as ``*``)."""
@@ -220,6 +229,25 @@ def _runs(ix: _Index, queue: tuple[Key, ...]) -> list[tuple[int, int]]:
     return out
 
 
+def _closed_runs(ix: _Index, queue: tuple[Key, ...], actor: str, held: Sequence[str]
+                 ) -> Iterator[tuple[int, int, tuple[Key, ...]]]:
+    """The runs that use an item the actor holds at the end, and no step outside them does, with a
+    ``place`` of it where the run ends: (start, length, the run so closed), e.g. fetch the cloth, moisten
+    it, wipe, put it down (then the run leaves the hands as found and may go first or to the other actor)."""
+    if not held:
+        return
+    for i in range(len(queue)):
+        for n in range(3, min(MAX_RUN, len(queue) - i) + 1):
+            run, rest = queue[i:i + n], queue[:i] + queue[i + n:]
+            items = [x for x in held if any(x in k[2:] for k in run) and not any(x in k[2:] for k in rest)]
+            where = ix.of(run[-1])
+            if not items or where is None or not where[0]:
+                continue
+            places = [("place", actor, x, where[0], "*", "*") for x in items]
+            if all(ix.of(k) is not None for k in places):
+                yield i, n, run + tuple(places)
+
+
 def _put_downs(ix: _Index, queue: tuple[Key, ...], actor: str, held: Sequence[str]) -> Iterator[tuple[Key, ...]]:
     """``queue`` with a ``place`` of an item the actor still holds at the end, after any step from its
     last use on, where that step is done (no extra walk): its hands are then free for other work."""
@@ -239,55 +267,119 @@ def _neighbours(ix: _Index, q: Queues, first: str, held: dict[str, list[str]]) -
     for a in (first, _other(first)):
         b = _other(a)
         mine = q[a]
-        for i, n in _runs(ix, mine):
-            run, rest = mine[i:i + n], mine[:i] + mine[i + n:]
+        closed = list(_closed_runs(ix, mine, a, held[a]))
+        for i, n, run in [(i, n, mine[i:i + n]) for i, n in _runs(ix, mine)] + closed:
+            rest = mine[:i] + mine[i + n:]
             given = [ix.swapped(k) for k in run]
             if all(k is not None for k in given):
                 theirs = q[b]
                 for j in range(len(theirs) + 1):
                     yield False, {a: rest, b: theirs[:j] + tuple(k for k in given if k is not None) + theirs[j:]}
             for j in range(len(rest) + 1):
-                if j != i:
+                if j != i or len(run) > n:
                     yield False, {a: rest[:j] + run + rest[j:], b: q[b]}
     for a in ACTORS:
         for queue in _put_downs(ix, q[a], a, held[a]):
             yield True, {a: queue, _other(a): q[_other(a)]}
 
 
+class _Point(NamedTuple):
+    """A point of the search: the queues and their realized plan."""
+
+    q: Queues
+    steps: tuple[GroundAction, ...]
+    span: float
+    cost: float
+    end: frozenset[int]
+
+
+def _better(a: _Point, b: _Point) -> bool:
+    return a.span < b.span - 0.05 or (a.span <= b.span + 1e-6 and a.cost < b.cost - 0.05)
+
+
+def _held(ix: _Index, end: frozenset[int]) -> dict[str, list[str]]:
+    atoms = ix.g.atoms
+    return {a: sorted(atoms[f][2] for f in end if atoms[f][:2] == ("holding", a)) for a in ACTORS}
+
+
+def _climb(ix: _Index, p: _Point, init: frozenset[int], goal: Sequence[int], deadline: float
+           ) -> tuple[_Point, int, int]:
+    """First-improvement hill climbing from ``p`` to a local optimum (or the deadline): (it, moves, evaluated)."""
+    moves = evaluated = 0
+    improved = True
+    while improved and time.process_time() < deadline:
+        improved = False
+        last = max(ACTORS, key=lambda a: _last_end(ix, p.steps, a))
+        for put_down, cand in _neighbours(ix, p.q, last, _held(ix, p.end)):
+            if time.process_time() >= deadline:
+                break
+            evaluated += 1
+            got = realize(ix, cand, init, goal, cutoff=p.span + 1e-6)
+            if got is None:
+                continue
+            if got[1] < p.span - 0.05 or (got[1] <= p.span + 1e-6 and (put_down or got[2] < p.cost - 0.05)):
+                p = _Point(cand, *got)
+                moves += 1
+                improved = True
+                break
+    return p, moves, evaluated
+
+
+def _kick(ix: _Index, p: _Point, init: frozenset[int], goal: Sequence[int], rng: random.Random,
+          deadline: float) -> tuple[_Point | None, int]:
+    """``p`` after :data:`KICK_MOVES` random hand-overs or reorders, each realizable and at most
+    :data:`KICK_SLACK` times the start's makespan long (a perturbation of iterated local search);
+    (``None`` if none was found within :data:`KICK_TRIES` draws, plans realized)."""
+    evaluated = 0
+    cutoff = KICK_SLACK * p.span
+    for _ in range(KICK_MOVES):
+        options = [cand for put_down, cand in _neighbours(ix, p.q, ACTORS[0], _held(ix, p.end)) if not put_down]
+        for _try in range(KICK_TRIES):
+            if not options or time.process_time() >= deadline:
+                return None, evaluated
+            cand = options.pop(rng.randrange(len(options)))
+            evaluated += 1
+            got = realize(ix, cand, init, goal, cutoff=cutoff)
+            if got is not None:
+                p = _Point(cand, *got)
+                break
+        else:
+            return None, evaluated
+    return p, evaluated
+
+
 def improve(g: Grounding, durations: Durations, init: frozenset[int], goal: Sequence[int],
             steps: Sequence[GroundAction], budget_s: float = IMPROVE_BUDGET_S, bound: float = float("inf"),
-            deadline: float | None = None) -> Improved | None:
-    """The local search from ``steps`` (a valid plan) until ``deadline`` (``time.process_time``; default
-    ``budget_s`` from now); ``None`` if it found nothing shorter than ``bound`` (default: the start)."""
+            deadline: float | None = None, seed: int = 0, rounds: int = ILS_ROUNDS) -> Improved | None:
+    """Iterated local search from ``steps`` (a valid plan) until ``deadline`` (``time.process_time``;
+    default ``budget_s`` from now) or ``rounds`` perturbations in a row that found nothing better: hill
+    climbing to a local optimum (:func:`_climb`), then from the best plan so far a seeded random kick
+    (:func:`_kick`) and climbing again.  ``None`` if nothing is shorter than ``bound`` (default: the start).
+    The same ``seed`` gives the same result when the deadline is not reached."""
     deadline = time.process_time() + budget_s if deadline is None else deadline
     ix = index_of(g, durations)
     q = queues_of(steps)
     found = realize(ix, q, init, goal)
     if found is None:
         return None
-    current, span, cost, end = found
-    bound = min(bound, span)
-    moves = evaluated = 0
-    improved = True
-    while improved and time.process_time() < deadline:
-        improved = False
-        last = max(ACTORS, key=lambda a: _last_end(ix, current, a))
-        held = {a: [ix.g.atoms[f][2] for f in end if ix.g.atoms[f][:2] == ("holding", a)] for a in ACTORS}
-        for put_down, cand in _neighbours(ix, q, last, held):
-            if time.process_time() >= deadline:
-                break
-            evaluated += 1
-            got = realize(ix, cand, init, goal, cutoff=span + 1e-6)
-            if got is None:
-                continue
-            if got[1] < span - 0.05 or (got[1] <= span + 1e-6 and (put_down or got[2] < cost - 0.05)):
-                q, (current, span, cost, end) = cand, got
-                moves += 1
-                improved = True
-                break
-    if span >= bound - 0.05:
+    bound = min(bound, found[1])
+    best, moves, evaluated = _climb(ix, _Point(q, *found), init, goal, deadline)
+    rng = random.Random(seed)
+    idle = 0
+    while idle < rounds and time.process_time() < deadline:
+        kicked, n = _kick(ix, best, init, goal, rng, deadline)
+        evaluated += n
+        if kicked is None:
+            break
+        got, m, n = _climb(ix, kicked, init, goal, deadline)
+        evaluated += n
+        if _better(got, best):
+            best, moves, idle = got, moves + m + KICK_MOVES, 0
+        else:
+            idle += 1
+    if best.span >= bound - 0.05:
         return None
-    return Improved(current, span, cost, moves, evaluated)
+    return Improved(best.steps, best.span, best.cost, moves, evaluated)
 
 
 def _last_end(ix: _Index, steps: Sequence[GroundAction], actor: str) -> float:

@@ -29,7 +29,7 @@ from dataplan_agent.planning import state as plan_state
 from dataplan_agent.planning.assignments import merge_by_time
 from dataplan_agent.planning.candidates import Candidate, SubSolver
 from dataplan_agent.planning.durations import costed_operators
-from dataplan_agent.planning.improve import IMPROVE_BUDGET_S, improve
+from dataplan_agent.planning.improve import IMPROVE_BUDGET_S, improve, queues_of
 from dataplan_agent.planning.joint_plan import JointPlan
 from dataplan_agent.planning.problem import write_problem
 from dataplan_agent.planning.schedule import Schedule, schedule
@@ -261,20 +261,28 @@ def _interleaved(p: _Problem, tried: Sequence[_Evaluated]) -> list[_Evaluated]:
 
 def _improved(p: _Problem, tried: Sequence[_Evaluated], budget_s: float) -> list[_Evaluated]:
     """The shortest valid candidates improved by the plan-space local search
-    (:mod:`~dataplan_agent.planning.improve`: steps handed over between the actors and reordered), one
-    start after the other (at most :data:`IMPROVE_STARTS`) until ``budget_s`` CPU seconds are spent, each
-    result re-validated by replay and scheduled like every candidate."""
+    (:mod:`~dataplan_agent.planning.improve`: steps handed over between the actors and reordered, iterated
+    with seeded kicks), at most :data:`IMPROVE_STARTS` starts with distinct step queues (a candidate that
+    differs only in its walks or hand counts is the same start), each given an equal share of what is left
+    of ``budget_s`` CPU seconds; each result re-validated by replay and scheduled like every candidate."""
     deadline = time.process_time() + budget_s
-    starts = sorted((c for c in tried if c.schedule is not None), key=lambda c: (_makespan(c), c.tenths))
-    seen: set[tuple[GroundAction, ...]] = set()
-    out = []
-    for c in starts:
-        if len(seen) == IMPROVE_STARTS or time.process_time() >= deadline:
+    ordered = sorted((c for c in tried if c.schedule is not None), key=lambda c: (_makespan(c), c.tenths))
+    starts: list[_Evaluated] = []
+    seen: set[tuple[tuple[tuple[str, ...], ...], ...]] = set()
+    for c in ordered:
+        key = tuple(queues_of(c.steps).values())
+        if key not in seen:
+            seen.add(key)
+            starts.append(c)
+        if len(starts) == IMPROVE_STARTS:
             break
-        if c.steps in seen:
-            continue
-        seen.add(c.steps)
-        found = improve(p.g, p.durations, p.init, p.goal_ids, c.steps, bound=_makespan(c), deadline=deadline)
+    out = []
+    for k, c in enumerate(starts):
+        now = time.process_time()
+        if now >= deadline:
+            break
+        share = now + (deadline - now) / (len(starts) - k)
+        found = improve(p.g, p.durations, p.init, p.goal_ids, c.steps, bound=_makespan(c), deadline=share, seed=k)
         if found is not None:
             out.append(_evaluate(p, f"{c.label}, improved by local search ({found.moves} moves)", found.steps))
     return out
