@@ -11,13 +11,18 @@ action-graph local search (Gerevini & Serina), as the project's own code on top 
   by earliest start (the env's interference rule, as :func:`~dataplan_agent.planning.schedule.schedule`
   orders them), each preceded by the direct ``move`` to where it must be done and grounded with the
   hand counts of the moment; ``None`` when neither actor can go on or the goal is not reached.
-* :func:`improve` is first-improvement hill climbing over two moves, each on a *run* of one actor's
-  queue (one or two steps, or up to :data:`MAX_RUN` steps that leave its hands as they found them, e.g.
-  pick the pot, fill it, put it on the stove): **hand over** the run to the other actor (its own
-  variant of each step, at any position of its queue) and **reorder** the run within its actor's
-  queue.  A move is kept when the realized plan's makespan is shorter (equal and cheaper: kept too).
-  Runs of the actor whose last step ends last are tried first.  The search stops at a local optimum or
-  when its CPU-time budget is spent.
+* :func:`improve` is iterated local search (Lourenço, Martin & Stützle) over two moves, each on a *run*
+  of one actor's queue (one or two steps, or up to :data:`MAX_RUN` steps that leave its hands as they
+  found them, e.g. pick the pot, fill it, put it on the stove; or a run that uses an item the actor holds
+  at the end, closed by putting it down where the run ends: fetch the cloth, moisten it, wipe, put it
+  down): **hand over** the run to the other actor (its own variant of each step, at any position of its
+  queue) and **reorder** the run within its actor's queue (and **put down** an item held to the end, so
+  that its hands are free for a hand-over).  First-improvement hill climbing keeps a
+  move when the realized plan's makespan is shorter (equal and cheaper: kept too; runs of the actor
+  whose last step ends last first) and stops at a local optimum; then a seeded random **kick** (two
+  realizable moves that may lengthen the plan up to :data:`KICK_SLACK`) from the best plan so far and
+  climbing again, until :data:`ILS_ROUNDS` kicks in a row found nothing better or the CPU-time budget
+  is spent.  The same seed gives the same plan when the budget is not what stops it.
 
 Every returned plan is re-validated by the caller (replay on the env's semantics, the same schedule).
 """
@@ -50,6 +55,8 @@ KICK_SLACK = 1.3
 """A kick may lengthen the makespan up to this factor (a worse plan is the way out of a local optimum)."""
 KICK_TRIES = 30
 """Random neighbours drawn per kick move before giving up (most unrealizable ones fail fast)."""
+CLOCK_EVERY = 16
+"""The CPU clock is read once per this many realized plans (a read costs about as much as a realize)."""
 
 Key = tuple[str, ...]
 """A step without its actor's hand counts: (schema, actor, other arguments with each count as ``*``)."""
@@ -311,7 +318,7 @@ def _climb(ix: _Index, p: _Point, init: frozenset[int], goal: Sequence[int], dea
         improved = False
         last = max(ACTORS, key=lambda a: _last_end(ix, p.steps, a))
         for put_down, cand in _neighbours(ix, p.q, last, _held(ix, p.end)):
-            if time.process_time() >= deadline:
+            if evaluated % CLOCK_EVERY == 0 and time.process_time() >= deadline:
                 break
             evaluated += 1
             got = realize(ix, cand, init, goal, cutoff=p.span + 1e-6)
