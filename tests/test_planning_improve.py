@@ -7,7 +7,7 @@ import pytest
 
 import dataplan_env
 from dataplan_agent.planning import durations_table, grounding, plan_joint
-from dataplan_agent.planning.improve import improve, index_of, queues_of, realize
+from dataplan_agent.planning.improve import _closed_runs, _neighbours, improve, index_of, queues_of, realize
 from dataplan_agent.planning.schedule import schedule
 from dataplan_agent.policies.open_loop import OpenLoopRobot
 from dataplan_env.constants import ACTORS
@@ -71,8 +71,8 @@ def test_local_search_shares_the_pasta_between_the_actors() -> None:
 
 def test_improve_returns_nothing_when_no_move_shortens_the_plan() -> None:
     """Both rooms cleaned at once (wipe + mop, each actor one room): no hand-over or reorder of the best
-    assignment's steps gives a shorter schedule: the search runs out of moves (in about 1 s, well inside its
-    10 s budget) and returns nothing."""
+    assignment's steps gives a shorter schedule, nor do its kicks: the search stops after its idle kicks
+    (in about 1 s, well inside its 10 s budget) and returns nothing."""
     tasks = ("clean_room/bathroom/wipe", "clean_room/kitchen/mop")
     h, g, table = _setup()
     plan = plan_joint(h, tasks, setting="AFHS", starts=STARTS, objective="makespan", improve_s=0.0)
@@ -92,3 +92,74 @@ def test_the_improved_plan_runs_in_the_env_at_its_makespan() -> None:
     assert plan.solved and record.success, record.events
     assert "local search" in plan.chosen  # the default budget (IMPROVE_BUDGET_S) finds the shared plan
     assert record.makespan == pytest.approx(plan.schedule.makespan, abs=1e-6)
+
+
+CLOTHES = ("charge_devices", "prepare_clothes/casual")
+
+
+def _start(tasks: tuple[str, ...]):  # type: ignore[no-untyped-def]
+    """A bit-for-bit reproducible start (``lama-first``, no local search) and its initial state and goal."""
+    h, g, table = _setup()
+    plan = plan_joint(h, tasks, setting="AFHS", starts=STARTS, objective="makespan", improve_s=0.0,
+                      alias="lama-first")
+    assert plan.solved, plan.message
+    init = g.state_of(initial_fluents(h, ACTORS, STARTS) | frozenset(plan.goal.incidents))
+    return g, table, plan, init, [g.index[f] for f in plan.goal.facts]
+
+
+def test_kicks_leave_the_hill_climbs_local_optimum_and_repeat_under_a_seed() -> None:
+    """Charge the devices and prepare the casual clothes: hill climbing alone (no kick) stops at a local
+    optimum (46.3 s when measured); the kicks from it find a shorter plan (44.2 s), the same one
+    twice with the same seed (the budget never stops it), and it replays to the goal."""
+    g, table, plan, init, goal = _start(CLOTHES)
+    steps = [s.action for s in plan.steps]
+    climbed = improve(g, table, init, goal, steps, budget_s=30.0, rounds=0)
+    iterated = improve(g, table, init, goal, steps, budget_s=30.0, seed=0)
+    again = improve(g, table, init, goal, steps, budget_s=30.0, seed=0)
+    assert climbed is not None and iterated is not None and again is not None
+    assert climbed.makespan < plan.makespan
+    assert iterated.makespan < climbed.makespan - 1.0
+    assert again.steps == iterated.steps
+    assert replay(g, init, iterated.steps, goal).valid
+    assert iterated.makespan == pytest.approx(schedule(iterated.steps, table.seconds_of(iterated.steps),
+                                                       g.is_place).makespan)
+
+
+def test_a_closed_run_puts_the_cloth_down_so_that_it_can_go_first() -> None:
+    """Laundry and a wipe, the robot doing the laundry and then the wipe (it ends holding the cloth).
+    Moving the wipe's run first alone gets stuck (the robot then needs both hands for the clothes);
+    the closed run (the same run and the cloth put down on the shelf where it wiped) is a neighbour,
+    and it realizes to a valid plan in which the cloth is down before the clothes are picked."""
+    h, g, table = _setup()
+    plan = plan_joint(h, ("do_laundry", "clean_room/storeroom/wipe"), setting="AFHS", starts=STARTS,
+                      objective="makespan", improve_s=0.0, alias="lama-first")
+    init = g.state_of(initial_fluents(h, ACTORS, STARTS) | frozenset(plan.goal.incidents))
+    goal = [g.index[f] for f in plan.goal.facts]
+    ix = index_of(g, table)
+    hands = ("*", "*")
+    laundry = (("pick", "robot", "gym_clothes", "laundry_bag", *hands), ("pick", "robot", "towel", "laundry_bag", *hands),
+               ("load-washer", "robot", "gym_clothes", "washing_machine", *hands),
+               ("load-washer", "robot", "towel", "washing_machine", *hands), ("run-washer", "robot", "washing_machine"),
+               ("unload-washer", "robot", "gym_clothes", "washing_machine", *hands),
+               ("unload-washer", "robot", "towel", "washing_machine", *hands),
+               ("place", "robot", "gym_clothes", "drying_rack", *hands), ("place", "robot", "towel", "drying_rack", *hands),
+               ("hang-dry", "robot", "gym_clothes", "drying_rack"), ("hang-dry", "robot", "towel", "drying_rack"))
+    wipe = (("pick", "robot", "cloth", "countertop", *hands), ("moisten", "robot", "cloth", "sink"),
+            ("wipe", "robot", "storeroom", "cloth", "storage_shelf"))
+    human = (("fold", "human", "gym_clothes", "drying_rack"), ("fold", "human", "towel", "drying_rack"),
+             ("pick", "human", "gym_clothes", "drying_rack", *hands), ("pick", "human", "towel", "drying_rack", *hands),
+             ("open", "human", "closet"), ("place", "human", "gym_clothes", "closet", *hands),
+             ("place", "human", "towel", "closet", *hands))
+    last = realize(ix, {"robot": laundry + wipe, "human": human}, init, goal)
+    assert last is not None and replay(g, init, last[0], goal).valid
+    assert realize(ix, {"robot": wipe + laundry, "human": human}, init, goal) is None
+    put_down = ("place", "robot", "cloth", "storage_shelf", *hands)
+    closed = wipe + (put_down,)
+    assert (len(laundry), 3, closed) in set(_closed_runs(ix, laundry + wipe, "robot", ["cloth"]))
+    first = {"robot": closed + laundry, "human": human}
+    assert first in [q for _put, q in _neighbours(ix, {"robot": laundry + wipe, "human": human}, "robot",
+                                                   {"robot": ["cloth"], "human": []})]
+    found = realize(ix, first, init, goal)
+    assert found is not None and replay(g, init, found[0], goal).valid
+    where = {(a.schema, a.args[1]): i for i, a in reversed(list(enumerate(found[0])))}  # each one's first step
+    assert where["place", "cloth"] < where["pick", "gym_clothes"]
