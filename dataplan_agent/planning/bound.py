@@ -31,9 +31,9 @@ from typing import NamedTuple
 from dataplan_env.constants import ACTORS
 from dataplan_env.symbolic.ground import Grounding
 
-__all__ = ["MAX_JOBS", "Job", "hmax", "job_bound", "landmark_jobs", "lower_bound", "ready_times"]
+__all__ = ["MAX_JOBS", "Job", "hmax", "job_bound", "landmark_jobs", "lower_bound", "ready_times", "travel_times"]
 
-MAX_JOBS = 14
+MAX_JOBS = 10
 """At most this many landmark jobs enter the assignment bound (2^n assignments; fewer jobs: still a bound)."""
 
 
@@ -88,6 +88,7 @@ class Job(NamedTuple):
     seconds: dict[str, float]  # actor -> the shortest achiever's duration (absent: the actor has none)
     release: dict[str, float]  # actor -> the earliest h^max start of one of its achievers
     tail: float
+    place: dict[str, str | None]  # actor -> where all its achievers are done (None: at several places)
 
 
 def landmark_jobs(g: Grounding, seconds: Sequence[float], init: frozenset[int], goal: Iterable[int],
@@ -116,39 +117,81 @@ def landmark_jobs(g: Grounding, seconds: Sequence[float], init: frozenset[int], 
             used.update(ach)
             per: dict[str, float] = {}
             rel: dict[str, float] = {}
+            where: dict[str, set[str | None]] = defaultdict(set)
             for i in ach:
                 a = g.actions[i]
                 start = max((ready[x] for x in a.pre_pos), default=0.0)
                 per[a.actor] = min(per.get(a.actor, float("inf")), seconds[i])
                 rel[a.actor] = min(rel.get(a.actor, float("inf")), start)
-            jobs.append(Job(g.facts[f], per, rel, tail))
+                at = [g.atoms[x][2] for x in a.pre_pos if g.atoms[x][:2] == ("at", a.actor)]
+                where[a.actor].add(at[0] if len(at) == 1 else None)
+            place = {a: next(iter(ps)) if len(ps) == 1 else None for a, ps in where.items()}
+            jobs.append(Job(g.facts[f], per, rel, tail, place))
         common = set.intersection(*(set(g.actions[i].pre_pos) for i in ach)) - set(init)
         shortest = min(seconds[i] for i in ach)
         todo += [(x, tail + shortest) for x in sorted(common)]
     return jobs
 
 
-def _one_actor(jobs: list[tuple[float, float, float]]) -> float:
-    """Single-machine bound with release dates and tails: the largest (least release + total duration +
-    least tail) over the job sets {release >= r, tail >= q}; ``jobs``: (duration, release, tail)."""
+Travel = dict[tuple[str, str], float]
+"""(origin, target) -> one actor's shortest walk [s] through its ``move`` actions (a metric)."""
+
+
+def travel_times(g: Grounding, seconds: Sequence[float], actor: str) -> Travel:
+    """Shortest walks between every two places for ``actor`` (Floyd-Warshall over its moves: the
+    triangle inequality then holds, which :func:`_one_actor` needs)."""
+    d: Travel = {}
+    for n, a in enumerate(g.actions):
+        if a.schema == "move" and a.actor == actor:
+            key = (a.args[1], a.args[2])
+            d[key] = min(d.get(key, float("inf")), seconds[n])
+    places = sorted({p for pair in d for p in pair})
+    for via in places:
+        for src in places:
+            first = d.get((src, via))
+            if first is None:
+                continue
+            for dst in places:
+                second = d.get((via, dst))
+                if second is not None and src != dst and first + second < d.get((src, dst), float("inf")):
+                    d[src, dst] = first + second
+    return d
+
+
+def _walks(places: set[str], travel: Travel) -> float:
+    """Least walking between the first visits of ``places`` (any order, from any of them): each place but
+    the first is entered from another one, no faster than the nearest of them (so: the sum of those
+    entries minus the largest)."""
+    if len(places) < 2:
+        return 0.0
+    entries = [min(travel.get((q, p), float("inf")) for q in places if q != p) for p in places]
+    return sum(entries) - max(entries)
+
+
+def _one_actor(jobs: list[tuple[float, float, float, str | None]], travel: Travel | None = None) -> float:
+    """Single-machine bound with release dates and tails, walks included: the largest (least release +
+    total duration + the walks between the jobs' places + least tail) over the job sets {release >= r,
+    tail >= q}; ``jobs``: (duration, release, tail, place or None)."""
     best = 0.0
     for r in {j[1] for j in jobs}:
         for q in {j[2] for j in jobs}:
             chosen = [j for j in jobs if j[1] >= r and j[2] >= q]
             if chosen:
-                best = max(best, r + sum(j[0] for j in chosen) + q)
+                walks = _walks({j[3] for j in chosen if j[3] is not None}, travel) if travel else 0.0
+                best = max(best, r + sum(j[0] for j in chosen) + walks + q)
     return best
 
 
-def job_bound(jobs: list[Job]) -> float:
+def job_bound(jobs: list[Job], travel: dict[str, Travel] | None = None) -> float:
     """The least, over the assignments of the jobs to the actors, of the busier actor's
-    :func:`_one_actor` bound (each actor does one thing at a time)."""
+    :func:`_one_actor` bound (each actor does one thing at a time; ``travel``: each actor's walks)."""
     best = float("inf")
     for owners in product(ACTORS, repeat=len(jobs)):
         if any(a not in j.seconds for a, j in zip(owners, jobs, strict=True)):
             continue
-        worst = max(_one_actor([(j.seconds[a], j.release[a], j.tail) for o, j in zip(owners, jobs, strict=True)
-                                if o == a]) for a in ACTORS)
+        worst = max(_one_actor([(j.seconds[a], j.release[a], j.tail, j.place.get(a))
+                                for o, j in zip(owners, jobs, strict=True) if o == a],
+                               travel[a] if travel else None) for a in ACTORS)
         best = min(best, worst)
     return best
 
@@ -159,4 +202,5 @@ def lower_bound(g: Grounding, seconds: Sequence[float], init: frozenset[int], go
     ready = ready_times(g, seconds, init)
     h = max((ready.get(f, float("inf")) for f in goal), default=0.0)
     jobs = landmark_jobs(g, seconds, init, goal, ready)
-    return h, job_bound(jobs[:MAX_JOBS]) if jobs else 0.0
+    travel = {a: travel_times(g, seconds, a) for a in ACTORS}
+    return h, job_bound(jobs[:MAX_JOBS], travel) if jobs else 0.0
