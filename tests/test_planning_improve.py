@@ -3,6 +3,8 @@ steps are shared between the actors, and the improved plan runs in the env at it
 
 from __future__ import annotations
 
+from itertools import pairwise
+
 import pytest
 
 import dataplan_env
@@ -163,3 +165,26 @@ def test_a_closed_run_puts_the_cloth_down_so_that_it_can_go_first() -> None:
     assert found is not None and replay(g, init, found[0], goal).valid
     where = {(a.schema, a.args[1]): i for i, a in reversed(list(enumerate(found[0])))}  # each one's first step
     assert where["place", "cloth"] < where["pick", "gym_clothes"]
+
+
+def test_the_local_search_starts_from_distinct_queues_with_a_share_of_the_budget(monkeypatch) -> None:  # type: ignore[no-untyped-def]
+    """A candidate re-interleaved by start time keeps each actor's steps in order: the same start for
+    the local search, searched once; the starts (at most IMPROVE_STARTS) have pairwise distinct queues
+    and each a later deadline than the one before, all within one budget of the first."""
+    from dataplan_agent.planning import joint
+    from dataplan_agent.planning.joint import IMPROVE_STARTS
+
+    calls: list[tuple[tuple[object, ...], float]] = []
+
+    def recording(g, durations, init, goal, steps, **kw):  # type: ignore[no-untyped-def]
+        calls.append((tuple(queues_of(steps).values()), kw["deadline"]))
+        return improve(g, durations, init, goal, steps, **kw)
+
+    monkeypatch.setattr(joint, "improve", recording)
+    h, _g, _table = _setup()
+    plan = plan_joint(h, PASTA, setting="AFHS", starts=STARTS, objective="makespan", improve_s=0.3)
+    assert plan.solved
+    assert 2 <= len(calls) <= IMPROVE_STARTS
+    assert len({q for q, _d in calls}) == len(calls)
+    deadlines = [d for _q, d in calls]
+    assert all(a < b for a, b in pairwise(deadlines)) and deadlines[-1] - deadlines[0] < 0.3
