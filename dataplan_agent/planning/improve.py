@@ -43,8 +43,10 @@ from dataplan_env.symbolic.interference import Footprint, footprint, overlap_for
 
 __all__ = ["IMPROVE_BUDGET_S", "MAX_RUN", "Improved", "improve", "index_of", "queues_of", "realize"]
 
-IMPROVE_BUDGET_S = 0.15
-"""CPU seconds of local search per improved plan (the main process's own time, not Fast Downward's)."""
+IMPROVE_BUDGET_S = 0.05
+"""CPU seconds of local search per plan call (the main process's own time, not Fast Downward's); the
+iterated search uses all of it where the hill climbing alone stopped early (median 0.03 s), so the
+product's 2-task call stays near 0.8-0.9 s wall (0.15 s: 1.0-1.2 s at load 2); H3 gives it 0.5 s."""
 MAX_RUN = 8
 """Longest run of steps moved at once (longer than two only when it leaves the actor's hands as found)."""
 ILS_ROUNDS = 8
