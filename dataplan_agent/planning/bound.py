@@ -1,6 +1,6 @@
 """Admissible lower bounds on a two-actor plan's makespan (how far from optimal is a plan?).
 
-* :func:`hmax`: the temporal h^max of the goal (Haslum & Geffner 2001) over both actors' ground actions: a
+* temporal h^max (:func:`ready_times`, Haslum & Geffner 2001) of the goal over both actors' ground actions: a
   fact true at the start is ready at 0, an action can start when its last positive precondition is
   ready and makes its effects ready ``duration`` later, the goal is ready when its last literal is.
   Every schedule the env runs obeys these times (a step starts after the steps that establish its
@@ -16,8 +16,9 @@
   for the robot and 75 s for the human: whoever wipes, at least 75 s plus the releases).
 * :func:`lower_bound`: both (the larger one is the bound).
 
-Walks between the jobs, the locks and the hands are ignored, so the bound is loose where an actor's
-travel dominates; it is a bound for ``benchmarks/makespan_bound.py`` and the tests, not a heuristic.
+Walks count only between the places where one actor's jobs must be done (a job done at one of several
+places counts none); the locks and the hands are ignored, so the bound is loose where an actor's
+fetching dominates; it is a bound for ``benchmarks/makespan_bound.py`` and the tests, not a heuristic.
 """
 
 from __future__ import annotations
@@ -31,16 +32,10 @@ from typing import NamedTuple
 from dataplan_env.constants import ACTORS
 from dataplan_env.symbolic.ground import Grounding
 
-__all__ = ["MAX_JOBS", "Job", "hmax", "job_bound", "landmark_jobs", "lower_bound", "ready_times", "travel_times"]
+__all__ = ["MAX_JOBS", "Job", "job_bound", "landmark_jobs", "lower_bound", "ready_times", "travel_times"]
 
 MAX_JOBS = 10
 """At most this many landmark jobs enter the assignment bound (2^n assignments; fewer jobs: still a bound)."""
-
-
-def hmax(g: Grounding, seconds: Sequence[float], init: Iterable[int], goal: Iterable[int]) -> float:
-    """Temporal h^max of ``goal`` (fact ids) from ``init`` (the module docstring); inf if unreachable."""
-    ready = ready_times(g, seconds, init)
-    return max((ready.get(f, float("inf")) for f in goal), default=0.0)
 
 
 def ready_times(g: Grounding, seconds: Sequence[float], init: Iterable[int]) -> dict[int, float]:

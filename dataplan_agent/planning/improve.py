@@ -326,8 +326,9 @@ def _climb(ix: _Index, p: _Point, init: frozenset[int], goal: Sequence[int], dea
             got = realize(ix, cand, init, goal, cutoff=p.span + 1e-6)
             if got is None:
                 continue
-            if got[1] < p.span - 0.05 or (got[1] <= p.span + 1e-6 and (put_down or got[2] < p.cost - 0.05)):
-                p = _Point(cand, *got)
+            new = _Point(cand, *got)
+            if _better(new, p) or (put_down and new.span <= p.span + 1e-6):
+                p = new
                 moves += 1
                 improved = True
                 break
