@@ -33,7 +33,6 @@ class PlanWatch:
     def publish(self, plan: SharedPlan | None) -> None:
         """A new revision: followed from its start (it was planned from the state at publication)."""
         self._steps: tuple[PlanStep, ...] = plan.steps if plan is not None else ()
-        self._by_index = {s.index: s for s in self._steps}
         self._started: set[int] = set()
         self._ended: set[int] = set()
         self._running: dict[str, int] = {}
@@ -72,8 +71,7 @@ class PlanWatch:
             for p in step.predecessors:
                 if p in self._ended or p in before or p == self._running.get("human"):
                     continue
-                pred = self._by_index.get(p)
-                if pred is None or pred.actor != "robot" or p != self._running.get("robot") or robot_moving:
+                if p != self._running.get("robot") or robot_moving:
                     return None  # waits for a step not yet running (or for the robot's move): not foreseen
                 earliest = max(earliest, robot_free)
             if step.schema == "move":

@@ -21,7 +21,7 @@ otherwise it does whichever of forward / wait / back, kept up over :data:`RESERV
 distance.  A **robot that is not moving** steps off the human's way too: when the human's remaining
 walk, its reserved next walk (from :data:`RESERVE_S` before it can start) or, for an idle robot, where
 it will stand comes within the clearance, the robot goes to the nearest spot clear of all of it
-(rings of 0.5-1.8 m, reached in a straight line) by the same tick rule; an idle robot also keeps
+(rings of 0.5-2.6 m, reached in a straight line) by the same tick rule; an idle robot also keeps
 :data:`IDLE_BERTH` more from a standing human.  An idle robot stays there; a working robot pauses its
 action and comes back once the human has passed, and the action ends later by the time away (the
 executor contract lets an action end later than nominal, never earlier).  The slot the robot heads
@@ -128,7 +128,7 @@ class Avoidance:
             ticks = max(round(duration / TICK), 0)
             # the speed the planner's duration assumes (a move within one place: a slow walk to another slot)
             step = max(path.length / ticks, MIN_STEP) if ticks else max(path.length, MIN_STEP)
-            path = self._to_slot(path, here, to, t)
+            path = self._to_slot(path, here, to)
             self._robot_to = to
             self.robot = RobotMove([path], float(t), ticks, step, [(0, 0.0)], goal=path.points[-1])
             self.travel[actor] = Travel(None, float(t), 0.0, (path.points[-1][0], path.points[-1][1]))
@@ -290,14 +290,16 @@ class Avoidance:
             robot_free = max(self.travel["robot"].busy_until + self._paused_ticks() * TICK, t)
         nxt = self.watch.next_walk(t, human_free, robot_free, move is not None and not move.aside)
         pts = self._walks.get((nxt.origin, nxt.to)) if nxt is not None else None
-        human.then = BasePath(pts, 0.0, 0.0) if nxt is not None and pts else None
-        human.then_at = nxt.earliest if nxt is not None and pts else math.inf
-        human.then_s = nxt.duration if nxt is not None and pts else 0.0
+        if nxt is None or not pts:
+            human.then, human.then_at, human.then_s = None, math.inf, 0.0
+        else:
+            human.then, human.then_at, human.then_s = BasePath(pts, 0.0, 0.0), nxt.earliest, nxt.duration
         human.stays = nxt is None and self.watch.knows and not human.moving(t)
 
     def _step_aside(self, t: float) -> None:
-        """A robot that is not moving steps off the human's way: when the human's remaining walk (and, for
-        an idle robot, where it will stand) comes within the clearance of the robot, the robot goes to
+        """A robot that is not moving steps off the human's way: when the human's remaining walk, its
+        reserved next walk (from :data:`RESERVE_S` before it can start) and, for an idle robot, where it
+        will stand come within the clearance of the robot, the robot goes to
         the nearest spot clear of all of it (:func:`aside_spot`) by the same tick rule; a working robot
         pauses its action and comes back once the human has passed, an idle one stays there."""
         human, robot = self.travel.get("human"), self.travel.get("robot")
@@ -357,8 +359,8 @@ class Avoidance:
         return next(passes, roomy[0] if roomy else max(options, key=room))
 
     def _retarget(self, t: float) -> None:
-        """The human started something while the robot walks: if it now stands (or heads) too close to
-        the slot the robot walks to, the robot heads for another slot of that place from where it is."""
+        """The human started something while the robot walks: if it now stands (or heads, now or on its
+        reserved next walk) too close to the slot the robot walks to, the robot heads for another slot of that place from where it is."""
         move = self.robot
         goal = self._slot(self._robot_to, self.position("robot", t)) if move is not None and not move.aside else None
         if move is None or goal is None or math.dist(goal, move.goal) < 1e-6 or self._route is None:
@@ -375,8 +377,8 @@ class Avoidance:
         move.goal = goal
         self.travel["robot"] = Travel(None, move.start, 0.0, goal)
 
-    def _to_slot(self, path: BasePath, here: Point, to: str | None, t: float) -> BasePath:
-        """The robot's path to the slot of ``to`` farthest from the human (its own slot unless the human
+    def _to_slot(self, path: BasePath, here: Point, to: str | None) -> BasePath:
+        """The robot's path to the slot of ``to`` that :meth:`_slot` picks (its own slot unless the human
         stands or is heading near it), from where it actually stands."""
         goal = self._slot(to, here) or path.points[-1]
         if self._route is None or (math.dist(here, path.points[0]) < 1e-6 and math.dist(goal, path.points[-1]) < 1e-6):
