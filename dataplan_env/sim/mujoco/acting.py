@@ -53,6 +53,7 @@ class Act:
     extra: dict[str, float] = field(default_factory=dict)
     nominal_end: float = math.nan  # [s] exactly the episode's (start + duration may differ in the last bit)
     stand: tuple[float, float] | None = None  # a move's end when the robot takes another slot (sim/avoidance.py)
+    shift: tuple[float, float] = (0.0, 0.0)  # [m] the base's step toward an item out of the arm's reach (arm_plan.py)
 
     @property
     def event_time(self) -> float | None:
@@ -70,6 +71,15 @@ def event_at(act: Act, wall_time: Callable[[str, float], float]) -> float | None
     (a working robot stepping aside, :meth:`dataplan_env.sim.avoidance.Avoidance.wall_time`)."""
     e = act.event_time
     return None if e is None else wall_time(act.actor, e)
+
+
+def shift_weight(f: float) -> float:
+    """How much of an act's base shift applies at fraction ``f`` of its own clock: the base slides over while
+    the arm goes above the item (0 to ABOVE), stays through the grasp or release, and slides back with the arm
+    (BACK to 1)."""
+    if f <= 0.0 or f >= 1.0:
+        return 0.0
+    return min(f / ABOVE, 1.0, (1.0 - f) / (1.0 - BACK))
 
 
 def own_clock(act: Act, t: float, away_s: Callable[[float], float]) -> float:
@@ -117,4 +127,4 @@ def gesture_keys(q_now: np.ndarray, q_over: np.ndarray) -> Keyframes:
 
 
 __all__ = ["APPROACH_HEIGHT", "GESTURE_HEIGHT", "MISS_OFFSET", "Act", "classify", "effects_of", "gesture_keys",
-           "hold", "reach_keys"]
+           "hold", "reach_keys", "shift_weight"]

@@ -65,6 +65,7 @@ class MujocoExecutor:
         self.placements = Placements(self.scene)
         self.avoidance = avoidance_for(self.household, self.options.avoidance, self.options.clearance)
         self.separation = GeomSeparation(self.model, *(self.model.body(ROOTS[a]).rootid[0] for a in ACTORS))
+        self.reach_shifts, self._min_centres = 0, math.inf  # arm reaches off the slot; closest bases sampled [m]
         self.hybrid = self.options.mode == "hybrid"
         self._dt = float(self.model.opt.timestep)
         m = self.model
@@ -93,6 +94,7 @@ class MujocoExecutor:
         self.placements.reset(tuple(facts))
         self.avoidance.reset({a: self.base[a][:2] for a in ACTORS}, robot_yaw=self.base["robot"][2])
         self.separation.reset()
+        self.reach_shifts, self._min_centres = 0, math.inf
         self._write_actors(0.0)
         mj.mj_kinematics(self.model, self.data)
         for item in self.scene.shapes:
@@ -146,6 +148,8 @@ class MujocoExecutor:
             self._go_to(tt)
             if tt in near:
                 self.separation.sample(self.data)
+                self._min_centres = min(self._min_centres, math.dist(self._base_at("robot", tt)[:2],
+                                                                     self._base_at("human", tt)[:2]))
             for act in self.acts.values():
                 if act is not None and not act.fired and (e := acting.event_at(act, self.avoidance.wall_time)) is not None and e <= tt + 1e-9:
                     self._event(act)
@@ -181,8 +185,11 @@ class MujocoExecutor:
         return out
 
     def stats(self) -> dict[str, float]:
-        return {**self.avoidance.stats(), **self.separation.stats(), "pose_checks": float(self.checks),
-                "pose_check_failures": float(len(self.check_failures))}
+        out = {**self.avoidance.stats(), **self.separation.stats(), "pose_checks": float(self.checks),
+               "pose_check_failures": float(len(self.check_failures)), "reach_shifts": float(self.reach_shifts)}
+        if self._min_centres < out["min_separation"]:  # a reach shift came closer than the avoidance's bases
+            out["min_separation"] = round(self._min_centres, 4)
+        return out
 
     def placement_facts(self) -> frozenset[str]:
         """Where the items are, as PDDL atoms: ``(on i p)``, ``(in i c)``, ``(holding a i)``."""
@@ -212,6 +219,7 @@ class MujocoExecutor:
     def _plan_arm(self, act: Act) -> None:
         plan_arm(act, self.ik[act.actor], self.q[act.actor], self.data, self.scene, self.placements,
                  self.base[act.actor][:2])
+        self.reach_shifts += act.shift != (0.0, 0.0)
 
     def _event(self, act: Act) -> None:
         """The hand closes (grasp), opens (release) or an item drops (scrape) at the act's event time."""
@@ -285,6 +293,11 @@ class MujocoExecutor:
     def _base_at(self, actor: str, t: float) -> tuple[float, float, float]:
         act = self.acts[actor]
         planned = self.avoidance.pose(actor, t)  # the moves (and the robot's steps aside) as the avoidance plans them
+        x, y, yaw = self.base[actor]
+        if act is not None and act.shift != (0.0, 0.0) and (planned is None or math.dist(planned[:2], (x, y)) < 1e-6):
+            # reaching an item off its slot, while at the slot (a step aside is planned from the slot itself)
+            w = acting.shift_weight(act.fraction(acting.own_clock(act, t, self.avoidance.away_s)))
+            return x + w * act.shift[0], y + w * act.shift[1], yaw
         return planned or (self.base[actor] if act is None or act.path is None else act.path.at(1.0))
 
     def _write_actors(self, t: float) -> None:

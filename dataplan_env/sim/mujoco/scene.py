@@ -45,6 +45,7 @@ class PlaceInfo:
     facing: str
     slots: tuple[tuple[float, float], ...]
     approach: dict[str, tuple[float, float, float]]  # actor -> (x, y, yaw) where it stands, facing the place
+    centred: dict[str, tuple[float, float]]  # actor -> its default point, centred in front (a spaced slot may be aside)
 
     @property
     def rest_z(self) -> float:
@@ -100,11 +101,13 @@ def _slots(center: tuple[float, float], size: tuple[float, float], facing: str, 
 
 def _place_infos(household: Household) -> dict[str, PlaceInfo]:
     stands = {a: approach_points(household, spec.radius, a) for a, spec in household.actors.items()}
+    centred = {a: approach_points(household, spec.radius) for a, spec in household.actors.items()}
     out = {}
     for p in household.places:
         approach = {a: (*stands[a][p.name], _FACING_YAW[p.facing]) for a in stands}
         out[p.name] = PlaceInfo(p.name, p.center, p.size, place_shape(p), p.facing,
-                                _slots(p.center, p.size, p.facing, 0.06), approach)
+                                _slots(p.center, p.size, p.facing, 0.06), approach,
+                                {a: centred[a][p.name] for a in centred})
     return out
 
 
