@@ -108,9 +108,9 @@ def make_raw(env_id: str = "household-v0", **kwargs: Any) -> HouseholdAEC:
     check_setting(kwargs.get("setting", DEFAULT_SETTING))
     situated = _apply_scenario(base, kwargs)
     config = EnvConfig(household=base.name, **kwargs)
-    # two bodies need room: the robot's own slots (symbolic sim only: from a slot 0.85 m aside the MuJoCo
-    # arm does not reach every item yet, so sim="mujoco" keeps the default points unless given a spaced household)
-    if config.avoidance is True and config.sim == "symbolic" and not situated.spacing:
+    # two bodies need room: the robot's own slots, in both sims (the MuJoCo arm reaches an item off its slot
+    # with a reach shift, sim/mujoco/arm_plan.py)
+    if config.avoidance is True and not situated.spacing:
         from dataplan_env.household.standing import spaced
 
         situated = spaced(situated, config.clearance)
