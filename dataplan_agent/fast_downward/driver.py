@@ -35,7 +35,6 @@ import os
 import shutil
 import signal
 import sys
-import tempfile
 import threading
 import time
 from collections import OrderedDict
@@ -57,6 +56,7 @@ from dataplan_agent.fast_downward.outcomes import DEADLINE_SIGNAL, SUCCESS, clas
 from dataplan_agent.fast_downward.process import ProcessRun, limit_resources, run_process
 from dataplan_agent.fast_downward.result import PlanResult, PlanStatus
 from dataplan_agent.fast_downward.sas import unreachable_goals, write_sas
+from dataplan_agent.fast_downward.workdir import work_dir
 from dataplan_env.symbolic.task import GroundTask
 
 __all__ = [
@@ -239,7 +239,7 @@ class FastDownward:
     def _search(self, sas_text: str, alias: str, time_limit_s: float, budget_s: float | None = None,
                 budget_clock: str = "wall") -> PlanResult:
         t0 = time.perf_counter()
-        work = Path(tempfile.mkdtemp(prefix="dataplan-fd-"))
+        work = work_dir()
         budget_stop = False
         pids: list[int] = []
         started = self._track(pids)
@@ -306,7 +306,7 @@ class FastDownward:
             cached = self._cache_get(key)
             if cached is not None:
                 return cached
-        work = Path(save_dir) if save_dir is not None else Path(tempfile.mkdtemp(prefix="dataplan-fd-"))
+        work = Path(save_dir) if save_dir is not None else work_dir()
         try:
             result = self._plan_pddl_in(work, domain_text, problem_text, alias, time_limit_s, save_dir is not None,
                                         time_limit_s if translate_limit_s is None else translate_limit_s)
