@@ -9,7 +9,9 @@ import pytest
 
 import dataplan_env
 from dataplan_agent.planning import durations_table, grounding, plan_joint
-from dataplan_agent.planning.improve import _closed_runs, _neighbours, improve, index_of, queues_of, realize
+from dataplan_agent.planning.improve import improve
+from dataplan_agent.planning.moves import closed_runs, neighbours
+from dataplan_agent.planning.realize import index_of, queues_of, realize
 from dataplan_agent.planning.schedule import schedule
 from dataplan_agent.policies.open_loop import OpenLoopRobot
 from dataplan_env.constants import ACTORS
@@ -157,9 +159,9 @@ def test_a_closed_run_puts_the_cloth_down_so_that_it_can_go_first() -> None:
     assert realize(ix, {"robot": wipe + laundry, "human": human}, init, goal) is None
     put_down = ("place", "robot", "cloth", "storage_shelf", *hands)
     closed = wipe + (put_down,)
-    assert (len(laundry), 3, closed) in set(_closed_runs(ix, laundry + wipe, "robot", ["cloth"]))
+    assert (len(laundry), 3, closed) in set(closed_runs(ix, laundry + wipe, "robot", ["cloth"]))
     first = {"robot": closed + laundry, "human": human}
-    assert first in [q for _put, q in _neighbours(ix, {"robot": laundry + wipe, "human": human}, "robot",
+    assert first in [q for _put, q in neighbours(ix, {"robot": laundry + wipe, "human": human}, "robot",
                                                    {"robot": ["cloth"], "human": []})]
     found = realize(ix, first, init, goal)
     assert found is not None and replay(g, init, found[0], goal).valid

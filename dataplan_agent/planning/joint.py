@@ -29,9 +29,10 @@ from dataplan_agent.planning import state as plan_state
 from dataplan_agent.planning.assignments import merge_by_time
 from dataplan_agent.planning.candidates import Candidate, SubSolver
 from dataplan_agent.planning.durations import costed_operators
-from dataplan_agent.planning.improve import IMPROVE_BUDGET_S, improve, queues_of
+from dataplan_agent.planning.improve import IMPROVE_BUDGET_S, improve
 from dataplan_agent.planning.joint_plan import JointPlan
 from dataplan_agent.planning.problem import write_problem
+from dataplan_agent.planning.realize import queues_of
 from dataplan_agent.planning.schedule import Schedule, schedule
 from dataplan_agent.planning.search import default_focus, invariants, start_search
 from dataplan_agent.planning.search import unreachable_facts as _unreachable
