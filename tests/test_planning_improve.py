@@ -111,15 +111,21 @@ def _start(tasks: tuple[str, ...]):  # type: ignore[no-untyped-def]
     return g, table, plan, init, [g.index[f] for f in plan.goal.facts]
 
 
-def test_kicks_leave_the_hill_climbs_local_optimum_and_repeat_under_a_seed() -> None:
-    """Charge the devices and prepare the casual clothes: hill climbing alone (no kick) stops at a local
-    optimum (46.3 s when measured); the kicks from it find a shorter plan (44.2 s), the same one
-    twice with the same seed (the budget never stops it), and it replays to the goal."""
+def test_kicks_leave_the_hill_climbs_local_optimum_and_repeat_under_a_seed(monkeypatch) -> None:  # type: ignore[no-untyped-def]
+    """Charge the devices and prepare the casual clothes, with the runs as the only moves (no chains):
+    hill climbing alone (no kick) stops at a local optimum (46.3 s when measured); the kicks from it
+    find a shorter plan (44.2 s), the same one twice with the same seed (the budget never stops it),
+    and it replays to the goal.  With the items' chains too, the climb alone gets at least as far
+    (42.4 s) and repeats bit for bit."""
+    from dataplan_agent.planning import moves
+
     g, table, plan, init, goal = _start(CLOTHES)
     steps = [s.action for s in plan.steps]
-    climbed = improve(g, table, init, goal, steps, budget_s=30.0, rounds=0)
-    iterated = improve(g, table, init, goal, steps, budget_s=30.0, seed=0)
-    again = improve(g, table, init, goal, steps, budget_s=30.0, seed=0)
+    with monkeypatch.context() as runs_only:
+        runs_only.setattr(moves, "CHAINS", False)
+        climbed = improve(g, table, init, goal, steps, budget_s=30.0, rounds=0)
+        iterated = improve(g, table, init, goal, steps, budget_s=30.0, seed=0)
+        again = improve(g, table, init, goal, steps, budget_s=30.0, seed=0)
     assert climbed is not None and iterated is not None and again is not None
     assert climbed.makespan < plan.makespan
     assert iterated.makespan < climbed.makespan - 1.0
@@ -127,6 +133,10 @@ def test_kicks_leave_the_hill_climbs_local_optimum_and_repeat_under_a_seed() -> 
     assert replay(g, init, iterated.steps, goal).valid
     assert iterated.makespan == pytest.approx(schedule(iterated.steps, table.seconds_of(iterated.steps),
                                                        g.is_place).makespan)
+    chained = improve(g, table, init, goal, steps, budget_s=30.0, rounds=0)
+    assert chained is not None and chained.makespan <= iterated.makespan + 1e-6
+    assert improve(g, table, init, goal, steps, budget_s=30.0, rounds=0) == chained
+    assert replay(g, init, chained.steps, goal).valid
 
 
 def test_a_closed_run_puts_the_cloth_down_so_that_it_can_go_first() -> None:
@@ -190,3 +200,43 @@ def test_the_local_search_starts_from_distinct_queues_with_a_share_of_the_budget
     assert len({q for q, _d in calls}) == len(calls)
     deadlines = [d for _q, d in calls]
     assert all(a < b for a, b in pairwise(deadlines)) and deadlines[-1] - deadlines[0] < 0.3
+
+
+def test_an_items_chain_goes_to_the_other_actor_while_the_steps_between_stay(monkeypatch) -> None:  # type: ignore[no-untyped-def]
+    """Household-2, boiled potatoes, the human's own plan: it picks the apple up from the dining table
+    first (to make room) and puts it down at the sink only after peeling the potato, so the apple's chain
+    (pick at the table .. place at the sink) has eight steps between; the potato's chain (pick it up
+    peeled .. put it in the pot at the sink) has five.  Handed over to the robot, the apple's chain
+    realizes to a valid plan 14.5 s shorter (380.7 -> 366.2 s when measured) while the human keeps every
+    step between; with the chains switched off it is not a neighbour."""
+    from dataplan_agent.planning import moves
+
+    h = load_household("household-2")
+    g, table = grounding(h, ACTORS), durations_table(h, ACTORS, "AFHS")
+    alone = plan_joint(h, ("serve_food/dinner/boiled_potatoes",), actors=("human",), setting="AFHS",
+                       starts=STARTS, alias="lama-first")
+    assert alone.solved, alone.message
+    init = g.state_of(initial_fluents(h, ACTORS, STARTS) | frozenset(alone.goal.incidents))
+    goal = [g.index[f] for f in alone.goal.facts]
+    ix = index_of(g, table)
+    q = queues_of([g.action(s.action.name) for s in alone.steps])
+    human = q["human"]
+    assert q["robot"] == ()
+    found = moves.chains(ix, human)
+    by_item = {human[c[0]][2]: c for c in found}
+    assert set(by_item) == {"apple", "potato"}
+    apple = by_item["apple"]
+    assert [human[i][0] for i in apple] == ["pick", "place"] and apple[1] - apple[0] > 1
+    assert human[apple[0]][3] == "dining_table" and human[apple[1]][3] == "sink"
+    start = realize(ix, q, init, goal)
+    assert start is not None
+    piece = tuple(k for i, k in enumerate(human) if i in apple)
+    rest = tuple(k for i, k in enumerate(human) if i not in apple)
+    given = {"robot": tuple(("place" if k[0] == "place" else "pick", "robot", *k[2:]) for k in piece), "human": rest}
+    shared = realize(ix, given, init, goal)
+    assert shared is not None and replay(g, init, shared[0], goal).valid
+    assert shared[1] < start[1] - 10.0
+    assert [s.actor for s in shared[0] if s.schema == "pick" and s.args[1:3] == ("apple", "dining_table")] == ["robot"]
+    assert given in [c for _put, c in moves.neighbours(ix, q, "human", {a: [] for a in ACTORS})]
+    monkeypatch.setattr(moves, "CHAINS", False)
+    assert given not in [c for _put, c in moves.neighbours(ix, q, "human", {a: [] for a in ACTORS})]

@@ -81,7 +81,7 @@ def _climb(ix: StepIndex, p: _Point, init: frozenset[int], goal: Sequence[int], 
     while improved and time.process_time() < deadline:
         improved = False
         last = max(ACTORS, key=lambda a: _last_end(ix, p.steps, a))
-        for put_down, cand in neighbours(ix, p.q, last, held_items(ix, p.end), init):
+        for put_down, cand in neighbours(ix, p.q, last, held_items(ix, p.end)):
             if evaluated % CLOCK_EVERY == 0 and time.process_time() >= deadline:
                 break
             evaluated += 1
@@ -105,7 +105,7 @@ def _kick(ix: StepIndex, p: _Point, init: frozenset[int], goal: Sequence[int], r
     evaluated = 0
     cutoff = KICK_SLACK * p.span
     for _ in range(KICK_MOVES):
-        options = [cand for put_down, cand in neighbours(ix, p.q, ACTORS[0], held_items(ix, p.end), init) if not put_down]
+        options = [cand for put_down, cand in neighbours(ix, p.q, ACTORS[0], held_items(ix, p.end)) if not put_down]
         for _try in range(KICK_TRIES):
             if not options or time.process_time() >= deadline:
                 return None, evaluated

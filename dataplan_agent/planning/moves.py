@@ -18,13 +18,11 @@ from collections.abc import Iterator, Sequence
 from dataplan_agent.planning.realize import Key, Queues, StepIndex, other_actor
 from dataplan_env.constants import ACTORS
 
-__all__ = ["CHAINS", "MAX_RUN", "RELOCATE", "chains", "closed_runs", "held_items", "neighbours", "relocations"]
+__all__ = ["CHAINS", "MAX_RUN", "chains", "closed_runs", "held_items", "neighbours"]
 
 MAX_RUN = 8
 """Longest run of steps moved at once (longer than two only when it leaves the actor's hands as found)."""
 CHAINS = True
-RELOCATE = True
-"""Whether an item's stay at a place may move to another place (:func:`relocations`)."""
 """Whether items' chains are moves too (off: the runs and closed runs only, as before)."""
 
 
@@ -94,50 +92,20 @@ def chains(ix: StepIndex, queue: tuple[Key, ...]) -> list[tuple[int, ...]]:
 
 def _pieces(ix: StepIndex, queue: tuple[Key, ...], actor: str, held: Sequence[str]
             ) -> Iterator[tuple[tuple[Key, ...], tuple[Key, ...], int]]:
-    """(piece, the queue without it, where it was) for every run, closed run and chain of ``queue``."""
-    for i, n in _runs(ix, queue):
-        yield queue[i:i + n], queue[:i] + queue[i + n:], i
-    for i, n, run in closed_runs(ix, queue, actor, held):
-        yield run, queue[:i] + queue[i + n:], -1  # -1: never the queue as it was
+    """(piece, the queue without it, where it was) for every chain, run and closed run of ``queue``; the
+    chains first: they are few, and the first-improvement climb often runs out of budget before it has
+    tried every run (thousands of neighbours)."""
     if CHAINS:
         for chain in chains(ix, queue):
             inside = set(chain)
             yield (tuple(queue[i] for i in chain), tuple(k for i, k in enumerate(queue) if i not in inside), -1)
+    for i, n in _runs(ix, queue):
+        yield queue[i:i + n], queue[:i] + queue[i + n:], i
+    for i, n, run in closed_runs(ix, queue, actor, held):
+        yield run, queue[:i] + queue[i + n:], -1  # -1: never the queue as it was
 
 
-def relocations(ix: StepIndex, q: Queues, init: frozenset[int]) -> Iterator[Queues]:
-    """``q`` with one item's stay at a place moved to another place: a ``place`` of the item at ``p`` and
-    every step of either actor that names the item and ``p`` (peel it there, put something in it there,
-    pick it up again) done at ``p2`` instead, wherever each of those steps exists at ``p2`` (a fill stays at
-    the sink); e.g. the potato peeled on the counter next to the stove instead of the far dining table."""
-    index = ix.g.index
-    seen = set()
-    for a in ACTORS:
-        for k in q[a]:
-            if k[0] != "place" or (k[2], k[3]) in seen:
-                continue
-            item, p = k[2], k[3]
-            seen.add((item, p))
-            start = index.get(f"(on {item} {p})")
-            if start is not None and start in init:
-                continue  # the item starts there: its first pick must stay
-            for p2 in ix.places_for(a, item):
-                if p2 == p:
-                    continue
-                moved = {b: tuple(_at(ix, x, item, p, p2) for x in q[b]) for b in ACTORS}
-                if moved != q:
-                    yield moved
-
-
-def _at(ix: StepIndex, k: Key, item: str, p: str, p2: str) -> Key:
-    if item not in k[2:] or p not in k[2:]:
-        return k
-    there = tuple(p2 if x == p else x for x in k)
-    return there if ix.of(there) is not None else k
-
-
-def neighbours(ix: StepIndex, q: Queues, first: str, held: dict[str, list[str]], init: frozenset[int] = frozenset()
-               ) -> Iterator[tuple[bool, Queues]]:
+def neighbours(ix: StepIndex, q: Queues, first: str, held: dict[str, list[str]]) -> Iterator[tuple[bool, Queues]]:
     """Every hand-over and reorder of a run, closed run or chain, those of actor ``first`` first, then the
     put-downs (each with whether it is a put-down: one is kept when it does not lengthen the schedule, so
     that a later hand-over can use the freed hands)."""
@@ -152,9 +120,6 @@ def neighbours(ix: StepIndex, q: Queues, first: str, held: dict[str, list[str]],
             for j in range(len(rest) + 1):
                 if j != was:
                     yield False, {a: rest[:j] + piece + rest[j:], b: q[b]}
-    if RELOCATE:
-        for moved in relocations(ix, q, init):
-            yield False, moved
     for a in ACTORS:
         for queue in _put_downs(ix, q[a], a, held[a]):
             yield True, {a: queue, other_actor(a): q[other_actor(a)]}

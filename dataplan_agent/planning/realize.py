@@ -65,7 +65,6 @@ class StepIndex:
             else:
                 self._actions.setdefault(step_key(a), []).append(a)
         self._variants: dict[Key, tuple[str | None, int, tuple[_Variant, ...]]] = {}
-        self._places: dict[tuple[str, str], list[str]] = {}
         atoms = g.atoms
         self.locations = {(atom[1], f) for f, atom in enumerate(atoms) if atom[0] == "at" and atom[1] in ACTORS}
 
@@ -95,14 +94,6 @@ class StepIndex:
             if action is None:
                 return None
             found = self.moves[key] = self._variant(action)
-        return found
-
-    def places_for(self, actor: str, item: str) -> list[str]:
-        """The places where ``actor`` may put ``item`` down (a ``place`` action exists), sorted."""
-        found = self._places.get((actor, item))
-        if found is None:
-            found = self._places[actor, item] = sorted({k[3] for k in self._actions
-                                                        if k[0] == "place" and k[1] == actor and k[2] == item})
         return found
 
     def hands(self, k: Key) -> int:
