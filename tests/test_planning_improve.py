@@ -240,3 +240,24 @@ def test_an_items_chain_goes_to_the_other_actor_while_the_steps_between_stay(mon
     assert given in [c for _put, c in moves.neighbours(ix, q, "human", {a: [] for a in ACTORS})]
     monkeypatch.setattr(moves, "CHAINS", False)
     assert given not in [c for _put, c in moves.neighbours(ix, q, "human", {a: [] for a in ACTORS})]
+
+
+def test_the_chains_let_the_robot_fill_the_pot_while_the_human_peels() -> None:
+    """Household-2, AFHS, boiled potatoes and the office table (H3 seed 0): the human (the faster cook)
+    peels and boils; with the items' chains the local search hands the pot's chain (fetch it, fill it
+    at the sink, put it down) to the robot while the human peels, so the boil starts sooner: at least
+    10 % shorter than every task assignment (292.3 s against 342.2 s when measured; the runs alone
+    stopped at 321.9-325.7 s), and the plan replays to the goal."""
+    h = load_household("household-2")
+    g = grounding(h, ACTORS)
+    tasks = ("serve_food/dinner/boiled_potatoes", "setup_office_table")
+    plan = plan_joint(h, tasks, setting="AFHS", starts=STARTS, objective="makespan", improve_s=0.5,
+                      budget_clock="cpu", sub_budget_s=0.1, time_limit_s=5)
+    assert plan.solved, plan.message
+    assignments = [m for what, _c, m in plan.candidates if what.startswith("assignment") and "local" not in what]
+    assert plan.makespan <= 0.9 * min(assignments)
+    actions = [s.action for s in plan.steps]
+    assert any(a.actor == "robot" and a.schema == "fill" and "pot" in a.args for a in actions)
+    assert any(a.actor == "human" and a.schema == "boil" for a in actions)
+    init = g.state_of(initial_fluents(h, ACTORS, STARTS) | frozenset(plan.goal.incidents))
+    assert replay(g, init, actions, [g.index[f] for f in plan.goal.facts]).valid
