@@ -203,7 +203,7 @@ def _evaluate(p: _Problem, label: str, steps: tuple[GroundAction, ...]) -> _Eval
     check = replay(p.g, p.init, steps, p.goal_ids)
     if not check.valid:
         return _Evaluated(label, steps, check, None, 0)
-    return _Evaluated(label, steps, check, schedule(steps, p.durations.seconds_of(steps), p.g.is_place),
+    return _Evaluated(label, steps, check, schedule(steps, p.durations.seconds_of(steps), p.g.is_place, p.household),
                       p.durations.tenths_of(steps))
 
 

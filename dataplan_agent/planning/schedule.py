@@ -11,9 +11,13 @@ from __future__ import annotations
 
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass
+from typing import TYPE_CHECKING
 
 from dataplan_env.symbolic.ground import GroundAction
 from dataplan_env.symbolic.interference import footprint, overlap_forbidden
+
+if TYPE_CHECKING:
+    from dataplan_env.household import Household
 
 
 @dataclass(frozen=True)
@@ -59,9 +63,16 @@ def partial_order(steps: Sequence[GroundAction], is_place: Callable[[str], bool]
 
 
 def schedule(steps: Sequence[GroundAction], durations: Sequence[float],
-             is_place: Callable[[str], bool]) -> Schedule:
-    """Earliest start times: each step starts when all its predecessors have ended."""
+             is_place: Callable[[str], bool], household: Household | None = None) -> Schedule:
+    """Earliest start times: each step starts when all its predecessors have ended.  With a
+    ``household`` whose robot keeps its distance (``spacing > 0``) the presence edges are added (the
+    waiting human kept off where the robot works, :mod:`dataplan_env.symbolic.presence`), which may
+    reorder commuting steps: the schedule's steps are then in that order."""
     preds = partial_order(steps, is_place)
+    if household is not None and household.spacing > 0:
+        from dataplan_env.symbolic.presence import keep_apart
+
+        steps, durations, preds = keep_apart(household, steps, durations, preds)
     ends: list[float] = []
     out = []
     for j, (action, dur) in enumerate(zip(steps, durations, strict=True)):

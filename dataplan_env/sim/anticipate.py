@@ -57,6 +57,16 @@ class PlanWatch:
         if index is not None:
             self._ended.add(index)
 
+    def next_route(self) -> tuple[str, str] | None:
+        """Where the human walks next by the plan, whenever it sets off: (from, to) of its first move not
+        yet started (None: no walk left)."""
+        step = next((s for s in self._steps if s.actor == "human" and s.index not in self._started
+                     and s.schema == "move"), None)
+        if step is None:
+            return None
+        _, origin, to = step.action.split(" ")[1:4]
+        return origin, to
+
     def next_walk(self, t: float, human_free: float, robot_free: float, robot_moving: bool = False
                   ) -> NextWalk | None:
         """The human's next planned walk, if its start can be foreseen at ``t`` [s]: ``human_free`` is

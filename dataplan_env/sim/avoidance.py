@@ -295,6 +295,8 @@ class Avoidance:
         else:
             human.then, human.then_at, human.then_s = BasePath(pts, 0.0, 0.0), nxt.earliest, nxt.duration
         human.stays = nxt is None and self.watch.knows and not human.moving(t)
+        route = self.watch.next_route()
+        human.later = self._walks.get(route) if route is not None else None
 
     def _step_aside(self, t: float) -> None:
         """A robot that is not moving steps off the human's way: when the human's remaining walk, its
@@ -343,8 +345,11 @@ class Avoidance:
 
     def _slot(self, to: str | None, here: Point) -> Point | None:
         """The slot of place ``to`` the robot heads for from ``here``: the first (its own first) with room
-        from where the human will stand and its next walk, and whose route from ``here`` passes where the
-        human will stand by that much; else the first with room; else the roomiest (None: no slots)."""
+        from where the human will stand, its foreseen next walk and its next walk by the plan (whenever
+        the human sets off on it: the robot will stand there a while), and whose route from ``here``
+        passes where the human will stand by that much; else the first such slot with room from the
+        first two only (walking past a standing human is the worse); else the first with room; else the
+        roomiest (None: no slots)."""
         options = self._slots.get(to or "", ())
         human = self.travel.get("human")
         if not (self.enabled and options and human is not None):
@@ -354,9 +359,13 @@ class Avoidance:
         def room(p: Point) -> float:  # (a walk passing the slot now is long gone when the robot arrives)
             return min(math.dist(p, human.rest), human.walk_gap(p))
 
+        def passes(p: Point) -> bool:
+            return self._route is None or polyline_gap(human.rest, self._route(here, p)) >= need
+
         roomy = [p for p in options if room(p) >= need]
-        passes = (p for p in roomy if self._route is None or polyline_gap(human.rest, self._route(here, p)) >= need)
-        return next(passes, roomy[0] if roomy else max(options, key=room))
+        roomiest = [p for p in roomy if human.later_gap(p) >= need]
+        return next((p for p in roomiest if passes(p)), None) or next((p for p in roomy if passes(p)), None) or \
+            (roomiest or roomy or [max(options, key=room)])[0]
 
     def _retarget(self, t: float) -> None:
         """The human started something while the robot walks: if it now stands (or heads, now or on its

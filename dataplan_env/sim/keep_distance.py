@@ -43,6 +43,11 @@ class Travel:
     then_at: float = math.inf  # [s] the earliest it can set off on it
     then_s: float = 0.0  # [s] its planned duration
     stays: bool = False  # the plan keeps the human where it is until the robot has done something
+    later: tuple[Point, ...] | None = None  # the human's next walk by the plan, whenever it sets off
+
+    def later_gap(self, p: Point) -> float:
+        """[m] from ``p`` to the next walk by the plan (foreseen or not; inf: none)."""
+        return polyline_gap(p, self.later)
 
     def moving(self, t: float) -> bool:
         return self.path is not None and self.start - 1e-9 <= t < self.start + self.duration

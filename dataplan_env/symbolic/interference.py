@@ -150,6 +150,19 @@ class InterferenceIndex:
         return np.flatnonzero(self.blocked(i, 0, self._n_actions))
 
 
+def linked_places(household: Household, clearance: float) -> dict[str, frozenset[str]]:
+    """Per place ``q`` of the human, the places ``p`` whose robot standing point is within ``clearance`` [m]
+    of the human's at ``q`` (places the two bodies cannot use at once); places with none are left out.
+    Standing points are the household's (the robot's own slots when it has them,
+    :mod:`dataplan_env.household.standing`)."""
+    from dataplan_env.layout import approach_points
+
+    stand = {a: approach_points(household, household.actors[a].radius, a) for a in ACTORS}
+    out = {q: frozenset(p for p, rp in stand["robot"].items() if math.dist(rp, hq) < clearance)
+           for q, hq in stand["human"].items()}
+    return {q: near for q, near in out.items() if near}
+
+
 def spacing_locks(household: Household, actions: Sequence[GroundAction], clearance: float) -> list[frozenset[str]]:
     """Places as resources for two bodies: extra lock tokens per action, so that :func:`overlap_forbidden`
     keeps apart (never overlapping in time) a robot working at a place and the human working at one
@@ -166,15 +179,12 @@ def spacing_locks(household: Household, actions: Sequence[GroundAction], clearan
     exactly these overlaps.  Standing points are the household's (the robot's own slots when it has
     them, :mod:`dataplan_env.household.standing`).
     """
-    from dataplan_env.layout import approach_points
+    at: dict[str, dict[str, set[str]]] = {a: {} for a in ACTORS}  # worker's tokens per place
+    for q, near in linked_places(household, clearance).items():
+        for p in near:
+            at["robot"].setdefault(p, set()).add(f"@robot:{p}|human:{q}")
+            at["human"].setdefault(q, set()).add(f"@robot:{p}|human:{q}")
 
-    stand = {a: approach_points(household, household.actors[a].radius, a) for a in ACTORS}
-    at: dict[str, dict[str, set[str]]] = {a: {p: set() for p in stand[a]} for a in stand}  # worker's tokens
-    for p, rp in stand["robot"].items():
-        for q, hq in stand["human"].items():
-            if math.dist(rp, hq) < clearance:
-                at["robot"][p].add(f"@robot:{p}|human:{q}")
-                at["human"][q].add(f"@robot:{p}|human:{q}")
     def tokens(actor: str, places: Iterable[str]) -> frozenset[str]:
         return frozenset(t for x in places if x in at[actor] for t in at[actor][x])
 

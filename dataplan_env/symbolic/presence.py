@@ -1,0 +1,197 @@
+"""Presence edges: the joint plan keeps a *waiting* human off the places where the robot works.
+
+:func:`~dataplan_env.symbolic.interference.spacing_locks` keep a robot working at a place apart from
+the human *working* at (or walking to) a place whose standing point is within the clearance of the
+robot's slot there.  Between its walk to a place and its next step there, or after its last step, the
+human *stands* there too, and nothing kept the robot from working next to it then (the human waiting
+at the stove for the robot's eggs, 0.18 m from the robot's fridge slot).  The plan-following human
+starts a step only when the step's published ``predecessors`` have ended
+(:mod:`dataplan_env.humans.plan_following`), so the plan can keep it away:
+
+For each *stay* of the human at a place ``q`` (from its move there, or its start, to its next move, or
+the end of the plan) and each robot step working at a place linked to ``q``
+(:func:`~dataplan_env.symbolic.interference.linked_places`) that the plan's order does not already put
+before the arrival or after the departure, one edge is added: the robot step becomes a predecessor of
+the human's move to ``q`` (the human sets off once the robot is done there; when the human's steps at
+``q`` need the robot's step, e.g. the eggs, it would have waited for it anyway), or the human's next
+move becomes a predecessor of the robot step (the robot waits until the human has left), whichever
+gives the shorter earliest-start schedule; neither when both would close a cycle (the human waits at
+``q`` for a robot step that needs something the human does there: the robot's avoidance is left to
+cope).  An idle human at the end of its plan has no departure: its last arrival waits for the robot's
+remaining linked steps.
+
+Edges only add order to the interference partial order, so any sequence that respects the result is
+a reordering of commuting steps of the plan: it reaches the same state (the tests replay it).
+:func:`keep_apart` returns that sequence (the earliest steps first, the plan's own order kept where
+the edges allow) with each step's predecessors, for :func:`dataplan_agent.planning.schedule.schedule`.
+"""
+
+from __future__ import annotations
+
+import heapq
+from collections.abc import Sequence
+from typing import TYPE_CHECKING, NamedTuple
+
+from dataplan_env.symbolic.ground import GroundAction
+from dataplan_env.symbolic.interference import linked_places
+
+if TYPE_CHECKING:
+    from dataplan_env.household import Household
+
+__all__ = ["Stay", "keep_apart", "presence_edges", "stays"]
+
+
+class Stay(NamedTuple):
+    """An actor at ``place`` from its move ``arrive`` there (None: where it starts) until its next move
+    ``leave`` (None: to the end of the plan), with its steps ``work`` there; indices into the plan."""
+
+    place: str
+    arrive: int | None
+    leave: int | None
+    work: tuple[int, ...]
+
+
+def stays(steps: Sequence[GroundAction], actor: str) -> list[Stay]:
+    """``actor``'s stays, in order (none when it never walks: its place is not in the plan)."""
+    moves = [k for k, a in enumerate(steps) if a.actor == actor and a.schema == "move"]
+    if not moves:
+        return []
+    bounds = [(steps[moves[0]].args[1], None, moves[0])] + [
+        (steps[k].args[2], k, moves[n + 1] if n + 1 < len(moves) else None) for n, k in enumerate(moves)]
+    out = []
+    for place, arrive, leave in bounds:
+        lo, hi = -1 if arrive is None else arrive, len(steps) if leave is None else leave
+        out.append(Stay(place, arrive, leave, tuple(k for k in range(lo + 1, hi) if steps[k].actor == actor)))
+    return out
+
+
+def _ancestors(preds: Sequence[Sequence[int]]) -> list[int]:
+    """Per step, the bit set of every step that must end before it starts (preds point backwards)."""
+    anc: list[int] = []
+    for ps in preds:
+        bits = 0
+        for i in ps:
+            bits |= anc[i] | 1 << i
+        anc.append(bits)
+    return anc
+
+
+def _makespan(durations: Sequence[float], preds: Sequence[set[int]], topo: Sequence[int]) -> float:
+    ends = [0.0] * len(durations)
+    for j in topo:
+        ends[j] = max((ends[i] for i in preds[j]), default=0.0) + durations[j]
+    return max(ends, default=0.0)
+
+
+def _topological(preds: Sequence[set[int]]) -> list[int]:
+    """A topological order, the lowest plan index first among the ready steps (the plan's own order
+    wherever the added edges allow it)."""
+    waiting = [len(ps) for ps in preds]
+    after: list[list[int]] = [[] for _ in preds]
+    for j, ps in enumerate(preds):
+        for i in ps:
+            after[i].append(j)
+    ready = [j for j, w in enumerate(waiting) if w == 0]
+    heapq.heapify(ready)
+    out = []
+    while ready:
+        i = heapq.heappop(ready)
+        out.append(i)
+        for j in after[i]:
+            waiting[j] -= 1
+            if waiting[j] == 0:
+                heapq.heappush(ready, j)
+    if len(out) != len(preds):
+        raise AssertionError("presence edges closed a cycle")  # _add never adds one
+    return out
+
+
+def presence_edges(household: Household, steps: Sequence[GroundAction], durations: Sequence[float],
+                   preds: Sequence[Sequence[int]]) -> list[tuple[int, int]]:
+    """The added edges ``(before, after)`` (plan indices) for ``household.spacing`` as the clearance."""
+    linked = linked_places(household, household.spacing)
+    working = [r for r in stays(steps, "robot") if r.work]
+    order = [set(ps) for ps in preds]
+    anc = _ancestors(preds)
+    added: list[tuple[int, int]] = []
+
+    def ordered(a: int | None, b: int | None) -> bool:  # a ends before b starts, by the order so far
+        return a is not None and b is not None and bool(anc[b] >> a & 1)
+
+    def possible(*edges: tuple[int | None, int | None]) -> list[tuple[int, int]]:  # those closing no cycle
+        return [(a, b) for a, b in edges if a is not None and b is not None and a != b and not anc[a] >> b & 1]
+
+    def span(edge: tuple[int, int]) -> float:
+        trial = [set(ps) for ps in order]
+        trial[edge[1]].add(edge[0])
+        return _makespan(durations, trial, _topological(trial))
+
+    def add(options: list[tuple[int, int]]) -> None:  # the one giving the shorter schedule
+        a, b = min(options, key=span) if len(options) > 1 else options[0]
+        order[b].add(a)
+        gain = anc[a] | 1 << a
+        for x in range(len(steps)):  # every step that b precedes inherits a's ancestors
+            if x == b or anc[x] >> b & 1:
+                anc[x] |= gain
+        added.append((a, b))
+
+    for first, last, near in _presences(household, steps, linked):
+        for r in working:
+            if r.place not in near or ordered(r.leave, first) or ordered(last, r.arrive):
+                continue  # not linked, or the robot has left before the human comes (or the reverse)
+            options = possible((r.leave, first), (last, r.arrive))
+            if options:
+                add(options)
+                continue
+            for i in r.work:  # the stays cannot be kept apart: at least the robot's steps outside the human's
+                if not (ordered(i, first) or ordered(last, i)):
+                    weaker = possible((i, first), (last, i))
+                    if weaker:
+                        add(weaker)
+    return added
+
+
+def _presences(household: Household, steps: Sequence[GroundAction], linked: dict[str, frozenset[str]]
+               ) -> list[tuple[int | None, int | None, frozenset[str]]]:
+    """Where the human is, as (first step, last step, the robot places it rules out): each stay, from its
+    arrival to its departure (None: the plan's start or end), and each walk passing within the clearance
+    of a robot slot (the walk itself, both ends)."""
+    out: list[tuple[int | None, int | None, frozenset[str]]] = [
+        (h.arrive, h.leave, linked.get(h.place, frozenset())) for h in stays(steps, "human")]
+    walks = [k for k, a in enumerate(steps) if a.actor == "human" and a.schema == "move"]
+    if walks:
+        passed = walk_links(household, household.spacing)
+        out += [(k, k, passed.get((steps[k].args[1], steps[k].args[2]), frozenset())) for k in walks]
+    return out
+
+
+def walk_links(household: Household, clearance: float) -> dict[tuple[str, str], frozenset[str]]:
+    """Per walk of the human between two places, the places whose robot slot its path passes within
+    ``clearance`` [m] (the paths behind the travel costs, :func:`dataplan_env.geometry.travel_paths`)."""
+    from dataplan_env.layout import approach_points
+    from dataplan_env.sim.avoidance_setup import household_paths
+    from dataplan_env.sim.keep_distance import polyline_gap
+
+    slots = approach_points(household, household.actors["robot"].radius, "robot")
+    out = {}
+    for walk, path in household_paths(household)["human"].items():
+        near = frozenset(p for p, xy in slots.items() if polyline_gap(xy, path) < clearance)
+        if near:
+            out[walk] = near
+    return out
+
+
+def keep_apart(household: Household, steps: Sequence[GroundAction], durations: Sequence[float],
+               preds: Sequence[Sequence[int]]) -> tuple[list[GroundAction], list[float], list[tuple[int, ...]]]:
+    """The plan reordered to respect its presence edges, its durations and each step's predecessors
+    (in the new positions, each list sorted); unchanged when no edge is needed."""
+    added = presence_edges(household, steps, durations, preds)
+    if not added:
+        return list(steps), list(durations), [tuple(ps) for ps in preds]
+    order = [set(ps) for ps in preds]
+    for a, b in added:
+        order[b].add(a)
+    topo = _topological(order)
+    position = {old: new for new, old in enumerate(topo)}
+    return ([steps[k] for k in topo], [durations[k] for k in topo],
+            [tuple(sorted(position[i] for i in order[k])) for k in topo])

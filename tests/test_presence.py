@@ -1,0 +1,93 @@
+"""Presence edges (dataplan_env/symbolic/presence.py): with the robot keeping its distance the joint plan
+keeps a waiting human off the places where the robot works, and the env executes that order."""
+
+from __future__ import annotations
+
+import pytest
+
+import dataplan_env
+from dataplan_agent.planning.schedule import schedule
+from dataplan_env.env.runner import run_episode
+from dataplan_env.household import load_household
+from dataplan_env.household.standing import spaced
+from dataplan_env.humans.plan_following import PlanFollowingHuman
+from dataplan_env.plan_channel import PlanStep, SharedPlan
+from dataplan_env.symbolic.durations import durations_for
+from dataplan_env.symbolic.facts import initial_fluents
+from dataplan_env.symbolic.ground import grounding_of
+from dataplan_env.symbolic.interference import linked_places
+from dataplan_env.symbolic.presence import keep_apart, presence_edges, stays
+from dataplan_env.symbolic.replay import replay
+
+# household-1: the robot fetches an egg from the fridge and takes it to the countertop while the human
+# walks from the sofa to the stove and stays there; the robot's fridge slot is within the clearance of the
+# human's point at the stove (checked below), so the two may not be there at once.
+EGG = ["move robot charging_point fridge", "open robot fridge", "pick robot egg fridge h2 h1",
+       "move robot fridge countertop", "place robot egg countertop h2 h1", "move human sofa stove"]
+
+
+@pytest.fixture(scope="module")
+def kitchen():
+    household = spaced(load_household("household-1"), 0.8)
+    g = grounding_of(household)
+    steps = [g.action(n) for n in EGG]
+    seconds = durations_for(household, g, "HFAS").seconds_of(steps)
+    return household, g, steps, seconds
+
+
+def test_the_stove_is_linked_to_the_fridge_slot_and_stays_are_read_off_the_plan(kitchen) -> None:
+    household, _, steps, _ = kitchen
+    assert "fridge" in linked_places(household, 0.8)["stove"]
+    robot = stays(steps, "robot")
+    assert [(s.place, s.arrive, s.leave, s.work) for s in robot] == [
+        ("charging_point", None, 0, ()), ("fridge", 0, 3, (1, 2)), ("countertop", 3, None, (4,))]
+    assert [(s.place, s.arrive, s.leave) for s in stays(steps, "human")] == [("sofa", None, 5), ("stove", 5, None)]
+
+
+def test_the_humans_walk_to_the_stove_waits_for_the_robot_to_leave_the_fridge(kitchen) -> None:
+    household, g, steps, seconds = kitchen
+    assert seconds == [16.5, 3.0, 5.6, 7.0, 4.8, 7.2]  # the HFAS cost model's durations [s]
+    plain = schedule(steps, seconds, g.is_place)
+    assert plain.steps[5].start == 0.0 and plain.steps[5].predecessors == ()  # sets off at once without spacing
+    assert schedule(steps, seconds, g.is_place, load_household("household-1")).steps == plain.steps  # no spacing
+    # the robot's walk off the fridge (step 3) ends before the human's walk to the stove (5) starts
+    assert presence_edges(household, steps, seconds, [s.predecessors for s in plain.steps]) == [(3, 5)]
+    kept = schedule(steps, seconds, g.is_place, household)
+    walk = kept.steps[5]
+    assert walk.action.name == "move human sofa stove" and walk.predecessors == (3,)
+    assert walk.start == pytest.approx(16.5 + 3.0 + 5.6 + 7.0)  # when the robot has walked off: 32.1 s
+    assert kept.makespan == pytest.approx(32.1 + 7.2)
+    assert replay(g, g.state_of(initial_fluents(household)), [s.action for s in kept.steps]).valid
+
+
+def test_the_env_executes_the_kept_order_at_its_scheduled_times(kitchen) -> None:
+    household, g, steps, seconds = kitchen
+    kept = schedule(steps, seconds, g.is_place, household)
+    plan = SharedPlan(tuple(PlanStep(s.index, s.actor, s.action.name, s.predecessors, s.start, s.duration)
+                            for s in kept.steps))
+    # spacing on (the household's robot slots and the places as resources), the robot not yielding
+    env = dataplan_env.make("household-v0", household=household, tasks=["serve_drink/juice"], max_time=60.0)
+    try:
+        record = run_episode(env, {"robot": PlanFollowingHuman(plan=plan), "human": PlanFollowingHuman(plan=plan)},
+                             seed=0)
+    finally:
+        env.close()
+    done = {e.action: (e.start, e.end) for e in record.timeline}
+    for s in kept.steps:
+        assert done[s.action.name] == pytest.approx((s.start, s.end)), s.action.name
+
+
+def test_keep_apart_reorders_only_commuting_steps() -> None:
+    """An edge to an earlier step of the plan reorders the sequence; it still replays to the same state."""
+    household = spaced(load_household("household-1"), 0.8)
+    g = grounding_of(household)
+    # the human first (it walks to the stove at once in the plan's own order), then the robot at the fridge
+    names = [EGG[5]] + EGG[:5]
+    steps = [g.action(n) for n in names]
+    seconds = durations_for(household, g, "HFAS").seconds_of(steps)
+    preds = [s.predecessors for s in schedule(steps, seconds, g.is_place).steps]
+    ordered, _, after = keep_apart(household, steps, seconds, preds)
+    assert [a.name for a in ordered] == EGG[:4] + [EGG[5], EGG[4]]  # the walk after the robot's walk off
+    assert 3 in after[4]
+    init = g.state_of(initial_fluents(household))
+    assert replay(g, init, ordered).final_state == replay(g, init, steps).final_state
