@@ -25,19 +25,17 @@ it will stand comes within the clearance, the robot goes to the nearest spot cle
 :data:`IDLE_BERTH` more from a standing human.  An idle robot stays there; a working robot pauses its
 action and comes back once the human has passed, and the action ends later by the time away (the
 executor contract lets an action end later than nominal, never earlier).  The slot the robot heads
-for is re-picked off where the human will stand and its next walk when the human starts something.
+for is picked off where the human will stand and its next walks (re-picked when the human starts something).
 
 A standing human that is busy is waited for (until its action ends, at most :data:`MAX_YIELD_S`); an
 idle one that no detour passes is waited for :data:`IDLE_WAIT_S` (not at all when the plan keeps it
 there until the robot has done something), then passed as widely as the room allows.  A move never
 waits longer than :data:`MAX_YIELD_S` in all.  Its end is nominal plus the ticks it did not advance.
 
-Both :class:`~dataplan_env.sim.symbolic.SymbolicExecutor` and the MuJoCo executor drive one
-:class:`Avoidance` (and pass it the published plan), so they report identical ends, yields and
-separations.  With ``enabled=False`` the robot never adapts but separations are still recorded
-(``avoidance="watch"``).  Separations are kept on centres and on the actors' discs
-(``min_body_separation``: centres minus both radii; the MuJoCo executor also measures its geoms,
-:mod:`dataplan_env.sim.mujoco.separation`).  Units: metres [m], seconds [s].
+Both :class:`~dataplan_env.sim.symbolic.SymbolicExecutor` and the MuJoCo executor drive one :class:`Avoidance`
+(and pass it the published plan): identical ends, yields and separations.  ``enabled=False``: the robot never
+adapts, separations are still recorded (``avoidance="watch"``), on centres and on the actors' discs
+(``min_body_separation``; MuJoCo also on its geoms, :mod:`dataplan_env.sim.mujoco.separation`).  Units: m, s.
 """
 
 from __future__ import annotations
@@ -295,15 +293,13 @@ class Avoidance:
         else:
             human.then, human.then_at, human.then_s = BasePath(pts, 0.0, 0.0), nxt.earliest, nxt.duration
         human.stays = nxt is None and self.watch.knows and not human.moving(t)
-        route = self.watch.next_route()
-        human.later = self._walks.get(route) if route is not None else None
+        human.later = self._walks.get(self.watch.next_route() or ("", ""))  # for the slot (no timing needed)
 
     def _step_aside(self, t: float) -> None:
         """A robot that is not moving steps off the human's way: when the human's remaining walk, its
-        reserved next walk (from :data:`RESERVE_S` before it can start) and, for an idle robot, where it
-        will stand come within the clearance of the robot, the robot goes to
-        the nearest spot clear of all of it (:func:`aside_spot`) by the same tick rule; a working robot
-        pauses its action and comes back once the human has passed, an idle one stays there."""
+        reserved next walk (from :data:`RESERVE_S` before it can start) and, for an idle robot, where it will
+        stand come within the clearance, it goes to the nearest spot clear of all of it (:func:`aside_spot`)
+        by the tick rule; a working robot pauses its action and comes back once the human has passed."""
         human, robot = self.travel.get("human"), self.travel.get("robot")
         move = self.robot
         if human is None or robot is None or self._straight is None:
@@ -344,12 +340,10 @@ class Avoidance:
         self.planner.plan(self.robot, self.travel.get("human"), t, True)
 
     def _slot(self, to: str | None, here: Point) -> Point | None:
-        """The slot of place ``to`` the robot heads for from ``here``: the first (its own first) with room
-        from where the human will stand, its foreseen next walk and its next walk by the plan (whenever
-        the human sets off on it: the robot will stand there a while), and whose route from ``here``
-        passes where the human will stand by that much; else the first such slot with room from the
-        first two only (walking past a standing human is the worse); else the first with room; else the
-        roomiest (None: no slots)."""
+        """The slot of place ``to`` the robot heads for from ``here`` (None: no slots): the first (its own
+        first) with room from where the human will stand, its foreseen walk and its next walk by the plan
+        (whenever it sets off) whose route passes the standing human by that much; else the first so
+        passed with room from the first two; else the first with room (from all, else two); else the roomiest."""
         options = self._slots.get(to or "", ())
         human = self.travel.get("human")
         if not (self.enabled and options and human is not None):
@@ -368,8 +362,8 @@ class Avoidance:
             (roomiest or roomy or [max(options, key=room)])[0]
 
     def _retarget(self, t: float) -> None:
-        """The human started something while the robot walks: if it now stands (or heads, now or on its
-        reserved next walk) too close to the slot the robot walks to, the robot heads for another slot of that place from where it is."""
+        """The human started something while the robot walks: the robot heads for another slot of that
+        place (:meth:`_slot`) if the human now stands or heads too close to the one it walks to."""
         move = self.robot
         goal = self._slot(self._robot_to, self.position("robot", t)) if move is not None and not move.aside else None
         if move is None or goal is None or math.dist(goal, move.goal) < 1e-6 or self._route is None:
@@ -387,8 +381,7 @@ class Avoidance:
         self.travel["robot"] = Travel(None, move.start, 0.0, goal)
 
     def _to_slot(self, path: BasePath, here: Point, to: str | None) -> BasePath:
-        """The robot's path to the slot of ``to`` that :meth:`_slot` picks (its own slot unless the human
-        stands or is heading near it), from where it actually stands."""
+        """The robot's path from where it stands to the slot of ``to`` that :meth:`_slot` picks."""
         goal = self._slot(to, here) or path.points[-1]
         if self._route is None or (math.dist(here, path.points[0]) < 1e-6 and math.dist(goal, path.points[-1]) < 1e-6):
             return path

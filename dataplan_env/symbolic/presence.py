@@ -38,7 +38,9 @@ from dataplan_env.symbolic.interference import linked_places
 if TYPE_CHECKING:
     from dataplan_env.household import Household
 
-__all__ = ["Stay", "keep_apart", "presence_edges", "stays"]
+__all__ = ["FREE_S", "Stay", "keep_apart", "passed_places", "presence_edges", "stays"]
+
+FREE_S = 0.5  # [s] a robot walk past a standing human is reordered only when that costs at most this
 
 
 class Stay(NamedTuple):
@@ -135,7 +137,7 @@ def presence_edges(household: Household, steps: Sequence[GroundAction], duration
                 anc[x] |= gain
         added.append((a, b))
 
-    for first, last, near in _presences(household, steps, linked):
+    for first, last, near in _presences(steps, linked):
         for r in working:
             if r.place not in near or ordered(r.leave, first) or ordered(last, r.arrive):
                 continue  # not linked, or the robot has left before the human comes (or the reverse)
@@ -148,37 +150,39 @@ def presence_edges(household: Household, steps: Sequence[GroundAction], duration
                     weaker = possible((i, first), (last, i))
                     if weaker:
                         add(weaker)
+    passing = passed_places(household, household.spacing)
+    for h in stays(steps, "human"):  # the robot's walks past where the human stands: where that costs nothing
+        for m in (k for k, a in enumerate(steps) if a.actor == "robot" and a.schema == "move"):
+            if h.place not in passing.get(steps[m].args[1:3], ()) or ordered(m, h.arrive) or ordered(h.leave, m):
+                continue
+            now = _makespan(durations, order, _topological(order))
+            free = [e for e in possible((m, h.arrive), (h.leave, m)) if span(e) <= now + FREE_S]
+            if free:
+                add(free)
     return added
 
 
-def _presences(household: Household, steps: Sequence[GroundAction], linked: dict[str, frozenset[str]]
-               ) -> list[tuple[int | None, int | None, frozenset[str]]]:
-    """Where the human is, as (first step, last step, the robot places it rules out): each stay, from its
-    arrival to its departure (None: the plan's start or end), and each walk passing within the clearance
-    of a robot slot (the walk itself, both ends)."""
-    out: list[tuple[int | None, int | None, frozenset[str]]] = [
-        (h.arrive, h.leave, linked.get(h.place, frozenset())) for h in stays(steps, "human")]
-    walks = [k for k, a in enumerate(steps) if a.actor == "human" and a.schema == "move"]
-    if walks:
-        passed = walk_links(household, household.spacing)
-        out += [(k, k, passed.get((steps[k].args[1], steps[k].args[2]), frozenset())) for k in walks]
-    return out
-
-
-def walk_links(household: Household, clearance: float) -> dict[tuple[str, str], frozenset[str]]:
-    """Per walk of the human between two places, the places whose robot slot its path passes within
-    ``clearance`` [m] (the paths behind the travel costs, :func:`dataplan_env.geometry.travel_paths`)."""
+def passed_places(household: Household, clearance: float) -> dict[tuple[str, ...], frozenset[str]]:
+    """Per walk of the robot between two places (its paths behind the travel costs), the places whose
+    standing point for the human lies within ``clearance`` [m] of it."""
     from dataplan_env.layout import approach_points
     from dataplan_env.sim.avoidance_setup import household_paths
     from dataplan_env.sim.keep_distance import polyline_gap
 
-    slots = approach_points(household, household.actors["robot"].radius, "robot")
-    out = {}
-    for walk, path in household_paths(household)["human"].items():
-        near = frozenset(p for p, xy in slots.items() if polyline_gap(xy, path) < clearance)
+    points = approach_points(household, household.actors["human"].radius, "human")
+    out: dict[tuple[str, ...], frozenset[str]] = {}
+    for walk, path in household_paths(household)["robot"].items():
+        near = frozenset(q for q, xy in points.items() if polyline_gap(xy, path) < clearance)
         if near:
             out[walk] = near
     return out
+
+
+def _presences(steps: Sequence[GroundAction], linked: dict[str, frozenset[str]]
+               ) -> list[tuple[int | None, int | None, frozenset[str]]]:
+    """Where the human is, as (first step, last step, the robot places it rules out): each stay, from its
+    arrival to its departure (None: the plan's start or end)."""
+    return [(h.arrive, h.leave, linked.get(h.place, frozenset())) for h in stays(steps, "human")]
 
 
 def keep_apart(household: Household, steps: Sequence[GroundAction], durations: Sequence[float],
