@@ -16,7 +16,7 @@ from dataplan_env.symbolic.durations import durations_for
 from dataplan_env.symbolic.facts import initial_fluents
 from dataplan_env.symbolic.ground import grounding_of
 from dataplan_env.symbolic.interference import linked_places
-from dataplan_env.symbolic.presence import keep_apart, presence_edges, stays
+from dataplan_env.symbolic.presence import keep_apart, passed_places, presence_edges, stays
 from dataplan_env.symbolic.replay import replay
 
 # household-1: the robot fetches an egg from the fridge and takes it to the countertop while the human
@@ -91,3 +91,24 @@ def test_keep_apart_reorders_only_commuting_steps() -> None:
     assert 3 in after[4]
     init = g.state_of(initial_fluents(household))
     assert replay(g, init, ordered).final_state == replay(g, init, steps).final_state
+
+
+def test_a_robot_walk_past_where_the_human_will_stand_comes_first_only_when_that_is_free() -> None:
+    """household-1: the robot's path from the charging point to the closet passes the human's point at the
+    ironing board.  With work left for the robot at the closet, the human's walk there waiting for the
+    robot's walk costs nothing (the robot is still busy when the human arrives); without it, it would
+    cost the human's whole walk, so the walks stay as they are (the avoidance copes)."""
+    household = spaced(load_household("household-1"), 0.8)
+    g = grounding_of(household)
+    assert "ironing_board" in passed_places(household, 0.8)[("charging_point", "closet")]
+    names = ["move robot charging_point closet", "open robot closet", "pick robot plate_1 closet h2 h1",
+             "move human sofa ironing_board"]
+    steps = [g.action(n) for n in names]
+    seconds = durations_for(household, g, "HFAS").seconds_of(steps)
+    assert seconds == [12.3, 3.0, 5.6, 3.8]
+    preds = [s.predecessors for s in schedule(steps, seconds, g.is_place).steps]
+    assert presence_edges(household, steps, seconds, preds) == [(0, 3)]
+    kept = schedule(steps, seconds, g.is_place, household)
+    assert kept.steps[3].start == pytest.approx(12.3) and kept.makespan == pytest.approx(12.3 + 3.0 + 5.6)
+    alone = [steps[0], steps[3]]  # the robot's walk only: waiting would make 16.1 s of 12.3 s
+    assert presence_edges(household, alone, [12.3, 3.8], [(), ()]) == []
