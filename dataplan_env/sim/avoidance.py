@@ -60,7 +60,7 @@ from dataplan_env.sim.keep_distance import (
     Straight,
     Travel,
     aside_spot,
-    polyline_gap,
+    pick_slot,
     remaining_walk,
 )
 from dataplan_env.sim.motion import BasePath
@@ -90,6 +90,7 @@ class Avoidance:
             raise ValueError(f"lookahead must be a positive time [s], got {lookahead_s!r}")
         self.enabled, self.clearance, self.lookahead_s = enabled is True, float(clearance), float(lookahead_s)
         self.radii, self._slots, self._route, self._straight = dict(radii or {}), dict(slots or {}), route, straight
+        self._detour = detour
         self.planner = MovePlanner(self.clearance, self.lookahead_s, detour, route, straight)
         self.travel: dict[str, Travel] = {}
         self.robot: RobotMove | None = None
@@ -340,26 +341,11 @@ class Avoidance:
         self.planner.plan(self.robot, self.travel.get("human"), t, True)
 
     def _slot(self, to: str | None, here: Point) -> Point | None:
-        """The slot of place ``to`` the robot heads for from ``here`` (None: no slots): the first (its own
-        first) with room from where the human will stand, its foreseen walk and its next walk by the plan
-        (whenever it sets off) whose route passes the standing human by that much; else the first so
-        passed with room from the first two; else the first with room (from all, else two); else the roomiest."""
-        options = self._slots.get(to or "", ())
-        human = self.travel.get("human")
+        """The slot of place ``to`` the robot heads for from ``here`` (:func:`pick_slot`; None: no slots)."""
+        options, human = self._slots.get(to or "", ()), self.travel.get("human")
         if not (self.enabled and options and human is not None):
             return None
-        need = self.clearance + MARGIN
-
-        def room(p: Point) -> float:  # (a walk passing the slot now is long gone when the robot arrives)
-            return min(math.dist(p, human.rest), human.walk_gap(p))
-
-        def passes(p: Point) -> bool:
-            return self._route is None or polyline_gap(human.rest, self._route(here, p)) >= need
-
-        roomy = [p for p in options if room(p) >= need]
-        roomiest = [p for p in roomy if human.later_gap(p) >= need]
-        return next((p for p in roomiest if passes(p)), None) or next((p for p in roomy if passes(p)), None) or \
-            (roomiest or roomy or [max(options, key=room)])[0]
+        return pick_slot(options, human, here, self.clearance + MARGIN, self._route, self._detour)
 
     def _retarget(self, t: float) -> None:
         """The human started something while the robot walks: the robot heads for another slot of that

@@ -371,3 +371,23 @@ def aside_spot(here: Point, avoid: list[Point], room: float, straight: Straight,
         if best is not None:
             return best[1]
     return None
+
+
+def pick_slot(options: tuple[Point, ...], human: Travel, here: Point, need: float, route: Route | None,
+              detour: Detour | None) -> Point:
+    """The slot (of a place's ``options``, its own first) a robot at ``here`` heads for: the first with
+    ``need`` [m] of room from where the human will stand, its foreseen walk and its next walk by the plan
+    (whenever it sets off: the robot will stand there a while) that the robot reaches keeping ``need``
+    from the standing human (its route, else an OMPL detour); else the first so reached with room from
+    the first two; else the first with room (from all, else from two); else the roomiest."""
+    def room(p: Point) -> float:  # (a walk passing the slot now is long gone when the robot arrives)
+        return min(math.dist(p, human.rest), human.walk_gap(p))
+
+    def reached(p: Point) -> bool:
+        return route is None or polyline_gap(human.rest, route(here, p)) >= need or (
+            detour is not None and detour(here, p, ((human.rest, need),)) is not None)
+
+    roomy = [p for p in options if room(p) >= need]
+    roomiest = [p for p in roomy if human.later_gap(p) >= need]
+    return next((p for p in roomiest if reached(p)), None) or next((p for p in roomy if reached(p)), None) or \
+        (roomiest or roomy or [max(options, key=room)])[0]
