@@ -184,8 +184,8 @@ def _apart_walks(household: Household, steps: Sequence[GroundAction], durations:
             ends = _ends(durations, order, _topological(order))
             if not (ends[m] - durations[m] < ends[j] and ends[j] - durations[j] < ends[m]):
                 continue  # not at the same time (or ordered already)
-            if _paths_gap(paths["robot"].get(steps[m].args[1:3]), paths["human"].get(steps[j].args[1:3])) \
-                    >= household.spacing:
+            walks = [(steps[k].args[1], steps[k].args[2]) for k in (m, j)]
+            if _paths_gap(paths["robot"].get(walks[0]), paths["human"].get(walks[1])) >= household.spacing:
                 continue
             now = max(ends, default=0.0)
             free = [e for e in possible((m, j), (j, m)) if span(e) <= now + FREE_S]
