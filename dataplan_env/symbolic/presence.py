@@ -29,11 +29,9 @@ the edges allow) with each step's predecessors, for :func:`dataplan_agent.planni
 from __future__ import annotations
 
 import heapq
-import math
-from collections.abc import Callable, Sequence
+from collections.abc import Sequence
 from typing import TYPE_CHECKING, NamedTuple
 
-from dataplan_env.constants import ACTORS
 from dataplan_env.symbolic.ground import GroundAction
 from dataplan_env.symbolic.interference import linked_places
 
@@ -166,40 +164,7 @@ def presence_edges(household: Household, steps: Sequence[GroundAction], duration
             free = [e for e in possible((m, h.arrive), (h.leave, m)) if span(e) <= now + FREE_S]
             if free:
                 add(free)
-    _apart_walks(household, steps, durations, order, possible, span, add)
     return added
-
-
-def _apart_walks(household: Household, steps: Sequence[GroundAction], durations: Sequence[float],
-                 order: list[set[int]], possible: Callable[..., list[tuple[int, int]]],
-                 span: Callable[[tuple[int, int]], float], add: Callable[[list[tuple[int, int]]], None]) -> None:
-    """Walks of the two actors at the same time on paths closer than the clearance: one after the
-    other, where that costs at most :data:`FREE_S` of makespan."""
-    from dataplan_env.sim.avoidance_setup import household_paths
-
-    paths = household_paths(household)
-    moves = {a: [k for k, x in enumerate(steps) if x.actor == a and x.schema == "move"] for a in ACTORS}
-    for m in moves["robot"]:
-        for j in moves["human"]:
-            ends = _ends(durations, order, _topological(order))
-            if not (ends[m] - durations[m] < ends[j] and ends[j] - durations[j] < ends[m]):
-                continue  # not at the same time (or ordered already)
-            walks = [(steps[k].args[1], steps[k].args[2]) for k in (m, j)]
-            if _paths_gap(paths["robot"].get(walks[0]), paths["human"].get(walks[1])) >= household.spacing:
-                continue
-            now = max(ends, default=0.0)
-            free = [e for e in possible((m, j), (j, m)) if span(e) <= now + FREE_S]
-            if free:
-                add(free)
-
-
-def _paths_gap(a: tuple[tuple[float, float], ...] | None, b: tuple[tuple[float, float], ...] | None) -> float:
-    """[m] between two polylines (their vertices against the other one; inf: a path is missing)."""
-    from dataplan_env.sim.keep_distance import polyline_gap
-
-    if not a or not b:
-        return math.inf
-    return min(min(polyline_gap(p, b) for p in a), min(polyline_gap(p, a) for p in b))
 
 
 def passed_places(household: Household, clearance: float) -> dict[tuple[str, ...], frozenset[str]]:
