@@ -6,7 +6,7 @@ from __future__ import annotations
 import pytest
 
 import dataplan_env
-from dataplan_agent.planning.schedule import schedule
+from dataplan_agent.planning.schedule import partial_order, schedule
 from dataplan_env.env.runner import run_episode
 from dataplan_env.household import load_household
 from dataplan_env.household.standing import spaced
@@ -112,3 +112,30 @@ def test_a_robot_walk_past_where_the_human_will_stand_comes_first_only_when_that
     assert kept.steps[3].start == pytest.approx(12.3) and kept.makespan == pytest.approx(12.3 + 3.0 + 5.6)
     alone = [steps[0], steps[3]]  # the robot's walk only: waiting would make 16.1 s of 12.3 s
     assert presence_edges(household, alone, [12.3, 3.8], [(), ()]) == []
+
+
+@pytest.mark.parametrize("tasks", [("prepare_food/breakfast/boiled_eggs", "serve_drink/milk")])
+def test_a_joint_plan_with_spacing_on_runs_in_the_env_at_its_makespan(tasks: tuple[str, ...]) -> None:
+    """The planner's schedule (presence edges included), the published predecessors and what the env
+    executes stay equal with spacing on (the robot not yielding: the symbolic sim's nominal ends)."""
+    from dataplan_agent.policies.open_loop import OpenLoopRobot
+    from dataplan_env.humans import make_human
+
+    household = spaced(load_household("household-1"), 0.8)
+    env = dataplan_env.make("household-v0", household=household, tasks=list(tasks))
+    robot = OpenLoopRobot(list(tasks))
+    try:
+        record = run_episode(env, {"robot": robot, "human": make_human("plan-following")}, seed=0)
+    finally:
+        env.close()
+    plan = robot.plan
+    assert plan.solved and record.success
+    assert record.makespan == pytest.approx(plan.schedule.makespan, abs=1e-6)
+    started = sorted((round(e.start, 6), e.actor, e.action) for e in record.timeline)
+    assert started == sorted((round(s.start, 6), s.actor, s.action.name) for s in plan.steps)
+    g = grounding_of(household)
+    steps, seconds = [s.action for s in plan.steps], [s.duration for s in plan.steps]
+    assert replay(g, g.state_of(initial_fluents(household)), steps).valid
+    # the interference order alone would leave stays together; the published order keeps them all apart
+    assert presence_edges(household, steps, seconds, partial_order(steps, g.is_place))
+    assert presence_edges(household, steps, seconds, [s.predecessors for s in plan.steps]) == []
