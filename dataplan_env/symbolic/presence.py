@@ -9,16 +9,18 @@ starts a step only when the step's published ``predecessors`` have ended
 (:mod:`dataplan_env.humans.plan_following`), so the plan can keep it away:
 
 For each *stay* of the human at a place ``q`` (from its move there, or its start, to its next move, or
-the end of the plan) and each robot step working at a place linked to ``q``
-(:func:`~dataplan_env.symbolic.interference.linked_places`) that the plan's order does not already put
-before the arrival or after the departure, one edge is added: the robot step becomes a predecessor of
-the human's move to ``q`` (the human sets off once the robot is done there; when the human's steps at
-``q`` need the robot's step, e.g. the eggs, it would have waited for it anyway), or the human's next
-move becomes a predecessor of the robot step (the robot waits until the human has left), whichever
-gives the shorter earliest-start schedule; neither when both would close a cycle (the human waits at
-``q`` for a robot step that needs something the human does there: the robot's avoidance is left to
-cope).  An idle human at the end of its plan has no departure: its last arrival waits for the robot's
-remaining linked steps.
+the end of the plan) and each *stay* of the robot with work at a place linked to ``q``
+(:func:`~dataplan_env.symbolic.interference.linked_places`) that the plan's order does not already keep
+apart, one edge is added, whichever gives the shorter earliest-start schedule: the robot's move away
+becomes a predecessor of the human's move to ``q`` (the human sets off once the robot has left; when
+the human's steps at ``q`` need the robot's work, the eggs, it would have waited anyway), or the
+human's move away a predecessor of the robot's move there (the robot comes once the human has left).
+An idle human at the end of its plan has no departure: its last arrival waits for the robot to leave.
+When both edges would close a cycle (the human waits at ``q`` for a robot step that needs something
+the human does there) each of the robot's steps there goes outside the human's stay if it can; else
+the robot's avoidance copes.  A robot *walk* past the human's point at ``q`` (its path within the
+clearance, :func:`passed_places`) goes before the arrival or after the departure only where that costs
+at most :data:`FREE_S` of makespan.
 
 Edges only add order to the interference partial order, so any sequence that respects the result is
 a reordering of commuting steps of the plan: it reaches the same state (the tests replay it).
