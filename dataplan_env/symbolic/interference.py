@@ -14,7 +14,8 @@ locks: each actor has its own ``(hands-free a n)`` facts.
 
 Two bodies need room: when the robot keeps its distance (``make(..., avoidance=True)``),
 :func:`spacing_locks` adds places as resources to the locks (a robot working where the human works
-close by), in the same index.
+close by), in the same index; the joint plan also keeps the human's *waiting* there apart from the
+robot's work (:mod:`dataplan_env.symbolic.presence`, the same pairs: :func:`linked_places`).
 """
 
 from __future__ import annotations
