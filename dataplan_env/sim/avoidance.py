@@ -25,19 +25,17 @@ it will stand comes within the clearance, the robot goes to the nearest spot cle
 :data:`IDLE_BERTH` more from a standing human.  An idle robot stays there; a working robot pauses its
 action and comes back once the human has passed, and the action ends later by the time away (the
 executor contract lets an action end later than nominal, never earlier).  The slot the robot heads
-for is re-picked off where the human will stand and its next walk when the human starts something.
+for is picked off where the human will stand and its next walks (re-picked when the human starts something).
 
 A standing human that is busy is waited for (until its action ends, at most :data:`MAX_YIELD_S`); an
 idle one that no detour passes is waited for :data:`IDLE_WAIT_S` (not at all when the plan keeps it
 there until the robot has done something), then passed as widely as the room allows.  A move never
 waits longer than :data:`MAX_YIELD_S` in all.  Its end is nominal plus the ticks it did not advance.
 
-Both :class:`~dataplan_env.sim.symbolic.SymbolicExecutor` and the MuJoCo executor drive one
-:class:`Avoidance` (and pass it the published plan), so they report identical ends, yields and
-separations.  With ``enabled=False`` the robot never adapts but separations are still recorded
-(``avoidance="watch"``).  Separations are kept on centres and on the actors' discs
-(``min_body_separation``: centres minus both radii; the MuJoCo executor also measures its geoms,
-:mod:`dataplan_env.sim.mujoco.separation`).  Units: metres [m], seconds [s].
+Both :class:`~dataplan_env.sim.symbolic.SymbolicExecutor` and the MuJoCo executor drive one :class:`Avoidance`
+(and pass it the published plan): identical ends, yields and separations.  ``enabled=False``: the robot never
+adapts, separations are still recorded (``avoidance="watch"``), on centres and on the actors' discs
+(``min_body_separation``; MuJoCo also on its geoms, :mod:`dataplan_env.sim.mujoco.separation`).  Units: m, s.
 """
 
 from __future__ import annotations
@@ -62,7 +60,7 @@ from dataplan_env.sim.keep_distance import (
     Straight,
     Travel,
     aside_spot,
-    polyline_gap,
+    pick_slot,
     remaining_walk,
 )
 from dataplan_env.sim.motion import BasePath
@@ -92,6 +90,7 @@ class Avoidance:
             raise ValueError(f"lookahead must be a positive time [s], got {lookahead_s!r}")
         self.enabled, self.clearance, self.lookahead_s = enabled is True, float(clearance), float(lookahead_s)
         self.radii, self._slots, self._route, self._straight = dict(radii or {}), dict(slots or {}), route, straight
+        self._detour = detour
         self.planner = MovePlanner(self.clearance, self.lookahead_s, detour, route, straight)
         self.travel: dict[str, Travel] = {}
         self.robot: RobotMove | None = None
@@ -295,13 +294,13 @@ class Avoidance:
         else:
             human.then, human.then_at, human.then_s = BasePath(pts, 0.0, 0.0), nxt.earliest, nxt.duration
         human.stays = nxt is None and self.watch.knows and not human.moving(t)
+        human.later = self._walks.get(self.watch.next_route() or ("", ""))  # for the slot (no timing needed)
 
     def _step_aside(self, t: float) -> None:
         """A robot that is not moving steps off the human's way: when the human's remaining walk, its
-        reserved next walk (from :data:`RESERVE_S` before it can start) and, for an idle robot, where it
-        will stand come within the clearance of the robot, the robot goes to
-        the nearest spot clear of all of it (:func:`aside_spot`) by the same tick rule; a working robot
-        pauses its action and comes back once the human has passed, an idle one stays there."""
+        reserved next walk (from :data:`RESERVE_S` before it can start) and, for an idle robot, where it will
+        stand come within the clearance, it goes to the nearest spot clear of all of it (:func:`aside_spot`)
+        by the tick rule; a working robot pauses its action and comes back once the human has passed."""
         human, robot = self.travel.get("human"), self.travel.get("robot")
         move = self.robot
         if human is None or robot is None or self._straight is None:
@@ -342,25 +341,15 @@ class Avoidance:
         self.planner.plan(self.robot, self.travel.get("human"), t, True)
 
     def _slot(self, to: str | None, here: Point) -> Point | None:
-        """The slot of place ``to`` the robot heads for from ``here``: the first (its own first) with room
-        from where the human will stand and its next walk, and whose route from ``here`` passes where the
-        human will stand by that much; else the first with room; else the roomiest (None: no slots)."""
-        options = self._slots.get(to or "", ())
-        human = self.travel.get("human")
+        """The slot of place ``to`` the robot heads for from ``here`` (:func:`pick_slot`; None: no slots)."""
+        options, human = self._slots.get(to or "", ()), self.travel.get("human")
         if not (self.enabled and options and human is not None):
             return None
-        need = self.clearance + MARGIN
-
-        def room(p: Point) -> float:  # (a walk passing the slot now is long gone when the robot arrives)
-            return min(math.dist(p, human.rest), human.walk_gap(p))
-
-        roomy = [p for p in options if room(p) >= need]
-        passes = (p for p in roomy if self._route is None or polyline_gap(human.rest, self._route(here, p)) >= need)
-        return next(passes, roomy[0] if roomy else max(options, key=room))
+        return pick_slot(options, human, here, self.clearance + MARGIN, self._route, self._detour)
 
     def _retarget(self, t: float) -> None:
-        """The human started something while the robot walks: if it now stands (or heads, now or on its
-        reserved next walk) too close to the slot the robot walks to, the robot heads for another slot of that place from where it is."""
+        """The human started something while the robot walks: the robot heads for another slot of that
+        place (:meth:`_slot`) if the human now stands or heads too close to the one it walks to."""
         move = self.robot
         goal = self._slot(self._robot_to, self.position("robot", t)) if move is not None and not move.aside else None
         if move is None or goal is None or math.dist(goal, move.goal) < 1e-6 or self._route is None:
@@ -378,8 +367,7 @@ class Avoidance:
         self.travel["robot"] = Travel(None, move.start, 0.0, goal)
 
     def _to_slot(self, path: BasePath, here: Point, to: str | None) -> BasePath:
-        """The robot's path to the slot of ``to`` that :meth:`_slot` picks (its own slot unless the human
-        stands or is heading near it), from where it actually stands."""
+        """The robot's path from where it stands to the slot of ``to`` that :meth:`_slot` picks."""
         goal = self._slot(to, here) or path.points[-1]
         if self._route is None or (math.dist(here, path.points[0]) < 1e-6 and math.dist(goal, path.points[-1]) < 1e-6):
             return path
