@@ -78,9 +78,9 @@ def test_plan_joint_replays_schedules_and_costs_each_candidate_once(monkeypatch:
         checks[names(steps)] = found = real_replay(g, init, steps, goal)
         return found
 
-    def counting_schedule(steps, durations, is_place):  # type: ignore[no-untyped-def]
+    def counting_schedule(steps, durations, is_place, household=None):  # type: ignore[no-untyped-def]
         scheduled[names(steps)] += 1
-        return real_schedule(steps, durations, is_place)
+        return real_schedule(steps, durations, is_place, household)
 
     def counting_tenths(self: Durations, steps: Sequence[GroundAction]) -> int:
         costed[names(steps)] += 1
