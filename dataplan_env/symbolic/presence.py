@@ -169,9 +169,23 @@ def presence_edges(household: Household, steps: Sequence[GroundAction], duration
     return added
 
 
+_PASSED: dict[tuple[str, float], dict[tuple[str, ...], frozenset[str]]] = {}  # per household fingerprint
+_PASSED_MOST = 16
+
+
 def passed_places(household: Household, clearance: float) -> dict[tuple[str, ...], frozenset[str]]:
     """Per walk of the robot between two places (its paths behind the travel costs), the places whose
-    standing point for the human lies within ``clearance`` [m] of it."""
+    standing point for the human lies within ``clearance`` [m] of it.  Kept per household (0.4 s to
+    compute for a household of 27 places, and every schedule with spacing on asks for it)."""
+    key = (household.fingerprint, float(clearance))
+    if key not in _PASSED:
+        if len(_PASSED) >= _PASSED_MOST:
+            _PASSED.pop(next(iter(_PASSED)))
+        _PASSED[key] = _passed_places(household, clearance)
+    return _PASSED[key]
+
+
+def _passed_places(household: Household, clearance: float) -> dict[tuple[str, ...], frozenset[str]]:
     from dataplan_env.layout import approach_points
     from dataplan_env.sim.avoidance_setup import household_paths
     from dataplan_env.sim.keep_distance import polyline_gap
