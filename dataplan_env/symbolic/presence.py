@@ -158,14 +158,17 @@ def presence_edges(household: Household, steps: Sequence[GroundAction], duration
                     if weaker:
                         add(weaker)
     passing = passed_places(household, household.spacing)
+    now: float | None = None  # the makespan with the edges so far (recomputed after an edge is added)
     for h in stays(steps, "human"):  # the robot's walks past where the human stands: where that costs nothing
         for m in (k for k, a in enumerate(steps) if a.actor == "robot" and a.schema == "move"):
             if h.place not in passing.get(steps[m].args[1:3], ()) or ordered(m, h.arrive) or ordered(h.leave, m):
                 continue
-            now = _makespan(durations, order, _topological(order))
+            if now is None:
+                now = _makespan(durations, order, _topological(order))
             free = [e for e in possible((m, h.arrive), (h.leave, m)) if span(e) <= now + FREE_S]
             if free:
                 add(free)
+                now = None
     return added
 
 

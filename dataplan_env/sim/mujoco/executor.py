@@ -188,6 +188,9 @@ class MujocoExecutor:
         out = {**self.avoidance.stats(), **self.separation.stats(), "pose_checks": float(self.checks),
                "pose_check_failures": float(len(self.check_failures)), "reach_shifts": float(self.reach_shifts)}
         if self._min_centres < out["min_separation"]:  # a reach shift came closer than the avoidance's bases
+            if math.isfinite(out["min_separation"]):  # the discs too
+                out["min_body_separation"] = round(out["min_body_separation"] - out["min_separation"]
+                                                   + self._min_centres, 4)
             out["min_separation"] = round(self._min_centres, 4)
         return out
 
